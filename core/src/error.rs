@@ -1,0 +1,195 @@
+//! The error type of rmc-core.
+
+use thiserror::Error;
+
+/// Everything that can go wrong in rmc-core; each variant names what was wrong.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Error {
+    /// The URDF could not be read or parsed.
+    #[error("URDF: {message}")]
+    Urdf {
+        /// What the parser said.
+        message: String,
+    },
+    /// A file could not be read.
+    #[error("cannot read {path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The OS error.
+        message: String,
+    },
+    /// The robot file (TOML) is malformed or has an unknown key.
+    #[error("robot file: {message}")]
+    RobotFile {
+        /// What was wrong, as the TOML parser said it.
+        message: String,
+    },
+    /// A link name that the URDF does not have.
+    #[error("unknown link `{link}`")]
+    UnknownLink {
+        /// The name asked for.
+        link: String,
+    },
+    /// A joint name that the URDF (or the model) does not have.
+    #[error("unknown joint `{joint}`{hint}")]
+    UnknownJoint {
+        /// The name asked for.
+        joint: String,
+        /// Extra context (where the name came from).
+        hint: String,
+    },
+    /// Two links or two joints share a name.
+    #[error("duplicate {kind} name `{name}`")]
+    DuplicateName {
+        /// "link" or "joint".
+        kind: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// The link tree is not a tree.
+    #[error("URDF structure: {message}")]
+    Structure {
+        /// What is wrong (no root, several roots, a link with two parents, a cycle).
+        message: String,
+    },
+    /// The tip link is not below the base link.
+    #[error("tip link `{tip}` is not below base link `{base}`")]
+    TipNotBelowBase {
+        /// Tip link.
+        tip: String,
+        /// Base link.
+        base: String,
+    },
+    /// No movable joint between base and tip.
+    #[error("no movable joint below base link `{base}`")]
+    NoMovableJoint {
+        /// Base link.
+        base: String,
+    },
+    /// A movable joint that is not on the base→tip chain and not locked.
+    #[error("joint `{joint}` is movable but not on the chain {base} → {tip}; lock it (--lock {joint}=VALUE) or choose another tip")]
+    OffChainJoint {
+        /// The joint.
+        joint: String,
+        /// Base link.
+        base: String,
+        /// Tip link.
+        tip: String,
+    },
+    /// A mimic joint left movable.
+    #[error("joint `{joint}` is a mimic joint; mimic joints are not supported: lock it (--lock {joint}=VALUE)")]
+    MimicJoint {
+        /// The joint.
+        joint: String,
+    },
+    /// A joint type rmc does not model.
+    #[error("joint `{joint}` has type {kind}, which is not supported (revolute, continuous, prismatic, fixed)")]
+    UnsupportedJointType {
+        /// The joint.
+        joint: String,
+        /// Its URDF type.
+        kind: String,
+    },
+    /// A joint axis of zero length.
+    #[error("joint `{joint}` has a zero-length axis")]
+    ZeroAxis {
+        /// The joint.
+        joint: String,
+    },
+    /// A link with a zero or negative mass but an inertial element.
+    #[error("link `{link}` has non-positive mass {mass} kg")]
+    NonPositiveMass {
+        /// The link.
+        link: String,
+        /// The mass found (kg).
+        mass: f64,
+    },
+    /// A rotational inertia that no rigid body can have.
+    #[error("link `{link}` has a physically impossible inertia: {reason}")]
+    InvalidInertia {
+        /// The link.
+        link: String,
+        /// Which condition failed, with the principal moments.
+        reason: String,
+    },
+    /// The last body of the chain carries no mass at all.
+    #[error("link `{link}` (end of the chain) and everything fixed to it have no <inertial>: the mass matrix would be singular")]
+    MissingInertial {
+        /// The link.
+        link: String,
+    },
+    /// A joint that cannot be locked as asked.
+    #[error("cannot lock joint `{joint}`: {reason}")]
+    BadLock {
+        /// The joint.
+        joint: String,
+        /// Why not.
+        reason: String,
+    },
+    /// A vector or matrix of the wrong size.
+    #[error("{what}: expected length {expected}, got {actual}")]
+    SizeMismatch {
+        /// Which argument.
+        what: &'static str,
+        /// The length the model needs.
+        expected: usize,
+        /// The length given.
+        actual: usize,
+    },
+    /// A NaN or infinite value where a finite one is needed.
+    #[error("{what}[{index}] is not finite ({value})")]
+    NotFinite {
+        /// Which argument.
+        what: &'static str,
+        /// Index of the first bad entry.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A frame name the model does not have.
+    #[error("unknown frame `{frame}`")]
+    UnknownFrame {
+        /// The name asked for.
+        frame: String,
+    },
+    /// A parameter outside its valid range.
+    #[error("invalid {name} = {value}: {reason}")]
+    InvalidParameter {
+        /// The parameter.
+        name: String,
+        /// Its value.
+        value: f64,
+        /// The valid range.
+        reason: String,
+    },
+    /// A matrix that must be positive definite is not (mass matrix with a massless subtree).
+    #[error("{what} is not positive definite")]
+    NotPositiveDefinite {
+        /// Which matrix.
+        what: &'static str,
+    },
+}
+
+/// Result with [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Checks the length of an input vector.
+#[inline]
+pub fn check_len(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
+    if x.len() == expected {
+        Ok(())
+    } else {
+        Err(Error::SizeMismatch { what, expected, actual: x.len() })
+    }
+}
+
+/// Checks that every entry is finite.
+#[inline]
+pub fn check_finite(what: &'static str, x: &[f64]) -> Result<()> {
+    match x.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(Error::NotFinite { what, index, value: x[index] }),
+    }
+}
