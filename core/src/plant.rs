@@ -1,1 +1,313 @@
-//! plant
+//! A simulated arm to test controllers against: fixed-step integration of
+//! `(M(q) + diag(armature)) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇) = sat(τ)` (see
+//! [`forward_dynamics`](crate::forward_dynamics)).
+//!
+//! The commanded torque is held constant over one control period `dt` (sample-and-hold, as a drive does
+//! between two SYNCs) and the plant takes `substeps` integration steps of `h = dt / substeps` with
+//! classical RK4 or semi-implicit (symplectic) Euler. Torques saturate at each joint's effort limit.
+//! Measurements are quantized to encoder counts and may carry Gaussian noise. An unknown payload can be
+//! attached to the tip body (the controller's model does not know it). Time is `t = n_steps · h`, never
+//! accumulated. The state (including the noise generator) serializes with serde.
+
+use crate::error::{check_finite, check_len, Error, Result};
+use crate::model::Model;
+use crate::spatial::Inertia;
+use crate::workspace::Workspace;
+use crate::{forward_dynamics, kinetic_energy, potential_energy};
+use nalgebra::DVector;
+use rand::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use serde::{Deserialize, Serialize};
+
+/// Integration scheme.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Integrator {
+    /// Classical 4th-order Runge–Kutta (global error O(h⁴)).
+    Rk4,
+    /// Semi-implicit Euler: `q̇ += h q̈(q, q̇)`, then `q += h q̇` (symplectic, O(h)).
+    SemiImplicitEuler,
+}
+
+/// Plant settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantConfig {
+    /// Integration scheme.
+    pub integrator: Integrator,
+    /// Integration steps per control period (≥ 1).
+    pub substeps: u32,
+    /// Clamp torques at the effort limits.
+    pub saturate: bool,
+    /// Encoder resolution in counts per joint radian (or metre); `None`: no quantization.
+    pub counts_per_rad: Option<f64>,
+    /// Standard deviation of position measurement noise (rad).
+    pub position_noise: f64,
+    /// Standard deviation of velocity measurement noise (rad/s).
+    pub velocity_noise: f64,
+    /// Seed of the noise generator.
+    pub seed: u64,
+    /// Payload rigidly attached to the tip body, in its frame (unknown to controllers).
+    pub payload: Option<Inertia>,
+}
+
+impl Default for PlantConfig {
+    fn default() -> Self {
+        Self {
+            integrator: Integrator::Rk4,
+            substeps: 1,
+            saturate: true,
+            counts_per_rad: None,
+            position_noise: 0.0,
+            velocity_noise: 0.0,
+            seed: 0,
+            payload: None,
+        }
+    }
+}
+
+/// The plant's evolving state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantState {
+    /// Integration steps taken.
+    pub steps: u64,
+    /// Integration step `h` (s); set by the first [`Plant::step`].
+    pub h: f64,
+    /// Joint positions (rad / m).
+    pub q: Vec<f64>,
+    /// Joint velocities (rad/s / m/s).
+    pub qd: Vec<f64>,
+    /// Torque applied over the last period, after saturation (N·m / N).
+    pub tau_applied: Vec<f64>,
+    /// Noise generator.
+    pub rng: Xoshiro256PlusPlus,
+}
+
+/// Measured joint state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measurement {
+    /// Measured positions.
+    pub q: Vec<f64>,
+    /// Measured velocities.
+    pub qd: Vec<f64>,
+}
+
+/// A simulated arm.
+#[derive(Clone, Debug)]
+pub struct Plant {
+    model: Model,
+    ws: Workspace,
+    cfg: PlantConfig,
+    state: PlantState,
+    kq: [DVector<f64>; 4],
+    kv: [DVector<f64>; 4],
+    tq: DVector<f64>,
+    tv: DVector<f64>,
+    xq: DVector<f64>,
+    xv: DVector<f64>,
+}
+
+impl Plant {
+    /// A plant of `model` (plus the configured payload) at rest at `q0`.
+    pub fn new(model: &Model, cfg: PlantConfig, q0: &[f64]) -> Result<Self> {
+        let n = model.nv();
+        check_len("q0", q0, n)?;
+        check_finite("q0", q0)?;
+        if cfg.substeps == 0 {
+            return Err(Error::InvalidParameter { name: "substeps".into(), value: 0.0, reason: "must be ≥ 1".into() });
+        }
+        for (name, v) in [("position_noise", cfg.position_noise), ("velocity_noise", cfg.velocity_noise)] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(Error::InvalidParameter { name: name.into(), value: v, reason: "must be finite and ≥ 0".into() });
+            }
+        }
+        if let Some(c) = cfg.counts_per_rad {
+            if !(c > 0.0 && c.is_finite()) {
+                return Err(Error::InvalidParameter { name: "counts_per_rad".into(), value: c, reason: "must be finite and > 0".into() });
+            }
+        }
+        let model = match &cfg.payload {
+            Some(p) => model.with_payload(p),
+            None => model.clone(),
+        };
+        let ws = Workspace::new(&model);
+        let state = PlantState {
+            steps: 0,
+            h: 0.0,
+            q: q0.to_vec(),
+            qd: vec![0.0; n],
+            tau_applied: vec![0.0; n],
+            rng: Xoshiro256PlusPlus::seed_from_u64(cfg.seed),
+        };
+        let z = || DVector::zeros(n);
+        Ok(Self { model, ws, cfg, state, kq: [z(), z(), z(), z()], kv: [z(), z(), z(), z()], tq: z(), tv: z(), xq: z(), xv: z() })
+    }
+
+    /// The plant's own model (with payload).
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Settings.
+    pub fn config(&self) -> &PlantConfig {
+        &self.cfg
+    }
+
+    /// Current state.
+    pub fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    /// Replaces the state (restore from a snapshot); sizes must match.
+    pub fn set_state(&mut self, state: PlantState) -> Result<()> {
+        let n = self.model.nv();
+        check_len("state.q", &state.q, n)?;
+        check_len("state.qd", &state.qd, n)?;
+        check_len("state.tau_applied", &state.tau_applied, n)?;
+        check_finite("state.q", &state.q)?;
+        check_finite("state.qd", &state.qd)?;
+        self.state = state;
+        Ok(())
+    }
+
+    /// Sets position and velocity (e.g. initial conditions).
+    pub fn set_joint_state(&mut self, q: &[f64], qd: &[f64]) -> Result<()> {
+        let n = self.model.nv();
+        check_len("q", q, n)?;
+        check_len("qd", qd, n)?;
+        check_finite("q", q)?;
+        check_finite("qd", qd)?;
+        self.state.q.copy_from_slice(q);
+        self.state.qd.copy_from_slice(qd);
+        Ok(())
+    }
+
+    /// Simulated time (s): steps × h.
+    pub fn time(&self) -> f64 {
+        self.state.steps as f64 * self.state.h
+    }
+
+    /// Holds `tau` (saturated at the effort limits) for one control period `dt` (s) of `substeps` steps.
+    /// On error (bad input, or a state that became non-finite) the state is left as it was.
+    ///
+    /// Real-time: allocation-free.
+    pub fn step(&mut self, tau: &[f64], dt: f64) -> Result<()> {
+        let n = self.model.nv();
+        check_len("tau", tau, n)?;
+        check_finite("tau", tau)?;
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(Error::InvalidParameter { name: "dt".into(), value: dt, reason: "must be finite and > 0".into() });
+        }
+        let h = dt / self.cfg.substeps as f64;
+        if self.state.steps > 0 && (h - self.state.h).abs() > 1e-12 * self.state.h {
+            // a new step size: restart the time base at the current time
+            let t = self.time();
+            self.state.steps = (t / h).round() as u64;
+        }
+        for (i, t) in tau.iter().enumerate() {
+            let e = self.model.joints[i].limits.effort;
+            self.state.tau_applied[i] = if self.cfg.saturate && e.is_finite() { t.clamp(-e, e) } else { *t };
+        }
+        self.xq.copy_from_slice(&self.state.q);
+        self.xv.copy_from_slice(&self.state.qd);
+        for _ in 0..self.cfg.substeps {
+            match self.cfg.integrator {
+                Integrator::Rk4 => self.rk4(h)?,
+                Integrator::SemiImplicitEuler => self.semi_implicit_euler(h)?,
+            }
+        }
+        if let Some(bad) = self.xq.iter().chain(self.xv.iter()).position(|v| !v.is_finite()) {
+            return Err(Error::NotFinite { what: "plant state after step", index: bad % n, value: f64::NAN });
+        }
+        self.state.q.copy_from_slice(self.xq.as_slice());
+        self.state.qd.copy_from_slice(self.xv.as_slice());
+        self.state.h = h;
+        self.state.steps += self.cfg.substeps as u64;
+        Ok(())
+    }
+
+    fn rk4(&mut self, h: f64) -> Result<()> {
+        let (m, ws, tau) = (&self.model, &mut self.ws, &self.state.tau_applied);
+        let (q, v) = (&mut self.xq, &mut self.xv);
+        let (kq, kv, tq, tv) = (&mut self.kq, &mut self.kv, &mut self.tq, &mut self.tv);
+        kq[0].copy_from(v);
+        accel(m, ws, tau, q, v, &mut kv[0])?;
+        for stage in 1..4 {
+            let c = if stage == 3 { h } else { 0.5 * h };
+            tq.copy_from(q);
+            tq.axpy(c, &kq[stage - 1], 1.0);
+            tv.copy_from(v);
+            tv.axpy(c, &kv[stage - 1], 1.0);
+            kq[stage].copy_from(tv);
+            accel(m, ws, tau, tq, tv, &mut kv[stage])?;
+        }
+        for (k, w) in [(0usize, 1.0), (1, 2.0), (2, 2.0), (3, 1.0)] {
+            q.axpy(w * h / 6.0, &kq[k], 1.0);
+            v.axpy(w * h / 6.0, &kv[k], 1.0);
+        }
+        Ok(())
+    }
+
+    fn semi_implicit_euler(&mut self, h: f64) -> Result<()> {
+        let (m, ws, tau) = (&self.model, &mut self.ws, &self.state.tau_applied);
+        let (q, v) = (&mut self.xq, &mut self.xv);
+        accel(m, ws, tau, q, v, &mut self.kv[0])?;
+        v.axpy(h, &self.kv[0], 1.0);
+        q.axpy(h, v, 1.0);
+        Ok(())
+    }
+
+    /// Measured joint state: true state plus Gaussian noise, positions quantized to encoder counts
+    /// (`round(q · counts_per_rad) / counts_per_rad`). Writes into `q_out`, `qd_out`.
+    ///
+    /// Real-time: allocation-free.
+    pub fn measure_into(&mut self, q_out: &mut [f64], qd_out: &mut [f64]) -> Result<()> {
+        let n = self.model.nv();
+        check_len("q_out", q_out, n)?;
+        check_len("qd_out", qd_out, n)?;
+        for i in 0..n {
+            let mut q = self.state.q[i];
+            let mut qd = self.state.qd[i];
+            if self.cfg.position_noise > 0.0 {
+                q += self.cfg.position_noise * gaussian(&mut self.state.rng);
+            }
+            if self.cfg.velocity_noise > 0.0 {
+                qd += self.cfg.velocity_noise * gaussian(&mut self.state.rng);
+            }
+            if let Some(c) = self.cfg.counts_per_rad {
+                q = (q * c).round() / c;
+            }
+            q_out[i] = q;
+            qd_out[i] = qd;
+        }
+        Ok(())
+    }
+
+    /// [`Plant::measure_into`] into new vectors.
+    pub fn measure(&mut self) -> Measurement {
+        let n = self.model.nv();
+        let mut m = Measurement { q: vec![0.0; n], qd: vec![0.0; n] };
+        // sizes are right by construction
+        let _ = self.measure_into(&mut m.q, &mut m.qd);
+        m
+    }
+
+    /// Mechanical energy `(T, U)` of the true state (J).
+    pub fn energy(&mut self) -> Result<(f64, f64)> {
+        let t = kinetic_energy(&self.model, &mut self.ws, &self.state.q, &self.state.qd)?;
+        let u = potential_energy(&self.model, &mut self.ws, &self.state.q)?;
+        Ok((t, u))
+    }
+}
+
+fn accel(model: &Model, ws: &mut Workspace, tau: &[f64], q: &DVector<f64>, v: &DVector<f64>, out: &mut DVector<f64>) -> Result<()> {
+    let qdd = forward_dynamics(model, ws, q.as_slice(), v.as_slice(), tau)?;
+    out.copy_from(qdd);
+    Ok(())
+}
+
+/// Standard normal sample (Box–Muller).
+fn gaussian(rng: &mut Xoshiro256PlusPlus) -> f64 {
+    let u1: f64 = rng.gen::<f64>().max(f64::MIN_POSITIVE);
+    let u2: f64 = rng.gen::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}

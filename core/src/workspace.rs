@@ -55,15 +55,11 @@ pub struct Workspace {
     pub(crate) pa: Vec<Force>,
     pub(crate) d: Vec<f64>,
     pub(crate) u: Vec<f64>,
-    pub(crate) v_r: Vec<Motion>,
-    pub(crate) a_r: Vec<Motion>,
     pub(crate) phi: Vec<SMatrix<f64, 6, PARAMS_PER_BODY>>,
     pub(crate) h_sub: Vec<nalgebra::Vector3<f64>>,
     pub(crate) m_sub: Vec<f64>,
     pub(crate) g_local: Vec<nalgebra::Vector3<f64>>,
-    pub(crate) scratch_n: DVector<f64>,
     pub(crate) scratch_n2: DVector<f64>,
-    pub(crate) scratch_nn: DMatrix<f64>,
 }
 
 impl Workspace {
@@ -99,15 +95,11 @@ impl Workspace {
             pa: vec![Force::zero(); n],
             d: vec![0.0; n],
             u: vec![0.0; n],
-            v_r: vec![Motion::zero(); n],
-            a_r: vec![Motion::zero(); n],
             phi: vec![SMatrix::zeros(); n],
             h_sub: vec![nalgebra::Vector3::zeros(); n],
             m_sub: vec![0.0; n],
             g_local: vec![nalgebra::Vector3::zeros(); n],
-            scratch_n: DVector::zeros(n),
             scratch_n2: DVector::zeros(n),
-            scratch_nn: DMatrix::zeros(n, n),
         }
     }
 
