@@ -1,1 +1,150 @@
-fn main() {}
+//! Project tasks: `cargo xtask demo` runs the main job, `cargo xtask test` runs every test suite.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
+}
+
+fn cargo() -> String {
+    std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string())
+}
+
+/// Runs a command in the workspace root, echoing it; Ok(false) if it failed.
+fn run(cmd: &mut Command) -> Result<bool, String> {
+    eprintln!("xtask> {:?}", cmd);
+    let status = cmd.current_dir(root()).status().map_err(|e| format!("cannot start {:?}: {e}", cmd.get_program()))?;
+    Ok(status.success())
+}
+
+fn rmc_bin() -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
+    target.join("release").join("rmc")
+}
+
+fn demo() -> Result<bool, String> {
+    if !run(Command::new(cargo()).args(["build", "--release", "-p", "rmc-cli"]))? {
+        return Ok(false);
+    }
+    let rmc = rmc_bin();
+    let panda = ["--urdf", "core/robots/panda.urdf", "--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"];
+    println!("== The bundled Franka Panda, fingers locked ==");
+    if !run(Command::new(&rmc).arg("info").args(panda))? {
+        return Ok(false);
+    }
+    println!("\n== Dynamics at two states (rmc dynamics; JSON, abbreviated) ==");
+    let samples = root().join("target").join("demo-samples.json");
+    std::fs::create_dir_all(samples.parent().unwrap_or(Path::new("."))).map_err(|e| e.to_string())?;
+    std::fs::write(
+        &samples,
+        r#"{"samples": [
+  {"q": [0, -0.785, 0, -2.356, 0, 1.571, 0.785], "v": [0,0,0,0,0,0,0], "a": [0,0,0,0,0,0,0]},
+  {"q": [0.5, -0.3, 0.2, -1.9, 0.1, 1.8, -0.4], "v": [0.5,-0.4,0.3,0.6,-0.2,0.8,1.0], "a": [1,0,-1,0.5,0,0,2], "tau": [1,2,3,4,0.5,0.2,0.1]}
+]}"#,
+    )
+    .map_err(|e| e.to_string())?;
+    let out = Command::new(&rmc)
+        .arg("dynamics")
+        .args(panda)
+        .args(["--frames", "panda_hand_tcp", "--samples"])
+        .arg(&samples)
+        .current_dir(root())
+        .output()
+        .map_err(|e| e.to_string())?;
+    if !out.status.success() {
+        eprintln!("{}", String::from_utf8_lossy(&out.stderr));
+        return Ok(false);
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    println!("{} bytes of JSON; first sample's gravity torques and TCP position:", text.len());
+    // a tiny, dependency-free peek: print the "g" array and the TCP translation column
+    for key in ["\"g\":", "\"placement\":"] {
+        if let Some(i) = text.find(key) {
+            let rest = &text[i..];
+            let end = rest.find("]]").map(|e| e + 2).or_else(|| rest.find(']').map(|e| e + 1)).unwrap_or(rest.len().min(200));
+            println!("  {}", &rest[..end.min(400)]);
+        }
+    }
+    println!("\n== What each algorithm costs per call (rmc bench, short run) ==");
+    run(Command::new(&rmc).arg("bench").args(panda).args(["--calls", "20000", "--repeats", "5"]))
+}
+
+fn python() -> Result<Option<PathBuf>, String> {
+    let venv = root().join("tests").join(".venv");
+    let py = venv.join("bin").join("python");
+    let req = root().join("tests").join("requirements.txt");
+    if !req.exists() {
+        return Ok(None);
+    }
+    let stamp = venv.join(".requirements");
+    let wanted = std::fs::read_to_string(&req).map_err(|e| e.to_string())?;
+    if std::fs::read_to_string(&stamp).ok().as_deref() != Some(wanted.as_str()) {
+        let sys = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+        if !py.exists() && !run(Command::new(&sys).args(["-m", "venv"]).arg(&venv))? {
+            return Err("cannot create the Python venv (Debian: apt-get install python3-venv)".into());
+        }
+        if !run(Command::new(&py).args(["-m", "pip", "install", "-q", "-r"]).arg(&req))? {
+            return Err("pip install -r tests/requirements.txt failed".into());
+        }
+        std::fs::write(&stamp, wanted).map_err(|e| e.to_string())?;
+    }
+    Ok(Some(py))
+}
+
+fn test() -> Result<bool, String> {
+    let mut failed = Vec::new();
+    // 1. every Rust test of the workspace
+    if !run(Command::new(cargo()).args(["test", "--workspace", "--all-targets"]))? {
+        failed.push("cargo tests");
+    }
+    // 2. Python suites (fmpy, cantools), when present
+    let pydir = root().join("tests").join("python");
+    if pydir.is_dir() {
+        match python()? {
+            Some(py) => {
+                // the Python tests drive the release CLI and examples
+                if !run(Command::new(cargo()).args(["build", "--release", "--workspace", "--examples", "--bins"]))? {
+                    failed.push("release build for Python tests");
+                } else if !run(Command::new(&py).args(["-m", "pytest", "-q", "tests/python"]))? {
+                    failed.push("Python tests");
+                }
+            }
+            None => failed.push("Python tests (tests/requirements.txt missing)"),
+        }
+    }
+    // 3. vcan suite (a QEMU guest when the host kernel has no CAN)
+    let vcan = root().join("tests").join("vcan").join("run-suite.sh");
+    if vcan.exists() {
+        if !run(Command::new("bash").arg(&vcan))? {
+            failed.push("vcan suite");
+        }
+    }
+    if failed.is_empty() {
+        println!("xtask test: all suites passed");
+        Ok(true)
+    } else {
+        println!("xtask test: FAILED: {}", failed.join(", "));
+        Ok(false)
+    }
+}
+
+fn main() -> ExitCode {
+    let task = std::env::args().nth(1);
+    let result = match task.as_deref() {
+        Some("demo") => demo(),
+        Some("test") => test(),
+        _ => {
+            eprintln!("usage: cargo xtask <demo|test>\n  demo  the main job: the bundled Panda's dynamics and costs\n  test  every test suite (Rust, Python, vcan)");
+            return ExitCode::from(2);
+        }
+    };
+    match result {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
