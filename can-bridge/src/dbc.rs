@@ -14,13 +14,13 @@
 //! | `SYNC`             | 0x080           | (none, DLC 0)                                           |
 //! | `Master_Heartbeat` | 0x700 + master  | `NMTState`                                              |
 //! | `<J>_EMCY`         | 0x080 + n       | `ErrorCode`, `ErrorRegister`, `VendorError`              |
-//! | `<J>_TPDO1`        | 0x180 + n       | `Statusword`, `TorqueActual` [Nm]                        |
-//! | `<J>_RPDO1`        | 0x200 + n       | `Controlword`, `TargetTorque` [Nm]                       |
-//! | `<J>_TPDO2`        | 0x280 + n       | `PositionActual` [rad], `VelocityActual` [rad/s]         |
+//! | `<J>_TPDO1`        | 0x180 + n       | `Statusword`, `TorqueActual` (Nm)                        |
+//! | `<J>_RPDO1`        | 0x200 + n       | `Controlword`, `TargetTorque` (Nm)                       |
+//! | `<J>_TPDO2`        | 0x280 + n       | `PositionActual` (rad), `VelocityActual` (rad/s)         |
 //! | `<J>_SDO_Resp`     | 0x580 + n       | `Command`, `Index`, `Subindex`, `Data`                   |
 //! | `<J>_SDO_Req`      | 0x600 + n       | `Command`, `Index`, `Subindex`, `Data`                   |
 //! | `<J>_Heartbeat`    | 0x700 + n       | `NMTState`                                              |
-//! | `<J>_MIT_Cmd`      | motor id        | `Position` [rad], `Velocity` [rad/s], `Kp` [Nm/rad], `Kd` [Nms/rad], `Torque` [Nm] |
+//! | `<J>_MIT_Cmd`      | motor id        | `Position` (rad), `Velocity` (rad/s), `Kp` (Nm/rad), `Kd` (Nms/rad), `Torque` (Nm) |
 //! | `MIT_Reply_<id>`   | master id       | `MotorId` (multiplexor), per motor `m<id>`: `<J>_Position`, `<J>_Velocity`, `<J>_Torque`, `<J>_Temperature`, `<J>_Error` |
 //!
 //! MIT fields are big-endian (Motorola, `@0`). DBC numbers Motorola signals by the bit index

@@ -184,7 +184,7 @@ pub enum Error {
     /// A value that is not allowed for a key.
     #[error("{context}: `{key}` = {value}: {reason}")]
     InvalidValue {
-        /// Where ("joint `panda_joint1`", "[master]", "bus `can0`").
+        /// Where (``joint `panda_joint1` ``, `[master]`, ``bus `can0` ``).
         context: String,
         /// The key.
         key: &'static str,

@@ -240,9 +240,7 @@ proptest! {
         let c = MitCommand { position: pick(p, u[0]), velocity: pick(v, u[1]), kp: pick(kp, u[2]), kd: pick(kd, u[3]), torque: pick(t, u[4]) };
         let f: ClassicFrame = c.encode(n, &r)?;
         let MitCommandFrame::Command(d) = MitCommandFrame::decode(n, &f, &r)? else {
-            // the all-ones pattern is reserved for special frames
-            prop_assert_eq!(&f.data()[..7], &[0xFF; 7][..]);
-            return Ok(());
+            return Err(TestCaseError::fail("a command was encoded as a mode frame"));
         };
         let clamp = |rg: mit::Range, x: f64| x.clamp(rg.min, rg.max);
         for (got, want, rg, bits) in [
@@ -253,7 +251,9 @@ proptest! {
             (d.torque, c.torque, t, mit::T_BITS),
         ] {
             let w = clamp(rg, want);
-            prop_assert!(within(got, w, rg.step(bits)), "{got} vs {w} (step {})", rg.step(bits));
+            // an all-maximum command with torque raw 0xFFC..0xFFE is moved off the mode frames
+            let steps = if f.data()[..7] == [0xFF; 7] && bits == mit::T_BITS { 4.0 } else { 1.0 };
+            prop_assert!(within(got, w, steps * rg.step(bits)), "{got} vs {w} (step {})", rg.step(bits));
             prop_assert!(got <= w + 1e-4 * rg.step(bits) + 1e-6);
         }
     }

@@ -7,7 +7,7 @@ use std::time::Duration;
 use rmc_can::cia402::{
     objects, sdo, Cia402Scaling, Controlword, DriveEvents, DriveState, DriveStateMachine, Emcy,
     Heartbeat, Message, ModeOfOperation, Nmt, NmtCommand, NodeState, ObjectAddress,
-    ObjectDictionary, Rpdo1, SdoData, SdoRequest, SdoResponse, Statusword, Sync, Tpdo1,
+    ObjectDictionary, Rpdo1, SdoData, SdoRequest, SdoResponse, Statusword, Sync,
 };
 use rmc_can::mit::{MitCommandFrame, MitReply, MitSpecial};
 use rmc_can::transport::{Event, Filter, MemoryBus, MemoryEndpoint, Transport};
@@ -347,7 +347,7 @@ fn mit_session_with_shared_master_id() {
                 MitCommandFrame::Special(_) => {}
                 MitCommandFrame::Command(c) => {
                     assert!(*enabled);
-                    let mut r = MitReply {
+                    let r = MitReply {
                         motor_id: *id,
                         position: 0.3,
                         velocity: 0.0,
@@ -355,7 +355,6 @@ fn mit_session_with_shared_master_id() {
                         temperature: Some(30),
                         error: Some(0),
                     };
-                    r.position += 0.0;
                     ep.send(&r.encode::<ClassicFrame>(master_id, &s.ranges).unwrap())
                         .unwrap();
                 }
@@ -376,5 +375,4 @@ fn mit_session_with_shared_master_id() {
             taus[k]
         );
     }
-    let _ = Tpdo1::default();
 }

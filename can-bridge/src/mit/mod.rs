@@ -254,14 +254,22 @@ impl MitCommandRaw {
 
 impl MitCommand {
     /// Quantises (after clamping every field to its range); NaN/∞ is an error.
+    ///
+    /// A command whose bytes would read `FF FF FF FF FF FF FF FC..FE` (every field at its
+    /// maximum, torque raw 0xFFC–0xFFE) would be taken by the motor for a mode frame (exit motor
+    /// mode, set zero); its torque is lowered to raw 0xFFB (at most 3 steps) instead.
     pub fn to_raw(&self, r: &MitRanges) -> Result<MitCommandRaw> {
-        Ok(MitCommandRaw {
+        let mut raw = MitCommandRaw {
             p: r.p.encode("MIT position", self.position, P_BITS)?,
             v: r.v.encode("MIT velocity", self.velocity, V_BITS)?,
             kp: r.kp.encode("MIT kp", self.kp, KP_BITS)?,
             kd: r.kd.encode("MIT kd", self.kd, KD_BITS)?,
             t: r.t.encode("MIT torque", self.torque, T_BITS)?,
-        })
+        };
+        if MitSpecial::from_bytes(&raw.to_bytes()).is_some() {
+            raw.t = 0xFFB;
+        }
+        Ok(raw)
     }
 
     /// The values a raw command stands for.
@@ -560,6 +568,30 @@ mod tests {
             bad.to_raw(&MitRanges::AK80_9),
             Err(Error::NotFinite { .. })
         ));
+    }
+
+    #[test]
+    fn a_command_never_looks_like_a_mode_frame() {
+        let r = MitRanges::AK80_9;
+        for t_raw in 0xFF0u16..=0xFFF {
+            let torque = uint_to_float(t_raw, -18.0, 18.0, T_BITS);
+            // every field at its maximum
+            let c = MitCommand {
+                position: 12.5,
+                velocity: 50.0,
+                kp: 500.0,
+                kd: 5.0,
+                torque,
+            };
+            let raw = c.to_raw(&r).unwrap();
+            let b = raw.to_bytes();
+            assert!(MitSpecial::from_bytes(&b).is_none(), "{b:02X?}");
+            if (0xFFC..=0xFFE).contains(&t_raw) {
+                assert_eq!(raw.t, 0xFFB);
+            } else {
+                assert_eq!(raw.t, t_raw);
+            }
+        }
     }
 
     #[test]
