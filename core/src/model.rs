@@ -96,7 +96,7 @@ impl Joint {
         match self.kind {
             JointKind::Prismatic => Se3 { rotation: p.rotation, translation: p.translation + p.rotation * (self.axis * q) },
             JointKind::Revolute => {
-                let (s, c) = q.sin_cos();
+                let (s, c) = sin_cos(q);
                 let r = &p.rotation;
                 let rotation = match self.alignment {
                     AxisAlignment::Aligned(k, positive) => {
@@ -338,6 +338,26 @@ impl ModelBuilder {
     }
 }
 
+/// `(sin x, cos x)`. On glibc one `sincos` call computes both (about half the cost of `sin` and `cos`
+/// separately, which is what `f64::sin_cos` does); elsewhere the standard library.
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        extern "C" {
+            fn sincos(x: f64, s: *mut f64, c: *mut f64);
+        }
+        let (mut s, mut c) = (0.0f64, 0.0f64);
+        // SAFETY: glibc's sincos writes one f64 through each valid, exclusive pointer and has no other effect.
+        unsafe { sincos(x, &mut s, &mut c) };
+        (s, c)
+    }
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    {
+        x.sin_cos()
+    }
+}
+
 /// Classifies a unit axis as aligned with a coordinate axis (exactly) or general.
 pub fn alignment_of(axis: &Vector3<f64>) -> AxisAlignment {
     for k in 0..3 {
@@ -378,6 +398,15 @@ mod tests {
             j.alignment = AxisAlignment::General;
             let general = j.local_placement(0.7);
             assert_relative_eq!(fast.rotation, general.rotation, epsilon = 1e-14);
+        }
+    }
+
+    #[test]
+    fn sin_cos_matches_std() {
+        for i in -1000..1000 {
+            let x = i as f64 * 0.0123;
+            let (s, c) = sin_cos(x);
+            assert!((s - x.sin()).abs() <= 1e-15 && (c - x.cos()).abs() <= 1e-15);
         }
     }
 }

@@ -312,13 +312,18 @@ impl Inertia {
     pub fn transformed(&self, a_m_b: &Se3) -> Inertia {
         let r = &a_m_b.rotation;
         let p = &a_m_b.translation;
+        let m = self.mass;
         let rh = r * self.h;
-        let rir = r * self.i_o * r.transpose();
-        let pdot = rh.dot(p);
-        // [a]×[p]× + [p]×[a]× = p aᵀ + a pᵀ − 2 (a·p) I ;  [p]×² = p pᵀ − |p|² I
-        let cross_terms = p * rh.transpose() + rh * p.transpose() - Matrix3::identity() * (2.0 * pdot);
-        let pp = p * p.transpose() - Matrix3::identity() * p.norm_squared();
-        Inertia { mass: self.mass, h: rh + p * self.mass, i_o: rir - cross_terms - pp * self.mass }
+        let ri = r * self.i_o;
+        // I_a = R I_o Rᵀ − (p (Rh)ᵀ + (Rh) pᵀ) − m p pᵀ + (2 p·Rh + m |p|²) 1, only 6 entries (symmetric)
+        let diag = 2.0 * p.dot(&rh) + m * p.norm_squared();
+        let entry = |a: usize, b: usize| -> f64 {
+            let rir = ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)];
+            rir - p[a] * rh[b] - rh[a] * p[b] - m * p[a] * p[b]
+        };
+        let (xx, yy, zz) = (entry(0, 0) + diag, entry(1, 1) + diag, entry(2, 2) + diag);
+        let (xy, xz, yz) = (entry(0, 1), entry(0, 2), entry(1, 2));
+        Inertia { mass: m, h: rh + p * m, i_o: Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz) }
     }
 
     /// 6×6 matrix `[[m 1, −[h]×], [[h]×, I_o]]` (linear rows first).
