@@ -33,7 +33,7 @@ fn demo() -> Result<bool, String> {
     if !run(Command::new(&rmc).arg("info").args(panda))? {
         return Ok(false);
     }
-    println!("\n== Dynamics at two states (rmc dynamics; JSON, abbreviated) ==");
+    println!("\n== Dynamics at two states (rmc dynamics, summarized from its JSON) ==");
     let samples = root().join("target").join("demo-samples.json");
     std::fs::create_dir_all(samples.parent().unwrap_or(Path::new("."))).map_err(|e| e.to_string())?;
     std::fs::write(
@@ -56,15 +56,25 @@ fn demo() -> Result<bool, String> {
         eprintln!("{}", String::from_utf8_lossy(&out.stderr));
         return Ok(false);
     }
-    let text = String::from_utf8_lossy(&out.stdout);
-    println!("{} bytes of JSON; first sample's gravity torques and TCP position:", text.len());
-    // a tiny, dependency-free peek: print the "g" array and the TCP translation column
-    for key in ["\"g\":", "\"placement\":"] {
-        if let Some(i) = text.find(key) {
-            let rest = &text[i..];
-            let end = rest.find("]]").map(|e| e + 2).or_else(|| rest.find(']').map(|e| e + 1)).unwrap_or(rest.len().min(200));
-            println!("  {}", &rest[..end.min(400)]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).map_err(|e| format!("rmc dynamics printed bad JSON: {e}"))?;
+    let names: Vec<&str> = doc["joint_names"].as_array().map(|a| a.iter().filter_map(|v| v.as_str()).collect()).unwrap_or_default();
+    let fmt = |v: &serde_json::Value| -> String {
+        v.as_array().map(|a| a.iter().map(|x| format!("{:8.3}", x.as_f64().unwrap_or(f64::NAN))).collect::<Vec<_>>().join(" ")).unwrap_or_default()
+    };
+    println!("joints: {}", names.join(", "));
+    for (k, s) in doc["samples"].as_array().into_iter().flatten().enumerate() {
+        println!("sample {k}:");
+        println!("  g(q)          [N·m] {}", fmt(&s["g"]));
+        println!("  C(q,q̇)q̇+g(q)  [N·m] {}", fmt(&s["nle"]));
+        println!("  τ = RNEA      [N·m] {}", fmt(&s["rnea"]));
+        let m = &s["M"];
+        let diag: Vec<serde_json::Value> = (0..names.len()).map(|i| m[i][i].clone()).collect();
+        println!("  diag M(q)   [kg·m²] {}", fmt(&serde_json::Value::Array(diag)));
+        if !s["aba"].is_null() {
+            println!("  q̈ = ABA(τ) [rad/s²] {}", fmt(&s["aba"]));
         }
+        let p = &s["frames"]["panda_hand_tcp"]["placement"];
+        println!("  TCP position    [m] {:8.4} {:8.4} {:8.4}", p[0][3].as_f64().unwrap_or(f64::NAN), p[1][3].as_f64().unwrap_or(f64::NAN), p[2][3].as_f64().unwrap_or(f64::NAN));
     }
     println!("\n== What each algorithm costs per call (rmc bench, short run) ==");
     run(Command::new(&rmc).arg("bench").args(panda).args(["--calls", "20000", "--repeats", "5"]))
