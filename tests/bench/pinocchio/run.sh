@@ -89,7 +89,12 @@ else
   log "reusing cached binary $bin"
 fi
 log "note: built with -O3 -DNDEBUG and no -march=native (as in the reference claim);"
-log "      in lib mode the algorithms run from the wheel's precompiled libpinocchio_default.so"
+if [ "$mode" = lib ]; then
+  log "      lib mode: rnea/nle/gravity/coriolis/regressor run the wheel's precompiled"
+  log "      libpinocchio_default.so; crba/aba are compiled from the headers (no extern instance)"
+else
+  log "      header mode: every algorithm is compiled from the headers into the binary"
+fi
 
 # 3. Run. The machine context (CPU, cores, load before/after) is appended to
 # the JSON so a number is never quoted without it.
