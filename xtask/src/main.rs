@@ -139,13 +139,68 @@ fn test() -> Result<bool, String> {
     }
 }
 
+const KEYS: [&str; 7] = ["rnea_ns", "crba_ns", "gravity_ns", "nle_ns", "aba_ns", "coriolis_ns", "regressor_ns"];
+
+/// Last JSON object line a command printed.
+fn json_of(cmd: &mut Command) -> Result<serde_json::Value, String> {
+    eprintln!("xtask> {:?}", cmd);
+    let out = cmd.current_dir(root()).output().map_err(|e| e.to_string())?;
+    if !out.status.success() {
+        return Err(format!("{:?} failed: {}", cmd.get_program(), String::from_utf8_lossy(&out.stderr)));
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text.lines().rev().find(|l| l.trim_start().starts_with('{')).ok_or("no JSON printed")?;
+    serde_json::from_str(line).map_err(|e| e.to_string())
+}
+
+/// `cargo xtask bench`: rmc against Pinocchio 4.1.0 (C++, both build modes of its PyPI wheel) in one
+/// run, alternating, best of `rounds` for each; prints a Markdown table of ns per call and ratios.
+fn bench() -> Result<bool, String> {
+    if !run(Command::new(cargo()).args(["build", "--release", "-p", "rmc-cli"]))? {
+        return Ok(false);
+    }
+    let rounds: usize = std::env::var("RMC_BENCH_ROUNDS").ok().and_then(|v| v.parse().ok()).unwrap_or(3);
+    let arms: [(&str, &str, &[&str]); 2] = [
+        ("Panda (7 DOF)", "core/robots/panda.urdf", &["--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"]),
+        ("UR5 (6 DOF)", "core/robots/ur5.urdf", &[]),
+    ];
+    let pin = root().join("tests/bench/pinocchio/run.sh");
+    for (title, urdf, locks) in arms {
+        let mut best: std::collections::BTreeMap<(&str, &str), f64> = Default::default();
+        for _ in 0..rounds {
+            let mut take = |who: &'static str, v: serde_json::Value| {
+                for k in KEYS {
+                    if let Some(x) = v[k].as_f64() {
+                        let e = best.entry((who, k)).or_insert(f64::INFINITY);
+                        *e = e.min(x);
+                    }
+                }
+            };
+            take("rmc", json_of(Command::new(rmc_bin()).arg("bench").args(["--urdf", urdf]).args(locks).args(["--json", "--calls", "200000"]))?);
+            take("pin-lib", json_of(Command::new("bash").arg(&pin).arg(urdf))?);
+            take("pin-header", json_of(Command::new("bash").arg(&pin).arg(urdf).env("RMC_PIN_HEADER_ONLY", "1"))?);
+        }
+        println!("\n{title}, best of {rounds} alternating runs, ns per call:\n");
+        println!("| algorithm | rmc | Pinocchio (wheel lib) | Pinocchio (headers, g++ -O3) | Pinocchio best / rmc |");
+        println!("|---|---:|---:|---:|---:|");
+        for k in KEYS {
+            let r = best.get(&("rmc", k)).copied().unwrap_or(f64::NAN);
+            let l = best.get(&("pin-lib", k)).copied().unwrap_or(f64::NAN);
+            let h = best.get(&("pin-header", k)).copied().unwrap_or(f64::NAN);
+            println!("| {} | {:.0} | {:.0} | {:.0} | {:.2}× |", k.trim_end_matches("_ns"), r, l, h, l.min(h) / r);
+        }
+    }
+    Ok(true)
+}
+
 fn main() -> ExitCode {
     let task = std::env::args().nth(1);
     let result = match task.as_deref() {
         Some("demo") => demo(),
         Some("test") => test(),
+        Some("bench") => bench(),
         _ => {
-            eprintln!("usage: cargo xtask <demo|test>\n  demo  the main job: the bundled Panda's dynamics and costs\n  test  every test suite (Rust, Python, vcan)");
+            eprintln!("usage: cargo xtask <demo|test>\n  demo  the main job: the bundled Panda's dynamics and costs\n  test  every test suite (Rust, Python, vcan)\n  bench rmc against Pinocchio's C++ (downloads the pin wheel; not part of CI)");
             return ExitCode::from(2);
         }
     };
