@@ -24,6 +24,7 @@ pub mod error;
 pub mod fault;
 pub mod frame;
 pub mod mit;
+pub mod sim;
 pub mod transport;
 
 pub use config::{

@@ -2,6 +2,8 @@
 
 mod arm;
 mod bench;
+mod dbc;
+mod drive_sim;
 mod dynamics;
 mod info;
 
@@ -34,6 +36,10 @@ enum Command {
     Info(info::InfoArgs),
     /// Time each dynamics algorithm for an arm (median ns per call).
     Bench(bench::BenchArgs),
+    /// Simulated servo drives (CiA 402, MIT) for every joint of a bridge configuration, on its SocketCAN buses, moving as one arm.
+    DriveSim(drive_sim::DriveSimArgs),
+    /// The DBC database of a bridge configuration (stdout by default).
+    Dbc(dbc::DbcArgs),
 }
 
 fn main() -> ExitCode {
@@ -42,6 +48,8 @@ fn main() -> ExitCode {
         Command::Dynamics(a) => dynamics::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Info(a) => info::run(a),
+        Command::DriveSim(a) => drive_sim::run(a),
+        Command::Dbc(a) => dbc::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,86 @@
+//! `rmc dbc`: the DBC database of a bridge configuration (via `rmc_can::dbc`).
+
+use crate::CliError;
+use clap::Args;
+use rmc_can::BridgeConfig;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `rmc dbc`.
+#[derive(Args, Debug)]
+pub struct DbcArgs {
+    /// Bridge configuration (TOML).
+    #[arg(long, value_name = "FILE.toml")]
+    config: PathBuf,
+    /// Describe only this bus (interface name); default every bus in one file.
+    #[arg(long, value_name = "NAME")]
+    bus: Option<String>,
+    /// Output file; default stdout.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    output: Option<PathBuf>,
+}
+
+/// The DBC text for `config` (one bus or all).
+pub fn generate(config: &Path, bus: Option<&str>) -> Result<String, CliError> {
+    let cfg = BridgeConfig::from_file(config).map_err(|e| CliError::Input(format!("{}: {e}", config.display())))?;
+    let problems = cfg.structural_problems();
+    if !problems.is_empty() {
+        let list: Vec<String> = problems.iter().map(|p| format!("  {p}")).collect();
+        return Err(CliError::Input(format!("{}: invalid configuration:\n{}", config.display(), list.join("\n"))));
+    }
+    let text = match bus {
+        Some(b) => {
+            if cfg.bus(b).is_none() {
+                let names: Vec<&str> = cfg.buses.iter().map(|x| x.interface.as_str()).collect();
+                return Err(CliError::Input(format!("{}: no bus `{b}` (buses: {})", config.display(), names.join(", "))));
+            }
+            rmc_can::dbc::generate_for_bus(&cfg, b)
+        }
+        None => rmc_can::dbc::generate(&cfg),
+    };
+    text.map_err(|e| CliError::Input(format!("{}: {e}", config.display())))
+}
+
+/// Writes the DBC to the output file or stdout.
+pub fn run(args: &DbcArgs) -> Result<(), CliError> {
+    let text = generate(&args.config, args.bus.as_deref())?;
+    match &args.output {
+        Some(path) => std::fs::write(path, text).map_err(|e| CliError::Input(format!("cannot write {}: {e}", path.display()))),
+        None => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(|e| CliError::Input(format!("cannot write to stdout: {e}")))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn example(name: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../can-bridge/examples").join(name)
+    }
+
+    #[test]
+    fn reproduces_the_committed_panda_dbc() {
+        let text = generate(&example("bridge.toml"), None).unwrap();
+        let committed = std::fs::read_to_string(example("bridge.dbc")).unwrap();
+        assert_eq!(text, committed);
+    }
+
+    #[test]
+    fn one_bus_and_errors() {
+        let all = generate(&example("bridge.toml"), None).unwrap();
+        let can2 = generate(&example("bridge.toml"), Some("can2")).unwrap();
+        assert!(can2.contains("panda_joint5_MIT_Cmd") && !can2.contains("panda_joint1_TPDO1"), "{can2}");
+        assert!(can2.len() < all.len());
+        let e = generate(&example("bridge.toml"), Some("can9")).unwrap_err().to_string();
+        assert!(e.contains("no bus `can9`") && e.contains("can0, can1, can2, can3"), "{e}");
+        let e = generate(&example("missing.toml"), None).unwrap_err().to_string();
+        assert!(e.contains("missing.toml"), "{e}");
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("ur5.dbc");
+        run(&DbcArgs { config: example("ur5.toml"), bus: None, output: Some(out.clone()) }).unwrap();
+        assert_eq!(std::fs::read_to_string(out).unwrap(), generate(&example("ur5.toml"), None).unwrap());
+    }
+}

@@ -1,0 +1,169 @@
+//! `rmc drive-sim`: simulated servo drives for every joint of a bridge configuration, on its
+//! SocketCAN buses (see `rmc_can::sim` for what the drives do and how time runs).
+//!
+//! Logs state changes and faults to stderr (not frames). SIGINT / SIGTERM stop it cleanly
+//! (exit status 0).
+
+use crate::arm::ArmArgs;
+use crate::CliError;
+use clap::Args;
+use rmc_can::fault::FaultSpec;
+use rmc_can::sim::{DriveSim, SimOptions, DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_TORQUE_LAG_S};
+use rmc_can::BridgeConfig;
+use std::path::PathBuf;
+
+/// Arguments of `rmc drive-sim`.
+#[derive(Args, Debug)]
+pub struct DriveSimArgs {
+    /// Bridge configuration (TOML): buses, joints, master rate, [[fault]] list.
+    #[arg(long, value_name = "FILE.toml")]
+    config: PathBuf,
+    #[command(flatten)]
+    arm: ArmArgs,
+    /// Inject a fault, NODE:KIND@T[:ARG] (T in simulated seconds, e.g. 3:emcy@2.5:0x2310). Repeatable; added to the config's [[fault]] list.
+    #[arg(long = "fault", value_name = "NODE:KIND@T[:ARG]", value_parser = parse_fault)]
+    faults: Vec<FaultSpec>,
+    /// Initial joint positions, rad (model order); default 0 clamped into the limits.
+    #[arg(long, value_name = "Q1,Q2,...", value_parser = parse_list, allow_hyphen_values = true)]
+    q0: Option<Vec<f64>>,
+    /// Time constant of the drives' first-order torque lag, ms (0 = none).
+    #[arg(long, value_name = "MS", default_value_t = DEFAULT_TORQUE_LAG_S * 1e3)]
+    torque_lag_ms: f64,
+    /// Integration sub-steps per control period; default ceil(period / 0.25 ms).
+    #[arg(long, value_name = "N")]
+    substeps: Option<u32>,
+    /// Brake holding torque as a multiple of each joint's max_torque_nm.
+    #[arg(long, value_name = "RATIO", default_value_t = DEFAULT_BRAKE_TORQUE_RATIO)]
+    brake_torque_ratio: f64,
+    /// MIT command timeout in control cycles; default [safety] feedback_timeout_cycles.
+    #[arg(long, value_name = "CYCLES")]
+    mit_timeout_cycles: Option<u32>,
+}
+
+fn parse_fault(s: &str) -> Result<FaultSpec, String> {
+    FaultSpec::parse(s).map_err(|e| e.to_string())
+}
+
+fn parse_list(s: &str) -> Result<Vec<f64>, String> {
+    s.split(',')
+        .map(|p| {
+            let v: f64 = p.trim().parse().map_err(|_| format!("`{p}` is not a number"))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(format!("`{p}` is not finite"))
+            }
+        })
+        .collect()
+}
+
+fn input(e: impl std::fmt::Display) -> CliError {
+    CliError::Input(e.to_string())
+}
+
+/// Builds the simulator (model, configuration, options) without opening any bus.
+fn build<F: embedded_can::Frame + Clone>(args: &DriveSimArgs) -> Result<DriveSim<F>, CliError> {
+    let model = args.arm.load()?;
+    let mut cfg = BridgeConfig::from_file(&args.config).map_err(|e| input(format!("{}: {e}", args.config.display())))?;
+    cfg.faults.extend(args.faults.iter().copied());
+    let opts = SimOptions {
+        torque_lag_s: args.torque_lag_ms * 1e-3,
+        substeps: args.substeps,
+        brake_torque_ratio: args.brake_torque_ratio,
+        mit_timeout_cycles: args.mit_timeout_cycles,
+        q0: args.q0.clone(),
+        ..SimOptions::default()
+    };
+    DriveSim::new(&model, &cfg, &opts).map_err(input)
+}
+
+/// Runs the simulated drives until SIGINT / SIGTERM.
+pub fn run(args: &DriveSimArgs) -> Result<(), CliError> {
+    imp::run(args)
+}
+
+#[cfg(target_os = "linux")]
+mod imp {
+    use super::{build, input, DriveSimArgs};
+    use crate::CliError;
+    use rmc_can::sim::runner::{self, RunOptions};
+    use rmc_can::sim::{DriveView, SimError};
+    use rmc_can::transport::socketcan::SocketCanTransport;
+    use rmc_can::transport::Transport;
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    static STOP: AtomicBool = AtomicBool::new(false);
+
+    extern "C" fn on_signal(_: libc::c_int) {
+        STOP.store(true, Ordering::SeqCst);
+    }
+
+    /// SIGINT and SIGTERM set `STOP` (no SA_RESTART: a blocked ppoll returns at once).
+    fn install_signal_handlers() -> Result<(), CliError> {
+        for sig in [libc::SIGINT, libc::SIGTERM] {
+            // SAFETY: a zeroed sigaction is valid; the handler only stores to an atomic, which
+            // is async-signal-safe.
+            let rc = unsafe {
+                let mut sa: libc::sigaction = std::mem::zeroed();
+                sa.sa_sigaction = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
+                libc::sigemptyset(&mut sa.sa_mask);
+                libc::sigaction(sig, &sa, std::ptr::null_mut())
+            };
+            if rc != 0 {
+                return Err(input(format!("cannot install a handler for signal {sig}: {}", std::io::Error::last_os_error())));
+            }
+        }
+        Ok(())
+    }
+
+    pub(super) fn run(args: &DriveSimArgs) -> Result<(), CliError> {
+        type F = <SocketCanTransport as Transport>::Frame;
+        let mut sim: rmc_can::sim::DriveSim<F> = build(args)?;
+        let mut buses = Vec::new();
+        for iface in sim.interfaces() {
+            let joints: Vec<String> = sim.drives().filter(|d| d.interface == iface).map(|d| format!("`{}`", d.joint)).collect();
+            let joints = if joints.is_empty() { "no joint".to_string() } else { joints.join(", ") };
+            let t = SocketCanTransport::open(iface).map_err(|source| input(SimError::OpenBus { interface: iface.clone(), joints, source: Box::new(source) }))?;
+            buses.push(t);
+        }
+        install_signal_handlers()?;
+        eprintln!(
+            "drive-sim: {} drives on {} ({:.0} Hz, {} sub-steps per period, MIT timeout {} cycles); time advances one period per SYNC",
+            sim.drives().count(),
+            sim.interfaces().join(", "),
+            1.0 / sim.period_s(),
+            sim.arm().substeps(),
+            sim.mit_timeout_cycles()
+        );
+        for d in sim.drives() {
+            let kind = match d.view {
+                DriveView::Cia402 { .. } => "CiA 402",
+                DriveView::Mit { .. } => "MIT",
+            };
+            eprintln!("drive-sim:   {} node {} {kind}: joint `{}` at q = {:.4} rad", d.interface, d.node, d.joint, d.sample.q);
+        }
+        let mut log = |e: &rmc_can::sim::SimEvent| eprintln!("drive-sim: {e}");
+        let stats = runner::run(&mut sim, &mut buses, &STOP, RunOptions::default(), &mut log).map_err(input)?;
+        eprintln!(
+            "drive-sim: stopped after {} cycles ({:.3} s simulated): {} frames received, {} sent, {} not sent (tx queue full), {} bus error events",
+            stats.cycles,
+            sim.time_s(),
+            stats.received,
+            stats.sent,
+            stats.tx_queue_full,
+            stats.bus_errors
+        );
+        Ok(())
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+mod imp {
+    use super::{build, input, DriveSimArgs};
+    use crate::CliError;
+
+    pub(super) fn run(args: &DriveSimArgs) -> Result<(), CliError> {
+        let _sim: rmc_can::sim::DriveSim<rmc_can::ClassicFrame> = build(args)?;
+        Err(input("drive-sim needs SocketCAN (Linux)"))
+    }
+}
