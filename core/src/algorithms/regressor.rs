@@ -67,6 +67,26 @@ fn phi_inertia(x: &Motion) -> SMatrix<f64, 6, PARAMS_PER_BODY> {
     p
 }
 
+/// `Φ(a, v)` with `I a + v ×* (I v) = Φ π` in closed form (the case `q̇_r = q̇`). With `a = [a_v; α]`,
+/// `v = [u; ω]`: mass column `[a_v + ω × u; 0]`; first-moment block `[[α]× + [ω]×²; [u × ω − a_v]×]`;
+/// inertia block `[0; L(α) + [ω]× L(ω)]` where `I_o x = L(x) [I_xx, I_xy, I_yy, I_xz, I_yz, I_zz]`.
+#[inline(always)]
+fn phi_newton_euler(a: &Motion, v: &Motion) -> SMatrix<f64, 6, PARAMS_PER_BODY> {
+    let (u, w) = (&v.lin, &v.ang);
+    let alpha = &a.ang;
+    let mut p = SMatrix::<f64, 6, PARAMS_PER_BODY>::zeros();
+    let mcol = a.lin + w.cross(u);
+    p.fixed_view_mut::<3, 1>(0, 0).copy_from(&mcol);
+    let hl = crate::spatial::skew(alpha) + crate::spatial::skew(w) * crate::spatial::skew(w);
+    let ha = crate::spatial::skew(&(u.cross(w) - a.lin));
+    p.fixed_view_mut::<3, 3>(0, 1).copy_from(&hl);
+    p.fixed_view_mut::<3, 3>(3, 1).copy_from(&ha);
+    let l = |x: &Vector3<f64>| nalgebra::SMatrix::<f64, 3, 6>::new(x.x, x.y, 0.0, x.z, 0.0, 0.0, 0.0, x.x, x.y, 0.0, x.z, 0.0, 0.0, 0.0, 0.0, x.x, x.y, x.z);
+    let inert = l(alpha) + crate::spatial::skew(w) * l(w);
+    p.fixed_view_mut::<3, 6>(3, 4).copy_from(&inert);
+    p
+}
+
 /// Applies `m ×*` to each column of a 6×10 force matrix.
 #[inline(always)]
 fn cross_force_columns(m: &Motion, p: &SMatrix<f64, 6, PARAMS_PER_BODY>) -> SMatrix<f64, 6, PARAMS_PER_BODY> {
@@ -100,6 +120,7 @@ pub fn regressor<'w>(
     let o_m_i = &ws.o_m_i[..n];
     let s = &mut ws.s_world[..n];
     let phi = &mut ws.phi[..n];
+    let same_reference = qd == qd_r;
     let mut v_p = Motion::zero();
     let mut vr_p = Motion::zero();
     let mut ar_p = Motion::new(-model.gravity, Vector3::zeros());
@@ -110,31 +131,43 @@ pub fn regressor<'w>(
         let vjr = joint.motion(qd_r[i]);
         let vri = x.act_inv_motion(&vr_p) + vjr;
         let ari = x.act_inv_motion(&ar_p) + joint.motion(qdd_r[i]) + vi.cross(&vjr);
-        let local = phi_inertia(&ari)
-            + (cross_force_columns(&vi, &phi_inertia(&vri)) - phi_inertia(&vi.cross(&vri)) + cross_force_columns(&vri, &phi_inertia(&vi))) * 0.5;
-        // to world coordinates, column by column
+        let local = if same_reference {
+            // q̇_r = q̇: B(v) v = v ×* I v
+            phi_newton_euler(&ari, &vi)
+        } else {
+            phi_inertia(&ari)
+                + (cross_force_columns(&vi, &phi_inertia(&vri)) - phi_inertia(&vi.cross(&vri)) + cross_force_columns(&vri, &phi_inertia(&vi))) * 0.5
+        };
+        phi[i] = local;
         let o = &o_m_i[i];
-        for c in 0..PARAMS_PER_BODY {
-            let f = Force {
-                lin: Vector3::new(local[(0, c)], local[(1, c)], local[(2, c)]),
-                ang: Vector3::new(local[(3, c)], local[(4, c)], local[(5, c)]),
-            };
-            phi[i].fixed_view_mut::<6, 1>(0, c).copy_from(&o.act_force(&f).to_vector());
-        }
         s[i] = o.act_motion(&joint.subspace());
         v_p = vi;
         vr_p = vri;
         ar_p = ari;
     }
-    let y = &mut ws.y;
+    let rows = ws.y.nrows();
+    let y = ws.y.as_mut_slice(); // column-major, `rows` = n
     y.fill(0.0);
     for i in 0..n {
+        let p: &[f64; 6 * PARAMS_PER_BODY] = phi[i].as_slice().try_into().expect("6 × 10");
         for k in 0..=i {
-            let sk = s[k].to_vector();
-            let row = sk.transpose() * phi[i];
-            y.fixed_view_mut::<1, PARAMS_PER_BODY>(k, PARAMS_PER_BODY * i).copy_from(&row);
+            // S_kᵀ ᵏX_i* Φ_i = (ⁱX_k S_k)ᵀ Φ_i: bring S_k into body i's frame
+            let sk = o_m_i[i].act_inv_motion(&s[k]);
+            let sk = [sk.lin.x, sk.lin.y, sk.lin.z, sk.ang.x, sk.ang.y, sk.ang.z];
+            // mass and first-moment columns are full
+            for c in 0..4 {
+                let col = &p[6 * c..6 * c + 6];
+                let dot = sk[0] * col[0] + sk[1] * col[1] + sk[2] * col[2] + sk[3] * col[3] + sk[4] * col[4] + sk[5] * col[5];
+                y[(PARAMS_PER_BODY * i + c) * rows + k] = dot;
+            }
+            // rotational-inertia columns have no linear part (I_o only enters the moment)
+            for c in 4..PARAMS_PER_BODY {
+                let col = &p[6 * c..6 * c + 6];
+                y[(PARAMS_PER_BODY * i + c) * rows + k] = sk[3] * col[3] + sk[4] * col[4] + sk[5] * col[5];
+            }
         }
     }
+    let y = &mut ws.y;
     let base = PARAMS_PER_BODY * n;
     let cols = match friction {
         FrictionColumns::None => base,
