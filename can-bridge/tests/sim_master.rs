@@ -359,7 +359,13 @@ impl Bench {
         resp.answer_to(&req).map_err(|e| e.to_string())
     }
 
-    pub fn sdo_read(&mut self, bus: usize, node: u8, index: u16, sub: u8) -> Result<SdoData, String> {
+    pub fn sdo_read(
+        &mut self,
+        bus: usize,
+        node: u8,
+        index: u16,
+        sub: u8,
+    ) -> Result<SdoData, String> {
         self.sdo(
             bus,
             node,
@@ -410,11 +416,8 @@ impl Bench {
         let mut cws = vec![0u16; nodes.len()];
         let mut states = vec![Seen::Unknown; nodes.len()];
         for k in 0..10 {
-            let rp: Vec<(u8, u16, i16)> = nodes
-                .iter()
-                .zip(&cws)
-                .map(|(&n, &cw)| (n, cw, 0))
-                .collect();
+            let rp: Vec<(u8, u16, i16)> =
+                nodes.iter().zip(&cws).map(|(&n, &cw)| (n, cw, 0)).collect();
             let f = self.cycle(bus, &rp);
             for (i, &n) in nodes.iter().enumerate() {
                 states[i] = seen(f.tpdo1(n).expect("TPDO1 at every SYNC").statusword);

@@ -12,21 +12,25 @@
 //! τ_i      = τ_m,i + τ_b,i                                          τ_b: brake torque (0 when released)
 //! ```
 //!
-//! **Brake model**: a stiff spring-damper to an anchor (stick), saturated at the holding
-//! torque `τ_h` (slip), as a friction brake behaves:
+//! **Brake model** (a friction brake). Let `S` be the set of braked joints whose brakes stick,
+//! each with an anchor `a_i`. Their brake torques make the error `e = q_S − a_S` a critically
+//! damped second-order system in every mode, whatever the other joints do:
 //!
 //! ```text
-//! τ_s = −k_i · (q_i − a_i) − d_i · q̇_i
-//! |τ_s| ≤ τ_h:  τ_b = τ_s                                  (sticking: the joint is held near a_i)
-//! |τ_s| > τ_h:  τ_b = τ_h · sign(τ_s),  a_i ← q_i + (τ_b + d_i q̇_i) / k_i   (slipping: the anchor follows)
+//! τ_b,S = −Λ_S (ω² e + 2ω ė),     Λ_S = ((M⁻¹)_SS)⁻¹        (M with armature, at the current q)
+//! ⇒  ë = −ω² e − 2ω ė + (M⁻¹ (τ_other − C q̇ − g − τ_f))_S
 //! ```
 //!
-//! The anchor is set to the joint position when the brake engages. Stiffness and damping are
-//! critically damped for the joint's apparent inertia `I_i = 1 / (M⁻¹)_ii` (M with armature,
-//! at the current q, all other joints free): `k_i = I_i ω²`, `d_i = 2 I_i ω` with
-//! `ω = 0.2 / h`. Under a static load τ the held joint deflects by `τ / k_i` (at 1 kHz with 4
-//! sub-steps, ω = 3200 rad/s: about 5·10⁻⁶ rad per N·m for 1 kg·m²). The brake torque counts
-//! toward the plant's effort saturation like any other torque.
+//! `Λ_S` is the apparent inertia of the sticking joints with every other joint free, so the
+//! held joints neither ring nor creep through the arm's coupling; under a static load they sit
+//! within `(M⁻¹ load)_S / ω²` of their anchors (ω = 0.2 / h: 800 rad/s at 1 kHz with 4
+//! sub-steps — about 1.6 µrad per rad/s² of load acceleration). A joint whose brake torque would
+//! exceed its holding torque `τ_h` slips: it leaves `S` and gets the Coulomb torque `τ_h`
+//! against its motion; it sticks again, anchored where it is, once `|q̇_i| ≤ τ_h h / M_ii`
+//! (one sub-step of braking would stop it even with the other joints held). A brake that engages on a
+//! joint at rest anchors at its position, on a moving joint it slips first. The brake torque
+//! counts toward the plant's effort saturation like any other torque. `M⁻¹` is evaluated once
+//! per period.
 
 use nalgebra::DMatrix;
 use rmc_core::plant::{Integrator, Plant, PlantConfig};
@@ -83,14 +87,16 @@ impl Actuation {
 pub struct Brake {
     /// Whether the brake is applied.
     pub engaged: bool,
-    /// Anchor of the stick spring, rad.
+    /// Anchor, rad.
     pub anchor: f64,
     /// Holding torque τ_h, N·m.
     pub hold_nm: f64,
-    /// Stick stiffness of the current period, N·m/rad.
-    pub k: f64,
-    /// Stick damping of the current period, N·m·s/rad.
-    pub d: f64,
+    /// Velocity below which a slipping brake sticks (this period), rad/s.
+    pub v_stick: f64,
+    /// Whether the brake is slipping.
+    pub slipping: bool,
+    /// The brake torque of the last sub-step, N·m.
+    pub torque: f64,
 }
 
 /// The arm: plant, torque lags, brakes.
@@ -106,6 +112,12 @@ pub struct Arm {
     q: Vec<f64>,
     qd: Vec<f64>,
     brakes: Vec<Brake>,
+    /// M⁻¹ of the current period.
+    minv: DMatrix<f64>,
+    /// The sticking set Λ_S was computed for, and Λ_S.
+    stick_set: Vec<usize>,
+    lambda: DMatrix<f64>,
+    u: Vec<f64>,
 }
 
 impl Arm {
@@ -141,7 +153,12 @@ impl Arm {
         };
         let plant = Plant::new(model, cfg, q0)?;
         let ws = Workspace::new(plant.model());
-        let armature = plant.model().joints.iter().map(|j| j.drive.armature).collect();
+        let armature = plant
+            .model()
+            .joints
+            .iter()
+            .map(|j| j.drive.armature)
+            .collect();
         Ok(Self {
             plant,
             ws,
@@ -159,10 +176,15 @@ impl Arm {
                     engaged: true,
                     anchor: q,
                     hold_nm: h,
-                    k: 0.0,
-                    d: 0.0,
+                    v_stick: 0.0,
+                    slipping: false,
+                    torque: 0.0,
                 })
                 .collect(),
+            minv: DMatrix::identity(n, n),
+            stick_set: Vec::new(),
+            lambda: DMatrix::zeros(0, 0),
+            u: Vec::with_capacity(n),
         })
     }
 
@@ -224,14 +246,20 @@ impl Arm {
             });
         }
         let h = dt / f64::from(self.substeps);
+        let omega = BRAKE_OMEGA_STEP / h;
+        let braking = engaged.iter().any(|&e| e);
+        if braking {
+            self.inverse_inertia(h)?;
+        }
         for (i, b) in self.brakes.iter_mut().enumerate() {
             if engaged[i] && !b.engaged {
                 b.anchor = self.q[i];
+                b.slipping = self.qd[i].abs() > b.v_stick;
             }
             b.engaged = engaged[i];
-        }
-        if engaged.iter().any(|&e| e) {
-            self.brake_gains(h)?;
+            if !b.engaged {
+                b.torque = 0.0;
+            }
         }
         let alpha = if self.lag_s > 0.0 {
             1.0 - (-h / self.lag_s).exp()
@@ -239,24 +267,13 @@ impl Arm {
             1.0
         };
         for _ in 0..self.substeps {
+            if braking {
+                self.brake_torques(omega);
+            }
             for (i, a) in act.iter().enumerate() {
-                let (q, qd) = (self.q[i], self.qd[i]);
-                let cmd = a.torque(q, qd);
+                let cmd = a.torque(self.q[i], self.qd[i]);
                 self.tau_m[i] += alpha * (cmd - self.tau_m[i]);
-                let b = &mut self.brakes[i];
-                let tb = if b.engaged {
-                    let stick = -b.k * (q - b.anchor) - b.d * qd;
-                    if stick.abs() <= b.hold_nm {
-                        stick
-                    } else {
-                        let tb = b.hold_nm.copysign(stick);
-                        b.anchor = q + (tb + b.d * qd) / b.k;
-                        tb
-                    }
-                } else {
-                    0.0
-                };
-                self.tau[i] = self.tau_m[i] + tb;
+                self.tau[i] = self.tau_m[i] + self.brakes[i].torque;
             }
             self.plant.step(&self.tau, h)?;
             let s = self.plant.state();
@@ -266,29 +283,88 @@ impl Arm {
         Ok(())
     }
 
-    /// Brake stiffness and damping for step `h` from the apparent inertias at the current q.
-    fn brake_gains(&mut self, h: f64) -> Result<(), SimError> {
+    /// `M⁻¹` (with armature) at the current q, and each brake's sticking velocity for step `h`.
+    fn inverse_inertia(&mut self, h: f64) -> Result<(), SimError> {
         let n = self.nv();
         let mut m: DMatrix<f64> = crba(self.plant.model(), &mut self.ws, &self.q)?.clone();
         for i in 0..n {
             m[(i, i)] += self.armature[i];
         }
         let diag: Vec<f64> = (0..n).map(|i| m[(i, i)]).collect();
-        let inv = m.try_inverse();
-        let omega = BRAKE_OMEGA_STEP / h;
-        for i in 0..n {
-            let apparent = match &inv {
-                Some(inv) if inv[(i, i)] > 0.0 => 1.0 / inv[(i, i)],
-                _ => diag[i],
-            };
-            let apparent = if apparent.is_finite() && apparent > 0.0 {
-                apparent
+        self.minv = m.try_inverse().unwrap_or_else(|| {
+            DMatrix::from_fn(n, n, |i, j| {
+                if i == j && diag[i] > 0.0 {
+                    1.0 / diag[i]
+                } else {
+                    0.0
+                }
+            })
+        });
+        self.stick_set.clear(); // Λ_S is recomputed with the new M⁻¹
+        self.lambda = DMatrix::zeros(0, 0);
+        for (i, b) in self.brakes.iter_mut().enumerate() {
+            b.v_stick = if diag[i].is_finite() && diag[i] > 0.0 {
+                b.hold_nm * h / diag[i]
             } else {
-                1e-6
+                0.0
             };
-            self.brakes[i].k = apparent * omega * omega;
-            self.brakes[i].d = 2.0 * apparent * omega;
         }
         Ok(())
+    }
+
+    /// The brake torques of one sub-step (sets `Brake::torque`).
+    fn brake_torques(&mut self, omega: f64) {
+        let n = self.nv();
+        for (i, b) in self.brakes.iter_mut().enumerate() {
+            if b.engaged && b.slipping && self.qd[i].abs() <= b.v_stick {
+                b.slipping = false;
+                b.anchor = self.q[i];
+            }
+        }
+        let mut set: Vec<usize> = (0..n)
+            .filter(|&i| self.brakes[i].engaged && !self.brakes[i].slipping)
+            .collect();
+        // The sticking joints' torques; a joint beyond its holding torque slips and leaves S.
+        loop {
+            if set.is_empty() {
+                break;
+            }
+            if set != self.stick_set {
+                let k = set.len();
+                let sub = DMatrix::from_fn(k, k, |a, b| self.minv[(set[a], set[b])]);
+                self.lambda = sub.try_inverse().unwrap_or_else(|| DMatrix::zeros(k, k));
+                self.stick_set.clone_from(&set);
+            }
+            self.u.clear();
+            for &j in &set {
+                let e = self.q[j] - self.brakes[j].anchor;
+                self.u.push(omega * omega * e + 2.0 * omega * self.qd[j]);
+            }
+            let mut worst: Option<(usize, f64)> = None;
+            for (a, &j) in set.iter().enumerate() {
+                let t: f64 = -(0..set.len())
+                    .map(|b| self.lambda[(a, b)] * self.u[b])
+                    .sum::<f64>();
+                self.brakes[j].torque = t;
+                let over = t.abs() / self.brakes[j].hold_nm.max(f64::MIN_POSITIVE);
+                if over > 1.0 && worst.is_none_or(|(_, w)| over > w) {
+                    worst = Some((a, over));
+                }
+            }
+            match worst {
+                None => break,
+                Some((a, _)) => {
+                    let j = set.remove(a);
+                    let b = &mut self.brakes[j];
+                    b.slipping = true;
+                    b.torque = b.hold_nm.copysign(b.torque);
+                }
+            }
+        }
+        for (i, b) in self.brakes.iter_mut().enumerate() {
+            if b.engaged && b.slipping && self.qd[i].abs() > b.v_stick {
+                b.torque = -b.hold_nm.copysign(self.qd[i]);
+            }
+        }
     }
 }

@@ -75,7 +75,14 @@ pub fn error_register_bits(code: u16) -> u8 {
 
 fn dictionary(node_id: u8, scaling: &Cia402Scaling) -> ObjectDictionary {
     let mut od = ObjectDictionary::cia402_drive(node_id, scaling);
-    od.add(ERROR_CODE, 0, "error code", DataType::U16, Access::ReadOnly, 0);
+    od.add(
+        ERROR_CODE,
+        0,
+        "error code",
+        DataType::U16,
+        Access::ReadOnly,
+        0,
+    );
     od
 }
 
@@ -283,8 +290,12 @@ impl Cia402Node {
     /// Application reset (NMT reset node, reboot): a fresh dictionary (the feedback values
     /// kept: the encoder does not forget), state machine, errors, timers; NMT boot-up.
     fn reset_application(&mut self) {
-        let keep = [obj::POSITION_ACTUAL, obj::VELOCITY_ACTUAL, obj::TORQUE_ACTUAL]
-            .map(|i| (i, self.od.get(i, 0).unwrap_or(0)));
+        let keep = [
+            obj::POSITION_ACTUAL,
+            obj::VELOCITY_ACTUAL,
+            obj::TORQUE_ACTUAL,
+        ]
+        .map(|i| (i, self.od.get(i, 0).unwrap_or(0)));
         self.od = dictionary(self.node_id, &self.base);
         for (i, v) in keep {
             self.od.set(i, 0, v);
@@ -351,8 +362,7 @@ impl Cia402Node {
     fn step<F: Frame>(&mut self, clock: Clock, o: &mut NodeOut<F>) {
         let before = self.sm.state;
         let cw = self.od.controlword();
-        if self.comm_lost && before == DriveState::SwitchOnDisabled && self.fault_cause.is_none()
-        {
+        if self.comm_lost && before == DriveState::SwitchOnDisabled && self.fault_cause.is_none() {
             self.sm.previous = cw; // commands refused until the heartbeat returns
             return;
         }
@@ -418,18 +428,20 @@ impl Cia402Node {
             return;
         }
         let s = self.scaling();
-        let counts = s.rad_to_counts(sample.q).unwrap_or(if sample.q * s.direction.sign() > 0.0 {
-            i32::MAX
-        } else {
-            i32::MIN
-        });
-        let v = s
-            .rad_s_to_velocity_counts(sample.qd)
-            .unwrap_or(if sample.qd * s.direction.sign() > 0.0 {
+        let counts = s
+            .rad_to_counts(sample.q)
+            .unwrap_or(if sample.q * s.direction.sign() > 0.0 {
                 i32::MAX
             } else {
                 i32::MIN
             });
+        let v = s.rad_s_to_velocity_counts(sample.qd).unwrap_or(
+            if sample.qd * s.direction.sign() > 0.0 {
+                i32::MAX
+            } else {
+                i32::MIN
+            },
+        );
         let t = s.torque_to_permille(sample.tau).unwrap_or(0);
         self.od.set(obj::POSITION_ACTUAL, 0, i64::from(counts));
         self.od.set(obj::VELOCITY_ACTUAL, 0, i64::from(v));

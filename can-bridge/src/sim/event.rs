@@ -121,7 +121,12 @@ impl fmt::Display for EventKind {
         match self {
             Self::BootUp => f.write_str("boot-up sent, pre-operational"),
             Self::Nmt { from, to } => {
-                write!(f, "NMT {} -> {}", nmt_state_name(*from), nmt_state_name(*to))
+                write!(
+                    f,
+                    "NMT {} -> {}",
+                    nmt_state_name(*from),
+                    nmt_state_name(*to)
+                )
             }
             Self::DriveState { from, to } => write!(
                 f,

@@ -70,9 +70,13 @@ impl TxFaults {
     /// Applies a transmit-side fault at simulated time `now` (ns); `false` if `kind` is none.
     pub(crate) fn apply(&mut self, kind: FaultKind, now: u64) -> bool {
         match kind {
-            FaultKind::DropFrames { count } => self.drop_left = self.drop_left.saturating_add(count),
+            FaultKind::DropFrames { count } => {
+                self.drop_left = self.drop_left.saturating_add(count)
+            }
             FaultKind::DelayFrames { delay_ms } => self.delay_ns = u64::from(delay_ms) * NS_PER_MS,
-            FaultKind::GoSilent { duration_ms } => self.silent = Some(Until::from_ms(now, duration_ms)),
+            FaultKind::GoSilent { duration_ms } => {
+                self.silent = Some(Until::from_ms(now, duration_ms))
+            }
             FaultKind::FrozenFeedback { duration_ms } => {
                 self.frozen = Some(Until::from_ms(now, duration_ms));
             }
@@ -140,8 +144,16 @@ mod tests {
         let mut t = TxFaults::default();
         assert_eq!(t.route(0), Route::Send);
         t.apply(FaultKind::DropFrames { count: 2 }, 0);
-        assert_eq!((t.route(1), t.route(2), t.route(3)), (Route::Drop, Route::Drop, Route::Send));
-        t.apply(FaultKind::GoSilent { duration_ms: Some(2) }, 10);
+        assert_eq!(
+            (t.route(1), t.route(2), t.route(3)),
+            (Route::Drop, Route::Drop, Route::Send)
+        );
+        t.apply(
+            FaultKind::GoSilent {
+                duration_ms: Some(2),
+            },
+            10,
+        );
         assert_eq!(t.route(10 + 2 * NS_PER_MS - 1), Route::Drop);
         assert_eq!(t.route(10 + 2 * NS_PER_MS), Route::Send);
         t.apply(FaultKind::DelayFrames { delay_ms: 3 }, 0);

@@ -64,7 +64,9 @@ pub use arm::{Actuation, Arm, Brake, BRAKE_OMEGA_STEP};
 pub use cia402_node::{error_register_bits, ERROR_CODE, QUICK_STOP_MIN_NS, STOPPED_VELOCITY};
 pub use error::SimError;
 pub use event::{drive_state_name, nmt_state_name, EventKind, SimEvent};
-pub use options::{SimOptions, DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_MAX_STEP_S, DEFAULT_TORQUE_LAG_S};
+pub use options::{
+    SimOptions, DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_MAX_STEP_S, DEFAULT_TORQUE_LAG_S,
+};
 
 use cia402_node::Cia402Node;
 use faults::{with_dlc, Route, TxFaults};
@@ -336,14 +338,21 @@ impl<F: Frame + Clone> DriveSim<F> {
         let interfaces: Vec<String> = cfg.buses.iter().map(|b| b.interface.clone()).collect();
         let mut drives = Vec::with_capacity(cfg.joints.len());
         for j in &cfg.joints {
-            let joint = names.iter().position(|m| m == &j.name).ok_or_else(|| SimError::Joint {
-                joint: j.name.clone(),
-                reason: "not a movable joint of the model".into(),
-            })?;
-            let bus = interfaces.iter().position(|i| i == &j.bus).ok_or_else(|| SimError::Joint {
-                joint: j.name.clone(),
-                reason: format!("bus `{}` is not declared", j.bus),
-            })?;
+            let joint = names
+                .iter()
+                .position(|m| m == &j.name)
+                .ok_or_else(|| SimError::Joint {
+                    joint: j.name.clone(),
+                    reason: "not a movable joint of the model".into(),
+                })?;
+            let bus =
+                interfaces
+                    .iter()
+                    .position(|i| i == &j.bus)
+                    .ok_or_else(|| SimError::Joint {
+                        joint: j.name.clone(),
+                        reason: format!("bus `{}` is not declared", j.bus),
+                    })?;
             hold[joint] = opts.brake_torque_ratio * j.max_torque_nm;
             let node = match j.protocol {
                 JointProtocol::Cia402(_) => {
@@ -370,7 +379,14 @@ impl<F: Frame + Clone> DriveSim<F> {
             });
         }
         let substeps = opts.substeps_for(dt);
-        let arm = Arm::new(model, opts.integrator, &q0, opts.torque_lag_s, substeps, &hold)?;
+        let arm = Arm::new(
+            model,
+            opts.integrator,
+            &q0,
+            opts.torque_lag_s,
+            substeps,
+            &hold,
+        )?;
         let mut lookup = vec![vec![None; 128]; interfaces.len()];
         let mut on_bus = vec![Vec::new(); interfaces.len()];
         for (k, d) in drives.iter().enumerate() {
@@ -519,7 +535,10 @@ impl<F: Frame + Clone> DriveSim<F> {
     /// The drive of joint `name`.
     #[must_use]
     pub fn drive(&self, name: &str) -> Option<DriveInfo<'_>> {
-        self.drives.iter().find(|d| d.name == name).map(|d| self.info(d))
+        self.drives
+            .iter()
+            .find(|d| d.name == name)
+            .map(|d| self.info(d))
     }
 
     /// Starts the simulation at t = 0: faults due at 0 fire, then every CiA 402 drive sends
@@ -781,7 +800,10 @@ impl<F: Frame + Clone> DriveSim<F> {
             if r == Route::Drop {
                 continue;
             }
-            let frame = match (tx.feedback, tx.feedback.then(|| d.tx.take_wrong_dlc()).flatten()) {
+            let frame = match (
+                tx.feedback,
+                tx.feedback.then(|| d.tx.take_wrong_dlc()).flatten(),
+            ) {
                 (true, Some(dlc)) => with_dlc(&tx.frame, dlc).unwrap_or(tx.frame),
                 _ => tx.frame,
             };
