@@ -25,7 +25,7 @@ pub struct DriveSimArgs {
     faults: Vec<FaultSpec>,
     /// Initial joint positions, rad (model order); default 0 clamped into the limits.
     #[arg(long, value_name = "Q1,Q2,...", value_parser = parse_list, allow_hyphen_values = true)]
-    q0: Option<Vec<f64>>,
+    q0: Option<Positions>,
     /// Time constant of the drives' first-order torque lag, ms (0 = none).
     #[arg(long, value_name = "MS", default_value_t = DEFAULT_TORQUE_LAG_S * 1e3)]
     torque_lag_ms: f64,
@@ -44,7 +44,12 @@ fn parse_fault(s: &str) -> Result<FaultSpec, String> {
     FaultSpec::parse(s).map_err(|e| e.to_string())
 }
 
-fn parse_list(s: &str) -> Result<Vec<f64>, String> {
+/// Joint positions given as one comma-separated value (a newtype, so that clap takes the
+/// list as one value rather than as repeated values).
+#[derive(Debug, Clone, PartialEq)]
+struct Positions(Vec<f64>);
+
+fn parse_list(s: &str) -> Result<Positions, String> {
     s.split(',')
         .map(|p| {
             let v: f64 = p.trim().parse().map_err(|_| format!("`{p}` is not a number"))?;
@@ -54,7 +59,8 @@ fn parse_list(s: &str) -> Result<Vec<f64>, String> {
                 Err(format!("`{p}` is not finite"))
             }
         })
-        .collect()
+        .collect::<Result<Vec<f64>, String>>()
+        .map(Positions)
 }
 
 fn input(e: impl std::fmt::Display) -> CliError {
@@ -71,7 +77,7 @@ fn build<F: embedded_can::Frame + Clone>(args: &DriveSimArgs) -> Result<DriveSim
         substeps: args.substeps,
         brake_torque_ratio: args.brake_torque_ratio,
         mit_timeout_cycles: args.mit_timeout_cycles,
-        q0: args.q0.clone(),
+        q0: args.q0.as_ref().map(|p| p.0.clone()),
         ..SimOptions::default()
     };
     DriveSim::new(&model, &cfg, &opts).map_err(input)
@@ -165,5 +171,60 @@ mod imp {
     pub(super) fn run(args: &DriveSimArgs) -> Result<(), CliError> {
         let _sim: rmc_can::sim::DriveSim<rmc_can::ClassicFrame> = build(args)?;
         Err(input("drive-sim needs SocketCAN (Linux)"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: DriveSimArgs,
+    }
+
+    fn root(p: &str) -> String {
+        format!("{}/../{p}", env!("CARGO_MANIFEST_DIR"))
+    }
+
+    fn parse(extra: &[&str]) -> Result<DriveSimArgs, clap::Error> {
+        let config = root("can-bridge/examples/bridge.toml");
+        let urdf = root("core/robots/panda.urdf");
+        let mut argv = vec!["drive-sim", "--config", &config, "--urdf", &urdf, "--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"];
+        argv.extend_from_slice(extra);
+        Cli::try_parse_from(argv).map(|c| c.args)
+    }
+
+    #[test]
+    fn builds_the_panda_drives_with_cli_faults_and_options() {
+        let args = parse(&["--fault", "3:emcy@2.5:0x2310", "--fault", "5:silent@1", "--torque-lag-ms", "1", "--substeps", "2", "--q0=0,-0.3,0,-2,0,1.8,0.8"]).unwrap();
+        let sim: DriveSim<rmc_can::ClassicFrame> = build(&args).unwrap();
+        assert_eq!(sim.drives().count(), 7);
+        assert_eq!(sim.interfaces(), ["can0", "can1", "can2", "can3"]);
+        assert_eq!(sim.arm().substeps(), 2);
+        assert!((sim.drive("panda_joint4").unwrap().sample.q + 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn refuses_bad_faults_options_and_arms() {
+        let e = parse(&["--fault", "3:boom@1"]).err().unwrap().to_string();
+        assert!(e.contains("unknown KIND `boom`"), "{e}");
+        // EMCY on an MIT node: refused by the configuration check.
+        let args = parse(&["--fault", "5:emcy@1:0x2310"]).unwrap();
+        let e = build::<rmc_can::ClassicFrame>(&args).err().unwrap().to_string();
+        assert!(e.contains("EMCY needs a CiA 402 node"), "{e}");
+        let args = parse(&["--q0", "0,1"]).unwrap();
+        let e = build::<rmc_can::ClassicFrame>(&args).err().unwrap().to_string();
+        assert!(e.contains("2 values given, the arm has 7 joints"), "{e}");
+        let args = parse(&["--brake-torque-ratio", "0"]).unwrap();
+        assert!(build::<rmc_can::ClassicFrame>(&args).is_err());
+        // The fingers not locked: a movable joint without a [[joint]] entry.
+        let config = root("can-bridge/examples/bridge.toml");
+        let urdf = root("core/robots/panda.urdf");
+        let args = Cli::try_parse_from(["drive-sim", "--config", &config, "--urdf", &urdf]).unwrap().args;
+        let e = build::<rmc_can::ClassicFrame>(&args).err().unwrap().to_string();
+        assert!(e.contains("panda_finger_joint1"), "{e}");
     }
 }

@@ -40,6 +40,9 @@
 //!
 //! The drives: [`cia402_node`] (CiA 301/402 CST drive) and [`mit_node`] (MIT motor); the fault
 //! injection on the transmit side: [`faults`].
+//!
+//! Not real-time: the simulator stands in for hardware on a test bench, so it allocates where
+//! convenient (events, the inertia matrix once per cycle); it never panics on any input frame.
 
 pub mod arm;
 pub mod cia402_node;
