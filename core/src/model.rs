@@ -129,6 +129,23 @@ impl Joint {
         }
     }
 
+    /// `S` expressed in the frame `x` maps the joint frame into (e.g. world): `[p × R a; R a]` (revolute)
+    /// or `[R a; 0]` (prismatic); for an aligned axis `R a` is a column of `R`.
+    ///
+    /// Real-time: allocation-free.
+    #[inline(always)]
+    pub fn subspace_in(&self, x: &Se3) -> Motion {
+        let ra = match self.alignment {
+            AxisAlignment::Aligned(k, true) => x.rotation.column(k).into_owned(),
+            AxisAlignment::Aligned(k, false) => -x.rotation.column(k),
+            AxisAlignment::General => x.rotation * self.axis,
+        };
+        match self.kind {
+            JointKind::Revolute => Motion::new(x.translation.cross(&ra), ra),
+            JointKind::Prismatic => Motion::new(ra, Vector3::zeros()),
+        }
+    }
+
     /// `S q̇` for a joint rate `qd`.
     #[inline(always)]
     pub fn motion(&self, qd: f64) -> Motion {

@@ -126,7 +126,10 @@ fn test() -> Result<bool, String> {
     // 3. vcan suite (a QEMU guest when the host kernel has no CAN)
     let vcan = root().join("tests").join("vcan").join("run-suite.sh");
     if vcan.exists() {
-        if !run(Command::new("bash").arg(&vcan))? {
+        // the vcan tests start the `rmc` binary (drive-sim) found next to their own deps/ folder
+        if !run(Command::new(cargo()).args(["build", "-p", "rmc-cli"]))? {
+            failed.push("rmc build for the vcan suite");
+        } else if !run(Command::new("bash").arg(&vcan))? {
             failed.push("vcan suite");
         }
     }

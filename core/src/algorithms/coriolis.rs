@@ -34,7 +34,7 @@ pub fn coriolis<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64], qd: &[f64])
     // forward: world motion subspaces, velocities, their derivatives; body I_i and B_i(v_i)
     let mut v_parent = Motion::zero();
     for i in 0..n {
-        let si = o_m_i[i].act_motion(&joints[i].subspace());
+        let si = joints[i].subspace_in(&o_m_i[i]);
         let vi = v_parent.add_scaled(&si, qd[i]);
         s[i] = si;
         sdot[i] = vi.cross(&si);

@@ -35,7 +35,7 @@ pub fn frame_jacobian<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64], frame
     if let Some(b) = f.parent {
         let p_f = ws.o_m_i[b].transform_point(&f.placement.translation);
         for j in 0..=b {
-            let s = ws.o_m_i[j].act_motion(&model.joints[j].subspace());
+            let s = model.joints[j].subspace_in(&ws.o_m_i[j]);
             // velocity of the point p_f: v_O + ω × p_f
             let lin = s.lin + s.ang.cross(&p_f);
             jac.fixed_view_mut::<3, 1>(0, j).copy_from(&lin);

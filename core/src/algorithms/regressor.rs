@@ -140,7 +140,7 @@ pub fn regressor<'w>(
         };
         phi[i] = local;
         let o = &o_m_i[i];
-        s[i] = o.act_motion(&joint.subspace());
+        s[i] = joint.subspace_in(o);
         v_p = vi;
         vr_p = vri;
         ar_p = ari;
