@@ -102,7 +102,8 @@ TRICKY = textwrap.dedent(
 
 def run_example(config: pathlib.Path, dbc: pathlib.Path, *extra: str) -> dict:
     cmd = [
-        "cargo", "run", "--quiet", "-p", "rmc-can", "--example", "encode_frames", "--",
+        # --release: reuse the release build `cargo xtask test` made just before
+        "cargo", "run", "--quiet", "--release", "-p", "rmc-can", "--example", "encode_frames", "--",
         str(config), "--dbc", str(dbc), *extra,
     ]
     res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=1800)
