@@ -114,7 +114,8 @@ fn test() -> Result<bool, String> {
         match python()? {
             Some(py) => {
                 // the Python tests drive the release CLI and examples
-                if !run(Command::new(cargo()).args(["build", "--release", "--workspace", "--examples", "--bins"]))? {
+                // same package selection as the tests' `cargo run --release -p rmc-can --example ...`
+                if !run(Command::new(cargo()).args(["build", "--release", "-p", "rmc-can", "--examples"]))? {
                     failed.push("release build for Python tests");
                 } else if !run(Command::new(&py).args(["-m", "pytest", "-q", "tests/python"]))? {
                     failed.push("Python tests");
