@@ -83,6 +83,28 @@ pub struct Signal {
     pub comment: String,
 }
 
+impl Signal {
+    /// The signal's raw (unscaled, unsigned) bits in `data`, as DBC defines them: Intel = LSB at the
+    /// start bit counting up; Motorola = MSB at the start bit, counting down within a byte, then on to
+    /// bit 7 of the next byte. Bits past the end of `data` read as 0.
+    pub fn extract_raw(&self, data: &[u8; 8]) -> u64 {
+        let bit = |i: u32| data.get((i / 8) as usize).map_or(0, |b| (b >> (i % 8)) & 1);
+        let mut v = 0u64;
+        if self.big_endian {
+            let mut pos = self.start_bit;
+            for _ in 0..self.length {
+                v = (v << 1) | u64::from(bit(pos));
+                pos = if pos & 7 == 0 { pos + 15 } else { pos - 1 };
+            }
+        } else {
+            for k in (0..self.length).rev() {
+                v = (v << 1) | u64::from(bit(self.start_bit + k));
+            }
+        }
+        v
+    }
+}
+
 /// One DBC message.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Message {
@@ -846,23 +868,6 @@ fn render(cfg: &BridgeConfig, msgs: &[Message], scope: &str) -> String {
 mod tests {
     use super::*;
 
-    /// Extracts a signal's raw value from data bytes the way DBC defines it.
-    fn extract(s: &Signal, data: &[u8; 8]) -> u64 {
-        let bit = |i: u32| (data[(i / 8) as usize] >> (i % 8)) & 1;
-        let mut v = 0u64;
-        if s.big_endian {
-            let mut pos = s.start_bit;
-            for _ in 0..s.length {
-                v = (v << 1) | u64::from(bit(pos));
-                pos = if pos & 7 == 0 { pos + 15 } else { pos - 1 };
-            }
-        } else {
-            for k in (0..s.length).rev() {
-                v = (v << 1) | u64::from(bit(s.start_bit + k));
-            }
-        }
-        v
-    }
 
     #[test]
     fn motorola_start_bits_match_the_mit_layout() {
@@ -891,7 +896,7 @@ master_id = 0x10
             t: 0xABC,
         };
         let bytes = raw.to_bytes();
-        let got: Vec<u64> = cmd.signals.iter().map(|s| extract(s, &bytes)).collect();
+        let got: Vec<u64> = cmd.signals.iter().map(|s| s.extract_raw(&bytes)).collect();
         assert_eq!(got, vec![0xABCD, 0x123, 0x456, 0x789, 0xABC]);
         let rep = msgs.iter().find(|m| m.name == "MIT_Reply_010").unwrap();
         let head = mit::MitReplyRaw {
@@ -905,7 +910,7 @@ master_id = 0x10
         b[..6].copy_from_slice(&head);
         b[6] = 33;
         b[7] = 7;
-        let got: Vec<u64> = rep.signals.iter().map(|s| extract(s, &b)).collect();
+        let got: Vec<u64> = rep.signals.iter().map(|s| s.extract_raw(&b)).collect();
         assert_eq!(got, vec![1, 0x1234, 0xFED, 0x0A5, 33, 7]);
     }
 

@@ -343,13 +343,13 @@ proptest! {
         let raw = MitCommandRaw::from_bytes(&b);
         let want = [raw.p, raw.v, raw.kp, raw.kd, raw.t].map(u64::from);
         for (s, w) in cmd.signals.iter().zip(want) {
-            prop_assert_eq!(extract(s, &b), w, "{}", s.name);
+            prop_assert_eq!(s.extract_raw(&b), w, "{}", s.name);
         }
         let rep = msgs.iter().find(|m| m.name == "MIT_Reply_020").unwrap();
         let rr = MitReplyRaw::from_bytes(&[b[0], b[1], b[2], b[3], b[4], b[5]]);
         let want = [u64::from(rr.motor_id), u64::from(rr.p), u64::from(rr.v), u64::from(rr.t), u64::from(b[6]), u64::from(b[7])];
         for (s, w) in rep.signals.iter().zip(want) {
-            prop_assert_eq!(extract(s, &b), w, "{}", s.name);
+            prop_assert_eq!(s.extract_raw(&b), w, "{}", s.name);
         }
     }
 
@@ -410,21 +410,3 @@ fn mit_config() -> BridgeConfig {
     .unwrap()
 }
 
-/// A signal's raw value per DBC semantics: Intel = LSB at the start bit counting up;
-/// Motorola = MSB at the start bit, counting down within a byte then to bit 7 of the next byte.
-fn extract(s: &dbc::Signal, data: &[u8; 8]) -> u64 {
-    let bit = |i: u32| (data[(i / 8) as usize] >> (i % 8)) & 1;
-    let mut v = 0u64;
-    if s.big_endian {
-        let mut pos = s.start_bit;
-        for _ in 0..s.length {
-            v = (v << 1) | u64::from(bit(pos));
-            pos = if pos & 7 == 0 { pos + 15 } else { pos - 1 };
-        }
-    } else {
-        for k in (0..s.length).rev() {
-            v = (v << 1) | u64::from(bit(s.start_bit + k));
-        }
-    }
-    v
-}
