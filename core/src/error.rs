@@ -164,6 +164,56 @@ pub enum Error {
         /// The valid range.
         reason: String,
     },
+    /// A gains-file or FMU parameter key that the law does not declare.
+    #[error("unknown parameter `{key}` in [{table}] (known: {known})")]
+    UnknownParameter {
+        /// The law's table.
+        table: String,
+        /// The key given.
+        key: String,
+        /// The keys the law declares.
+        known: String,
+    },
+    /// A parameter list of the wrong length.
+    #[error("{name}: expected {expected} value(s) (a scalar applies to every joint), got {actual}")]
+    ParameterLength {
+        /// `table.key`.
+        name: String,
+        /// Values needed.
+        expected: usize,
+        /// Values given.
+        actual: usize,
+    },
+    /// The gains file is malformed.
+    #[error("gains file: {message}")]
+    GainsFile {
+        /// What was wrong.
+        message: String,
+    },
+    /// A controller name that rmc does not have.
+    #[error("unknown controller `{name}` (known: {known})")]
+    UnknownController {
+        /// The name given.
+        name: String,
+        /// The names rmc knows.
+        known: String,
+    },
+    /// A controller method called in the wrong lifecycle state.
+    #[error("controller: {call} called while {state}")]
+    Lifecycle {
+        /// The call.
+        call: &'static str,
+        /// The state it was in.
+        state: &'static str,
+    },
+    /// A numerical failure inside a control law (a singular matrix, a non-finite command).
+    #[error("{law}: {reason}")]
+    Control {
+        /// The law.
+        law: &'static str,
+        /// What failed.
+        reason: String,
+    },
     /// A matrix that must be positive definite is not (mass matrix with a massless subtree).
     #[error("{what} is not positive definite")]
     NotPositiveDefinite {

@@ -24,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod algorithms;
+pub mod control;
 pub mod error;
 pub mod friction;
 pub mod model;
