@@ -30,6 +30,7 @@ pub mod friction;
 pub mod model;
 pub mod plant;
 pub mod robot_file;
+pub mod simulation;
 pub mod spatial;
 pub mod urdf;
 pub mod workspace;

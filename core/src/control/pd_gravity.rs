@@ -2,6 +2,11 @@
 //!
 //! `τ = ĝ(q) + K_P q̃ − K_D q̇`, `q̃ = q_d − q`,
 //!
+//! or, with `velocity_reference = true` (the default), `τ = ĝ(q) + K_P q̃ + K_D (q̇_d − q̇)`: the same law
+//! for a constant `q_d` (where the theory below holds), and without the lag `2ζ/ω · q̇_d` that the
+//! regulation form has along a moving reference (on the Panda the coupling bound leaves joints 1 and 3
+//! at `ω ≈ 3 rad/s`, a lag of 0.3 rad on the default quintic).
+//!
 //! with `ĝ` from the controller's model. For a constant `q_d` and exact gravity, `V = ½ q̇ᵀ M(q) q̇ +
 //! ½ q̃ᵀ K_P q̃` has `V̇ = −q̇ᵀ K_D q̇ ≤ 0` and LaSalle gives `q → q_d` (reported as the Lyapunov value,
 //! with `M` including the armature). With `ĝ ≠ g` the equilibrium satisfies `K_P q̃ = g(q) − ĝ(q)`, unique
@@ -24,6 +29,8 @@ pub struct PdGravity {
     pub kp: DVector<f64>,
     /// `K_D` (N·m·s/rad).
     pub kd: DVector<f64>,
+    /// Damp `q̇_d − q̇` instead of `q̇`.
+    pub velocity_reference: bool,
     m: DMatrix<f64>,
 }
 
@@ -59,14 +66,21 @@ impl ControlLaw for PdGravity {
     type State = PdGravityState;
     const NAME: &'static str = "pd-gravity";
     const TABLE: &'static str = "pd_gravity";
-    const PARAMS: &'static [ParamSpec] = &PD_PARAMS;
+    const PARAMS: &'static [ParamSpec] = &[
+        PD_PARAMS[0],
+        PD_PARAMS[1],
+        PD_PARAMS[2],
+        PD_PARAMS[3],
+        ParamSpec::switch("velocity_reference", "damp q̇_d − q̇ instead of q̇ (default true; equal for a constant q_d)"),
+    ];
     const SPACE: Space = Space::Joint;
     const SUMMARY: &'static str = "τ = ĝ(q) + K_P q̃ − K_D q̇ (regulation; Lyapunov ½q̇ᵀMq̇ + ½q̃ᵀK_Pq̃)";
 
     fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self> {
         let (kp, kd, _) = pd_gains(setup, params)?;
+        let velocity_reference = params.flag("velocity_reference", true)?;
         let n = setup.model.nv();
-        Ok(Self { kp, kd, m: DMatrix::zeros(n, n) })
+        Ok(Self { kp, kd, velocity_reference, m: DMatrix::zeros(n, n) })
     }
 
     fn activate(&mut self, _ctx: &mut Ctx, _input: &Input, _qd: &DVector<f64>) -> Result<Self::State> {
@@ -79,7 +93,8 @@ impl ControlLaw for PdGravity {
         let (mut e2, mut vp) = (0.0, 0.0);
         for i in 0..g.len() {
             let e = input.q_ref[i] - input.q[i];
-            out.tau_law[i] = g[i] + self.kp[i] * e - self.kd[i] * out.qd[i];
+            let qd_d = if self.velocity_reference { input.qd_ref[i] } else { 0.0 };
+            out.tau_law[i] = g[i] + self.kp[i] * e + self.kd[i] * (qd_d - out.qd[i]);
             e2 += e * e;
             vp += 0.5 * self.kp[i] * e * e;
         }
