@@ -181,7 +181,11 @@ pub fn check_len(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
     if x.len() == expected {
         Ok(())
     } else {
-        Err(Error::SizeMismatch { what, expected, actual: x.len() })
+        Err(Error::SizeMismatch {
+            what,
+            expected,
+            actual: x.len(),
+        })
     }
 }
 
@@ -190,6 +194,10 @@ pub fn check_len(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
 pub fn check_finite(what: &'static str, x: &[f64]) -> Result<()> {
     match x.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(index) => Err(Error::NotFinite { what, index, value: x[index] }),
+        Some(index) => Err(Error::NotFinite {
+            what,
+            index,
+            value: x[index],
+        }),
     }
 }
