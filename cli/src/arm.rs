@@ -26,6 +26,10 @@ pub struct ArmArgs {
     /// Robot file (TOML) with drive data: gear ratios, rotor inertia, friction.
     #[arg(long, value_name = "FILE.toml")]
     pub robot: Option<PathBuf>,
+    /// Refuse links whose principal moments of inertia violate the triangle inequality (by default they
+    /// load, with a warning on stderr naming the link).
+    #[arg(long)]
+    pub strict_inertia: bool,
 }
 
 fn parse_lock(s: &str) -> Result<(String, f64), String> {
@@ -61,7 +65,7 @@ fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
 }
 
 impl ArmArgs {
-    /// Loads the model these options describe.
+    /// Loads the model these options describe; load warnings go to stderr as `warning: ...`.
     pub fn load(&self) -> Result<Model, CliError> {
         let robot_file = match &self.robot {
             Some(p) => Some(RobotFile::from_file(p)?),
@@ -73,7 +77,12 @@ impl ArmArgs {
             locks: self.locks.clone(),
             gravity: nalgebra::Vector3::from(self.gravity),
             robot_file,
+            strict_inertia: self.strict_inertia,
         };
-        Ok(Model::from_urdf_file(&self.urdf, &opts)?)
+        let (model, warnings) = Model::from_urdf_file_with_warnings(&self.urdf, &opts)?;
+        for w in &warnings {
+            eprintln!("warning: {w}");
+        }
+        Ok(model)
     }
 }

@@ -170,6 +170,16 @@ pub enum Error {
         /// Which matrix.
         what: &'static str,
     },
+    /// `M(q) + diag(armature)` of a loaded model is singular: a joint moves no inertia of its own.
+    #[error(
+        "the mass matrix M(q) + diag(armature) is singular: joint `{joint}` moves no inertia about or along its axis \
+         (besides what the joints before it move); give the links it carries an <inertial>, or the joint an \
+         armature in the robot file"
+    )]
+    SingularMassMatrix {
+        /// The joint whose Cholesky pivot vanished.
+        joint: String,
+    },
 }
 
 /// Result with [`Error`].

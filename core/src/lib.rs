@@ -48,7 +48,7 @@ pub use friction::{friction_torque, Friction, SignModel, Stribeck};
 pub use model::{Drive, Frame, Joint, JointKind, JointLimits, Model, ModelBuilder};
 pub use robot_file::RobotFile;
 pub use spatial::{Force, Inertia, Motion, Se3};
-pub use urdf::LoadOptions;
+pub use urdf::{LoadOptions, LoadWarning};
 pub use workspace::Workspace;
 
 /// The bundled arm models (URDF text), so tools and tests work without files on disk.

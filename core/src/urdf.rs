@@ -3,13 +3,28 @@
 //! Fixed joints, and joints locked at a value, merge their child link into the parent body (its inertia
 //! moved into the parent body's frame, Pinocchio's convention); the movable joints left must form one chain
 //! from the base link to the tip link. Every link and joint becomes a named [`Frame`].
+//!
+//! Inertial checks follow what fixed-base dynamics needs, not what a simulator file happens to hold:
+//! - the base link, and every link fixed (or locked) to it, never moves, so its `<inertial>` is only checked
+//!   for finite values (pybullet and Gazebo files give the world-fixed link `mass 0` with an inertia); links
+//!   above `base` are not read at all;
+//! - a moving link may have zero mass with a rotational inertia (an idealization Pinocchio accepts), never a
+//!   negative mass or a principal moment below zero;
+//! - principal moments that violate the triangle inequality `I_a ≤ I_b + I_c` (CAD exports often do, by a few
+//!   percent) load with a [`LoadWarning`], or are refused under [`LoadOptions::strict_inertia`];
+//! - finally `M(q) + diag(armature)` must be positive definite at `q = 0` and at a few pseudo-random
+//!   configurations within the limits, or the joint that moves no inertia of its own is named
+//!   ([`Error::SingularMassMatrix`]).
 
 use crate::error::{Error, Result};
 use crate::friction::{Friction, SignModel};
 use crate::model::{alignment_of, Drive, Frame, Joint, JointKind, JointLimits, Model};
 use crate::robot_file::RobotFile;
 use crate::spatial::{Inertia, Se3};
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use crate::workspace::Workspace;
+use nalgebra::{DMatrix, Matrix3, SymmetricEigen, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
 use std::collections::HashMap;
 
 /// How to cut a model out of a URDF.
@@ -25,6 +40,9 @@ pub struct LoadOptions {
     pub gravity: Vector3<f64>,
     /// Drive data.
     pub robot_file: Option<RobotFile>,
+    /// Refuse a moving link whose principal moments violate the triangle inequality (default `false`: load
+    /// it and report a [`LoadWarning::TriangleInequality`]).
+    pub strict_inertia: bool,
 }
 
 impl Default for LoadOptions {
@@ -35,6 +53,7 @@ impl Default for LoadOptions {
             locks: Vec::new(),
             gravity: Vector3::new(0.0, 0.0, -9.81),
             robot_file: None,
+            strict_inertia: false,
         }
     }
 }
@@ -70,14 +89,40 @@ fn pose(p: &urdf_rs::Pose) -> Se3 {
     Se3::from_xyz_rpy(p.xyz.0, p.rpy.0)
 }
 
-/// Validates a link's `<inertial>`; `None` when the link has none (all zero).
-fn link_inertia(link: &urdf_rs::Link) -> Result<Option<Inertia>> {
+/// Something the loader accepted as given but a careful user should know about.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum LoadWarning {
+    /// A moving link whose principal moments of inertia (about its COM) violate the triangle inequality
+    /// `I_3 ≤ I_1 + I_2` beyond rounding: no rigid body has them, but CAD exports often do by a few percent.
+    /// Loaded as given; [`LoadOptions::strict_inertia`] refuses it.
+    TriangleInequality {
+        /// The link.
+        link: String,
+        /// Principal moments about the COM, ascending `[I_1, I_2, I_3]` (kg·m²).
+        moments: [f64; 3],
+    },
+}
+
+impl std::fmt::Display for LoadWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::TriangleInequality { link, moments: [a, b, c] } => write!(
+                f,
+                "link `{link}`: principal moments of inertia ({a:.6e}, {b:.6e}, {c:.6e}) kg·m² violate the triangle \
+                 inequality ({c:.6e} > {a:.6e} + {b:.6e}, by {:.2} %); loaded as given (--strict-inertia refuses it)",
+                100.0 * (c - a - b) / (a + b).max(f64::MIN_POSITIVE)
+            ),
+        }
+    }
+}
+
+/// A link's `<inertial>` as written: mass (kg) and rotational inertia about the COM in the inertial frame
+/// (kg·m²); every value must be finite.
+fn raw_inertial(link: &urdf_rs::Link) -> Result<(f64, Matrix3<f64>)> {
     let inertial = &link.inertial;
     let m = inertial.mass.value;
     let i = &inertial.inertia;
-    let i_c = Matrix3::new(
-        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
-    );
     let vals = [m, i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
     if let Some(bad) = vals.iter().find(|v| !v.is_finite()) {
         return Err(Error::InvalidInertia {
@@ -85,33 +130,61 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Option<Inertia>> {
             reason: format!("non-finite value {bad}"),
         });
     }
+    Ok((
+        m,
+        Matrix3::new(
+            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+        ),
+    ))
+}
+
+/// Validates the `<inertial>` of a moving link; `None` when it has none (all zero).
+///
+/// Refused: a negative mass, a principal moment below `-tol`, and (under `strict`) a triangle-inequality
+/// violation beyond `tol`, with `tol = 1e-9 Σ|I_k|` (rounding of the printed values). Accepted: zero mass
+/// with a rotational inertia; a triangle violation without `strict` adds a warning.
+fn moving_link_inertia(
+    link: &urdf_rs::Link,
+    strict: bool,
+    warnings: &mut Vec<LoadWarning>,
+) -> Result<Option<Inertia>> {
+    let (m, i_c) = raw_inertial(link)?;
     if m == 0.0 && i_c.iter().all(|v| *v == 0.0) {
         return Ok(None);
     }
-    if !(m > 0.0) {
+    if m < 0.0 {
         return Err(Error::NonPositiveMass {
             link: link.name.clone(),
             mass: m,
         });
     }
-    let eig = SymmetricEigen::new(i_c).eigenvalues;
+    let mut eig: Vec<f64> = SymmetricEigen::new(i_c)
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
+    eig.sort_by(f64::total_cmp);
     let tol = 1e-9 * eig.iter().map(|v| v.abs()).sum::<f64>().max(1e-300);
     let (a, b, c) = (eig[0], eig[1], eig[2]);
-    if a < -tol || b < -tol || c < -tol {
+    if a < -tol {
         return Err(Error::InvalidInertia {
             link: link.name.clone(),
             reason: format!("principal moments ({a:.6e}, {b:.6e}, {c:.6e}) must be ≥ 0"),
         });
     }
-    if a > b + c + tol || b > a + c + tol || c > a + b + tol {
-        return Err(Error::InvalidInertia {
+    if c > a + b + tol {
+        if strict {
+            return Err(Error::InvalidInertia {
+                link: link.name.clone(),
+                reason: format!("principal moments ({a:.6e}, {b:.6e}, {c:.6e}) violate the triangle inequality (refused under --strict-inertia)"),
+            });
+        }
+        warnings.push(LoadWarning::TriangleInequality {
             link: link.name.clone(),
-            reason: format!(
-                "principal moments ({a:.6e}, {b:.6e}, {c:.6e}) violate the triangle inequality"
-            ),
+            moments: [a, b, c],
         });
     }
-    let com_frame = pose(&inertial.origin);
+    let com_frame = pose(&link.inertial.origin);
     // Inertia given about the COM in the inertial frame: rotate into the link frame.
     let r = com_frame.rotation;
     Ok(Some(Inertia::from_com(
@@ -121,22 +194,121 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Option<Inertia>> {
     )))
 }
 
+/// Number of pseudo-random configurations, besides `q = 0`, at which [`check_mass_matrix`] factors M.
+const MASS_MATRIX_SAMPLES: usize = 4;
+
+/// Relative size below which a Cholesky pivot of `M + diag(armature)` counts as zero: a pivot must exceed
+/// `1e-12 · max_i (M + diag(armature))_ii`. The bundled arms (tests/data/urdf) keep their smallest eigenvalue
+/// of M above 4e-5 of the largest over 1000 random configurations; rounding of a dependent column leaves a
+/// pivot of ~1e-16 of the scale.
+const PIVOT_TOLERANCE: f64 = 1e-12;
+
+/// Refuses a model whose `M(q) + diag(armature)` is not positive definite at `q = 0` (clamped into the
+/// limits) or at [`MASS_MATRIX_SAMPLES`] pseudo-random configurations uniform within the limits (`[-π, π]`
+/// for continuous and unlimited joints; a fixed seed, so the same configurations on every load).
+///
+/// The first Cholesky pivot that vanishes names the joint: its column of M is zero (no inertia about or
+/// along its axis below it) or a combination of the columns before it. When that joint is the chain end and
+/// its body has no inertial at all, the error is [`Error::MissingInertial`] naming `end_link`.
+fn check_mass_matrix(model: &Model, end_link: &str) -> Result<()> {
+    let n = model.nv();
+    let mut ws = Workspace::new(model);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(0x726d_635f_6d61_7373);
+    let mut q = vec![0.0; n];
+    for sample in 0..=MASS_MATRIX_SAMPLES {
+        for (qi, j) in q.iter_mut().zip(&model.joints) {
+            let (lo, hi) = (j.limits.lower, j.limits.upper);
+            let (lo, hi) = if lo.is_finite() && hi.is_finite() && lo <= hi {
+                (lo, hi)
+            } else {
+                (-std::f64::consts::PI, std::f64::consts::PI)
+            };
+            *qi = if sample == 0 {
+                0.0f64.clamp(lo, hi)
+            } else {
+                lo + (hi - lo) * rng.gen::<f64>()
+            };
+        }
+        let mut a = crate::algorithms::crba::crba(model, &mut ws, &q)?.clone();
+        for (k, j) in model.joints.iter().enumerate() {
+            a[(k, k)] += j.drive.armature;
+        }
+        if let Some(k) = first_vanishing_pivot(&mut a) {
+            let body = &model.bodies[k];
+            if k + 1 == n && body.mass <= 0.0 && body.i_o.iter().all(|v| *v == 0.0) {
+                return Err(Error::MissingInertial {
+                    link: end_link.to_string(),
+                });
+            }
+            return Err(Error::SingularMassMatrix {
+                joint: model.joints[k].name.clone(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Cholesky factorization `A = L Lᵀ` in place (lower triangle); the index of the first pivot that is not
+/// above [`PIVOT_TOLERANCE`] times the largest diagonal entry, or `None` when `A` is positive definite.
+fn first_vanishing_pivot(a: &mut DMatrix<f64>) -> Option<usize> {
+    let n = a.nrows();
+    let scale = (0..n).map(|i| a[(i, i)].abs()).fold(0.0, f64::max);
+    let tol = PIVOT_TOLERANCE * scale;
+    for k in 0..n {
+        let d = a[(k, k)] - (0..k).map(|p| a[(k, p)] * a[(k, p)]).sum::<f64>();
+        if d.is_nan() || d <= tol {
+            return Some(k);
+        }
+        let l_kk = d.sqrt();
+        a[(k, k)] = l_kk;
+        for i in k + 1..n {
+            let s = a[(i, k)] - (0..k).map(|p| a[(i, p)] * a[(k, p)]).sum::<f64>();
+            a[(i, k)] = s / l_kk;
+        }
+    }
+    None
+}
+
 impl Model {
-    /// Loads a model from URDF text.
+    /// Loads a model from URDF text; warnings (see [`LoadWarning`]) are dropped, use
+    /// [`Model::from_urdf_str_with_warnings`] to see them.
     pub fn from_urdf_str(text: &str, opts: &LoadOptions) -> Result<Model> {
+        Self::from_urdf_str_with_warnings(text, opts).map(|(model, _)| model)
+    }
+
+    /// Loads a model from a URDF file; warnings are dropped, use [`Model::from_urdf_file_with_warnings`]
+    /// to see them.
+    pub fn from_urdf_file(path: &std::path::Path, opts: &LoadOptions) -> Result<Model> {
+        Self::from_urdf_file_with_warnings(path, opts).map(|(model, _)| model)
+    }
+
+    /// Builds a model from a parsed URDF; warnings are dropped, use [`Model::from_urdf_with_warnings`]
+    /// to see them.
+    pub fn from_urdf(robot: &urdf_rs::Robot, opts: &LoadOptions) -> Result<Model> {
+        Self::from_urdf_with_warnings(robot, opts).map(|(model, _)| model)
+    }
+
+    /// Loads a model from URDF text, with what was accepted but questionable.
+    pub fn from_urdf_str_with_warnings(
+        text: &str,
+        opts: &LoadOptions,
+    ) -> Result<(Model, Vec<LoadWarning>)> {
         let robot = urdf_rs::read_from_string(text).map_err(|e| Error::Urdf {
             message: e.to_string(),
         })?;
-        Self::from_urdf(&robot, opts)
+        Self::from_urdf_with_warnings(&robot, opts)
     }
 
-    /// Loads a model from a URDF file.
-    pub fn from_urdf_file(path: &std::path::Path, opts: &LoadOptions) -> Result<Model> {
+    /// Loads a model from a URDF file, with what was accepted but questionable.
+    pub fn from_urdf_file_with_warnings(
+        path: &std::path::Path,
+        opts: &LoadOptions,
+    ) -> Result<(Model, Vec<LoadWarning>)> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
-        Self::from_urdf_str(&text, opts).map_err(|e| match e {
+        Self::from_urdf_str_with_warnings(&text, opts).map_err(|e| match e {
             Error::Urdf { message } => Error::Urdf {
                 message: format!("{}: {message}", path.display()),
             },
@@ -144,8 +316,12 @@ impl Model {
         })
     }
 
-    /// Builds a model from a parsed URDF.
-    pub fn from_urdf(robot: &urdf_rs::Robot, opts: &LoadOptions) -> Result<Model> {
+    /// Builds a model from a parsed URDF, with what was accepted but questionable.
+    pub fn from_urdf_with_warnings(
+        robot: &urdf_rs::Robot,
+        opts: &LoadOptions,
+    ) -> Result<(Model, Vec<LoadWarning>)> {
+        let mut warnings = Vec::new();
         // ---- names and tree structure
         let mut link_idx: HashMap<&str, usize> = HashMap::new();
         for (i, l) in robot.links.iter().enumerate() {
@@ -378,13 +554,19 @@ impl Model {
         });
         for &l in &order {
             let link = &robot.links[l];
-            if let Some(inertia) = link_inertia(link)? {
-                if let Some(b) = link_body[l] {
-                    bodies[b] += inertia.transformed(&link_place[l]);
+            match link_body[l] {
+                Some(b) => {
+                    if let Some(inertia) =
+                        moving_link_inertia(link, opts.strict_inertia, &mut warnings)?
+                    {
+                        bodies[b] += inertia.transformed(&link_place[l]);
+                    }
+                    body_links[b].push(link.name.clone());
                 }
-            }
-            if let Some(b) = link_body[l] {
-                body_links[b].push(link.name.clone());
+                // fixed to the base: never moves, its inertia does not enter fixed-base dynamics
+                None => {
+                    raw_inertial(link)?;
+                }
             }
             for &ji in &children[l] {
                 let j = &robot.joints[ji];
@@ -405,7 +587,11 @@ impl Model {
                     let axis = axis / norm;
                     let continuous = matches!(j.joint_type, urdf_rs::JointType::Continuous);
                     let lim = &j.limit;
-                    let (lower, upper) = if continuous || !(lim.lower < lim.upper) {
+                    let (lower, upper) = if continuous
+                        || lim.lower.is_nan()
+                        || lim.upper.is_nan()
+                        || lim.lower >= lim.upper
+                    {
                         (f64::NEG_INFINITY, f64::INFINITY)
                     } else {
                         (lim.lower, lim.upper)
@@ -495,12 +681,6 @@ impl Model {
             .into_iter()
             .map(|j| j.expect("every chain joint visited"))
             .collect();
-        // The chain end must carry mass, or M(q) is singular.
-        if bodies[n - 1].mass <= 0.0 && bodies[n - 1].i_o.iter().all(|v| *v == 0.0) {
-            return Err(Error::MissingInertial {
-                link: robot.joints[chain[n - 1]].child.link.clone(),
-            });
-        }
         let mut model = Model {
             name: robot.name.clone(),
             base_link: base_name,
@@ -515,6 +695,7 @@ impl Model {
         if let Some(rf) = &opts.robot_file {
             rf.apply(&mut model)?;
         }
-        Ok(model)
+        check_mass_matrix(&model, &robot.joints[chain[n - 1]].child.link)?;
+        Ok((model, warnings))
     }
 }

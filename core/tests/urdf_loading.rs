@@ -232,28 +232,20 @@ fn bad_inertials_are_named() {
         matches!(e, Error::NonPositiveMass { ref link, mass } if link == "l1" && mass == -1.0),
         "{e}"
     );
-    let e = err(
-        &one_link("0", "0.1", "revolute", "0 0 1"),
-        &LoadOptions::default(),
-    );
-    assert!(
-        matches!(e, Error::NonPositiveMass { ref link, .. } if link == "l1"),
-        "{e}"
-    );
-    // 0.5 > 0.1 + 0.1 violates the triangle inequality
-    let e = err(
-        &one_link("1", "0.5", "revolute", "0 0 1"),
-        &LoadOptions::default(),
-    );
-    assert!(
-        matches!(e, Error::InvalidInertia { ref link, ref reason } if link == "l1" && reason.contains("triangle")),
-        "{e}"
-    );
-    let e = err(
-        &one_link("1", "-0.1", "revolute", "0 0 1"),
-        &LoadOptions::default(),
-    );
-    assert!(matches!(e, Error::InvalidInertia { .. }), "{e}");
+    // a negative principal moment is refused with or without strict_inertia
+    for strict_inertia in [false, true] {
+        let e = err(
+            &one_link("1", "-0.1", "revolute", "0 0 1"),
+            &LoadOptions {
+                strict_inertia,
+                ..LoadOptions::default()
+            },
+        );
+        assert!(
+            matches!(e, Error::InvalidInertia { ref link, ref reason } if link == "l1" && reason.contains("≥ 0")),
+            "{e}"
+        );
+    }
     let e = err(
         &one_link("1", "nan", "revolute", "0 0 1"),
         &LoadOptions::default(),
@@ -269,6 +261,302 @@ fn bad_inertials_are_named() {
     assert!(
         matches!(err(no_inertial, &LoadOptions::default()), Error::MissingInertial { ref link } if link == "l1")
     );
+}
+
+/// A pybullet/Gazebo-style arm: the world-fixed link `world_base` and the `plate` fixed to it carry
+/// `BASE_MASS` / `PLATE_MASS` with inertias (`PLATE_IXX` may break the triangle inequality); two moving links.
+const FIXED_BASE_ARM: &str = r#"<robot name="fixed_base">
+  <link name="world_base"><inertial><origin xyz="-0.1 0 0.07"/><mass value="BASE_MASS"/>
+    <inertia ixx="0.05" ixy="0" ixz="0" iyy="0.06" iyz="0" izz="BASE_IZZ"/></inertial></link>
+  <link name="plate"><inertial><mass value="PLATE_MASS"/>
+    <inertia ixx="PLATE_IXX" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="plate_joint" type="fixed"><parent link="world_base"/><child link="plate"/><origin xyz="0 0 0.1"/></joint>
+  <link name="l1"><inertial><origin xyz="0.2 0 0.05"/><mass value="2"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="plate"/><child link="l1"/><axis xyz="0 1 0"/>
+    <limit lower="-2" upper="2" effort="10" velocity="2"/></joint>
+  <link name="l2"><inertial><origin xyz="0.15 0 0"/><mass value="1"/>
+    <inertia ixx="0.005" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <joint name="j2" type="continuous"><parent link="l1"/><child link="l2"/><origin xyz="0.4 0 0"/><axis xyz="0 1 0"/></joint>
+</robot>"#;
+
+fn fixed_base_arm(base_mass: &str, base_izz: &str, plate_mass: &str, plate_ixx: &str) -> String {
+    FIXED_BASE_ARM
+        .replace("BASE_MASS", base_mass)
+        .replace("BASE_IZZ", base_izz)
+        .replace("PLATE_MASS", plate_mass)
+        .replace("PLATE_IXX", plate_ixx)
+}
+
+#[test]
+fn links_fixed_to_the_base_may_have_any_finite_inertial() {
+    // reference: no inertial on the base nor the plate
+    let reference =
+        Model::from_urdf_str(&fixed_base_arm("0", "0", "0", "0"), &LoadOptions::default()).unwrap();
+    let cases = [
+        (
+            "pybullet: mass 0 with an inertia",
+            fixed_base_arm("0", "0.03", "0", "0"),
+        ),
+        (
+            "negative base mass, triangle-violating plate",
+            fixed_base_arm("-3", "5", "0", "0.5"),
+        ),
+        (
+            "massive base and plate",
+            fixed_base_arm("50", "0.03", "2", "0.15"),
+        ),
+    ];
+    let q = [0.7, -1.3];
+    for (name, text) in &cases {
+        let (m, warnings) = Model::from_urdf_str_with_warnings(text, &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(warnings.is_empty(), "{name}: {warnings:?}");
+        // what never moves does not enter the dynamics: bit for bit the same bodies, M and g
+        assert_eq!(m.bodies, reference.bodies, "{name}");
+        let (mut wa, mut wb) = (Workspace::new(&m), Workspace::new(&reference));
+        assert_eq!(
+            crba(&m, &mut wa, &q).unwrap(),
+            crba(&reference, &mut wb, &q).unwrap(),
+            "{name}"
+        );
+        assert_eq!(
+            gravity(&m, &mut wa, &q).unwrap(),
+            gravity(&reference, &mut wb, &q).unwrap(),
+            "{name}"
+        );
+    }
+    // the finiteness check stays
+    for text in [
+        fixed_base_arm("0", "inf", "0", "0"),
+        fixed_base_arm("0", "0", "nan", "0"),
+    ] {
+        let e = err(&text, &LoadOptions::default());
+        assert!(
+            matches!(e, Error::InvalidInertia { .. } | Error::Urdf { .. }),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn links_above_the_base_are_not_read() {
+    // `rail` (negative mass) is moved by a prismatic joint from `world`; cutting at `mount` leaves it above
+    let text = r#"<robot name="above">
+      <link name="world"/>
+      <link name="rail"><inertial><mass value="-1"/><inertia ixx="-1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+      <joint name="rail_joint" type="prismatic"><parent link="world"/><child link="rail"/><axis xyz="1 0 0"/>
+        <limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+      <link name="mount"/>
+      <joint name="mount_joint" type="fixed"><parent link="rail"/><child link="mount"/></joint>
+      <link name="l1"><inertial><origin xyz="0.1 0 0"/><mass value="1"/>
+        <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+      <joint name="j1" type="revolute"><parent link="mount"/><child link="l1"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+    </robot>"#;
+    let e = err(
+        text,
+        &LoadOptions {
+            tip: Some("l1".into()),
+            ..LoadOptions::default()
+        },
+    );
+    assert!(
+        matches!(e, Error::NonPositiveMass { ref link, .. } if link == "rail"),
+        "{e}"
+    );
+    for base in ["mount", "rail"] {
+        let m = Model::from_urdf_str(
+            text,
+            &LoadOptions {
+                base: Some(base.into()),
+                ..LoadOptions::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(m.joint_names(), ["j1"], "base {base}");
+        assert_eq!(m.total_mass(), 1.0, "base {base}");
+    }
+}
+
+#[test]
+fn zero_mass_with_rotational_inertia_moves_in_the_chain() {
+    // l1: mass 0, I = diag(0.1, 0.1, 0.1) about its (irrelevant) COM; a revolute joint about z sees 0.1 kg·m²
+    let m = Model::from_urdf_str(
+        &one_link("0", "0.1", "revolute", "0 0 1"),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let mut ws = Workspace::new(&m);
+    // tolerance: a few rounding steps of the frame transforms on 0.1
+    assert_relative_eq!(
+        crba(&m, &mut ws, &[0.4]).unwrap()[(0, 0)],
+        0.1,
+        max_relative = 1e-14
+    );
+    assert_eq!(
+        gravity(&m, &mut ws, &[0.4]).unwrap()[0],
+        0.0,
+        "no mass, no gravity torque"
+    );
+    assert_eq!(m.total_mass(), 0.0);
+}
+
+#[test]
+fn singular_mass_matrices_name_the_joint() {
+    // a prismatic joint carrying an inertia but no mass
+    let massless_slider = one_link("0", "0.1", "prismatic", "0 0 1");
+    let e = err(&massless_slider, &LoadOptions::default());
+    assert!(
+        matches!(e, Error::SingularMassMatrix { ref joint } if joint == "j1"),
+        "{e}"
+    );
+    // the armature from the robot file is part of the check: M + diag(armature) = [0.5] is positive definite
+    let rf = RobotFile::from_toml("[joints.j1]\narmature = 0.5\n").unwrap();
+    let m = Model::from_urdf_str(
+        &massless_slider,
+        &LoadOptions {
+            robot_file: Some(rf),
+            ..LoadOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(m.joints[0].drive.armature, 0.5);
+    // same for the chain end with no inertial at all (otherwise MissingInertial, see bad_inertials_are_named)
+    let no_inertial = r#"<robot name="r"><link name="base"/><link name="l1"/>
+      <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+    let rf = RobotFile::from_toml("[joints.j1]\narmature = 0.01\n").unwrap();
+    assert!(Model::from_urdf_str(
+        no_inertial,
+        &LoadOptions {
+            robot_file: Some(rf),
+            ..LoadOptions::default()
+        }
+    )
+    .is_ok());
+
+    // L2: a point mass on the axis of j2 (no inertia about it); L1_J2: j2 coaxial with j1, l1 without inertial
+    let two = |l2_inertial: &str, j2_origin: &str| {
+        format!(
+            r#"<robot name="r"><link name="base"/>
+          <link name="l1"><inertial><origin xyz="0.2 0 0"/><mass value="1"/>
+            <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+          <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+            <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+          <link name="l2">{l2_inertial}</link>
+          <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="{j2_origin}"/><axis xyz="0 0 1"/>
+            <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#
+        )
+    };
+    let point_mass_on_axis = two(
+        r#"<inertial><origin xyz="0 0 0.1"/><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>"#,
+        "0.3 0 0",
+    );
+    let e = err(&point_mass_on_axis, &LoadOptions::default());
+    assert!(
+        matches!(e, Error::SingularMassMatrix { ref joint } if joint == "j2"),
+        "{e}"
+    );
+    // a rod along z has no inertia about z either
+    let rod_on_axis = two(
+        r#"<inertial><mass value="1"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0"/></inertial>"#,
+        "0.3 0 0",
+    );
+    let e = err(&rod_on_axis, &LoadOptions::default());
+    assert!(
+        matches!(e, Error::SingularMassMatrix { ref joint } if joint == "j2"),
+        "{e}"
+    );
+    // the same body off the axis is fine
+    let off_axis = two(
+        r#"<inertial><origin xyz="0.1 0 0"/><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>"#,
+        "0.3 0 0",
+    );
+    assert!(Model::from_urdf_str(&off_axis, &LoadOptions::default()).is_ok());
+    // two coaxial joints with nothing between them: j2's column repeats j1's (j1 moves l1 and l2 alike)
+    let coaxial = two(r#"<inertial><origin xyz="0.1 0 0"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#, "0 0 0")
+        .replace(r#"<link name="l1"><inertial><origin xyz="0.2 0 0"/><mass value="1"/>
+            <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>"#, r#"<link name="l1"/>"#);
+    assert!(coaxial.contains(r#"<link name="l1"/>"#));
+    let e = err(&coaxial, &LoadOptions::default());
+    assert!(
+        matches!(e, Error::SingularMassMatrix { ref joint } if joint == "j2"),
+        "{e}"
+    );
+}
+
+#[test]
+fn triangle_inequality_violations_warn_or_are_refused_under_strict_inertia() {
+    // 0.5 > 0.1 + 0.1
+    let text = one_link("1", "0.5", "revolute", "0 0 1");
+    let (m, warnings) = Model::from_urdf_str_with_warnings(&text, &LoadOptions::default()).unwrap();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    match &warnings[0] {
+        LoadWarning::TriangleInequality { link, moments } => {
+            assert_eq!(link, "l1");
+            // tolerance: the symmetric eigensolver on a diagonal matrix is exact to rounding
+            for (got, want) in moments.iter().zip([0.1, 0.1, 0.5]) {
+                assert_relative_eq!(*got, want, max_relative = 1e-14);
+            }
+        }
+        w => panic!("unexpected {w}"),
+    }
+    let shown = warnings[0].to_string();
+    assert!(
+        shown.contains("`l1`") && shown.contains("triangle") && shown.contains("5.000000e-1"),
+        "{shown}"
+    );
+    assert_eq!(
+        m,
+        Model::from_urdf_str(&text, &LoadOptions::default()).unwrap(),
+        "the plain API loads the same model"
+    );
+    let strict = LoadOptions {
+        strict_inertia: true,
+        ..LoadOptions::default()
+    };
+    let e = err(&text, &strict);
+    assert!(
+        matches!(e, Error::InvalidInertia { ref link, ref reason } if link == "l1" && reason.contains("triangle")),
+        "{e}"
+    );
+    // equality (a flat plate, 0.2 = 0.1 + 0.1) is a rigid body: no warning
+    let (_, warnings) =
+        Model::from_urdf_str_with_warnings(&one_link("1", "0.2", "revolute", "0 0 1"), &strict)
+            .unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+
+    // TALOS' gripper_left_motor_single_link (example-robot-data talos_reduced.urdf), a CAD export 2.5 % off
+    let talos = r#"<robot name="r"><link name="base"/>
+      <link name="gripper_left_motor_single_link"><inertial><origin xyz="0.02589 -0.01284 -0.00640"/><mass value="0.14765"/>
+        <inertia ixx="0.00011500000" ixy="0.00005200000" ixz="0.00002500000" iyy="0.00015300000" iyz="0.00003400000" izz="0.00019000000"/></inertial></link>
+      <joint name="j1" type="revolute"><parent link="base"/><child link="gripper_left_motor_single_link"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+    let (_, warnings) = Model::from_urdf_str_with_warnings(talos, &LoadOptions::default()).unwrap();
+    assert_talos_gripper_warning(&warnings);
+    let e = err(talos, &strict);
+    assert!(
+        matches!(e, Error::InvalidInertia { ref link, .. } if link == "gripper_left_motor_single_link"),
+        "{e}"
+    );
+}
+
+/// The one warning TALOS' left gripper gives; moments from the closed-form 3×3 eigenvalues of its inertia.
+fn assert_talos_gripper_warning(warnings: &[LoadWarning]) {
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    let LoadWarning::TriangleInequality { link, moments } = &warnings[0] else {
+        panic!("unexpected {}", warnings[0])
+    };
+    assert_eq!(link, "gripper_left_motor_single_link");
+    // tolerance: two solvers agree to ~1e-12 relative; 1e-9 leaves room
+    for (got, want) in moments.iter().zip([
+        7.862699018447227e-05,
+        1.47497311230445e-4,
+        2.3187569858508275e-4,
+    ]) {
+        assert_relative_eq!(*got, want, max_relative = 1e-9);
+    }
 }
 
 #[test]
@@ -399,4 +687,204 @@ fn bad_algorithm_inputs_are_errors_not_panics() {
         frame_jacobian(&m, &mut ws, &[0.0; 2], 99),
         Err(Error::UnknownFrame { .. })
     ));
+}
+
+/// A third-party arm bundled in `tests/data/urdf/` (sources and licences in the README there) and the
+/// options that cut it to a serial chain.
+struct Bundled {
+    file: &'static str,
+    base: Option<&'static str>,
+    tip: Option<&'static str>,
+    locks: &'static [&'static str],
+    dof: usize,
+    /// Links expected to give a triangle-inequality warning.
+    warned: &'static [&'static str],
+}
+
+const TALOS_LOCKS: &[&str] = &[
+    "gripper_left_joint",
+    "head_1_joint",
+    "head_2_joint",
+    "arm_right_1_joint",
+    "arm_right_2_joint",
+    "arm_right_3_joint",
+    "arm_right_4_joint",
+    "arm_right_5_joint",
+    "arm_right_6_joint",
+    "arm_right_7_joint",
+    "gripper_right_joint",
+];
+
+/// The table of tests/data/urdf/README.md; every lock is at 0.
+const BUNDLED: &[Bundled] = &[
+    Bundled {
+        file: "kuka_iiwa.urdf",
+        base: None,
+        tip: None,
+        locks: &[],
+        dof: 7,
+        warned: &[],
+    },
+    Bundled {
+        file: "kinova_j2s6s200.urdf",
+        base: None,
+        tip: None,
+        locks: &[],
+        dof: 6,
+        warned: &[],
+    },
+    Bundled {
+        file: "ur10.urdf",
+        base: None,
+        tip: None,
+        locks: &[],
+        dof: 6,
+        warned: &[],
+    },
+    Bundled {
+        file: "talos_reduced.urdf",
+        base: Some("torso_2_link"),
+        tip: Some("arm_left_7_link"),
+        locks: TALOS_LOCKS,
+        dof: 7,
+        warned: &["gripper_left_motor_single_link"],
+    },
+];
+
+fn bundled_path(file: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../tests/data/urdf")
+        .join(file)
+}
+
+fn bundled_opts(b: &Bundled) -> LoadOptions {
+    let mut opts = LoadOptions {
+        base: b.base.map(String::from),
+        tip: b.tip.map(String::from),
+        ..LoadOptions::default()
+    };
+    for l in b.locks {
+        opts = opts.lock(l, 0.0);
+    }
+    opts
+}
+
+#[test]
+fn bundled_arms_load_with_an_spd_mass_matrix_and_gravity_equal_to_rnea() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(6);
+    for b in BUNDLED {
+        let (m, warnings) =
+            Model::from_urdf_file_with_warnings(&bundled_path(b.file), &bundled_opts(b))
+                .unwrap_or_else(|e| panic!("{}: {e}", b.file));
+        assert_eq!(m.nv(), b.dof, "{}", b.file);
+        let warned: Vec<&str> = warnings
+            .iter()
+            .map(|w| match w {
+                LoadWarning::TriangleInequality { link, .. } => link.as_str(),
+                other => panic!("{}: unexpected {other}", b.file),
+            })
+            .collect();
+        assert_eq!(warned, b.warned, "{}", b.file);
+        let mut ws = Workspace::new(&m);
+        for sample in 0..20 {
+            let q: Vec<f64> = m
+                .joints
+                .iter()
+                .map(|j| {
+                    let (lo, hi) = if j.limits.lower.is_finite() {
+                        (j.limits.lower, j.limits.upper)
+                    } else {
+                        (-std::f64::consts::PI, std::f64::consts::PI)
+                    };
+                    if sample == 0 {
+                        0.0f64.clamp(lo, hi)
+                    } else {
+                        rng.gen_range(lo..hi)
+                    }
+                })
+                .collect();
+            let mq = crba(&m, &mut ws, &q).unwrap().clone();
+            let scale = mq.amax();
+            // symmetric to rounding (both triangles are written from one product), positive definite with
+            // a smallest eigenvalue well above rounding of the largest entry
+            assert!(
+                (&mq - mq.transpose()).amax() <= 1e-14 * scale,
+                "{}: M not symmetric",
+                b.file
+            );
+            let eig = nalgebra::SymmetricEigen::new(mq.clone()).eigenvalues;
+            assert!(
+                eig.min() > 1e-9 * scale,
+                "{} at {q:?}: eigenvalues {eig}",
+                b.file
+            );
+            assert!(mq.clone().cholesky().is_some(), "{}", b.file);
+            let zeros = vec![0.0; m.nv()];
+            let tau = rnea(&m, &mut ws, &q, &zeros, &zeros).unwrap().clone();
+            let g = gravity(&m, &mut ws, &q).unwrap().clone();
+            // two algorithms (RNEA with q̇ = q̈ = 0, composite centres of mass): rounding of the largest torque
+            let g_scale = g.amax().max(1e-3);
+            assert!(
+                (&tau - &g).amax() <= 1e-12 * g_scale,
+                "{}: rnea(q,0,0) {tau} != g(q) {g}",
+                b.file
+            );
+            // each column of M is rnea(q, 0, e_i) − g(q)
+            for i in 0..m.nv() {
+                let mut e = zeros.clone();
+                e[i] = 1.0;
+                let col = rnea(&m, &mut ws, &q, &zeros, &e).unwrap() - &g;
+                assert!(
+                    (col - mq.column(i)).amax() <= 1e-12 * scale.max(g_scale),
+                    "{} column {i}",
+                    b.file
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn talos_left_arm_warns_about_its_gripper_and_strict_inertia_refuses_it() {
+    let talos = BUNDLED
+        .iter()
+        .find(|b| b.file == "talos_reduced.urdf")
+        .unwrap();
+    let path = bundled_path(talos.file);
+    let (m, warnings) = Model::from_urdf_file_with_warnings(&path, &bundled_opts(talos)).unwrap();
+    assert_talos_gripper_warning(&warnings);
+    assert!(
+        m.body_links[6]
+            .iter()
+            .any(|l| l == "gripper_left_motor_single_link"),
+        "merged into the last body"
+    );
+    let e = Model::from_urdf_file(
+        &path,
+        &LoadOptions {
+            strict_inertia: true,
+            ..bundled_opts(talos)
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, Error::InvalidInertia { ref link, ref reason } if link == "gripper_left_motor_single_link" && reason.contains("triangle")),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_massless_pybullet_base_of_the_iiwa_is_ignored() {
+    // pybullet's lbr_iiwa_link_0 has mass 0 with inertia (0.05, 0.06, 0.03): fixed to the world, irrelevant
+    let iiwa = &BUNDLED[0];
+    let text = std::fs::read_to_string(bundled_path(iiwa.file)).unwrap();
+    assert!(
+        text.contains(r#"<mass value="0.0"/>"#) && text.contains(r#"ixx="0.05""#),
+        "the file still has the pybullet base"
+    );
+    let m = Model::from_urdf_str(&text, &bundled_opts(iiwa)).unwrap();
+    assert_eq!(m.base_link, "lbr_iiwa_link_0");
+    // links 1..7: 4 + 4 + 3 + 2.7 + 1.7 + 1.8 + 0.3 kg, summed in f64
+    assert_relative_eq!(m.total_mass(), 17.5, max_relative = 1e-15);
 }
