@@ -220,6 +220,16 @@ pub enum Error {
         /// Which matrix.
         what: &'static str,
     },
+    /// `M(q) + diag(armature)` of a loaded model is singular: a joint moves no inertia of its own.
+    #[error(
+        "the mass matrix M(q) + diag(armature) is singular: joint `{joint}` moves no inertia about or along its axis \
+         (besides what the joints before it move); give the links it carries an <inertial>, or the joint an \
+         armature in the robot file"
+    )]
+    SingularMassMatrix {
+        /// The joint whose Cholesky pivot vanished.
+        joint: String,
+    },
 }
 
 /// Result with [`Error`].
@@ -231,7 +241,11 @@ pub fn check_len(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
     if x.len() == expected {
         Ok(())
     } else {
-        Err(Error::SizeMismatch { what, expected, actual: x.len() })
+        Err(Error::SizeMismatch {
+            what,
+            expected,
+            actual: x.len(),
+        })
     }
 }
 
@@ -240,6 +254,10 @@ pub fn check_len(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
 pub fn check_finite(what: &'static str, x: &[f64]) -> Result<()> {
     match x.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(index) => Err(Error::NotFinite { what, index, value: x[index] }),
+        Some(index) => Err(Error::NotFinite {
+            what,
+            index,
+            value: x[index],
+        }),
     }
 }
