@@ -170,6 +170,20 @@ pub enum Error {
         /// Which matrix.
         what: &'static str,
     },
+    /// An elastic joint too stiff for the plant's integration step (explicit integration would diverge).
+    #[error("joint `{joint}` is too stiff for the integration step h = {h} s: its fastest mode ω = {omega:.1} rad/s gives h·ω = {:.3} > {bound}; use at least {substeps} substeps per control period", h * omega)]
+    StiffJoint {
+        /// The joint with the fastest transmission mode.
+        joint: String,
+        /// Its eigenvalue magnitude at the initial configuration (rad/s).
+        omega: f64,
+        /// The integration step asked for (s).
+        h: f64,
+        /// The largest `h·ω` the integrator accepts.
+        bound: f64,
+        /// Substeps per control period that would satisfy the bound.
+        substeps: u32,
+    },
 }
 
 /// Result with [`Error`].

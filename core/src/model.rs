@@ -51,11 +51,31 @@ pub struct Drive {
     pub armature: f64,
     /// Motor torque constant (N·m/A, motor side); 0 when unknown.
     pub torque_constant: f64,
+    /// Joint (transmission) stiffness `K` between the rotor and the link, reflected to the joint side
+    /// (N·m/rad, or N/m for a prismatic joint); `None`: a rigid joint. `Some(K)` makes the joint elastic in
+    /// the [plant](crate::plant) (two-mass model, the armature becomes the separate rotor mass `B`).
+    #[serde(default)]
+    pub joint_stiffness: Option<f64>,
+    /// Joint damping `D` in parallel with the stiffness (N·m·s/rad); only used by elastic joints.
+    #[serde(default)]
+    pub joint_damping: f64,
+    /// Backlash half width `δ` of the transmission's dead band (rad, joint side; total gap `2δ`); only used
+    /// by elastic joints.
+    #[serde(default)]
+    pub backlash: f64,
 }
 
 impl Default for Drive {
     fn default() -> Self {
-        Self { gear_ratio: 1.0, rotor_inertia: 0.0, armature: 0.0, torque_constant: 0.0 }
+        Self {
+            gear_ratio: 1.0,
+            rotor_inertia: 0.0,
+            armature: 0.0,
+            torque_constant: 0.0,
+            joint_stiffness: None,
+            joint_damping: 0.0,
+            backlash: 0.0,
+        }
     }
 }
 

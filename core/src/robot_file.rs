@@ -12,8 +12,30 @@
 //! sign = "smooth"           # "exact" (default) or "smooth"
 //! smooth_velocity = 1e-3    # ε of tanh(q̇/ε), rad/s
 //! torque_constant = 0.07    # N·m/A, motor side
+//! joint_stiffness = 2.0e4   # K, N·m/rad at the joint (> 0); makes the joint elastic in the plant
+//! joint_damping = 5.0       # D, N·m·s/rad at the joint (≥ 0, default 0; needs joint_stiffness)
+//! backlash = 1.0e-3         # δ, rad at the joint: half width of the dead band (≥ 0, default 0; needs joint_stiffness)
 //! ```
 //! Unknown keys and unknown joints are errors.
+//!
+//! | key | symbol | unit | range | default |
+//! |---|---|---|---|---|
+//! | `gear_ratio` | `k_r` | motor turns per joint turn | > 0 | 1 |
+//! | `rotor_inertia` | `I_m` | kg·m², motor side | ≥ 0 | 0 |
+//! | `armature` | `B = k_r² I_m` | kg·m², joint side | ≥ 0 | `k_r² I_m` |
+//! | `viscous` | `F_v` | N·m·s/rad | ≥ 0 | URDF damping |
+//! | `coulomb` | `F_c` | N·m | ≥ 0 | URDF friction |
+//! | `stribeck_torque`, `stribeck_velocity` | `F_s`, `v_s` | N·m, rad/s | ≥ 0, > 0 | none (both or neither) |
+//! | `sign`, `smooth_velocity` | `σ`, `ε` | –, rad/s | `"exact"`/`"smooth"`, > 0 | exact, 1e-3 |
+//! | `torque_constant` | `k_t` | N·m/A, motor side | ≥ 0 | 0 (unknown) |
+//! | `joint_stiffness` | `K` | N·m/rad (N/m prismatic), joint side | > 0 | none: rigid joint |
+//! | `joint_damping` | `D` | N·m·s/rad, joint side | ≥ 0 | 0 |
+//! | `backlash` | `δ` | rad (m), joint side, half width | ≥ 0 | 0 |
+//!
+//! A joint with `joint_stiffness` is elastic (the two-mass model of [`plant`](crate::plant)): the armature
+//! `B` is then the rotor's own mass behind the spring and must be > 0 (give `rotor_inertia` or
+//! `armature`). `joint_damping` and `backlash` describe the spring and are errors without
+//! `joint_stiffness`: a rigid joint has no backlash in this model.
 
 use crate::error::{Error, Result};
 use crate::friction::{Friction, SignModel, Stribeck};
@@ -56,6 +78,12 @@ pub struct DriveSpec {
     pub smooth_velocity: Option<f64>,
     /// Torque constant (N·m/A, ≥ 0).
     pub torque_constant: Option<f64>,
+    /// Joint stiffness `K` (N·m/rad, > 0); its presence makes the joint elastic.
+    pub joint_stiffness: Option<f64>,
+    /// Joint damping `D` (N·m·s/rad, ≥ 0), default 0; only with `joint_stiffness`.
+    pub joint_damping: Option<f64>,
+    /// Backlash half width `δ` (rad, ≥ 0), default 0; only with `joint_stiffness`.
+    pub backlash: Option<f64>,
 }
 
 /// The whole robot file.
@@ -112,7 +140,35 @@ impl RobotFile {
             let rotor_inertia = nonneg("rotor_inertia", spec.rotor_inertia)?.unwrap_or(0.0);
             let armature = nonneg("armature", spec.armature)?.unwrap_or(gear_ratio * gear_ratio * rotor_inertia);
             let torque_constant = nonneg("torque_constant", spec.torque_constant)?.unwrap_or(0.0);
-            joint.drive = Drive { gear_ratio, rotor_inertia, armature, torque_constant };
+            let joint_stiffness = pos("joint_stiffness", spec.joint_stiffness)?;
+            let joint_damping = nonneg("joint_damping", spec.joint_damping)?;
+            let backlash = nonneg("backlash", spec.backlash)?;
+            if joint_stiffness.is_none() {
+                for (key, v) in [("joint_damping", joint_damping), ("backlash", backlash)] {
+                    if let Some(v) = v {
+                        return Err(Error::InvalidParameter {
+                            name: field(key),
+                            value: v,
+                            reason: "only with joint_stiffness (an elastic joint)".into(),
+                        });
+                    }
+                }
+            } else if armature <= 0.0 {
+                return Err(Error::InvalidParameter {
+                    name: field("armature"),
+                    value: armature,
+                    reason: "an elastic joint (joint_stiffness given) needs a rotor: give rotor_inertia > 0 or armature > 0".into(),
+                });
+            }
+            joint.drive = Drive {
+                gear_ratio,
+                rotor_inertia,
+                armature,
+                torque_constant,
+                joint_stiffness,
+                joint_damping: joint_damping.unwrap_or(0.0),
+                backlash: backlash.unwrap_or(0.0),
+            };
             let viscous = nonneg("viscous", spec.viscous)?.unwrap_or(joint.friction.viscous);
             let coulomb = nonneg("coulomb", spec.coulomb)?.unwrap_or(joint.friction.coulomb);
             let stribeck = match (nonneg("stribeck_torque", spec.stribeck_torque)?, pos("stribeck_velocity", spec.stribeck_velocity)?) {

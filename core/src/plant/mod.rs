@@ -8,6 +8,14 @@
 //! Measurements are quantized to encoder counts and may carry Gaussian noise. An unknown payload can be
 //! attached to the tip body (the controller's model does not know it). Time is `t = n_steps · h`, never
 //! accumulated. The state (including the noise generator) serializes with serde.
+//!
+//! Joints whose drive has a `joint_stiffness` are elastic ([`elastic`]: Spong's two-mass model with motor
+//! positions `θ` behind a spring, damper and backlash dead band); the state then carries `θ, θ̇` too and
+//! RK4 / semi-implicit Euler run on `[q, θ, q̇, θ̇]`. Off by default: with every joint rigid the plant runs
+//! the rigid code path above unchanged. The encoder measures the link side (`q, q̇`) unless
+//! [`PlantConfig::measure_motor_side`] is set.
+
+pub mod elastic;
 
 use crate::error::{check_finite, check_len, Error, Result};
 use crate::model::Model;
@@ -48,6 +56,10 @@ pub struct PlantConfig {
     pub seed: u64,
     /// Payload rigidly attached to the tip body, in its frame (unknown to controllers).
     pub payload: Option<Inertia>,
+    /// Measure the motor side `θ, θ̇` (motor encoder over the gear ratio, as most industrial arms do)
+    /// instead of the link side `q, q̇` of elastic joints; rigid joints measure `q, q̇` either way.
+    #[serde(default)]
+    pub measure_motor_side: bool,
 }
 
 impl Default for PlantConfig {
@@ -61,6 +73,7 @@ impl Default for PlantConfig {
             velocity_noise: 0.0,
             seed: 0,
             payload: None,
+            measure_motor_side: false,
         }
     }
 }
@@ -80,6 +93,13 @@ pub struct PlantState {
     pub tau_applied: Vec<f64>,
     /// Noise generator.
     pub rng: Xoshiro256PlusPlus,
+    /// Motor positions reflected to the joint side, `θ = θ_m / k_r` (rad / m); equal to `q` for rigid
+    /// joints. Empty in snapshots from before elastic joints: [`Plant::set_state`] then takes `θ = q`.
+    #[serde(default)]
+    pub theta: Vec<f64>,
+    /// Motor velocities reflected to the joint side (rad/s / m/s); equal to `q̇` for rigid joints.
+    #[serde(default)]
+    pub thetad: Vec<f64>,
 }
 
 /// Measured joint state.
@@ -104,10 +124,14 @@ pub struct Plant {
     tv: DVector<f64>,
     xq: DVector<f64>,
     xv: DVector<f64>,
+    elastic: Option<elastic::Elastic>,
 }
 
 impl Plant {
-    /// A plant of `model` (plus the configured payload) at rest at `q0`.
+    /// A plant of `model` (plus the configured payload) at rest at `q0`. Elastic joints start with their
+    /// motors where they hold the links still against gravity (`K dz(θ − q0, δ) = g(q0)`, `θ̇ = 0`), so that
+    /// `τ = g(q0)` keeps the arm at rest as it does a rigid one; [`Plant::set_motor_state`] overrides.
+    /// Errors name the joint for invalid elastic data (see [`elastic::Transmission::of_joint`]).
     pub fn new(model: &Model, cfg: PlantConfig, q0: &[f64]) -> Result<Self> {
         let n = model.nv();
         check_len("q0", q0, n)?;
@@ -129,17 +153,57 @@ impl Plant {
             Some(p) => model.with_payload(p),
             None => model.clone(),
         };
-        let ws = Workspace::new(&model);
-        let state = PlantState {
+        let mut ws = Workspace::new(&model);
+        let elastic = elastic::Elastic::new(&model, &mut ws, q0)?;
+        let mut state = PlantState {
             steps: 0,
             h: 0.0,
             q: q0.to_vec(),
             qd: vec![0.0; n],
             tau_applied: vec![0.0; n],
             rng: Xoshiro256PlusPlus::seed_from_u64(cfg.seed),
+            theta: q0.to_vec(),
+            thetad: vec![0.0; n],
         };
+        if let Some(el) = &elastic {
+            el.static_motor_positions(&mut ws, q0, &mut state.theta)?;
+        }
         let z = || DVector::zeros(n);
-        Ok(Self { model, ws, cfg, state, kq: [z(), z(), z(), z()], kv: [z(), z(), z(), z()], tq: z(), tv: z(), xq: z(), xv: z() })
+        Ok(Self { model, ws, cfg, state, kq: [z(), z(), z(), z()], kv: [z(), z(), z(), z()], tq: z(), tv: z(), xq: z(), xv: z(), elastic })
+    }
+
+    /// Whether any joint is elastic.
+    pub fn is_elastic(&self) -> bool {
+        self.elastic.is_some()
+    }
+
+    /// Joint `i`'s elastic transmission (`None`: rigid joint or no such joint).
+    pub fn transmission(&self, i: usize) -> Option<&elastic::Transmission> {
+        self.elastic.as_ref().and_then(|e| e.transmission(i))
+    }
+
+    /// Undamped natural frequency `ω_i = √(K_i (1/B_i + (M⁻¹)_ii))` (rad/s) of elastic joint `i` at the
+    /// initial configuration, the other joints free; `None` for a rigid joint. For one joint on a fixed
+    /// base this is `√(K (1/B + 1/I))`: compare it with the controller's bandwidth.
+    pub fn natural_frequency(&self, i: usize) -> Option<f64> {
+        self.elastic.as_ref().and_then(|e| e.omega(i))
+    }
+
+    /// The elastic joint with the fastest transmission mode and its eigenvalue magnitude `|λ|` at the
+    /// initial configuration (rad/s; `ω` when underdamped): [`Plant::step`] requires `h |λ|` below
+    /// [`elastic::RK4_STABILITY_BOUND`] (or [`elastic::EULER_STABILITY_BOUND`]). `None` if all are rigid.
+    pub fn fastest_mode(&self) -> Option<(usize, f64)> {
+        self.elastic.as_ref().map(|e| e.fastest())
+    }
+
+    /// Transmission torque `τ_J = K dz(θ − q, δ) + D (θ̇ − q̇) [|θ − q| > δ]` (N·m) that elastic joint `i`
+    /// applies to its link in the current state; `None` for a rigid joint.
+    ///
+    /// Real-time: allocation-free.
+    pub fn transmission_torque(&self, i: usize) -> Option<f64> {
+        let t = self.transmission(i)?;
+        let s = &self.state;
+        Some(t.torque(s.theta[i] - s.q[i], s.thetad[i] - s.qd[i]))
     }
 
     /// The plant's own model (with payload).
@@ -165,11 +229,21 @@ impl Plant {
         check_len("state.tau_applied", &state.tau_applied, n)?;
         check_finite("state.q", &state.q)?;
         check_finite("state.qd", &state.qd)?;
+        let mut state = state;
+        if state.theta.is_empty() && state.thetad.is_empty() {
+            state.theta.clone_from(&state.q);
+            state.thetad.clone_from(&state.qd);
+        }
+        check_len("state.theta", &state.theta, n)?;
+        check_len("state.thetad", &state.thetad, n)?;
+        check_finite("state.theta", &state.theta)?;
+        check_finite("state.thetad", &state.thetad)?;
         self.state = state;
         Ok(())
     }
 
-    /// Sets position and velocity (e.g. initial conditions).
+    /// Sets position and velocity (e.g. initial conditions). Elastic joints' motors move with their
+    /// links: `θ` where it holds the links against gravity at `q` (as in [`Plant::new`]), `θ̇ = q̇`.
     pub fn set_joint_state(&mut self, q: &[f64], qd: &[f64]) -> Result<()> {
         let n = self.model.nv();
         check_len("q", q, n)?;
@@ -178,6 +252,28 @@ impl Plant {
         check_finite("qd", qd)?;
         self.state.q.copy_from_slice(q);
         self.state.qd.copy_from_slice(qd);
+        self.state.theta.copy_from_slice(q);
+        self.state.thetad.copy_from_slice(qd);
+        if let Some(el) = &self.elastic {
+            el.static_motor_positions(&mut self.ws, q, &mut self.state.theta)?;
+        }
+        Ok(())
+    }
+
+    /// Sets the motor positions `θ` (rad) and velocities `θ̇` (rad/s) of the elastic joints (joint side);
+    /// entries of rigid joints are ignored (their motor is their link: `θ = q`).
+    pub fn set_motor_state(&mut self, theta: &[f64], thetad: &[f64]) -> Result<()> {
+        let n = self.model.nv();
+        check_len("theta", theta, n)?;
+        check_len("thetad", thetad, n)?;
+        check_finite("theta", theta)?;
+        check_finite("thetad", thetad)?;
+        for i in 0..n {
+            if self.transmission(i).is_some() {
+                self.state.theta[i] = theta[i];
+                self.state.thetad[i] = thetad[i];
+            }
+        }
         Ok(())
     }
 
@@ -187,9 +283,11 @@ impl Plant {
     }
 
     /// Holds `tau` (saturated at the effort limits) for one control period `dt` (s) of `substeps` steps.
-    /// On error (bad input, or a state that became non-finite) the state is left as it was.
+    /// On error (bad input, or a state that became non-finite) the state is left as it was. With elastic
+    /// joints `tau` drives the motors, and a step too long for the stiffest joint is refused with
+    /// [`Error::StiffJoint`] (which says how many substeps would do).
     ///
-    /// Real-time: allocation-free.
+    /// Real-time: allocation-free (except on the error path).
     pub fn step(&mut self, tau: &[f64], dt: f64) -> Result<()> {
         let n = self.model.nv();
         check_len("tau", tau, n)?;
@@ -198,6 +296,9 @@ impl Plant {
             return Err(Error::InvalidParameter { name: "dt".into(), value: dt, reason: "must be finite and > 0".into() });
         }
         let h = dt / self.cfg.substeps as f64;
+        if let Some(el) = &self.elastic {
+            el.check_step(h, self.cfg.substeps, self.cfg.integrator)?;
+        }
         if self.state.steps > 0 && (h - self.state.h).abs() > 1e-12 * self.state.h {
             // a new step size: restart the time base at the current time
             let t = self.time();
@@ -207,19 +308,25 @@ impl Plant {
             let e = self.model.joints[i].limits.effort;
             self.state.tau_applied[i] = if self.cfg.saturate && e.is_finite() { t.clamp(-e, e) } else { *t };
         }
-        self.xq.copy_from_slice(&self.state.q);
-        self.xv.copy_from_slice(&self.state.qd);
-        for _ in 0..self.cfg.substeps {
-            match self.cfg.integrator {
-                Integrator::Rk4 => self.rk4(h)?,
-                Integrator::SemiImplicitEuler => self.semi_implicit_euler(h)?,
+        if let Some(el) = &mut self.elastic {
+            el.integrate(&mut self.ws, self.cfg.integrator, self.cfg.substeps, h, &mut self.state)?;
+        } else {
+            self.xq.copy_from_slice(&self.state.q);
+            self.xv.copy_from_slice(&self.state.qd);
+            for _ in 0..self.cfg.substeps {
+                match self.cfg.integrator {
+                    Integrator::Rk4 => self.rk4(h)?,
+                    Integrator::SemiImplicitEuler => self.semi_implicit_euler(h)?,
+                }
             }
+            if let Some(bad) = self.xq.iter().chain(self.xv.iter()).position(|v| !v.is_finite()) {
+                return Err(Error::NotFinite { what: "plant state after step", index: bad % n, value: f64::NAN });
+            }
+            self.state.q.copy_from_slice(self.xq.as_slice());
+            self.state.qd.copy_from_slice(self.xv.as_slice());
+            self.state.theta.copy_from_slice(self.xq.as_slice());
+            self.state.thetad.copy_from_slice(self.xv.as_slice());
         }
-        if let Some(bad) = self.xq.iter().chain(self.xv.iter()).position(|v| !v.is_finite()) {
-            return Err(Error::NotFinite { what: "plant state after step", index: bad % n, value: f64::NAN });
-        }
-        self.state.q.copy_from_slice(self.xq.as_slice());
-        self.state.qd.copy_from_slice(self.xv.as_slice());
         self.state.h = h;
         self.state.steps += self.cfg.substeps as u64;
         Ok(())
@@ -257,7 +364,9 @@ impl Plant {
     }
 
     /// Measured joint state: true state plus Gaussian noise, positions quantized to encoder counts
-    /// (`round(q · counts_per_rad) / counts_per_rad`). Writes into `q_out`, `qd_out`.
+    /// (`round(q · counts_per_rad) / counts_per_rad`). Writes into `q_out`, `qd_out`. The true state is the
+    /// link side `q, q̇`, or for elastic joints with [`PlantConfig::measure_motor_side`] the motor side
+    /// `θ, θ̇`.
     ///
     /// Real-time: allocation-free.
     pub fn measure_into(&mut self, q_out: &mut [f64], qd_out: &mut [f64]) -> Result<()> {
@@ -265,8 +374,8 @@ impl Plant {
         check_len("q_out", q_out, n)?;
         check_len("qd_out", qd_out, n)?;
         for i in 0..n {
-            let mut q = self.state.q[i];
-            let mut qd = self.state.qd[i];
+            let motor = self.cfg.measure_motor_side && self.transmission(i).is_some();
+            let (mut q, mut qd) = if motor { (self.state.theta[i], self.state.thetad[i]) } else { (self.state.q[i], self.state.qd[i]) };
             if self.cfg.position_noise > 0.0 {
                 q += self.cfg.position_noise * gaussian(&mut self.state.rng);
             }
@@ -291,8 +400,12 @@ impl Plant {
         m
     }
 
-    /// Mechanical energy `(T, U)` of the true state (J).
+    /// Mechanical energy `(T, U)` of the true state (J). With elastic joints `T` includes the rotors'
+    /// `½ B θ̇²` (and no armature term for those joints) and `U` the springs' `½ K dz(θ − q, δ)²`.
     pub fn energy(&mut self) -> Result<(f64, f64)> {
+        if let Some(el) = &self.elastic {
+            return el.energy(&mut self.ws, &self.state);
+        }
         let t = kinetic_energy(&self.model, &mut self.ws, &self.state.q, &self.state.qd)?;
         let u = potential_energy(&self.model, &mut self.ws, &self.state.q)?;
         Ok((t, u))
