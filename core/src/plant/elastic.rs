@@ -40,7 +40,7 @@
 //!   underdamped, `(μD + √(μ²D² − 4μK)) / 2` otherwise. Explicit integration is stable for
 //!   `h|λ| < 2√2` (RK4, imaginary axis; 2.785 on the real axis) and `h|λ| < 2` (semi-implicit Euler):
 //!   [`Plant::step`](super::Plant::step) refuses `h|λ| > 2.5` (RK4) or `> 1.8` (Euler), evaluated at `q0`,
-//!   with the number of substeps that would do. Accuracy wants less: at `hω = 0.5` RK4 loses 0.14 % of the
+//!   with the number of substeps that would do. Accuracy wants less: at `hω = 0.5` RK4 loses 0.13 % of the
 //!   spring mode's amplitude per period, at `hω = 1` 3.8 %.
 
 use crate::error::{Error, Result};
