@@ -170,6 +170,42 @@ pub enum Error {
         /// Which matrix.
         what: &'static str,
     },
+    /// A trajectory CSV file (`t,q_1..q_n`) with a row that cannot be used.
+    #[error("trajectory CSV {file}, line {line}: {reason}")]
+    TrajectoryCsv {
+        /// The file path, or `(text)` when parsed from a string.
+        file: String,
+        /// 1-based line number of the offending row.
+        line: usize,
+        /// What was wrong with it.
+        reason: String,
+    },
+    /// A trajectory that leaves a joint's position limits.
+    #[error("trajectory leaves the limits of joint {joint} at t = {t} s: q = {q} is outside [{lower}, {upper}]")]
+    TrajectoryOutsideLimits {
+        /// 0-based joint index.
+        joint: usize,
+        /// Trajectory time of the first sample found outside (s).
+        t: f64,
+        /// The position there (rad or m).
+        q: f64,
+        /// Lower limit (rad or m).
+        lower: f64,
+        /// Upper limit (rad or m).
+        upper: f64,
+    },
+    /// A trajectory whose first point is farther from a given (measured) position than allowed.
+    #[error("trajectory starts at q = {start} for joint {joint}, {measured} was measured: farther apart than {tolerance}")]
+    TrajectoryStartFar {
+        /// 0-based joint index (the first one too far).
+        joint: usize,
+        /// The trajectory's position at t = 0 (rad or m).
+        start: f64,
+        /// The given position (rad or m).
+        measured: f64,
+        /// The allowed distance (rad or m).
+        tolerance: f64,
+    },
 }
 
 /// Result with [`Error`].

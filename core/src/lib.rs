@@ -30,6 +30,7 @@ pub mod model;
 pub mod plant;
 pub mod robot_file;
 pub mod spatial;
+pub mod trajectory;
 pub mod urdf;
 pub mod workspace;
 
