@@ -58,7 +58,7 @@ pub fn check_start_near(
     let n = trajectory.n();
     check_len("measured", measured, n)?;
     check_finite("measured", measured)?;
-    if !(tolerance >= 0.0) {
+    if tolerance.is_nan() || tolerance < 0.0 {
         return Err(Error::InvalidParameter {
             name: "tolerance".into(),
             value: tolerance,
@@ -67,7 +67,8 @@ pub fn check_start_near(
     }
     let start = trajectory.position(0.0);
     for (joint, (&start, &measured)) in start.iter().zip(measured).enumerate() {
-        if !((start - measured).abs() <= tolerance) {
+        // both finite (the trajectory's by construction)
+        if (start - measured).abs() > tolerance {
             return Err(Error::TrajectoryStartFar {
                 joint,
                 start,

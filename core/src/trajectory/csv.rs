@@ -100,7 +100,7 @@ pub(crate) fn parse(
             row.push(value);
         }
         if let Some(&previous) = times.last() {
-            if !(row[0] > previous) {
+            if row[0] <= previous {
                 return Err(err(line, format!("t = {} is not greater than the previous row's t = {previous}: t must increase strictly", row[0])));
             }
         }

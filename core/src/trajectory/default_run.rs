@@ -65,7 +65,7 @@ impl DefaultRun {
             Vec::with_capacity(n),
         );
         for (i, l) in limits.iter().enumerate() {
-            if !(l.lower <= l.upper) {
+            if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
                 return Err(Error::InvalidParameter {
                     name: format!("joint {i} lower limit"),
                     value: l.lower,

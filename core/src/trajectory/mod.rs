@@ -206,7 +206,7 @@ pub(crate) fn check_knots(times: &[f64], points: &[Vec<f64>]) -> Result<usize> {
     }
     check_finite("times", times)?;
     for k in 1..times.len() {
-        if !(times[k] > times[k - 1]) {
+        if times[k] <= times[k - 1] {
             return Err(Error::InvalidParameter {
                 name: format!("times[{k}]"),
                 value: times[k],

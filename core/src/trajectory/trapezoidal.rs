@@ -69,14 +69,14 @@ impl Trapezoidal {
         crate::error::check_len("v_max", &spec.v_max, n)?;
         check_vector("a_max", &spec.a_max, n)?;
         for i in 0..n {
-            if !(spec.v_max[i] > 0.0) {
+            if spec.v_max[i].is_nan() || spec.v_max[i] <= 0.0 {
                 return Err(Error::InvalidParameter {
                     name: format!("v_max[{i}]"),
                     value: spec.v_max[i],
                     reason: "must be > 0".into(),
                 });
             }
-            if !(spec.a_max[i] > 0.0) {
+            if spec.a_max[i] <= 0.0 {
                 return Err(Error::InvalidParameter {
                     name: format!("a_max[{i}]"),
                     value: spec.a_max[i],
