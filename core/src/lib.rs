@@ -32,6 +32,7 @@ pub mod plant;
 pub mod robot_file;
 pub mod simulation;
 pub mod spatial;
+pub mod trajectory;
 pub mod urdf;
 pub mod workspace;
 
