@@ -22,32 +22,10 @@ fn rmc(args: &[&str]) -> (bool, String, String) {
     )
 }
 
-/// `rmc info` on TALOS' left arm (tests/data/urdf/README.md), plus `extra`.
+/// `rmc info` on the handmade arm carrying TALOS' CAD gripper inertial (tests/data/urdf/README.md), plus `extra`.
 fn talos_info(extra: &[&str]) -> (bool, String, String) {
-    let urdf = data("talos_reduced.urdf");
-    let mut args = vec![
-        "info",
-        "--urdf",
-        urdf.to_str().unwrap(),
-        "--base",
-        "torso_2_link",
-        "--tip",
-        "arm_left_7_link",
-    ];
-    let locks: Vec<String> = [
-        "gripper_left_joint",
-        "head_1_joint",
-        "head_2_joint",
-        "gripper_right_joint",
-    ]
-    .iter()
-    .map(|j| j.to_string())
-    .chain((1..=7).map(|i| format!("arm_right_{i}_joint")))
-    .map(|j| format!("{j}=0"))
-    .collect();
-    for l in &locks {
-        args.extend(["--lock", l.as_str()]);
-    }
+    let urdf = data("cad_gripper_arm.urdf");
+    let mut args = vec!["info", "--urdf", urdf.to_str().unwrap()];
     args.extend_from_slice(extra);
     rmc(&args)
 }
@@ -57,7 +35,7 @@ fn a_cad_inertia_loads_with_one_warning_naming_the_link() {
     let (ok, out, err) = talos_info(&[]);
     assert!(ok, "rmc failed: {err}");
     assert!(
-        out.starts_with("talos: 7 DOF, base `torso_2_link`, tip `arm_left_7_link`"),
+        out.starts_with("cad_gripper: 2 DOF"),
         "{out}"
     );
     let warnings: Vec<&str> = err.lines().filter(|l| l.starts_with("warning: ")).collect();

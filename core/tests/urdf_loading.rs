@@ -701,19 +701,6 @@ struct Bundled {
     warned: &'static [&'static str],
 }
 
-const TALOS_LOCKS: &[&str] = &[
-    "gripper_left_joint",
-    "head_1_joint",
-    "head_2_joint",
-    "arm_right_1_joint",
-    "arm_right_2_joint",
-    "arm_right_3_joint",
-    "arm_right_4_joint",
-    "arm_right_5_joint",
-    "arm_right_6_joint",
-    "arm_right_7_joint",
-    "gripper_right_joint",
-];
 
 /// The table of tests/data/urdf/README.md; every lock is at 0.
 const BUNDLED: &[Bundled] = &[
@@ -740,14 +727,6 @@ const BUNDLED: &[Bundled] = &[
         locks: &[],
         dof: 6,
         warned: &[],
-    },
-    Bundled {
-        file: "talos_reduced.urdf",
-        base: Some("torso_2_link"),
-        tip: Some("arm_left_7_link"),
-        locks: TALOS_LOCKS,
-        dof: 7,
-        warned: &["gripper_left_motor_single_link"],
     },
 ];
 
@@ -843,35 +822,6 @@ fn bundled_arms_load_with_an_spd_mass_matrix_and_gravity_equal_to_rnea() {
             }
         }
     }
-}
-
-#[test]
-fn talos_left_arm_warns_about_its_gripper_and_strict_inertia_refuses_it() {
-    let talos = BUNDLED
-        .iter()
-        .find(|b| b.file == "talos_reduced.urdf")
-        .unwrap();
-    let path = bundled_path(talos.file);
-    let (m, warnings) = Model::from_urdf_file_with_warnings(&path, &bundled_opts(talos)).unwrap();
-    assert_talos_gripper_warning(&warnings);
-    assert!(
-        m.body_links[6]
-            .iter()
-            .any(|l| l == "gripper_left_motor_single_link"),
-        "merged into the last body"
-    );
-    let e = Model::from_urdf_file(
-        &path,
-        &LoadOptions {
-            strict_inertia: true,
-            ..bundled_opts(talos)
-        },
-    )
-    .unwrap_err();
-    assert!(
-        matches!(e, Error::InvalidInertia { ref link, ref reason } if link == "gripper_left_motor_single_link" && reason.contains("triangle")),
-        "{e}"
-    );
 }
 
 #[test]
