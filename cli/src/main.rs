@@ -6,6 +6,8 @@ mod dbc;
 mod drive_sim;
 mod dynamics;
 mod info;
+mod plot;
+mod sim;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -30,6 +32,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Closed-loop simulation: a controller against the simulated arm.
+    Sim(sim::SimArgs),
     /// Rigid-body dynamics (RNEA, M, C, g, regressor, ABA, frames) at given states, as JSON.
     Dynamics(dynamics::DynamicsArgs),
     /// Summary of an arm: joints, limits, merged bodies, gravity torques.
@@ -45,6 +49,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Sim(a) => sim::run(a),
         Command::Dynamics(a) => dynamics::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Info(a) => info::run(a),

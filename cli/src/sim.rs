@@ -1,0 +1,253 @@
+//! `rmc sim`: a controller against the simulated arm, closed loop at the control rate.
+
+use crate::arm::ArmArgs;
+use crate::CliError;
+use clap::Args;
+use rmc_core::control::params::GainsFile;
+use rmc_core::control::{check_gains_file, Controller, ControllerConfig, KnownTrajectory, LawKind};
+use rmc_core::plant::{Integrator, Plant, PlantConfig};
+use rmc_core::simulation::{ClosedLoop, Record, Summary};
+use rmc_core::trajectory::{check_within_limits, DefaultRun, JointTrajectory, Spline};
+use rmc_core::{dynamic_params, model_with_params, FrictionColumns, Inertia, Model};
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+
+/// Arguments of `rmc sim`.
+#[derive(Args, Debug)]
+pub struct SimArgs {
+    #[command(flatten)]
+    arm: ArmArgs,
+    /// Control law (see `rmc sim --list`).
+    #[arg(long, value_name = "NAME", required_unless_present = "list")]
+    controller: Option<String>,
+    /// List the control laws and their parameters, then exit.
+    #[arg(long)]
+    list: bool,
+    /// Gains file (TOML): one [<controller>] table per law and a [common] table.
+    #[arg(long, value_name = "FILE.toml")]
+    gains: Option<PathBuf>,
+    /// Reference: quintic (q_start → q_goal in 2 s, hold 1 s), sine (10 s), excite (multi-sine, 10 s) or a CSV file `t,q_1..q_n`.
+    #[arg(long, value_name = "quintic|sine|excite|FILE.csv", default_value = "quintic")]
+    trajectory: String,
+    /// Simulated time (s); default: the trajectory's own duration.
+    #[arg(long, value_name = "S")]
+    duration: Option<f64>,
+    /// Control rate (Hz).
+    #[arg(long, value_name = "HZ", default_value_t = 1000.0)]
+    rate: f64,
+    /// Delay the torque by whole control periods (as a CAN bus does).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    delay_cycles: usize,
+    /// Give the controller a model whose inertial parameters per body are scaled by 1 + FRACTION.
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.0, allow_hyphen_values = true)]
+    model_error: f64,
+    /// Unknown point mass (kg) at the tip frame's origin, in the plant only.
+    #[arg(long, value_name = "KG", default_value_t = 0.0)]
+    payload: f64,
+    /// Encoder noise, standard deviation in counts (quantization at --counts-per-rev is on whenever noise is).
+    #[arg(long, value_name = "COUNTS", default_value_t = 0.0)]
+    noise: f64,
+    /// Encoder resolution (counts per joint revolution); default 2^17 with --noise, none otherwise.
+    #[arg(long, value_name = "N")]
+    counts_per_rev: Option<f64>,
+    /// Seed of the noise generator.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    seed: u64,
+    /// Plant integrator.
+    #[arg(long, value_name = "rk4|semi-implicit-euler", default_value = "rk4")]
+    integrator: String,
+    /// Plant integration steps per control period.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    substeps: u32,
+    /// Write a CSV time series and PNG plots into this directory.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print one JSON summary object.
+    #[arg(long)]
+    json: bool,
+}
+
+fn input(msg: impl Into<String>) -> CliError {
+    CliError::Input(msg.into())
+}
+
+/// The reference the run follows.
+fn trajectory(args: &SimArgs, model: &Model) -> Result<(JointTrajectory, DefaultRun), CliError> {
+    let run = DefaultRun::from_model(model)?;
+    let traj = match args.trajectory.as_str() {
+        "quintic" => run.quintic(),
+        "sine" => run.sine(),
+        "excite" => run.excite(),
+        file => JointTrajectory::from(Spline::from_csv_file(file, Some(model.nv()))?),
+    };
+    let limits: Vec<_> = model.joints.iter().map(|j| j.limits).collect();
+    check_within_limits(&traj, &limits, 1.0 / args.rate)?;
+    Ok((traj, run))
+}
+
+fn list() {
+    for &k in LawKind::ALL {
+        println!("{:<30} {}", k.name(), k.summary());
+        for p in k.params() {
+            println!("    [{}] {:<20} {:<10} {}", k.table(), p.key, p.unit, p.description);
+        }
+    }
+}
+
+/// Runs `rmc sim`.
+pub fn run(args: &SimArgs) -> Result<(), CliError> {
+    if args.list {
+        list();
+        return Ok(());
+    }
+    let name = args.controller.as_deref().ok_or_else(|| input("--controller NAME is required"))?;
+    let law = LawKind::from_name(name)?;
+    let model = args.arm.load()?;
+    let n = model.nv();
+    if !(args.rate > 0.0 && args.rate.is_finite()) {
+        return Err(input(format!("--rate {} must be a positive number of Hz", args.rate)));
+    }
+    if !(args.model_error > -1.0 && args.model_error.is_finite()) {
+        return Err(input(format!("--model-error {} must be > -1 (a fraction: 0.2 = 20 % heavier)", args.model_error)));
+    }
+    if !(args.payload >= 0.0 && args.payload.is_finite()) {
+        return Err(input(format!("--payload {} must be ≥ 0 kg", args.payload)));
+    }
+    if !(args.noise >= 0.0 && args.noise.is_finite()) {
+        return Err(input(format!("--noise {} must be ≥ 0 counts", args.noise)));
+    }
+    let (traj, run) = trajectory(args, &model)?;
+    let duration = args.duration.unwrap_or(traj.duration());
+    if !(duration > 0.0 && duration.is_finite()) {
+        return Err(input(format!("--duration {duration} must be > 0 s")));
+    }
+    let period = 1.0 / args.rate;
+    let ticks = (duration / period).round() as u64;
+
+    // the controller's model: every body's inertial parameters scaled by 1 + model_error
+    let ctrl_model = if args.model_error != 0.0 {
+        let pi = dynamic_params(&model, FrictionColumns::None);
+        let scaled: Vec<f64> = pi.iter().map(|p| p * (1.0 + args.model_error)).collect();
+        model_with_params(&model, &scaled)?
+    } else {
+        model.clone()
+    };
+    let mut config = ControllerConfig::new(law, n, args.rate);
+    if let Some(path) = &args.gains {
+        let gains = GainsFile::from_file(path)?;
+        check_gains_file(&gains)?;
+        for other in gains.table_names() {
+            if other != "common" && LawKind::from_name(other).is_ok_and(|k| k != law) {
+                eprintln!("note: [{other}] in {} is not used by {}", path.display(), law.name());
+            }
+        }
+        config = config.with_gains(&gains)?;
+    }
+    // the whole trajectory is known in advance: laws that precompute along it may
+    let mut known = KnownTrajectory::default();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for k in 0..=ticks {
+        traj.sample_into(k as f64 * period, &mut q, &mut qd, &mut qdd);
+        known.q.push(q.clone());
+        known.qd.push(qd.clone());
+        known.qdd.push(qdd.clone());
+    }
+    config.trajectory = Some(known);
+    let controller = Controller::configure(&ctrl_model, &config)?;
+
+    let integrator = match args.integrator.as_str() {
+        "rk4" => Integrator::Rk4,
+        "semi-implicit-euler" => Integrator::SemiImplicitEuler,
+        other => return Err(input(format!("--integrator {other}: expected rk4 or semi-implicit-euler"))),
+    };
+    let counts_per_rad = match (args.counts_per_rev, args.noise > 0.0) {
+        (Some(c), _) if !(c > 0.0 && c.is_finite()) => return Err(input(format!("--counts-per-rev {c} must be > 0"))),
+        (Some(c), _) => Some(c / (2.0 * std::f64::consts::PI)),
+        (None, true) => Some(131072.0 / (2.0 * std::f64::consts::PI)),
+        (None, false) => None,
+    };
+    let payload = (args.payload > 0.0).then(|| {
+        let tip = &model.frames[model.tip_frame()];
+        Inertia::from_com(args.payload, tip.placement.translation, nalgebra::Matrix3::zeros())
+    });
+    let plant_cfg = PlantConfig {
+        integrator,
+        substeps: args.substeps,
+        counts_per_rad,
+        position_noise: counts_per_rad.map_or(0.0, |c| args.noise / c),
+        seed: args.seed,
+        payload,
+        ..PlantConfig::default()
+    };
+    let plant = Plant::new(&model, plant_cfg, &run.q_start)?;
+    let sampler = |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| traj.sample_into(t, q, qd, qdd);
+    let mut cl = ClosedLoop::new(plant, controller, &sampler, args.delay_cycles)?;
+
+    let mut records: Vec<Record> = Vec::new();
+    let keep = args.out.is_some();
+    let bar = (std::io::stderr().is_terminal() && ticks >= 20_000).then(|| {
+        let b = indicatif::ProgressBar::new(ticks);
+        b.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks ({eta})").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+        b
+    });
+    let summary = cl.run(ticks, |r| {
+        if keep {
+            records.push(r.clone());
+        }
+        if let Some(b) = &bar {
+            if r.t * args.rate % 1000.0 < 1.0 {
+                b.set_position((r.t * args.rate) as u64);
+            }
+        }
+    })?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &model, &records, &summary)?;
+    }
+    print_summary(&summary, args.json, law)
+}
+
+fn print_summary(s: &Summary, json: bool, law: LawKind) -> Result<(), CliError> {
+    if json {
+        println!("{}", serde_json::to_string(s).map_err(|e| input(e.to_string()))?);
+        return Ok(());
+    }
+    let unit = if law.space() == rmc_core::control::Space::Task { "m" } else { "rad" };
+    println!("controller      {}", s.controller);
+    println!("rms error       {:.3e} {unit}", s.rms_error);
+    println!("max error       {:.3e} {unit}", s.max_error);
+    println!("final error     {:.3e} {unit}", s.final_error);
+    println!("max |tau|       {:.3} N.m", s.max_torque);
+    println!("saturated steps {}", s.saturated_steps);
+    println!("simulated       {:.3} s in {:.3} s wall ({:.0}x real time)", s.sim_time_s, s.wall_time_s, s.sim_time_s / s.wall_time_s.max(1e-9));
+    Ok(())
+}
+
+fn write_outputs(dir: &std::path::Path, model: &Model, records: &[Record], summary: &Summary) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|e| input(format!("cannot create {}: {e}", dir.display())))?;
+    let n = model.nv();
+    let path = dir.join("timeseries.csv");
+    let file = std::fs::File::create(&path).map_err(|e| input(format!("cannot write {}: {e}", path.display())))?;
+    let mut w = std::io::BufWriter::new(file);
+    let mut header = vec!["t".to_string()];
+    for prefix in ["q", "q_ref", "tau"] {
+        header.extend((1..=n).map(|i| format!("{prefix}_{i}")));
+    }
+    header.extend(["error", "e_norm", "lyapunov", "saturated"].map(String::from));
+    let io = |e: std::io::Error| input(format!("cannot write {}: {e}", path.display()));
+    writeln!(w, "{}", header.join(",")).map_err(io)?;
+    for r in records {
+        let mut row = vec![format!("{}", r.t)];
+        row.extend(r.q.iter().chain(&r.q_ref).chain(&r.tau).map(|v| format!("{v}")));
+        row.push(format!("{}", r.error));
+        row.push(format!("{}", r.e_norm));
+        row.push(format!("{}", r.lyapunov));
+        row.push(format!("{}", r.saturated));
+        writeln!(w, "{}", row.join(",")).map_err(io)?;
+    }
+    w.flush().map_err(io)?;
+    crate::plot::error_and_torque(dir, model, records, summary).map_err(|e| input(format!("plot: {e}")))?;
+    Ok(())
+}
