@@ -88,6 +88,7 @@ pub struct ClosedLoop<'r> {
     tau: Vec<f64>,
     task: TaskReference,
     started: bool,
+    record: Record,
 }
 
 impl<'r> ClosedLoop<'r> {
@@ -120,6 +121,7 @@ impl<'r> ClosedLoop<'r> {
             tau: z(),
             task,
             started: false,
+            record: Record { t: 0.0, q: z(), q_ref: z(), tau: z(), e_norm: 0.0, error: 0.0, lyapunov: f64::NAN, saturated: 0 },
         })
     }
 
@@ -160,8 +162,8 @@ impl<'r> ClosedLoop<'r> {
         Ok(())
     }
 
-    /// Runs one control tick; returns what happened.
-    pub fn tick(&mut self) -> Result<Record> {
+    /// Runs one control tick; returns what happened (overwritten by the next tick).
+    pub fn tick(&mut self) -> Result<&Record> {
         let t = self.time();
         self.plant.measure_into(&mut self.qm, &mut self.qdm)?;
         self.reference.sample(t, &mut self.q_ref, &mut self.qd_ref, &mut self.qdd_ref);
@@ -188,17 +190,20 @@ impl<'r> ClosedLoop<'r> {
         let last = self.delay.len() - 1;
         self.delay[last].copy_from(&out.tau);
         self.tau.copy_from_slice(self.delay[0].as_slice());
-        let tau_cmd = out.tau.as_slice().to_vec();
-        let q_true = self.plant.state().q.clone();
-        let error = if task_space {
-            forward_kinematics(&self.kin_model, &mut self.kin_ws, &q_true)?;
+        let rec = &mut self.record;
+        rec.tau.copy_from_slice(out.tau.as_slice());
+        rec.q.copy_from_slice(&self.plant.state().q);
+        rec.q_ref.copy_from_slice(&self.q_ref);
+        rec.error = if task_space {
+            forward_kinematics(&self.kin_model, &mut self.kin_ws, &rec.q)?;
             (self.kin_ws.o_m_f[self.tip].translation - self.task.x).norm()
         } else {
-            q_true.iter().zip(&self.q_ref).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt()
+            rec.q.iter().zip(&self.q_ref).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt()
         };
+        (rec.t, rec.e_norm, rec.lyapunov, rec.saturated) = (t, e_norm, lyapunov, saturated);
         self.plant.step(&self.tau, self.controller.period())?;
         self.tick += 1;
-        Ok(Record { t, q: q_true, q_ref: self.q_ref.clone(), tau: tau_cmd, e_norm, error, lyapunov, saturated })
+        Ok(&self.record)
     }
 
     /// Runs `ticks` ticks, calling `each` with every record; returns the summary.
@@ -212,7 +217,7 @@ impl<'r> ClosedLoop<'r> {
             final_e = r.error;
             max_tau = r.tau.iter().fold(max_tau, |m, t| m.max(t.abs()));
             sat += (r.saturated > 0) as usize;
-            each(&r);
+            each(r);
         }
         // the error after the last step, at the end time
         Ok(Summary {

@@ -77,7 +77,35 @@ fn demo() -> Result<bool, String> {
         println!("  TCP position    [m] {:8.4} {:8.4} {:8.4}", p[0][3].as_f64().unwrap_or(f64::NAN), p[1][3].as_f64().unwrap_or(f64::NAN), p[2][3].as_f64().unwrap_or(f64::NAN));
     }
     println!("\n== What each algorithm costs per call (rmc bench, short run) ==");
-    run(Command::new(&rmc).arg("bench").args(panda).args(["--calls", "20000", "--repeats", "5"]))
+    if !run(Command::new(&rmc).arg("bench").args(panda).args(["--calls", "20000", "--repeats", "5"]))? {
+        return Ok(false);
+    }
+    sim_table(&rmc, &panda)
+}
+
+/// Every controller on the Panda: the default quintic, then the sine with a 20 % model error and an
+/// unknown 1.5 kg payload (rmc sim --json, summarized).
+fn sim_table(rmc: &Path, panda: &[&str]) -> Result<bool, String> {
+    let list = Command::new(rmc).args(["sim", "--list", "--urdf", "-"]).output().map_err(|e| e.to_string())?;
+    let text = String::from_utf8_lossy(&list.stdout).into_owned();
+    let names: Vec<&str> = text.lines().filter(|l| !l.starts_with(' ') && !l.starts_with("common")).filter_map(|l| l.split_whitespace().next()).collect();
+    for (title, extra) in [
+        ("default quintic (q_start → q_goal in 2 s, hold 1 s), exact model", &[][..]),
+        ("sine (10 s), controller model 20 % heavier, unknown 1.5 kg payload", &["--trajectory", "sine", "--model-error", "0.2", "--payload", "1.5"][..]),
+    ] {
+        println!("\n== rmc sim, every controller on the Panda at 1 kHz: {title} ==");
+        println!("{:<30} {:>12} {:>12} {:>12} {:>10} {:>9}", "controller", "rms error", "max error", "final error", "max |tau|", "x realtime");
+        for name in &names {
+            let v = json_of(Command::new(rmc).arg("sim").args(panda).args(["--controller", name, "--json"]).args(extra))?;
+            let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+            let unit = if name.starts_with("task-space") { "m" } else { "rad" };
+            println!(
+                "{:<30} {:>8.2e} {unit:<3} {:>8.2e} {unit:<3} {:>8.2e} {unit:<3} {:>7.1} Nm {:>8.0}x",
+                name, f("rms_error"), f("max_error"), f("final_error"), f("max_torque"), f("sim_time_s") / f("wall_time_s").max(1e-9)
+            );
+        }
+    }
+    Ok(true)
 }
 
 fn python() -> Result<Option<PathBuf>, String> {
