@@ -44,7 +44,7 @@ pub fn error_and_torque(dir: &Path, model: &Model, records: &[Record], summary: 
             .x_label_area_size(40)
             .y_label_area_size(70)
             .build_cartesian_2d(0.0..t_end, -m..m)?;
-        chart.configure_mesh().x_desc("t [s]").y_desc("tau [N.m]").draw()?;
+        chart.configure_mesh().x_desc("t [s]").y_desc("tau [N.m]").label_style(("sans-serif", 14)).draw()?;
         for i in 0..model.nv() {
             let color = Palette99::pick(i).to_rgba();
             chart
@@ -52,7 +52,7 @@ pub fn error_and_torque(dir: &Path, model: &Model, records: &[Record], summary: 
                 .label(model.joints[i].name.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
         }
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+        chart.configure_series_labels().label_font(("sans-serif", 16)).background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
         root.present()?;
     }
     Ok(())
