@@ -21,16 +21,25 @@
 //! - [`Controller::deactivate`].
 //!
 //! `output`, `commit` and `step` are real-time: allocation-free, no locks, no I/O (checked by
-//! `core/tests/control_alloc.rs`).
+//! `core/tests/control_alloc.rs` and, with every `[common]` option, `core/tests/control_practice.rs`).
+//!
+//! Around every law the controller runs the common layer ([`common`], the `[common]` table): velocity
+//! estimation before the law ([`estimator`]), gain-scheduling factors for PD-type laws ([`scheduling`]),
+//! friction feedforward, soft limits and the torque limit after it ([`limits`]).
 
+pub mod common;
 pub mod computed_torque;
 pub mod defaults;
+pub mod estimator;
+pub mod limits;
 pub mod params;
 pub mod pd_gravity;
+pub mod scheduling;
 
 use crate::error::{check_finite, check_len, Error, Result};
 use crate::model::Model;
 use crate::workspace::Workspace;
+use common::{Common, CommonState, COMMON_PARAMS, COMMON_TABLE};
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 use params::{GainsFile, ParamSet, ParamSpec};
 use serde::{Deserialize, Serialize};
@@ -90,7 +99,8 @@ pub struct TaskReference {
 pub struct Input<'a> {
     /// Measured joint positions (rad / m).
     pub q: &'a [f64],
-    /// Measured joint velocities (rad/s / m/s); ignored when a velocity estimator is configured.
+    /// Measured joint velocities (rad/s / m/s); when a velocity estimator is configured, used only as the
+    /// estimate's initial value at activation (pass zeros when there is no measurement).
     pub qd: &'a [f64],
     /// `q_d`.
     pub q_ref: &'a [f64],
@@ -108,8 +118,15 @@ pub struct Input<'a> {
 pub struct Output {
     /// The command after limits (N·m / N).
     pub tau: DVector<f64>,
-    /// The law's command before the common layer's limits (anti-windup reads the difference).
+    /// The command before the limits: the law's, plus the friction feedforward when the common layer adds
+    /// it (`tau_friction`). `tau − tau_law` is everything the limits changed (acceleration limit, soft
+    /// limits, torque limit): anti-windup reads it.
     pub tau_law: DVector<f64>,
+    /// The friction feedforward included in `tau_law` (N·m / N; zeros when off).
+    pub tau_friction: DVector<f64>,
+    /// The soft limits' torques added to `tau_law` before the torque limit: acceleration-limit
+    /// correction, soft stops, velocity-limit damping (N·m / N).
+    pub tau_soft: DVector<f64>,
     /// The joint velocity the law used (measured or estimated).
     pub qd: DVector<f64>,
     /// Per joint: whether the torque limit clipped the command.
@@ -131,6 +148,8 @@ impl Output {
         Self {
             tau: DVector::zeros(n),
             tau_law: DVector::zeros(n),
+            tau_friction: DVector::zeros(n),
+            tau_soft: DVector::zeros(n),
             qd: DVector::zeros(n),
             saturated: vec![false; n],
             saturated_count: 0,
@@ -174,6 +193,9 @@ pub struct Ctx<'a> {
     pub period: f64,
     /// Ticks committed since activation (`t − t_activate = tick · T`).
     pub tick: u64,
+    /// Gain-scheduling factors `s_i(q) = M_ii(q)/M̄_ii` of this tick (clamped; see [`scheduling`]) when
+    /// `[common] gain_scheduling` is on, else `None`. PD-type laws multiply their `K_P`, `K_D` by them.
+    pub schedule: Option<&'a DVector<f64>>,
 }
 
 /// One control law. Parameters are declared in [`ControlLaw::PARAMS`]; configuration resolves them
@@ -199,10 +221,22 @@ pub trait ControlLaw: Sized + Clone + std::fmt::Debug + Send {
     fn activate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>) -> Result<Self::State>;
     /// Writes `out.tau_law` (and diagnostics) for the input; `qd` is the velocity to use (`out.qd`).
     /// Changes no state. Real-time: allocation-free.
-    fn output(&mut self, ctx: &mut Ctx, state: &Self::State, input: &Input, out: &mut Output) -> Result<()>;
+    fn output(
+        &mut self,
+        ctx: &mut Ctx,
+        state: &Self::State,
+        input: &Input,
+        out: &mut Output,
+    ) -> Result<()>;
     /// Advances the state by one tick, given the output just computed for this input (its `tau` is
     /// after the limits). Real-time: allocation-free.
-    fn commit(&mut self, ctx: &mut Ctx, state: &mut Self::State, input: &Input, out: &Output) -> Result<()>;
+    fn commit(
+        &mut self,
+        ctx: &mut Ctx,
+        state: &mut Self::State,
+        input: &Input,
+        out: &Output,
+    ) -> Result<()>;
 }
 
 macro_rules! laws {
@@ -273,10 +307,18 @@ laws! {
 impl LawKind {
     /// The law with this CLI name (`computed-torque`) or table name (`computed_torque`).
     pub fn from_name(name: &str) -> Result<Self> {
-        Self::ALL.iter().copied().find(|k| k.name() == name || k.table() == name).ok_or_else(|| Error::UnknownController {
-            name: name.to_string(),
-            known: Self::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", "),
-        })
+        Self::ALL
+            .iter()
+            .copied()
+            .find(|k| k.name() == name || k.table() == name)
+            .ok_or_else(|| Error::UnknownController {
+                name: name.to_string(),
+                known: Self::ALL
+                    .iter()
+                    .map(|k| k.name())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
     }
 }
 
@@ -292,6 +334,8 @@ pub struct ControllerState {
     pub tick: u64,
     /// The law's state (`None` before the first activation).
     pub law: Option<LawState>,
+    /// The common layer's state (velocity estimator; `None` before the first activation).
+    pub common: Option<CommonState>,
 }
 
 /// What to build a [`Controller`] from.
@@ -303,6 +347,8 @@ pub struct ControllerConfig {
     pub rate_hz: f64,
     /// The law's explicit parameters (the rest are derived).
     pub params: ParamSet,
+    /// The explicit parameters of the common layer (the `[common]` table, [`COMMON_PARAMS`]).
+    pub common: ParamSet,
     /// A trajectory known in advance (feedforward computed torque precomputes along it).
     pub trajectory: Option<KnownTrajectory>,
 }
@@ -310,13 +356,23 @@ pub struct ControllerConfig {
 impl ControllerConfig {
     /// The defaults for `law` on an arm of `n` joints at `rate_hz`.
     pub fn new(law: LawKind, n: usize, rate_hz: f64) -> Self {
-        Self { law, rate_hz, params: ParamSet::new(law.table(), law.params(), n), trajectory: None }
+        Self {
+            law,
+            rate_hz,
+            params: ParamSet::new(law.table(), law.params(), n),
+            common: ParamSet::new(COMMON_TABLE, COMMON_PARAMS, n),
+            trajectory: None,
+        }
     }
 
-    /// Reads the law's table of a gains file (other tables are ignored here; see [`check_gains_file`]).
+    /// Reads the law's table and the `[common]` table of a gains file (other laws' tables are ignored
+    /// here; see [`check_gains_file`]).
     pub fn with_gains(mut self, gains: &GainsFile) -> Result<Self> {
         if let Some(t) = gains.section(self.law.table()) {
             self.params.read_toml(t)?;
+        }
+        if let Some(t) = gains.section(COMMON_TABLE) {
+            self.common.read_toml(t)?;
         }
         Ok(self)
     }
@@ -325,9 +381,16 @@ impl ControllerConfig {
 /// Every table of a gains file must name a law (or `common`).
 pub fn check_gains_file(gains: &GainsFile) -> Result<()> {
     for name in gains.table_names() {
-        if name != "common" && LawKind::from_name(name).is_err() {
+        if name != COMMON_TABLE && LawKind::from_name(name).is_err() {
             return Err(Error::GainsFile {
-                message: format!("unknown table [{name}] (known: {}, common)", LawKind::ALL.iter().map(|k| k.table()).collect::<Vec<_>>().join(", ")),
+                message: format!(
+                    "unknown table [{name}] (known: {}, common)",
+                    LawKind::ALL
+                        .iter()
+                        .map(|k| k.table())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
             });
         }
     }
@@ -341,33 +404,50 @@ pub struct Controller {
     ws: Workspace,
     law: Law,
     params: ParamSet,
+    common: Common,
+    common_params: ParamSet,
     period: f64,
     state: ControllerState,
     out: Output,
-    limit: DVector<f64>,
 }
 
 impl Controller {
     /// Configures `config.law` for `model` (the controller's model). May allocate.
     pub fn configure(model: &Model, config: &ControllerConfig) -> Result<Self> {
         if !(config.rate_hz > 0.0 && config.rate_hz.is_finite()) {
-            return Err(Error::InvalidParameter { name: "rate".into(), value: config.rate_hz, reason: "must be finite and > 0 Hz".into() });
+            return Err(Error::InvalidParameter {
+                name: "rate".into(),
+                value: config.rate_hz,
+                reason: "must be finite and > 0 Hz".into(),
+            });
         }
         let period = 1.0 / config.rate_hz;
         let mut params = config.params.clone();
-        let setup = Setup { model, period, trajectory: config.trajectory.as_ref() };
+        let setup = Setup {
+            model,
+            period,
+            trajectory: config.trajectory.as_ref(),
+        };
         let law = Law::configure(config.law, &setup, &mut params)?;
+        let mut common_params = config.common.clone();
+        let common = Common::configure(model, period, &mut common_params)?;
         let n = model.nv();
-        let limit = DVector::from_iterator(n, model.joints.iter().map(|j| j.limits.effort));
         Ok(Self {
             model: model.clone(),
             ws: Workspace::new(model),
             law,
             params,
+            common,
+            common_params,
             period,
-            state: ControllerState { law_kind: config.law, active: false, tick: 0, law: None },
+            state: ControllerState {
+                law_kind: config.law,
+                active: false,
+                tick: 0,
+                law: None,
+                common: None,
+            },
             out: Output::new(n),
-            limit,
         })
     }
 
@@ -391,6 +471,16 @@ impl Controller {
         &self.params
     }
 
+    /// The `[common]` parameters with the values in use (explicit or derived).
+    pub fn common_params(&self) -> &ParamSet {
+        &self.common_params
+    }
+
+    /// The configured common layer (estimator, friction feedforward, limits, scheduling).
+    pub fn common(&self) -> &Common {
+        &self.common
+    }
+
     /// The state (serialize it to save the controller).
     pub fn state(&self) -> &ControllerState {
         &self.state
@@ -404,10 +494,19 @@ impl Controller {
     /// Restores a saved state (same law, same configuration); checked for kind.
     pub fn restore(&mut self, state: ControllerState) -> Result<()> {
         if state.law_kind != self.kind() {
-            return Err(Error::Lifecycle { call: "restore", state: "given the state of another law" });
+            return Err(Error::Lifecycle {
+                call: "restore",
+                state: "given the state of another law",
+            });
         }
-        if state.active && state.law.is_none() {
-            return Err(Error::Lifecycle { call: "restore", state: "given an active state without law state" });
+        if state.active && (state.law.is_none() || state.common.is_none()) {
+            return Err(Error::Lifecycle {
+                call: "restore",
+                state: "given an active state without law or common state",
+            });
+        }
+        if let Some(c) = &state.common {
+            self.common.check_state(c, self.model.nv())?;
         }
         self.state = state;
         Ok(())
@@ -415,7 +514,13 @@ impl Controller {
 
     fn check_input(&self, input: &Input) -> Result<()> {
         let n = self.model.nv();
-        for (what, v) in [("q", input.q), ("qd", input.qd), ("q_ref", input.q_ref), ("qd_ref", input.qd_ref), ("qdd_ref", input.qdd_ref)] {
+        for (what, v) in [
+            ("q", input.q),
+            ("qd", input.qd),
+            ("q_ref", input.q_ref),
+            ("qd_ref", input.qd_ref),
+            ("qdd_ref", input.qdd_ref),
+        ] {
             check_len(what, v, n)?;
             check_finite(what, v)?;
         }
@@ -430,10 +535,24 @@ impl Controller {
     /// Starts the controller from the measured state (bumpless). May allocate.
     pub fn activate(&mut self, input: &Input) -> Result<()> {
         self.check_input(input)?;
+        // the estimate starts at the measured velocity: the law's activation sees what its first output will
         self.out.qd.copy_from_slice(input.qd);
-        let mut ctx = Ctx { model: &self.model, ws: &mut self.ws, period: self.period, tick: 0 };
+        let c = self.common.activate(&self.model, &mut self.ws, input)?;
+        let mut ctx = Ctx {
+            model: &self.model,
+            ws: &mut self.ws,
+            period: self.period,
+            tick: 0,
+            schedule: None,
+        };
         let s = self.law.activate(&mut ctx, input, &self.out.qd)?;
-        self.state = ControllerState { law_kind: self.kind(), active: true, tick: 0, law: Some(s) };
+        self.state = ControllerState {
+            law_kind: self.kind(),
+            active: true,
+            tick: 0,
+            law: Some(s),
+            common: Some(c),
+        };
         Ok(())
     }
 
@@ -452,26 +571,45 @@ impl Controller {
 
     fn compute(&mut self, input: &Input) -> Result<()> {
         if !self.state.active {
-            return Err(Error::Lifecycle { call: "output", state: "inactive (call activate first)" });
+            return Err(Error::Lifecycle {
+                call: "output",
+                state: "inactive (call activate first)",
+            });
         }
         self.check_input(input)?;
-        let state = self.state.law.as_ref().ok_or(Error::Lifecycle { call: "output", state: "without law state" })?;
-        self.out.qd.copy_from_slice(input.qd);
+        let state = self.state.law.as_ref().ok_or(Error::Lifecycle {
+            call: "output",
+            state: "without law state",
+        })?;
+        let common = self.state.common.as_ref().ok_or(Error::Lifecycle {
+            call: "output",
+            state: "without common state",
+        })?;
         self.out.lyapunov = f64::NAN;
         self.out.sliding.fill(0.0);
-        let mut ctx = Ctx { model: &self.model, ws: &mut self.ws, period: self.period, tick: self.state.tick };
+        self.common
+            .before_law(&self.model, &mut self.ws, common, input, &mut self.out)?;
+        let mut ctx = Ctx {
+            model: &self.model,
+            ws: &mut self.ws,
+            period: self.period,
+            tick: self.state.tick,
+            schedule: self.common.schedule(),
+        };
         self.law.output(&mut ctx, state, input, &mut self.out)?;
-        let out = &mut self.out;
-        out.saturated_count = 0;
-        for i in 0..out.tau.len() {
-            let (t, l) = (out.tau_law[i], self.limit[i]);
-            if !t.is_finite() {
-                return Err(Error::Control { law: self.law.kind().name(), reason: format!("non-finite torque at joint {}", i + 1) });
-            }
-            let c = t.clamp(-l, l);
-            out.saturated[i] = c != t;
-            out.saturated_count += out.saturated[i] as usize;
-            out.tau[i] = c;
+        if let Some(i) = self.out.tau_law.iter().position(|t| !t.is_finite()) {
+            return Err(Error::Control {
+                law: self.law.kind().name(),
+                reason: format!("non-finite torque at joint {}", i + 1),
+            });
+        }
+        self.common
+            .after_law(&self.model, &mut self.ws, input, &mut self.out)?;
+        if let Some(i) = self.out.tau.iter().position(|t| !t.is_finite()) {
+            return Err(Error::Control {
+                law: "common layer",
+                reason: format!("non-finite torque at joint {} after the limits", i + 1),
+            });
         }
         Ok(())
     }
@@ -495,10 +633,26 @@ impl Controller {
     }
 
     fn advance(&mut self, input: &Input) -> Result<()> {
-        let mut ctx = Ctx { model: &self.model, ws: &mut self.ws, period: self.period, tick: self.state.tick };
-        let state = self.state.law.as_mut().ok_or(Error::Lifecycle { call: "commit", state: "without law state" })?;
-        // The output for this input was computed just before, so a law's commit only integrates.
+        let schedule = self.common.schedule();
+        let mut ctx = Ctx {
+            model: &self.model,
+            ws: &mut self.ws,
+            period: self.period,
+            tick: self.state.tick,
+            schedule,
+        };
+        let state = self.state.law.as_mut().ok_or(Error::Lifecycle {
+            call: "commit",
+            state: "without law state",
+        })?;
+        let common = self.state.common.as_mut().ok_or(Error::Lifecycle {
+            call: "commit",
+            state: "without common state",
+        })?;
+        // The output for this input was computed just before, so a law's commit only integrates, and the
+        // estimator stores the estimate computed for this input.
         self.law.commit(&mut ctx, state, input, &self.out)?;
+        self.common.commit(common, input, &self.out)?;
         self.state.tick += 1;
         Ok(())
     }

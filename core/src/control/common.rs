@@ -1,0 +1,241 @@
+//! The layer around every law (the `[common]` table of the gains file; FMU parameters `common.<key>`):
+//!
+//! `q̂̇ = E(q, state)` → law → `τ_law = τ_law' + τ_f(v)` → `τ = sat_τ(τ_law + Δτ_a + τ_soft(q, q̂̇))`.
+//!
+//! 1. **Velocity estimation** ([`estimator`](super::estimator)): the estimate `q̂̇` replaces the measured
+//!    `q̇` for the law (`out.qd`), for the friction feedforward and for the soft limits.
+//! 2. **Gain scheduling** ([`scheduling`](super::scheduling)): `s_i(q) = M_ii(q)/M̄_ii`, handed to the law
+//!    as [`Ctx::schedule`](super::Ctx) (PD-type laws multiply `K_P`, `K_D` by it).
+//! 3. The law writes `τ_law'`.
+//! 4. **Friction feedforward** (`friction_compensation`, off by default): `τ_f(v)` of the controller's
+//!    model (`joints[i].friction`: viscous, Coulomb, Stribeck; Olsson et al., "Friction models and
+//!    friction compensation", Eur. J. Control 4, 1998, §6) evaluated at `v = q̇_d` (`friction_velocity =
+//!    "reference"`, the default: a smooth signal, no chattering around `q̇ = 0` from noise on `q̂̇`) or at
+//!    `v = q̂̇` (`"measured"`). It is a feedforward belonging to the command, so it is included in
+//!    `out.tau_law` (and reported alone in `out.tau_friction`): `out.tau − out.tau_law` stays what the
+//!    limits changed.
+//! 5. **Limits** ([`limits`](super::limits)): acceleration limit `Δτ_a`, soft stops and velocity damping
+//!    `τ_soft` (both in `out.tau_soft`), then the torque limit; `out.saturated[i]` says the torque limit
+//!    clipped joint `i`.
+//!
+//! Only the estimator has state ([`CommonState`], inside [`ControllerState`](super::ControllerState)).
+//!
+//! | key | default |
+//! |---|---|
+//! | `velocity_estimator` | `"measured"` (`"differentiator"`, `"observer"`) |
+//! | `velocity_cutoff_hz` | `rate / 20` (a tenth of the Nyquist frequency) |
+//! | `differentiator_order` | 2 (Butterworth; 1: first order) |
+//! | `observer_bandwidth` | `2π · rate / 20` rad/s |
+//! | `friction_compensation` | `false` |
+//! | `friction_velocity` | `"reference"` (`"measured"`) |
+//! | `torque_limit` | URDF effort (none if absent) |
+//! | `velocity_limit` | URDF velocity (none if absent) |
+//! | `velocity_limit_damping` | `2 ω_s M̄_ii` (0 disables) |
+//! | `acceleration_limit` | none |
+//! | `soft_stop_margin` | 5 % of the range (0 disables; continuous joints have none) |
+//! | `soft_stop_stiffness` | `M̄_ii ω_s²` |
+//! | `soft_stop_damping` | `2 ω_s M̄_ii` |
+//! | `gain_scheduling` | `false` |
+//!
+//! "None" is stored as [`NO_LIMIT`](super::limits::NO_LIMIT) (`f64::MAX`); `ω_s` is
+//! [`limit_omega`](super::limits::limit_omega).
+
+use super::defaults::joint_inertia;
+use super::estimator::{EstimatorState, VelocityEstimator, ESTIMATOR_NAMES};
+use super::limits::Limits;
+use super::params::{Constraint, ParamSet, ParamSpec};
+use super::scheduling::{checked_mean_inertia, inertia_schedule};
+use super::{Input, Output};
+use crate::error::Result;
+use crate::model::Model;
+use crate::workspace::Workspace;
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+/// Gains-file table and FMU prefix of the common layer.
+pub const COMMON_TABLE: &str = "common";
+
+/// Names of `friction_velocity`.
+pub const FRICTION_VELOCITY_NAMES: &[&str] = &["reference", "measured"];
+
+/// The declared parameters of the `[common]` table.
+pub const COMMON_PARAMS: &[ParamSpec] = &[
+    ParamSpec::choice("velocity_estimator", ESTIMATOR_NAMES, "velocity the laws use: \"measured\" q̇ (default), \"differentiator\" (low-passed backward difference of q) or \"observer\" (Luenberger observer on the model)"),
+    ParamSpec::scalar("velocity_cutoff_hz", "Hz", Constraint::Positive, "differentiator cutoff, below rate/2 (default rate/20)"),
+    ParamSpec::integer("differentiator_order", Constraint::Range(1.0, 2.0), "differentiator low-pass order: 1 or 2 (Butterworth, default)"),
+    ParamSpec::scalar("observer_bandwidth", "rad/s", Constraint::Positive, "observer error-dynamics double pole ω_o (default 2π rate/20)"),
+    ParamSpec::switch("friction_compensation", "add the model's friction τ_f(v) to the command (default false)"),
+    ParamSpec::choice("friction_velocity", FRICTION_VELOCITY_NAMES, "v of the friction feedforward: \"reference\" q̇_d (default) or \"measured\" (the velocity the law uses)"),
+    ParamSpec::joint("torque_limit", "N.m", Constraint::Positive, "|τ| limit (default the URDF effort limit)"),
+    ParamSpec::joint("velocity_limit", "rad/s", Constraint::Positive, "velocity beyond which a damper acts (default the URDF velocity limit)"),
+    ParamSpec::joint("velocity_limit_damping", "N.m.s/rad", Constraint::NonNegative, "damping of the velocity excess (default 2 ω_s M̄; 0 disables)"),
+    ParamSpec::joint("acceleration_limit", "rad/s2", Constraint::Positive, "|q̈| of the command in the model (default none)"),
+    ParamSpec::joint("soft_stop_margin", "rad", Constraint::NonNegative, "soft stops act within this distance of a position limit (default 5 % of the range; 0 disables)"),
+    ParamSpec::joint("soft_stop_stiffness", "N.m/rad", Constraint::NonNegative, "soft stop spring K_s (default M̄ ω_s²)"),
+    ParamSpec::joint("soft_stop_damping", "N.m.s/rad", Constraint::NonNegative, "soft stop damper D_s (default 2 ω_s M̄)"),
+    ParamSpec::switch("gain_scheduling", "scale PD-type laws' K_P, K_D by M_ii(q)/M̄_ii (default false)"),
+];
+
+/// At which velocity the friction feedforward is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrictionVelocity {
+    /// `q̇_d`.
+    Reference,
+    /// The velocity the law uses (measured or estimated).
+    Measured,
+}
+
+/// The common layer's evolving state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CommonState {
+    /// The velocity estimator's state.
+    pub estimator: EstimatorState,
+}
+
+/// The configured common layer with its scratch.
+#[derive(Clone, Debug)]
+pub struct Common {
+    /// The velocity estimator.
+    pub estimator: VelocityEstimator,
+    /// Friction feedforward, when on.
+    pub friction: Option<FrictionVelocity>,
+    /// Torque, velocity, acceleration limits and soft stops.
+    pub limits: Limits,
+    /// Whether [`Ctx::schedule`](super::Ctx) is computed.
+    pub gain_scheduling: bool,
+    /// `M̄` (kg·m² / kg).
+    pub mbar: Vec<f64>,
+    m_q: DMatrix<f64>,
+    schedule: DVector<f64>,
+}
+
+impl Common {
+    /// Resolves the `[common]` parameters for `model` at the period `period` (s). May allocate.
+    pub fn configure(model: &Model, period: f64, p: &mut ParamSet) -> Result<Self> {
+        let n = model.nv();
+        let rate = 1.0 / period;
+        let mbar = checked_mean_inertia(model)?;
+        let kind = p.choice("velocity_estimator", 0)?;
+        let cutoff = p.scalar("velocity_cutoff_hz", rate / 20.0)?;
+        let order = p.scalar("differentiator_order", 2.0)? as usize;
+        let bandwidth = p.scalar(
+            "observer_bandwidth",
+            2.0 * std::f64::consts::PI * rate / 20.0,
+        )?;
+        let estimator = match ESTIMATOR_NAMES[kind] {
+            "differentiator" => VelocityEstimator::differentiator(n, order, cutoff, period)?,
+            "observer" => VelocityEstimator::observer(n, bandwidth, period)?,
+            _ => VelocityEstimator::Measured,
+        };
+        let compensate = p.flag("friction_compensation", false)?;
+        let fv = if p.choice("friction_velocity", 0)? == 0 {
+            FrictionVelocity::Reference
+        } else {
+            FrictionVelocity::Measured
+        };
+        let limits = Limits::configure(model, period, &mbar, p)?;
+        let gain_scheduling = p.flag("gain_scheduling", false)?;
+        Ok(Self {
+            estimator,
+            friction: compensate.then_some(fv),
+            limits,
+            gain_scheduling,
+            mbar,
+            m_q: DMatrix::zeros(n, n),
+            schedule: DVector::from_element(n, 1.0),
+        })
+    }
+
+    /// The state at activation from the measured `q` and `q̇` (bumpless). May allocate.
+    pub fn activate(
+        &self,
+        model: &Model,
+        ws: &mut Workspace,
+        input: &Input,
+    ) -> Result<CommonState> {
+        Ok(CommonState {
+            estimator: self.estimator.activate(model, ws, input.q, input.qd)?,
+        })
+    }
+
+    /// Checks that a restored state fits this configuration (`n` joints).
+    pub fn check_state(&self, state: &CommonState, n: usize) -> Result<()> {
+        self.estimator.check_state(&state.estimator, n)
+    }
+
+    /// Before the law: the velocity the law uses into `out.qd`, and `s(q)` when scheduling. Changes no
+    /// state.
+    ///
+    /// Real-time: allocation-free.
+    pub fn before_law(
+        &mut self,
+        model: &Model,
+        ws: &mut Workspace,
+        state: &CommonState,
+        input: &Input,
+        out: &mut Output,
+    ) -> Result<()> {
+        self.estimator
+            .output(model, ws, &state.estimator, input.q, input.qd, &mut out.qd)?;
+        if self.gain_scheduling || self.limits.acceleration_on() {
+            joint_inertia(model, ws, input.q, &mut self.m_q)?;
+        }
+        if self.gain_scheduling {
+            inertia_schedule(&self.m_q, &self.mbar, &mut self.schedule);
+        }
+        Ok(())
+    }
+
+    /// `s(q)` of this tick for [`Ctx::schedule`](super::Ctx), when gain scheduling is on.
+    pub fn schedule(&self) -> Option<&DVector<f64>> {
+        self.gain_scheduling.then_some(&self.schedule)
+    }
+
+    /// After the law: friction feedforward into `out.tau_law` (and `out.tau_friction`), soft limits into
+    /// `out.tau_soft`, the torque limit into `out.tau` and the saturation flags. Changes no state.
+    ///
+    /// Real-time: allocation-free.
+    pub fn after_law(
+        &mut self,
+        model: &Model,
+        ws: &mut Workspace,
+        input: &Input,
+        out: &mut Output,
+    ) -> Result<()> {
+        match self.friction {
+            Some(fv) => {
+                for (i, j) in model.joints.iter().enumerate() {
+                    let v = if fv == FrictionVelocity::Reference {
+                        input.qd_ref[i]
+                    } else {
+                        out.qd[i]
+                    };
+                    out.tau_friction[i] = j.friction.torque(v);
+                    out.tau_law[i] += out.tau_friction[i];
+                }
+            }
+            None => out.tau_friction.fill(0.0),
+        }
+        self.limits.acceleration_correction(
+            model,
+            ws,
+            &self.m_q,
+            input.q,
+            out.qd.as_slice(),
+            out.tau_law.as_slice(),
+            &mut out.tau_soft,
+        )?;
+        self.limits
+            .add_soft_torques(input.q, out.qd.as_slice(), &mut out.tau_soft);
+        self.limits.clip(out);
+        Ok(())
+    }
+
+    /// Advances the estimator by one tick with the output just computed for `input`.
+    ///
+    /// Real-time: allocation-free.
+    pub fn commit(&self, state: &mut CommonState, input: &Input, out: &Output) -> Result<()> {
+        self.estimator
+            .commit(&mut state.estimator, input.q, out.tau.as_slice())
+    }
+}
