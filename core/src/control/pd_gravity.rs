@@ -12,7 +12,9 @@
 //! with `M` including the armature). With `ĝ ≠ g` the equilibrium satisfies `K_P q̃ = g(q) − ĝ(q)`, unique
 //! when `K_P` exceeds the gravity gradient bound `‖∂(g − ĝ)/∂q‖`.
 //!
-//! Defaults (PD-type, [`defaults`](super::defaults)): `K_P = M̄ ω²`, `K_D = 2ζω M̄`.
+//! Defaults (PD-type, [`defaults`](super::defaults)): `K_P = M̄ ω²`, `K_D = 2ζω M̄`. With `[common]
+//! gain_scheduling` both are multiplied by `s_i(q) = M_ii(q)/M̄_ii` ([`scheduling`](super::scheduling)),
+//! keeping each joint's `ω_n` near its design value; the Lyapunov value then uses `s(q) K_P`.
 
 use super::defaults::{joint_inertia, mean_inertia_diagonal, pd_omega, OMEGA_MAX, ZETA};
 use super::params::{Constraint, ParamSet, ParamSpec};
@@ -94,9 +96,11 @@ impl ControlLaw for PdGravity {
         for i in 0..g.len() {
             let e = input.q_ref[i] - input.q[i];
             let qd_d = if self.velocity_reference { input.qd_ref[i] } else { 0.0 };
-            out.tau_law[i] = g[i] + self.kp[i] * e + self.kd[i] * (qd_d - out.qd[i]);
+            // [common] gain_scheduling: K_P, K_D scaled by s_i(q) = M_ii(q)/M̄_ii
+            let s = ctx.schedule.map_or(1.0, |s| s[i]);
+            out.tau_law[i] = g[i] + s * (self.kp[i] * e + self.kd[i] * (qd_d - out.qd[i]));
             e2 += e * e;
-            vp += 0.5 * self.kp[i] * e * e;
+            vp += 0.5 * s * self.kp[i] * e * e;
         }
         out.e_norm = e2.sqrt();
         joint_inertia(ctx.model, ctx.ws, input.q, &mut self.m)?;
