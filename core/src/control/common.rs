@@ -1,6 +1,6 @@
 //! The layer around every law (the `[common]` table of the gains file; FMU parameters `common.<key>`):
 //!
-//! `q̂̇ = E(q, state)` → law → `τ_law = τ_law' + τ_f(v)` → `τ = sat_τ(τ_law + Δτ_a + τ_soft(q, q̂̇))`.
+//! `q̂̇ = E(q, state)` → law → `τ_law = τ_law' + τ_f(v)` → `τ = sat_τ(τ_law + τ_stop(q, q̂̇) + Δτ_a)`.
 //!
 //! 1. **Velocity estimation** ([`estimator`](super::estimator)): the estimate `q̂̇` replaces the measured
 //!    `q̇` for the law (`out.qd`), for the friction feedforward and for the soft limits.
@@ -14,8 +14,9 @@
 //!    `v = q̂̇` (`"measured"`). It is a feedforward belonging to the command, so it is included in
 //!    `out.tau_law` (and reported alone in `out.tau_friction`): `out.tau − out.tau_law` stays what the
 //!    limits changed.
-//! 5. **Limits** ([`limits`](super::limits)): acceleration limit `Δτ_a`, soft stops and velocity damping
-//!    `τ_soft` (both in `out.tau_soft`), then the torque limit; `out.saturated[i]` says the torque limit
+//! 5. **Limits** ([`limits`](super::limits)): soft stops `τ_stop`, then the velocity and acceleration
+//!    limits as a bound on the command's model acceleration, `Δτ_a` (both in `out.tau_soft`), then the
+//!    torque limit; `out.saturated[i]` says the torque limit
 //!    clipped joint `i`.
 //!
 //! Only the estimator has state ([`CommonState`], inside [`ControllerState`](super::ControllerState)).
@@ -23,17 +24,17 @@
 //! | key | default |
 //! |---|---|
 //! | `velocity_estimator` | `"measured"` (`"differentiator"`, `"observer"`) |
-//! | `velocity_cutoff_hz` | `rate / 20` (a tenth of the Nyquist frequency) |
-//! | `differentiator_order` | 2 (Butterworth; 1: first order) |
+//! | `velocity_cutoff_hz` | `rate / 20` (a tenth of the Nyquist frequency) for order 1, `rate / 5` for order 2 |
+//! | `differentiator_order` | 1 (2: Butterworth) |
 //! | `observer_bandwidth` | `2π · rate / 20` rad/s |
 //! | `friction_compensation` | `false` |
 //! | `friction_velocity` | `"reference"` (`"measured"`) |
 //! | `torque_limit` | URDF effort (none if absent) |
 //! | `velocity_limit` | URDF velocity (none if absent) |
-//! | `velocity_limit_damping` | `2 ω_s M̄_ii` (0 disables) |
+//! | `velocity_limit_time` | `τ_v = 10 T` |
 //! | `acceleration_limit` | none |
 //! | `soft_stop_margin` | 5 % of the range (0 disables; continuous joints have none) |
-//! | `soft_stop_stiffness` | `M̄_ii ω_s²` |
+//! | `soft_stop_stiffness` | `16 M̄_ii ω_s²` (damping ratio ¼ at `M̄`), within `T² λ_max(M⁻¹K_s) ≤ ¼` |
 //! | `soft_stop_damping` | `2 ω_s M̄_ii` |
 //! | `gain_scheduling` | `false` |
 //!
@@ -61,17 +62,17 @@ pub const FRICTION_VELOCITY_NAMES: &[&str] = &["reference", "measured"];
 /// The declared parameters of the `[common]` table.
 pub const COMMON_PARAMS: &[ParamSpec] = &[
     ParamSpec::choice("velocity_estimator", ESTIMATOR_NAMES, "velocity the laws use: \"measured\" q̇ (default), \"differentiator\" (low-passed backward difference of q) or \"observer\" (Luenberger observer on the model)"),
-    ParamSpec::scalar("velocity_cutoff_hz", "Hz", Constraint::Positive, "differentiator cutoff, below rate/2 (default rate/20)"),
-    ParamSpec::integer("differentiator_order", Constraint::Range(1.0, 2.0), "differentiator low-pass order: 1 or 2 (Butterworth, default)"),
+    ParamSpec::scalar("velocity_cutoff_hz", "Hz", Constraint::Positive, "differentiator cutoff, below rate/2 (default rate/20 for order 1, rate/5 for order 2)"),
+    ParamSpec::integer("differentiator_order", Constraint::Range(1.0, 2.0), "differentiator low-pass order: 1 (default) or 2 (Butterworth)"),
     ParamSpec::scalar("observer_bandwidth", "rad/s", Constraint::Positive, "observer error-dynamics double pole ω_o (default 2π rate/20)"),
     ParamSpec::switch("friction_compensation", "add the model's friction τ_f(v) to the command (default false)"),
     ParamSpec::choice("friction_velocity", FRICTION_VELOCITY_NAMES, "v of the friction feedforward: \"reference\" q̇_d (default) or \"measured\" (the velocity the law uses)"),
     ParamSpec::joint("torque_limit", "N.m", Constraint::Positive, "|τ| limit (default the URDF effort limit)"),
-    ParamSpec::joint("velocity_limit", "rad/s", Constraint::Positive, "velocity beyond which a damper acts (default the URDF velocity limit)"),
-    ParamSpec::joint("velocity_limit_damping", "N.m.s/rad", Constraint::NonNegative, "damping of the velocity excess (default 2 ω_s M̄; 0 disables)"),
+    ParamSpec::joint("velocity_limit", "rad/s", Constraint::Positive, "|q̇| limit, enforced through the command's model acceleration (default the URDF velocity limit)"),
+    ParamSpec::scalar("velocity_limit_time", "s", Constraint::Positive, "time constant τ_v of the approach to the velocity limit (default 10 T)"),
     ParamSpec::joint("acceleration_limit", "rad/s2", Constraint::Positive, "|q̈| of the command in the model (default none)"),
     ParamSpec::joint("soft_stop_margin", "rad", Constraint::NonNegative, "soft stops act within this distance of a position limit (default 5 % of the range; 0 disables)"),
-    ParamSpec::joint("soft_stop_stiffness", "N.m/rad", Constraint::NonNegative, "soft stop spring K_s (default M̄ ω_s²)"),
+    ParamSpec::joint("soft_stop_stiffness", "N.m/rad", Constraint::NonNegative, "soft stop spring K_s (default 16 M̄ ω_s², within T² λ_max(M⁻¹K_s) ≤ 1/4)"),
     ParamSpec::joint("soft_stop_damping", "N.m.s/rad", Constraint::NonNegative, "soft stop damper D_s (default 2 ω_s M̄)"),
     ParamSpec::switch("gain_scheduling", "scale PD-type laws' K_P, K_D by M_ii(q)/M̄_ii (default false)"),
 ];
@@ -116,8 +117,12 @@ impl Common {
         let rate = 1.0 / period;
         let mbar = checked_mean_inertia(model)?;
         let kind = p.choice("velocity_estimator", 0)?;
-        let cutoff = p.scalar("velocity_cutoff_hz", rate / 20.0)?;
-        let order = p.scalar("differentiator_order", 2.0)? as usize;
+        let order = p.scalar("differentiator_order", 1.0)? as usize;
+        // a second-order filter in a velocity loop needs more bandwidth (see estimator.rs)
+        let cutoff = p.scalar(
+            "velocity_cutoff_hz",
+            if order == 2 { rate / 5.0 } else { rate / 20.0 },
+        )?;
         let bandwidth = p.scalar(
             "observer_bandwidth",
             2.0 * std::f64::consts::PI * rate / 20.0,
@@ -177,10 +182,8 @@ impl Common {
     ) -> Result<()> {
         self.estimator
             .output(model, ws, &state.estimator, input.q, input.qd, &mut out.qd)?;
-        if self.gain_scheduling || self.limits.acceleration_on() {
-            joint_inertia(model, ws, input.q, &mut self.m_q)?;
-        }
         if self.gain_scheduling {
+            joint_inertia(model, ws, input.q, &mut self.m_q)?;
             inertia_schedule(&self.m_q, &self.mbar, &mut self.schedule);
         }
         Ok(())
@@ -191,8 +194,9 @@ impl Common {
         self.gain_scheduling.then_some(&self.schedule)
     }
 
-    /// After the law: friction feedforward into `out.tau_law` (and `out.tau_friction`), soft limits into
-    /// `out.tau_soft`, the torque limit into `out.tau` and the saturation flags. Changes no state.
+    /// After the law: friction feedforward into `out.tau_law` (and `out.tau_friction`), soft stops and the
+    /// velocity and acceleration limits into `out.tau_soft`, the torque limit into `out.tau` and the
+    /// saturation flags. Changes no state.
     ///
     /// Real-time: allocation-free.
     pub fn after_law(
@@ -216,17 +220,24 @@ impl Common {
             }
             None => out.tau_friction.fill(0.0),
         }
-        self.limits.acceleration_correction(
+        out.tau_soft.fill(0.0);
+        self.limits
+            .add_soft_stops(input.q, out.qd.as_slice(), &mut out.tau_soft);
+        // the model acceleration of the command so far: law, friction feedforward and soft stops
+        for i in 0..out.tau.len() {
+            out.tau[i] = out.tau_law[i] + out.tau_soft[i];
+        }
+        let m_ready = self.gain_scheduling;
+        self.limits.add_acceleration_correction(
             model,
             ws,
-            &self.m_q,
+            &mut self.m_q,
+            m_ready,
             input.q,
             out.qd.as_slice(),
-            out.tau_law.as_slice(),
+            out.tau.as_slice(),
             &mut out.tau_soft,
         )?;
-        self.limits
-            .add_soft_torques(input.q, out.qd.as_slice(), &mut out.tau_soft);
         self.limits.clip(out);
         Ok(())
     }

@@ -9,7 +9,13 @@
 //!   `velocity_cutoff_hz`). Tustin rather than a ZOH equivalent because it puts the filter's zeros at
 //!   `z = −1`: the backward difference has its largest gain `2/T` at the Nyquist frequency, where the
 //!   quantization noise of a slowly moving encoder lives, and Tustin's `F(−1) = 0` removes it. Low-frequency
-//!   delay: `T/2 + 1/ω_c` (first order) or `T/2 + √2/ω_c` (second order).
+//!   delay: `T/2 + 1/ω_c` (first order) or `T/2 + √2/ω_c` (second order). In a velocity loop of rate
+//!   `λ = K_D/M` (a PD law's damping) the sampled single-mode loop `v⁺ = v − λT q̂̇` (ZOH) stays stable up
+//!   to `λT ≈ 1.07` with the first-order filter at `rate/20`, but only to `0.31` with the Butterworth at
+//!   `rate/20`, `0.51` at `rate/10` and `0.81` at `rate/5` (computed by iterating the loop; continuous
+//!   Routh on `s³ + √2 ω_c s² + ω_c² s + λ ω_c²` gives the same trend, `λ < √2 ω_c`). The PD defaults
+//!   allow `λT` up to 0.5 ([`defaults`](super::defaults)), so order 1 defaults to `rate/20` and order 2
+//!   to `rate/5` (in the loop on the Panda, order 2 at `rate/20` is unstable and at `rate/10` rings).
 //! - `observer` (Luenberger observer on the joint model, in predictor–corrector form; Luenberger, "An
 //!   introduction to observers", IEEE TAC 16(6), 1971; Franklin, Powell & Workman, *Digital Control of
 //!   Dynamic Systems*, §8.2 "current estimator"): with the controller's model acceleration
@@ -22,10 +28,11 @@
 //!   `z² − (2 − l₁ − l₂) z + (1 − l₁)`; both poles are put at `p = exp(−ω_o T)` (the discrete image of a
 //!   double pole at `−ω_o`, `ω_o = observer_bandwidth`): `l₁ = 1 − p²`, `l₂ = (1 − p)²` (the critically
 //!   damped α–β gains). An acceleration `d` the model does not explain (model error, unknown load) leaves
-//!   the steady velocity error `d T ((1 + p)/(1 − p) − ½) ≈ 2 d / ω_o`: the velocity estimate lags by
-//!   about `2/ω_o`.
+//!   the steady velocity error `d T ((1 + p)/(1 − p) − ½) = d (2/ω_o − T/2 + O(ω_o T²))`: the velocity
+//!   estimate lags by about `2/ω_o` (the time constant of its double pole, twice).
 //!
-//! Every estimator starts from the measured `q` and the given `q̇` (bumpless), and its state serializes
+//! Every estimator starts from the measured `q` and the given `q̇` (bumpless: its first estimate is that
+//! `q̇`, see [`VelocityEstimator::activate`]), and its state serializes
 //! ([`EstimatorState`]). [`VelocityEstimator::output`] computes the estimate for the current `q` from the
 //! stored state without changing it; [`VelocityEstimator::commit`] then stores what `output` computed.
 
@@ -233,9 +240,12 @@ impl VelocityEstimator {
         }
     }
 
-    /// The state at activation: at rest at `q` moving with `qd` (the observer's last torque is the one
-    /// that keeps that motion in the model, `τ = C(q, q̇) q̇ + g(q) + τ_f(q̇)`, so its first prediction is
-    /// `q̈ = 0`). May allocate.
+    /// The state at activation from the measured `q` moving with `qd` (bumpless). The first
+    /// [`output`](Self::output) after activation is for the same measurement (as the
+    /// [`Controller`](super::Controller) does it), so the state is the one of the tick before, extrapolated
+    /// back along `qd`: `q_{−1} = q − T q̇` and the filter at rest at `q̇` (differentiator); `q̂ = q − T q̇`,
+    /// `q̂̇ = q̇` and the last torque `τ = C(q̂, q̇) q̇ + g(q̂) + τ_f(q̇)`, which the model turns into `q̈ = 0`
+    /// (observer). The first estimate is then `q̇` exactly. May allocate.
     pub fn activate(
         &self,
         model: &Model,
@@ -243,25 +253,27 @@ impl VelocityEstimator {
         q: &[f64],
         qd: &[f64],
     ) -> Result<EstimatorState> {
+        let back = |t: f64| -> Vec<f64> { q.iter().zip(qd).map(|(q, v)| q - t * v).collect() };
         Ok(match self {
             Self::Measured => EstimatorState::Measured,
             Self::Differentiator(d) => {
                 let (z1, z2): (Vec<f64>, Vec<f64>) =
                     qd.iter().map(|v| d.filter.steady_state(*v)).unzip();
                 EstimatorState::Differentiator {
-                    q_prev: q.to_vec(),
+                    q_prev: back(d.period),
                     z1,
                     z2,
                 }
             }
-            Self::Observer(_) => {
+            Self::Observer(o) => {
+                let q_hat = back(o.period);
                 let zero = vec![0.0; q.len()];
-                let mut tau = rnea(model, ws, q, qd, &zero)?.as_slice().to_vec();
+                let mut tau = rnea(model, ws, &q_hat, qd, &zero)?.as_slice().to_vec();
                 for (t, (j, v)) in tau.iter_mut().zip(model.joints.iter().zip(qd)) {
                     *t += j.friction.torque(*v);
                 }
                 EstimatorState::Observer {
-                    q: q.to_vec(),
+                    q: q_hat,
                     qd: qd.to_vec(),
                     tau,
                 }
