@@ -38,7 +38,9 @@
 //! | `soft_stop_damping` | `2 ω_s M̄_ii` |
 //! | `gain_scheduling` | `false` |
 //!
-//! "None" is stored as [`NO_LIMIT`](super::limits::NO_LIMIT) (`f64::MAX`); `ω_s` is
+//! "None" is stored as [`NO_LIMIT`](super::limits::NO_LIMIT) (`f64::MAX`); a velocity or acceleration
+//! limit of [`UNLIMITED`](super::limits::UNLIMITED) = 1e300 or more is none too (write `1e300` in a gains
+//! file); `ω_s` is
 //! [`limit_omega`](super::limits::limit_omega).
 
 use super::defaults::joint_inertia;

@@ -47,6 +47,9 @@ use nalgebra::{DMatrix, DVector};
 
 /// The value that means "no limit" (`f64::MAX`): a default where the URDF gives none.
 pub const NO_LIMIT: f64 = f64::MAX;
+/// A velocity or acceleration limit at or above this (rad/s, rad/s²) is none: `velocity_limit = 1e300`
+/// in a gains file switches the velocity limiter off (and saves its forward-dynamics call per tick).
+pub const UNLIMITED: f64 = 1e300;
 /// Cap on the default soft-stop bandwidth `ω_s` (rad/s).
 pub const LIMIT_OMEGA_MAX: f64 = 4.0 * OMEGA_MAX;
 /// Default soft-stop margin as a fraction of the joint range.
@@ -215,7 +218,7 @@ impl Limits {
         let bounds_on = acceleration
             .iter()
             .chain(velocity.iter())
-            .any(|a| *a < NO_LIMIT);
+            .any(|a| *a < UNLIMITED);
         Ok(Self {
             torque,
             velocity,

@@ -124,8 +124,8 @@ pub struct Output {
     pub tau_law: DVector<f64>,
     /// The friction feedforward included in `tau_law` (N·m / N; zeros when off).
     pub tau_friction: DVector<f64>,
-    /// The soft limits' torques added to `tau_law` before the torque limit: acceleration-limit
-    /// correction, soft stops, velocity-limit damping (N·m / N).
+    /// The soft limits' torques added to `tau_law` before the torque limit: soft stops and the
+    /// velocity/acceleration-limit correction (N·m / N).
     pub tau_soft: DVector<f64>,
     /// The joint velocity the law used (measured or estimated).
     pub qd: DVector<f64>,
