@@ -9,15 +9,14 @@
 //! 3. The law writes `τ_law'`.
 //! 4. **Friction feedforward** (`friction_compensation`, off by default): `τ_f(v)` of the controller's
 //!    model (`joints[i].friction`: viscous, Coulomb, Stribeck; Olsson et al., "Friction models and
-//!    friction compensation", Eur. J. Control 4, 1998, §6) evaluated at `v = q̇_d` (`friction_velocity =
+//!    friction compensation", Eur. J. Control 4, 1998) evaluated at `v = q̇_d` (`friction_velocity =
 //!    "reference"`, the default: a smooth signal, no chattering around `q̇ = 0` from noise on `q̂̇`) or at
 //!    `v = q̂̇` (`"measured"`). It is a feedforward belonging to the command, so it is included in
 //!    `out.tau_law` (and reported alone in `out.tau_friction`): `out.tau − out.tau_law` stays what the
 //!    limits changed.
 //! 5. **Limits** ([`limits`](super::limits)): soft stops `τ_stop`, then the velocity and acceleration
 //!    limits as a bound on the command's model acceleration, `Δτ_a` (both in `out.tau_soft`), then the
-//!    torque limit; `out.saturated[i]` says the torque limit
-//!    clipped joint `i`.
+//!    torque limit; `out.saturated[i]` says the torque limit clipped joint `i`.
 //!
 //! Only the estimator has state ([`CommonState`], inside [`ControllerState`](super::ControllerState)).
 //!
@@ -40,8 +39,7 @@
 //!
 //! "None" is stored as [`NO_LIMIT`](super::limits::NO_LIMIT) (`f64::MAX`); a velocity or acceleration
 //! limit of [`UNLIMITED`](super::limits::UNLIMITED) = 1e300 or more is none too (write `1e300` in a gains
-//! file); `ω_s` is
-//! [`limit_omega`](super::limits::limit_omega).
+//! file); `ω_s` is [`limit_omega`](super::limits::limit_omega).
 
 use super::defaults::joint_inertia;
 use super::estimator::{EstimatorState, VelocityEstimator, ESTIMATOR_NAMES};

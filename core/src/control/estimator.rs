@@ -3,7 +3,7 @@
 //! - `measured`: `q̂̇ = ` the measured `q̇` of the input.
 //! - `differentiator` (filtered backward difference; Brown, Schneider & Mulligan, "Analysis of algorithms
 //!   for velocity estimation from discrete position versus time data", IEEE Trans. Ind. Electron. 39(1),
-//!   1992, §II): `u_k = (q_k − q_{k−1}) / T`, `q̂̇ = F(z) u`, with `F` the first-order low-pass
+//!   1992): `u_k = (q_k − q_{k−1}) / T`, `q̂̇ = F(z) u`, with `F` the first-order low-pass
 //!   `ω_c / (s + ω_c)` or the second-order Butterworth `ω_c² / (s² + √2 ω_c s + ω_c²)`, discretized with
 //!   Tustin's rule `s = (2/T)(z − 1)/(z + 1)` prewarped at `ω_c` (so the −3 dB point is exactly
 //!   `velocity_cutoff_hz`). Tustin rather than a ZOH equivalent because it puts the filter's zeros at

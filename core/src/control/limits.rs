@@ -5,7 +5,7 @@
 //!    of a limit, with the penetration `p = q_i − (q_max,i − m_i) > 0`, the torque
 //!    `τ_i = −K_s,i p − D_s,i max(q̇_i, 0)` is added (mirrored at the lower limit): a one-sided, finite-range
 //!    version of the joint-limit potential of Khatib, "Real-time obstacle avoidance for manipulators and
-//!    mobile robots", IJRR 5(1), 1986, §5. The damper only resists motion into the stop, so leaving it is
+//!    mobile robots", IJRR 5(1), 1986. The damper only resists motion into the stop, so leaving it is
 //!    free; the spring is a function of `q` alone, outside any integrator. Continuous joints (and joints
 //!    without finite limits) have none.
 //! 2. **Velocity and acceleration limits**, as a bound on the model acceleration of the command: with

@@ -7,7 +7,7 @@
 //! `K_P = M̄ ω²` has the per-joint natural frequency `√(K_P,ii / M_ii(q))`, which moves with the
 //! configuration (over the configurations [`defaults`](super::defaults) samples, the UR5's `M_11` ranges
 //! over 0.31–2.5 × `M̄_11`, the Panda's `M_11` and `M_33` over 0.10–2.3 ×); multiplying `K_P` and `K_D` by `s_i(q)` keeps `ω_n` and `ζ` of each joint's diagonal
-//! model at their design values (Spong, Hutchinson & Vidyasagar, *Robot Modeling and Control*, §8.3,
+//! model at their design values (Spong, Hutchinson & Vidyasagar, *Robot Modeling and Control*,
 //! independent joint control with the effective inertia; gain scheduling in the sense of Rugh & Shamma,
 //! "Research on gain scheduling", Automatica 36, 2000). It is a decentralized approximation: the
 //! off-diagonal coupling is not scheduled. Measured over those configurations (core/tests/
