@@ -92,6 +92,10 @@ fn list() {
             println!("    [{}] {:<20} {:<10} {}", k.table(), p.key, p.unit, p.description);
         }
     }
+    println!("common (every law):");
+    for p in rmc_core::control::common::COMMON_PARAMS {
+        println!("    [common] {:<20} {:<10} {}", p.key, p.unit, p.description);
+    }
 }
 
 /// Runs `rmc sim`.

@@ -29,7 +29,7 @@
 //! | `friction_compensation` | `false` |
 //! | `friction_velocity` | `"reference"` (`"measured"`) |
 //! | `torque_limit` | URDF effort (none if absent) |
-//! | `velocity_limit` | URDF velocity (none if absent) |
+//! | `velocity_limit` | none (the URDF velocity limits are a good value; costs one `M(q)` per tick) |
 //! | `velocity_limit_time` | `τ_v = 10 T` |
 //! | `acceleration_limit` | none |
 //! | `soft_stop_margin` | 5 % of the range (0 disables; continuous joints have none) |
@@ -68,7 +68,7 @@ pub const COMMON_PARAMS: &[ParamSpec] = &[
     ParamSpec::switch("friction_compensation", "add the model's friction τ_f(v) to the command (default false)"),
     ParamSpec::choice("friction_velocity", FRICTION_VELOCITY_NAMES, "v of the friction feedforward: \"reference\" q̇_d (default) or \"measured\" (the velocity the law uses)"),
     ParamSpec::joint("torque_limit", "N.m", Constraint::Positive, "|τ| limit (default the URDF effort limit)"),
-    ParamSpec::joint("velocity_limit", "rad/s", Constraint::Positive, "|q̇| limit, enforced through the command's model acceleration (default the URDF velocity limit)"),
+    ParamSpec::joint("velocity_limit", "rad/s", Constraint::Positive, "|q̇| limit, enforced through the command's model acceleration (default none; e.g. the URDF velocity limits)"),
     ParamSpec::scalar("velocity_limit_time", "s", Constraint::Positive, "time constant τ_v of the approach to the velocity limit (default 10 T)"),
     ParamSpec::joint("acceleration_limit", "rad/s2", Constraint::Positive, "|q̈| of the command in the model (default none)"),
     ParamSpec::joint("soft_stop_margin", "rad", Constraint::NonNegative, "soft stops act within this distance of a position limit (default 5 % of the range; 0 disables)"),

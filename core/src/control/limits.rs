@@ -165,13 +165,9 @@ impl Limits {
                 .map(|j| finite_or_none(j.limits.effort))
                 .collect()
         })?;
-        let velocity = p.joint("velocity_limit", || {
-            model
-                .joints
-                .iter()
-                .map(|j| finite_or_none(j.limits.velocity))
-                .collect()
-        })?;
+        // off by default: enforcing it costs one more mass matrix per tick, and the default references
+        // stay well inside the URDF velocity limits
+        let velocity = p.joint("velocity_limit", || vec![NO_LIMIT; n])?;
         let velocity_time = p.scalar("velocity_limit_time", VELOCITY_LIMIT_PERIODS * period)?;
         let acceleration = p.joint("acceleration_limit", || vec![NO_LIMIT; n])?;
         let has_range = |i: usize| {
