@@ -50,9 +50,14 @@
 //! activation, so restored runs repeat exactly); the feedforward terms are fresh every tick.
 //!
 //! `gravity = true` (the default) adds the gravity feedforward `ĝ(q_d)/k_r`. Without it the scheme is
-//! purely decentralized and gravity is rejected by the integral action alone: on the UR5 the default
-//! move ends within 1e-5 rad, on the Panda (`k_r = 1`, joints 1 and 3 held to `ω ≈ 2.6 rad/s` by the
-//! `q1 − q3` mode) joint 3's gravity (0 → 2.8 N·m) leaves ≈ 0.1 rad after the 1 s hold. The innermost
+//! purely decentralized and gravity is rejected by the integral action alone. That suffices on the UR5
+//! (the default move ends within 1.2e-4 rad with `p-pi`, 7e-6 with `pi`, 3e-6 with `p-p-pi`, 8e-4 with
+//! `pi-pi-pi`), not on the Panda without drive data: with `k_r = 1` the sampled bound holds joints 1 and
+//! 3 to `ω ≈ 2.6 rad/s` (the `q1 − q3` mode at `q2 ≈ 0`), so `X_R = ρ I ω³` is small there, and joint
+//! 3's gravity (0 → 2.8 N·m along the move) leaves 0.14 rad (`p-pi`; 0.04–0.09 rad with the other
+//! structures) after the 1 s hold; with the feedforward the default move ends within 3.5e-3 rad. The
+//! decentralized premise (a disturbance reduced by `1/k_r`) is what a geared arm with rotor inertia
+//! provides (see `core/tests/control_cascade.rs`). The innermost
 //! integral is preloaded at activation so that the command is `ĝ(q)` (plus the feedback of the initial
 //! error): bumpless.
 
