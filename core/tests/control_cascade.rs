@@ -8,6 +8,7 @@ use rmc_core::control::{
     ControlLaw, Controller, ControllerConfig, ControllerState, Input, LawKind, Setup,
 };
 use rmc_core::plant::{Plant, PlantConfig};
+use rmc_core::simulation::ReferenceSource;
 use rmc_core::*;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -122,7 +123,7 @@ fn simulate(
     model: &Model,
     ctrl: &mut Controller,
     q0: &[f64],
-    reference: &dyn Fn(f64, &mut [f64], &mut [f64], &mut [f64]),
+    reference: &dyn ReferenceSource,
     ticks: usize,
     disturbance: &dyn Fn(f64, &mut [f64]),
 ) -> Trace {
@@ -145,7 +146,7 @@ fn simulate(
     for k in 0..ticks {
         let t = k as f64 * ctrl.period();
         plant.measure_into(&mut q, &mut qd).unwrap();
-        reference(t, &mut qr, &mut qdr, &mut qddr);
+        reference.sample(t, &mut qr, &mut qdr, &mut qddr);
         let input = Input {
             q: &q,
             qd: &qd,
