@@ -48,3 +48,65 @@ fn default_run_reaches_goal() {
     }
 }
 
+
+/// The default move of `run` with explicit parameters and, optionally, the trajectory known in advance.
+fn run_with(model: &Model, law: LawKind, set: &[(&str, f64)], known: bool) -> rmc_core::simulation::Summary {
+    let n = model.nv();
+    let band = |i: usize| {
+        let l = &model.joints[i].limits;
+        let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
+        let r = hi - lo;
+        (lo + 0.05 * r, hi - 0.05 * r)
+    };
+    let q0: Vec<f64> = (0..n).map(|i| 0.0f64.clamp(band(i).0, band(i).1)).collect();
+    let q1: Vec<f64> = (0..n).map(|i| (q0[i] + 0.5).clamp(band(i).0, band(i).1)).collect();
+    let reference = quintic(q0.clone(), q1, 2.0);
+    let mut cfg = ControllerConfig::new(law, n, 1000.0);
+    for (k, v) in set {
+        cfg.params.set(k, &[*v]).unwrap();
+    }
+    if known {
+        let mut t = rmc_core::control::KnownTrajectory::default();
+        for k in 0..=3000 {
+            let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            reference(k as f64 * 1e-3, &mut q, &mut qd, &mut qdd);
+            t.q.push(q);
+            t.qd.push(qd);
+            t.qdd.push(qdd);
+        }
+        cfg.trajectory = Some(t);
+    }
+    let plant = Plant::new(model, PlantConfig::default(), &q0).unwrap();
+    let ctrl = Controller::configure(model, &cfg).unwrap();
+    let mut cl = ClosedLoop::new(plant, ctrl, &reference, 0).unwrap();
+    let s = cl.run(3000, |_| {}).unwrap();
+    eprintln!("{:?} {law:?} {set:?} known {known}: {s:?}", model.name);
+    s
+}
+
+#[test]
+fn variants_of_the_pid_laws_reach_goal() {
+    // Non-default settings of pid, pid-cascade and feedforward computed torque that reach the same goal
+    // within the same 1e-2 rad. Left out, measured on this move: on the Panda (k_r = 1, joints 1 and 3
+    // held to ω ≈ 2.6–2.9 rad/s by the sampled bound) the model-free pid (0.15 rad), the purely
+    // decentralized cascade (0.04–0.14 rad), and the p-p-pi (9.6e-3 rad, too close to call) and pi-pi-pi
+    // (3.9e-2 rad) cascades.
+    let panda = Model::from_urdf_str(robots::PANDA_URDF, &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0)).unwrap();
+    let ur5 = Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap();
+    let mut cases: Vec<(&Model, LawKind, Vec<(&str, f64)>, bool)> = vec![];
+    for model in [&panda, &ur5] {
+        cases.push((model, LawKind::PidCascade, vec![("structure", 0.0)], false));
+        cases.push((model, LawKind::PidCascade, vec![("outer_divider", 2.0)], false));
+        cases.push((model, LawKind::FeedforwardComputedTorque, vec![], true));
+    }
+    for structure in 0..4 {
+        for gravity in [0.0, 1.0] {
+            cases.push((&ur5, LawKind::PidCascade, vec![("structure", structure as f64), ("gravity", gravity)], false));
+        }
+    }
+    cases.push((&ur5, LawKind::Pid, vec![("gravity", 0.0)], false));
+    for (model, law, set, known) in cases {
+        let s = run_with(model, law, &set, known);
+        assert!(s.final_error < 1e-2, "{law:?} {set:?} on {}: {s:?}", model.name);
+    }
+}

@@ -4,7 +4,7 @@
 //! |---|---|---|
 //! | [`pd-gravity`](pd_gravity) | `τ = ĝ(q) + K_P q̃ − K_D q̇` | `pd_gravity.rs` |
 //! | [`computed-torque`](computed_torque) | `τ = M̂(q) (q̈_d + K_D q̃̇ + K_P q̃) + n̂(q, q̇)` | `computed_torque.rs` |
-//! | [`pid`](pid) | `τ = K_P q̃ + K_I ∫q̃ + K_D q̃̇ (+ ĝ(q))`, anti-windup | `pid.rs`, `antiwindup.rs` |
+//! | [`pid`] | `τ = K_P q̃ + K_I ∫q̃ + K_D q̃̇ (+ ĝ(q))`, anti-windup | `pid.rs`, `antiwindup.rs` |
 //! | [`pid-cascade`](pid_cascade) | per joint, motor side: `τ_m = C_A(C_V(C_P(q̃_m) + q̇_md − q̇_m) + q̈_md − â_m) + I q̈_md + F_m q̇_md` | `pid_cascade.rs`, `antiwindup.rs` |
 //! | [`partial-computed-torque`](partial_computed_torque) | `τ = M̄ (q̈_d + K_D' q̃̇ + K_P' q̃) + ĝ(q)`, `M̄` constant diagonal | `partial_computed_torque.rs` |
 //! | [`feedforward-computed-torque`](feedforward_computed_torque) | `τ = M̂(q_d) q̈_d + Ĉ(q_d, q̇_d) q̇_d + ĝ(q_d) + K_P q̃ + K_D q̃̇` | `feedforward_computed_torque.rs` |

@@ -16,12 +16,17 @@
 //!   model's error. The default is `true` because the Panda's joints 1 and 3 get `ω ≈ 2.9 rad/s` from
 //!   the sampled bound (the `q1 − q3` mode at `q2 ≈ 0`, see [`defaults`](super::defaults)): there the
 //!   integral alone cannot follow the gravity torque of joint 3 (0 → 2.8 N·m along the default move)
-//!   and the error 1 s after the move is about 0.1 rad, not the 1e-2 rad the defaults must reach.
+//!   and the error 1 s after the move is 0.15 rad, not the 1e-2 rad the defaults must reach (on the UR5
+//!   the model-free default ends within 1.5e-4 rad). With the gravity model the default integral is a
+//!   slow trim (`K_I = K_P ω/27`): the critically damped one adds a tail of 1.06e-2 rad on the Panda's
+//!   joints 1 and 3 after the default move, against 7.1e-3 rad with the trim and 5.5e-3 rad with PD +
+//!   gravity.
 //!
-//! Defaults (PD-type, [`defaults`](super::defaults)): `K_P = M̄ ω²`, `K_D = 2ζω M̄`, and
-//! `K_I = (4/27) K_P ω` with `ω = √(K_P/M̄)`: for `ζ = 1` this is the largest `K_I` for which
-//! `M̄ s³ + K_D s² + K_P s + K_I` keeps real roots (the integral pole meets the slower PD pole: poles
-//! `−ω/3` (double) and `−4ω/3`), i.e. `T_i = 6.75/ω`.
+//! Defaults (PD-type, [`defaults`](super::defaults)): `K_P = M̄ ω²`, `K_D = 2ζω M̄`, and with
+//! `ω = √(K_P/M̄)`: `K_I = (4/27) K_P ω` without the gravity model — for `ζ = 1` the largest `K_I` for
+//! which `M̄ s³ + K_D s² + K_P s + K_I` keeps real roots (the integral pole meets the slower PD pole:
+//! poles `−ω/3` (double) and `−4ω/3`), `T_i = 6.75/ω` — and `K_I = K_P ω/27` (`T_i = 27/ω`, the integral
+//! pole near `−ω/27`, the PD poles nearly unchanged) with it.
 
 use super::antiwindup::{AntiWindup, Integrator};
 use super::params::{Constraint, ParamSet, ParamSpec};
