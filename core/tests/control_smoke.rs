@@ -93,19 +93,25 @@ fn variants_of_the_pid_laws_reach_goal() {
     // (3.9e-2 rad) cascades.
     let panda = Model::from_urdf_str(robots::PANDA_URDF, &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0)).unwrap();
     let ur5 = Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap();
-    let mut cases: Vec<(&Model, LawKind, Vec<(&str, f64)>, bool)> = vec![];
+    struct Case<'m> {
+        model: &'m Model,
+        law: LawKind,
+        set: Vec<(&'static str, f64)>,
+        known: bool,
+    }
+    let mut cases = vec![];
     for model in [&panda, &ur5] {
-        cases.push((model, LawKind::PidCascade, vec![("structure", 0.0)], false));
-        cases.push((model, LawKind::PidCascade, vec![("outer_divider", 2.0)], false));
-        cases.push((model, LawKind::FeedforwardComputedTorque, vec![], true));
+        cases.push(Case { model, law: LawKind::PidCascade, set: vec![("structure", 0.0)], known: false });
+        cases.push(Case { model, law: LawKind::PidCascade, set: vec![("outer_divider", 2.0)], known: false });
+        cases.push(Case { model, law: LawKind::FeedforwardComputedTorque, set: vec![], known: true });
     }
     for structure in 0..4 {
         for gravity in [0.0, 1.0] {
-            cases.push((&ur5, LawKind::PidCascade, vec![("structure", structure as f64), ("gravity", gravity)], false));
+            cases.push(Case { model: &ur5, law: LawKind::PidCascade, set: vec![("structure", structure as f64), ("gravity", gravity)], known: false });
         }
     }
-    cases.push((&ur5, LawKind::Pid, vec![("gravity", 0.0)], false));
-    for (model, law, set, known) in cases {
+    cases.push(Case { model: &ur5, law: LawKind::Pid, set: vec![("gravity", 0.0)], known: false });
+    for Case { model, law, set, known } in cases {
         let s = run_with(model, law, &set, known);
         assert!(s.final_error < 1e-2, "{law:?} {set:?} on {}: {s:?}", model.name);
     }

@@ -64,12 +64,24 @@ impl FeedforwardTable {
     pub fn new(model: &Model, trajectory: &KnownTrajectory) -> Result<Self> {
         let n = model.nv();
         let len = trajectory.q.len();
-        if len == 0 || trajectory.qd.len() != len || trajectory.qdd.len() != len {
+        if len == 0 {
             return Err(Error::SizeMismatch {
-                what: "known trajectory ticks (q, qd, qdd, at least one)",
-                expected: len.max(1),
-                actual: trajectory.qd.len().min(trajectory.qdd.len()),
+                what: "known trajectory ticks",
+                expected: 1,
+                actual: 0,
             });
+        }
+        for (what, rows) in [
+            ("known trajectory qd ticks", trajectory.qd.len()),
+            ("known trajectory qdd ticks", trajectory.qdd.len()),
+        ] {
+            if rows != len {
+                return Err(Error::SizeMismatch {
+                    what,
+                    expected: len,
+                    actual: rows,
+                });
+            }
         }
         let mut ws = Workspace::new(model);
         let mut t = Self {

@@ -69,6 +69,18 @@ pub struct PidState {
     pub integral: Vec<Integrator>,
 }
 
+/// The state must belong to a controller of `n` joints (a restored state may not).
+fn check_state(state: &PidState, n: usize) -> Result<()> {
+    match state.integral.len() {
+        len if len == n => Ok(()),
+        actual => Err(Error::SizeMismatch {
+            what: "pid state integral",
+            expected: n,
+            actual,
+        }),
+    }
+}
+
 impl ControlLaw for Pid {
     type State = PidState;
     const NAME: &'static str = "pid";
@@ -153,6 +165,7 @@ impl ControlLaw for Pid {
         out: &mut Output,
     ) -> Result<()> {
         let n = self.kp.len();
+        check_state(state, n)?;
         if self.gravity {
             out.tau_law.copy_from(gravity(ctx.model, ctx.ws, input.q)?);
         } else {
@@ -179,6 +192,7 @@ impl ControlLaw for Pid {
         input: &Input,
         out: &Output,
     ) -> Result<()> {
+        check_state(state, self.kp.len())?;
         for (i, integral) in state.integral.iter_mut().enumerate() {
             let e = input.q_ref[i] - input.q[i];
             let excess = out.tau[i] - out.tau_law[i];

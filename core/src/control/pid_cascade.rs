@@ -114,7 +114,7 @@ impl Structure {
         matches!(self, Self::PPPi | Self::PiPiPi)
     }
 
-    /// `ζ_eff / ζ`-free part: the high-frequency velocity gain is `2 ζ_eff ω I`.
+    /// `ζ_eff` of the structure's high-frequency velocity gain `2 ζ_eff ω I`.
     fn zeta_eff(self, zeta: f64) -> f64 {
         match self {
             Self::Pi | Self::PPPi => zeta + 0.5,
@@ -433,18 +433,29 @@ fn limit(p: &mut ParamSet, key: &str, default: Vec<f64>) -> Result<DVector<f64>>
         .map(|v| if v > 0.0 { v } else { f64::INFINITY }))
 }
 
-impl ControlLaw for PidCascade {
-    type State = PidCascadeState;
-    const NAME: &'static str = "pid-cascade";
-    const TABLE: &'static str = "pid_cascade";
-    const PARAMS: &'static [ParamSpec] = PARAMS;
-    const SPACE: Space = Space::Joint;
-    const SUMMARY: &'static str = "independent joint control: position/velocity/acceleration loops per joint, motor side, feedforward, anti-windup";
+/// `X_R` of one joint: the product of the loops' integral (or P) gains.
+fn disturbance_rejection(structure: Structure, g: &LoopGains) -> f64 {
+    match structure {
+        Structure::Pi => g.kp,
+        Structure::PPi => g.kp * g.kv,
+        Structure::PPPi | Structure::PiPiPi => g.kp * g.kv * g.ka,
+    }
+}
 
-    fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self> {
-        let (model, period) = (setup.model, setup.period);
+/// The model's drive data, motor side.
+struct DriveData {
+    gear_ratio: DVector<f64>,
+    /// `M̄_ii` (joint side, with the armature).
+    mbar: Vec<f64>,
+    /// `M̄_ii / k_r²`.
+    inertia: Vec<f64>,
+    /// Viscous friction over `k_r²`.
+    viscous: DVector<f64>,
+}
+
+impl DriveData {
+    fn new(model: &crate::model::Model) -> Result<Self> {
         let n = model.nv();
-        let structure = Structure::from_index(params.choice("structure", 1)?);
         if let Some((i, j)) = model
             .joints
             .iter()
@@ -459,7 +470,7 @@ impl ControlLaw for PidCascade {
         }
         let gear_ratio = DVector::from_iterator(n, model.joints.iter().map(|j| j.drive.gear_ratio));
         let mbar = mean_inertia_diagonal(model)?;
-        let inertia: Vec<f64> = (0..n)
+        let inertia = (0..n)
             .map(|i| mbar[i] / (gear_ratio[i] * gear_ratio[i]))
             .collect();
         let viscous = DVector::from_iterator(
@@ -469,7 +480,52 @@ impl ControlLaw for PidCascade {
                 .iter()
                 .map(|j| j.friction.viscous / (j.drive.gear_ratio * j.drive.gear_ratio)),
         );
-        let gains = Self::resolve_gains(setup, params, structure, &inertia, &mbar)?;
+        Ok(Self {
+            gear_ratio,
+            mbar,
+            inertia,
+            viscous,
+        })
+    }
+}
+
+/// The state must belong to a controller of `n` joints (a restored state may not).
+fn check_state(state: &PidCascadeState, n: usize) -> Result<()> {
+    for (what, len) in [
+        ("pid-cascade state position", state.position.len()),
+        ("pid-cascade state velocity", state.velocity.len()),
+        ("pid-cascade state acceleration", state.acceleration.len()),
+        (
+            "pid-cascade state filtered_velocity",
+            state.filtered_velocity.len(),
+        ),
+        ("pid-cascade state held", state.held.len()),
+    ] {
+        if len != n {
+            return Err(Error::SizeMismatch {
+                what,
+                expected: n,
+                actual: len,
+            });
+        }
+    }
+    Ok(())
+}
+
+impl ControlLaw for PidCascade {
+    type State = PidCascadeState;
+    const NAME: &'static str = "pid-cascade";
+    const TABLE: &'static str = "pid_cascade";
+    const PARAMS: &'static [ParamSpec] = PARAMS;
+    const SPACE: Space = Space::Joint;
+    const SUMMARY: &'static str = "independent joint control: position/velocity/acceleration loops per joint, motor side, feedforward, anti-windup";
+
+    fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self> {
+        let (model, period) = (setup.model, setup.period);
+        let n = model.nv();
+        let structure = Structure::from_index(params.choice("structure", 1)?);
+        let drive = DriveData::new(model)?;
+        let gains = Self::resolve_gains(setup, params, structure, &drive.inertia, &drive.mbar)?;
         let v_default = model
             .joints
             .iter()
@@ -502,14 +558,8 @@ impl ControlLaw for PidCascade {
                 ]
             })
             .collect();
-        let x_r = DVector::from_iterator(
-            n,
-            gains.iter().map(|g| match structure {
-                Structure::Pi => g.kp,
-                Structure::PPi => g.kp * g.kv,
-                Structure::PPPi | Structure::PiPiPi => g.kp * g.kv * g.ka,
-            }),
-        );
+        let x_r =
+            DVector::from_iterator(n, gains.iter().map(|g| disturbance_rejection(structure, g)));
         let filter_gain = DVector::from_iterator(
             n,
             gains.iter().map(|g| {
@@ -522,9 +572,9 @@ impl ControlLaw for PidCascade {
         );
         Ok(Self {
             structure,
-            gear_ratio,
-            inertia: DVector::from_vec(inertia),
-            viscous,
+            gear_ratio: drive.gear_ratio,
+            inertia: DVector::from_vec(drive.inertia),
+            viscous: drive.viscous,
             gains,
             v_max,
             a_max,
@@ -580,6 +630,7 @@ impl ControlLaw for PidCascade {
         input: &Input,
         out: &mut Output,
     ) -> Result<()> {
+        check_state(state, self.gear_ratio.len())?;
         let outer = ctx.tick.is_multiple_of(self.outer_divider);
         let g = if self.gravity {
             Some(gravity(ctx.model, ctx.ws, input.q_ref)?)
@@ -620,6 +671,7 @@ impl ControlLaw for PidCascade {
         _input: &Input,
         out: &Output,
     ) -> Result<()> {
+        check_state(state, self.gear_ratio.len())?;
         let outer = ctx.tick.is_multiple_of(self.outer_divider);
         let (h, h_outer) = (ctx.period, self.outer_divider as f64 * ctx.period);
         let aw = self.anti_windup;
