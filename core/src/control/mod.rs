@@ -4,8 +4,10 @@
 //! |---|---|---|
 //! | [`pd-gravity`](pd_gravity) | `τ = ĝ(q) + K_P q̃ − K_D q̇` | `pd_gravity.rs` |
 //! | [`computed-torque`](computed_torque) | `τ = M̂(q) (q̈_d + K_D q̃̇ + K_P q̃) + n̂(q, q̇)` | `computed_torque.rs` |
+//! | [`task-space-pd`](task_space_pd) | `τ = ĝ(q) + Jᵀ (K_P x̃ − K_D ẋ_e) + N τ_0` | `task_space_pd.rs` |
+//! | [`task-space-id`](task_space_id) | `τ = M̂ q̈* + n̂`, `q̈* = J^# (ẍ_d + K_D x̃̇ + K_P x̃ − J̇ q̇) + N q̈_0` | `task_space_id.rs` |
 //!
-//! (`q̃ = q_d − q`.) Every law runs inside one [`Controller`], which owns the controller's model (which
+//! (`q̃ = q_d − q`; `x̃ = x_d − x_e` of the tip frame.) Every law runs inside one [`Controller`], which owns the controller's model (which
 //! may be wrong on purpose: `--model-error`), a [`Workspace`], the law's configured parameters and the
 //! serializable [`ControllerState`]:
 //!
@@ -27,6 +29,9 @@ pub mod computed_torque;
 pub mod defaults;
 pub mod params;
 pub mod pd_gravity;
+pub mod task;
+pub mod task_space_id;
+pub mod task_space_pd;
 
 use crate::error::{check_finite, check_len, Error, Result};
 use crate::model::Model;
@@ -268,6 +273,8 @@ macro_rules! laws {
 laws! {
     PdGravity => pd_gravity::PdGravity,
     ComputedTorque => computed_torque::ComputedTorque,
+    TaskSpacePd => task_space_pd::TaskSpacePd,
+    TaskSpaceId => task_space_id::TaskSpaceId,
 }
 
 impl LawKind {
