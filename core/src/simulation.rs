@@ -6,13 +6,14 @@
 //! over `[t_k, t_{k+1})`. For task-space laws the reference is the forward kinematics of the joint
 //! reference at the tip frame: `x_d = p(q_d)`, `ẋ_d = J(q_d) q̇_d`, `ẍ_d = J(q_d) q̈_d + J̇(q_d, q̇_d) q̇_d`.
 
-use crate::control::{Controller, Input, OrientationReference, Space, TaskReference};
+use crate::control::task::task_reference_from_joints;
+use crate::control::{Controller, Input, Space, TaskReference};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::plant::Plant;
 use crate::workspace::Workspace;
-use crate::{forward_kinematics, frame_jacobian, frame_jacobian_dot_qd};
-use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
+use crate::forward_kinematics;
+use nalgebra::{DVector, Vector3};
 
 /// A joint reference sampled at time `t`: writes `q_d`, `q̇_d`, `q̈_d`.
 pub trait ReferenceSource {
@@ -129,35 +130,7 @@ impl<'r> ClosedLoop<'r> {
     }
 
     fn task_reference(&mut self) -> Result<()> {
-        let (m, ws) = (&self.kin_model, &mut self.kin_ws);
-        forward_kinematics(m, ws, &self.q_ref)?;
-        let x = ws.o_m_f[self.tip];
-        let jac = frame_jacobian(m, ws, &self.q_ref, self.tip)?;
-        let mut xd = Vector3::zeros();
-        let mut w = Vector3::zeros();
-        let mut xdd = Vector3::zeros();
-        let mut wd = Vector3::zeros();
-        for j in 0..m.nv() {
-            for r in 0..3 {
-                xd[r] += jac[(r, j)] * self.qd_ref[j];
-                w[r] += jac[(r + 3, j)] * self.qd_ref[j];
-                xdd[r] += jac[(r, j)] * self.qdd_ref[j];
-                wd[r] += jac[(r + 3, j)] * self.qdd_ref[j];
-            }
-        }
-        let jdqd = frame_jacobian_dot_qd(m, ws, &self.q_ref, &self.qd_ref, self.tip)?;
-        for r in 0..3 {
-            xdd[r] += jdqd[r];
-            wd[r] += jdqd[r + 3];
-        }
-        let rot = UnitQuaternion::from_matrix(&Matrix3::from(x.rotation));
-        self.task = TaskReference {
-            x: x.translation,
-            xd,
-            xdd,
-            orientation: Some(OrientationReference { rotation: rot, angular_velocity: w, angular_acceleration: wd }),
-        };
-        Ok(())
+        task_reference_from_joints(&self.kin_model, &mut self.kin_ws, self.tip, &self.q_ref, &self.qd_ref, &self.qdd_ref, &mut self.task)
     }
 
     /// Runs one control tick; returns what happened.
