@@ -220,6 +220,18 @@ pub enum Error {
         /// Which matrix.
         what: &'static str,
     },
+    /// Inverse kinematics did not reach a target within the tolerance.
+    #[error("inverse kinematics: target {sample} (t = {t} s) not reached: residual {position:.3e} m, {orientation:.3e} rad after the iteration limit (unreachable, or too far from the previous solution)")]
+    IkUnreachable {
+        /// Index of the target sample.
+        sample: usize,
+        /// Its time (s).
+        t: f64,
+        /// Position residual `‖x_d − p(q)‖` (m).
+        position: f64,
+        /// Orientation residual `‖e_O‖` (rad; 0 for a position task).
+        orientation: f64,
+    },
 }
 
 /// Result with [`Error`].
