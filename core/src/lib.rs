@@ -27,6 +27,7 @@ pub mod algorithms;
 pub mod control;
 pub mod error;
 pub mod friction;
+pub mod ik;
 pub mod model;
 pub mod plant;
 pub mod robot_file;

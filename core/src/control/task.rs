@@ -291,6 +291,22 @@ impl Dls {
         Ok(())
     }
 
+    /// Factors `G + λ² I` with a given `λ²` (IK's error-dependent damping), instead of the rule.
+    ///
+    /// Real-time: allocation-free.
+    pub fn factor_with(&mut self, lambda2: f64) -> Result<()> {
+        let g = self.gram();
+        self.lambda2 = lambda2;
+        self.chol = Self::damped(g, self.rank_dim(), lambda2);
+        if self.chol.is_none() {
+            return Err(Error::Control {
+                law: "damped least squares",
+                reason: "J Jᵀ + λ² I is singular (λ = 0)".into(),
+            });
+        }
+        Ok(())
+    }
+
     fn damped(mut g: Matrix6<f64>, r: usize, lambda2: f64) -> Option<Cholesky<f64, U6>> {
         for i in 0..r {
             g[(i, i)] += lambda2;
@@ -323,6 +339,18 @@ impl Dls {
                 out[c] = u[c];
             }
         }
+    }
+
+    /// `y = (J Jᵀ + λ² I)⁻¹ rhs` (first `m` entries) when `m ≤ n`, so that `J^# rhs = Jᵀ y`; `None` when
+    /// `m > n` (the factored Gram matrix is then `Jᵀ J`) or nothing is factored.
+    ///
+    /// Real-time: allocation-free.
+    pub fn gram_solve(&self, rhs: &Vector6<f64>) -> Option<Vector6<f64>> {
+        let chol = self.chol.as_ref().filter(|_| self.row_space())?;
+        let mut v = Vector6::zeros();
+        v.rows_mut(0, self.m).copy_from(&rhs.rows(0, self.m));
+        chol.solve_mut(&mut v);
+        Some(v)
     }
 
     /// `J v` into the first `m` entries (the rest zero).
