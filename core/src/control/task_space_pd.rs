@@ -100,7 +100,8 @@ pub fn effective_masses(model: &Model) -> Result<(f64, f64)> {
 }
 
 /// `max_q T·λ_max(M⁻¹ (Jᵀ K_D J + N K_D0 N))` over [`sample_configurations`] for task damping `kd_task`
-/// (per task row) and posture damping `kd_null` (`None`: no posture task). May allocate.
+/// (per task row) and posture damping `kd_null` (`None`: no posture task); configurations where the
+/// undamped `J Jᵀ` is singular (only with `lambda_max = 0`) are skipped. May allocate.
 pub fn sampled_task_rate(
     model: &Model,
     kind: TaskKind,
@@ -123,7 +124,9 @@ pub fn sampled_task_rate(
     for q in sample_configurations(model, SAMPLES) {
         joint_inertia(model, &mut ws, &q, &mut m)?;
         dls.load(frame_jacobian(model, &mut ws, &q, frame)?);
-        dls.factor()?;
+        if dls.factor().is_err() {
+            continue; // exactly singular with lambda_max = 0: N is undefined there
+        }
         d.fill(0.0);
         for a in 0..n {
             for b in 0..n {
