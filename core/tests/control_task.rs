@@ -428,3 +428,83 @@ fn passing_through_singularities_stays_bounded() {
     eprintln!("UR5 TaskSpaceId undamped: max |τ_law|/effort {tau_ratio:.0}");
     assert!(tau_ratio > 100.0, "{tau_ratio}");
 }
+
+/// `N(q) v` for the task rows of `kind`, undamped.
+fn null_projection(model: &Model, kind: TaskKind, q: &[f64], v: &DVector<f64>) -> DVector<f64> {
+    let mut ws = Workspace::new(model);
+    let mut dls = Dls::new(
+        kind.rows(),
+        model.nv(),
+        Damping {
+            lambda_max: 0.0,
+            w0: 0.0,
+        },
+    );
+    dls.load(frame_jacobian(model, &mut ws, q, model.tip_frame()).unwrap());
+    dls.factor().unwrap();
+    let mut out = DVector::zeros(model.nv());
+    dls.project_null(v, &mut out);
+    out
+}
+
+/// The Panda holds its tip at `x(q_0)` for 10 s after a kick of 0.3 rad/s along the self-motion
+/// (`q̇(0) = N(q_0) v`, which moves the elbow, not the tip). With the null-space posture the configuration
+/// returns to `q_0`: `‖q − q_0‖` < 1e-5 rad at the end (measured ≤ 6.2e-7, exact model: the posture's
+/// equilibrium is `q_0` itself) and the excursion stays below 1e-2 rad (measured ≤ 4.7e-3); without it
+/// (`posture = false`) nothing pulls the elbow back and it ends 1.5–2.2 rad away (asserted ≥ 0.05 rad).
+/// Position task (4-dim null space) and pose task (1-dim).
+#[test]
+fn null_space_posture_holds_the_elbow() {
+    let model = panda();
+    let n = model.nv();
+    let q0 = PANDA_Q0.to_vec();
+    for kind in [TaskKind::Position, TaskKind::Pose] {
+        let v = DVector::from_iterator(n, (0..n).map(|i| [1.0, -0.5, 0.8, 0.3, -0.7, 0.4, 0.6][i]));
+        let mut kick = null_projection(&model, kind, &q0, &v);
+        kick *= 0.3 / kick.norm();
+        let mut target = still(&model, &q0);
+        if kind == TaskKind::Position {
+            target.orientation = None;
+        }
+        for law in TASK_LAWS {
+            for posture in [true, false] {
+                let params = [
+                    ("orientation", (kind == TaskKind::Pose) as u8 as f64),
+                    ("posture", posture as u8 as f64),
+                ];
+                let mut ctrl = controller(&model, law, &params);
+                let (mut max_dev, mut last_dev, mut max_tip): (f64, f64, f64) = (0.0, 0.0, 0.0);
+                run_task(
+                    &model,
+                    &mut ctrl,
+                    &q0,
+                    kick.as_slice(),
+                    &target,
+                    10_000,
+                    |_, _, q| {
+                        last_dev = q
+                            .iter()
+                            .zip(&q0)
+                            .map(|(a, b)| (a - b) * (a - b))
+                            .sum::<f64>()
+                            .sqrt();
+                        max_dev = max_dev.max(last_dev);
+                        max_tip = max_tip.max(tip_error(&model, q, &target).0);
+                    },
+                );
+                eprintln!("Panda {law:?} {kind:?} posture={posture}: ‖q − q0‖ max {max_dev:.3e} final {last_dev:.3e}, tip error max {max_tip:.2e} m");
+                if posture {
+                    assert!(
+                        last_dev < 1e-5 && max_dev < 1e-2,
+                        "{law:?} {kind:?}: {max_dev} {last_dev}"
+                    );
+                } else {
+                    assert!(
+                        last_dev > 0.05,
+                        "{law:?} {kind:?}: without posture the elbow should drift: {last_dev}"
+                    );
+                }
+            }
+        }
+    }
+}

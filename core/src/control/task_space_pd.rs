@@ -23,11 +23,17 @@
 //!
 //! **Defaults.** The task gains scale with the tip's effective mass (Khatib 1995) `m_u = (uᵀ J M⁻¹ Jᵀ u)⁻¹`
 //! along the coordinate axes `u`: `Λ̄ = diag(λ̄_p I₃, λ̄_o I₃)`, `λ̄` the harmonic mean of `m_u` over the
-//! sampled configurations and the axes the arm moves along (N·s²/m for position, N·m·s²/rad for
-//! orientation; a planar arm's out-of-plane axis does not count). `K_P = Λ̄ ω²`, `K_D = 2ζω Λ̄`; the posture
-//! gains are joint-space PD-type, `K_P0 = M̄ ω²`, `K_D0 = 2ζω M̄` (the same `ω`, [`defaults`](super::defaults)).
-//! `ω = min(25 rad/s, 0.5/(2ζT), ω*)`, `ω*` the largest value for which the sampled-stability bound
-//! `max_q T·λ_max(M(q)⁻¹ (Jᵀ K_D J + N K_D0 N)) ≤ 0.5` holds (the rate is linear in `ω`, so `ω*` is exact).
+//! sampled configurations and the axes the arm moves along (a diagonal, isotropic per block: kg for
+//! position, kg·m² for orientation; a planar arm's out-of-plane axis does not count; Panda 4.6 kg and
+//! 0.016 kg·m², UR5 6.9 kg and 0.046 kg·m²). `K_P = Λ̄ ω²`, `K_D = 2ζω Λ̄`. A direction of effective mass
+//! `m_u` then has the frequency `ω √(λ̄/m_u)`: constant gains cannot match an inertia that varies 50-fold
+//! over the workspace, so heavy directions settle slower (the inverse dynamics law has no such spread).
+//! The posture gains are joint-space PD-type, `K_P0 = M̄ ω_0²`, `K_D0 = 2ζ ω_0 M̄` with `ω_0` from
+//! [`pd_omega`] (the joint-space defaults), lowered joint by joint until the projected posture alone meets
+//! half the sampled-stability bound, `max_q T·λ_max(M⁻¹ N K_D0 N) ≤ 0.25` ([`TaskSamples::posture_omega`]:
+//! the projection couples joints of very different `M̄_ii`). Then `ω = min(25 rad/s, 0.5/(2ζT), ω*)`, `ω*` the
+//! largest value (bisection) for which the whole bound `max_q T·λ_max(M(q)⁻¹ (Jᵀ K_D J + N K_D0 N)) ≤ 0.5`
+//! holds over the sampled configurations.
 
 use super::defaults::{
     joint_inertia, max_generalized_eigen, mean_inertia_diagonal, pd_omega, sample_configurations,
@@ -99,57 +105,113 @@ pub fn effective_masses(model: &Model) -> Result<(f64, f64)> {
     Ok((mean(0), mean(1)))
 }
 
-/// `max_q T·λ_max(M⁻¹ (Jᵀ K_D J + N K_D0 N))` over [`sample_configurations`] for task damping `kd_task`
-/// (per task row) and posture damping `kd_null` (`None`: no posture task); configurations where the
-/// undamped `J Jᵀ` is singular (only with `lambda_max = 0`) are skipped. May allocate.
-pub fn sampled_task_rate(
-    model: &Model,
-    kind: TaskKind,
-    damping: Damping,
-    period: f64,
-    kd_task: &Vector6<f64>,
-    kd_null: Option<&DVector<f64>>,
-) -> Result<f64> {
-    let n = model.nv();
-    let frame = model.tip_frame();
-    let mut ws = Workspace::new(model);
-    let mut dls = Dls::new(kind.rows(), n, damping);
-    let (mut m, mut d, mut nm) = (
-        DMatrix::zeros(n, n),
-        DMatrix::zeros(n, n),
-        DMatrix::zeros(n, n),
-    );
-    let (mut e, mut col) = (DVector::zeros(n), DVector::zeros(n));
-    let mut worst = 0.0f64;
-    for q in sample_configurations(model, SAMPLES) {
-        joint_inertia(model, &mut ws, &q, &mut m)?;
-        dls.load(frame_jacobian(model, &mut ws, &q, frame)?);
-        if dls.factor().is_err() {
-            continue; // exactly singular with lambda_max = 0: N is undefined there
-        }
-        d.fill(0.0);
-        for a in 0..n {
-            for b in 0..n {
-                d[(a, b)] = (0..kind.rows())
-                    .map(|r| dls.j[(r, a)] * kd_task[r] * dls.j[(r, b)])
-                    .sum();
+/// `M(q) + diag(armature)`, the task rows of `J(q)` and `N(q)` at [`sample_configurations`], from which
+/// the default gains are checked against the sampled-stability bound.
+#[derive(Clone, Debug)]
+pub struct TaskSamples {
+    m: Vec<DMatrix<f64>>,
+    j: Vec<DMatrix<f64>>,
+    n: Vec<DMatrix<f64>>,
+}
+
+impl TaskSamples {
+    /// Samples `model`'s tip task of `kind` with `damping` for `N`; configurations where `J Jᵀ + λ² I` is
+    /// singular (only possible with `lambda_max = 0`) are skipped. May allocate.
+    pub fn new(model: &Model, kind: TaskKind, damping: Damping) -> Result<Self> {
+        let n = model.nv();
+        let frame = model.tip_frame();
+        let mut ws = Workspace::new(model);
+        let mut dls = Dls::new(kind.rows(), n, damping);
+        let mut out = Self {
+            m: Vec::new(),
+            j: Vec::new(),
+            n: Vec::new(),
+        };
+        let (mut e, mut col) = (DVector::zeros(n), DVector::zeros(n));
+        for q in sample_configurations(model, SAMPLES) {
+            let mut m = DMatrix::zeros(n, n);
+            joint_inertia(model, &mut ws, &q, &mut m)?;
+            dls.load(frame_jacobian(model, &mut ws, &q, frame)?);
+            if dls.factor().is_err() {
+                continue;
             }
-        }
-        if let Some(kd0) = kd_null {
+            let mut nm = DMatrix::zeros(n, n);
             for i in 0..n {
                 e.fill(0.0);
                 e[i] = 1.0;
                 dls.project_null(&e, &mut col);
                 nm.set_column(i, &col);
             }
-            d += &nm * DMatrix::from_diagonal(kd0) * &nm;
+            out.m.push(m);
+            out.j.push(dls.j.rows(0, kind.rows()).into_owned());
+            out.n.push(nm);
         }
-        let (l, _) = max_generalized_eigen(&m, &d).ok_or(Error::NotPositiveDefinite {
-            what: "M(q) + diag(armature)",
-        })?;
-        worst = worst.max(period * l);
+        Ok(out)
     }
-    Ok(worst)
+
+    /// `max_q T·λ_max(M⁻¹ (Jᵀ K_D J + N K_D0 N))` for task damping `kd_task` (per task row) and posture
+    /// damping `kd_null` (`None`: no posture task), with the worst mode's joint-space direction. May
+    /// allocate.
+    pub fn rate(
+        &self,
+        period: f64,
+        kd_task: &Vector6<f64>,
+        kd_null: Option<&DVector<f64>>,
+    ) -> Result<(f64, DVector<f64>)> {
+        let mut worst = (0.0, DVector::zeros(self.m.first().map_or(0, |m| m.nrows())));
+        for ((m, j), nm) in self.m.iter().zip(&self.j).zip(&self.n) {
+            let kd = DMatrix::from_diagonal(&DVector::from_iterator(
+                j.nrows(),
+                kd_task.iter().copied().take(j.nrows()),
+            ));
+            let mut d = j.transpose() * kd * j;
+            if let Some(kd0) = kd_null {
+                d += nm * DMatrix::from_diagonal(kd0) * nm;
+            }
+            let (l, u) = max_generalized_eigen(m, &d).ok_or(Error::NotPositiveDefinite {
+                what: "M(q) + diag(armature)",
+            })?;
+            if period * l > worst.0 {
+                worst = (period * l, u);
+            }
+        }
+        Ok(worst)
+    }
+
+    /// Posture frequencies `ω_0,i` (`K_D0 = 2ζ ω_0 M̄`) from `start`, lowered joint by joint in proportion to
+    /// each joint's share of the worst projected mode (as [`pd_omega`] does unprojected) until the posture
+    /// alone meets `bound`. May allocate.
+    pub fn posture_omega(
+        &self,
+        period: f64,
+        zeta: f64,
+        mbar: &[f64],
+        start: Vec<f64>,
+        bound: f64,
+    ) -> Result<Vec<f64>> {
+        let n = mbar.len();
+        let mut omega = start;
+        let kd0 =
+            |w: &[f64]| DVector::from_iterator(n, (0..n).map(|i| 2.0 * zeta * w[i] * mbar[i]));
+        for _ in 0..200 {
+            let kd = kd0(&omega);
+            let (rate, u) = self.rate(period, &Vector6::zeros(), Some(&kd))?;
+            if rate <= bound * (1.0 + 1e-9) {
+                return Ok(omega);
+            }
+            let share: Vec<f64> = (0..n).map(|i| u[i] * u[i] * kd[i]).collect();
+            let top = share
+                .iter()
+                .copied()
+                .fold(0.0, f64::max)
+                .max(f64::MIN_POSITIVE);
+            for i in 0..n {
+                omega[i] *= (bound / rate).powf((share[i] / top).sqrt());
+            }
+        }
+        let (rate, _) = self.rate(period, &Vector6::zeros(), Some(&kd0(&omega)))?;
+        Ok(omega.iter().map(|w| w * (bound / rate).min(1.0)).collect())
+    }
 }
 
 impl ControlLaw for TaskSpacePd {
@@ -184,29 +246,19 @@ impl ControlLaw for TaskSpacePd {
         let zeta = params.scalar("zeta", ZETA)?;
         let (lp, lo) = effective_masses(model)?;
         let mbar = mean_inertia_diagonal(model)?;
+        let samples = TaskSamples::new(model, kind, damping)?;
         let (kp_null, kd_null) = if posture {
-            let mut omega0 = pd_omega(model, setup.period, &vec![zeta; n], &mbar, OMEGA_MAX)?;
+            let start = pd_omega(model, setup.period, &vec![zeta; n], &mbar, OMEGA_MAX)?;
             // the projection changes the modes: keep the posture within half the sampled bound
-            let kd0 =
-                |w: &[f64]| DVector::from_iterator(n, (0..n).map(|i| 2.0 * zeta * w[i] * mbar[i]));
-            let r0 = sampled_task_rate(
-                model,
-                kind,
-                damping,
-                setup.period,
-                &Vector6::zeros(),
-                Some(&kd0(&omega0)),
-            )?;
-            if r0 > 0.5 * SAMPLED_BOUND {
-                omega0
-                    .iter_mut()
-                    .for_each(|w| *w *= 0.5 * SAMPLED_BOUND / r0);
-            }
+            let omega0 =
+                samples.posture_omega(setup.period, zeta, &mbar, start, 0.5 * SAMPLED_BOUND)?;
             (
                 params.joint("Kp_null", || {
                     (0..n).map(|i| mbar[i] * omega0[i] * omega0[i]).collect()
                 })?,
-                params.joint("Kd_null", || kd0(&omega0).as_slice().to_vec())?,
+                params.joint("Kd_null", || {
+                    (0..n).map(|i| 2.0 * zeta * omega0[i] * mbar[i]).collect()
+                })?,
             )
         } else {
             (DVector::zeros(0), DVector::zeros(0))
@@ -216,8 +268,7 @@ impl ControlLaw for TaskSpacePd {
         } else {
             let kd1 = Vector6::new(lp, lp, lp, lo, lo, lo) * (2.0 * zeta);
             let null = posture.then_some(&kd_null);
-            let rate =
-                |w: f64| sampled_task_rate(model, kind, damping, setup.period, &(kd1 * w), null);
+            let rate = |w: f64| samples.rate(setup.period, &(kd1 * w), null).map(|r| r.0);
             let mut hi = OMEGA_MAX.min(SAMPLED_BOUND / (2.0 * zeta * setup.period));
             if rate(hi)? > SAMPLED_BOUND {
                 // the rate grows with ω (a positive semi-definite term more): bisect
