@@ -391,10 +391,10 @@ fn run_reference(
 /// with the DLS damping every command stays below the effort limits (before the torque limit:
 /// `|τ_law,i| ≤ effort_i`) and the tip error stays below 1 cm through the singularity (the damping trades
 /// exactness along the singular direction for bounded rates). At rest after the move the inverse dynamics
-/// law is back below 1e-4 m; the PD law's pose task settles slowly (its constant gains are scaled by the
-/// harmonic-mean effective inertia, 0.046 kg·m², and the final configuration's heaviest orientation
-/// direction has 2.8 kg·m²: ω·√(0.046/2.8) ≈ 3 rad/s with little damping), so it is held to 2e-3 m.
-/// Measured: max |τ_law|/effort 0.19 (gravity, mostly), max error 1.7e-3 m (PD), 1.2e-4 m (ID).
+/// law is back below 1e-4 m; the PD law's pose task settles slower (its constant gains are scaled by the
+/// mean effective inertia, 0.11 kg·m², and the final configuration's heaviest orientation direction has
+/// 2.8 kg·m²: ω·√(0.11/2.8) ≈ 5 rad/s with ζ ≈ 0.2), so it is held to 1e-3 m (measured 1.7e-4 m).
+/// Measured: max |τ_law|/effort 0.19 (gravity, mostly), max error 6.4e-4 m (PD), 1.2e-4 m (ID).
 #[test]
 fn passing_through_singularities_stays_bounded() {
     let model = ur5();
@@ -507,4 +507,200 @@ fn null_space_posture_holds_the_elbow() {
             }
         }
     }
+}
+
+/// The planar 2-link arm's 3 × 2 position task (over-determined: the y row of `J` is zero): both laws
+/// reach an in-plane target (1e-6 m, exact model; the URDF's joint friction, which no law here
+/// compensates, is removed so that only the 3 × 2 inverse is tested), and a target 10 cm out of the plane
+/// is tracked in the least-squares sense: the in-plane part converges just as well, the out-of-plane
+/// error stays exactly the 10 cm, nothing blows up.
+#[test]
+fn planar_arm_three_by_two_task() {
+    let mut model = planar();
+    for j in &mut model.joints {
+        j.friction = Friction::default();
+    }
+    let q0 = [0.4, 0.9];
+    let qb = [0.7, 0.5];
+    for law in TASK_LAWS {
+        for offset in [0.0, 0.1] {
+            let mut target = still(&model, &qb);
+            target.orientation = None;
+            target.x.y += offset;
+            let mut ctrl = controller(&model, law, &[]);
+            let mut last = 0.0;
+            let mut max_tau: f64 = 0.0;
+            run_task(
+                &model,
+                &mut ctrl,
+                &q0,
+                &[0.0, 0.0],
+                &target,
+                3000,
+                |_, out, q| {
+                    last = tip_error(&model, q, &target).0;
+                    max_tau = max_tau.max(out.tau_law.amax());
+                },
+            );
+            eprintln!("planar {law:?} offset {offset}: final error {last:.3e} m, max |τ_law| {max_tau:.1}");
+            assert!(
+                (last - offset).abs() < 1e-6,
+                "{law:?} offset {offset}: {last}"
+            );
+            assert!(max_tau.is_finite() && max_tau < 1e3);
+        }
+    }
+}
+
+/// PD regulation (constant target, exact gravity, no posture term: the UR5's position task with
+/// `posture = false`) has `V = ½ q̇ᵀ M q̇ + ½ x̃ᵀ K_P x̃` with `V̇ = −ẋ_eᵀ K_D ẋ_e ≤ 0`: the reported Lyapunov value
+/// never increases by more than the sampling error (1e-5 of `V(0)` per tick, measured 2e-6; the torque is held over each
+/// 1 ms period), and it decays by 1e6 over 3 s. A small step (1 cm) keeps the torques unsaturated.
+#[test]
+fn pd_lyapunov_function_decreases() {
+    let model = ur5();
+    let q0 = UR5_Q0.to_vec();
+    let mut target = still(&model, &q0);
+    target.orientation = None;
+    target.x.z += 0.01;
+    let mut ctrl = controller(&model, LawKind::TaskSpacePd, &[("posture", 0.0)]);
+    let mut v: Vec<f64> = Vec::new();
+    let mut sat = 0;
+    run_task(
+        &model,
+        &mut ctrl,
+        &q0,
+        &[0.0; 6],
+        &target,
+        3000,
+        |_, out, _| {
+            v.push(out.lyapunov);
+            sat += out.saturated_count;
+        },
+    );
+    assert_eq!(sat, 0);
+    let worst_rise = v
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    eprintln!(
+        "V(0) = {:.3e}, V(end) = {:.3e}, worst rise per tick {worst_rise:.3e}",
+        v[0],
+        v[v.len() - 1]
+    );
+    assert!(worst_rise <= 1e-5 * v[0], "{worst_rise}");
+    assert!(v[v.len() - 1] < 1e-6 * v[0]);
+}
+
+/// `out.e_norm` is the tip position error `‖x_d − x_e‖` (m), and with `Input.task = None` the laws use the
+/// forward kinematics of the joint reference: the same command as with that task reference given (bit for
+/// bit: the same function computes it). A pose task given a reference without orientation holds the
+/// orientation measured at activation (the command equals the one for that orientation given explicitly).
+#[test]
+fn task_reference_sources_agree() {
+    for (model, q) in [(panda(), PANDA_Q0.to_vec()), (ur5(), UR5_Q0.to_vec())] {
+        let n = model.nv();
+        let q_ref: Vec<f64> = q.iter().map(|v| v + 0.1).collect();
+        let qd: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 - 0.2).collect();
+        let qd_ref: Vec<f64> = (0..n).map(|i| 0.3 - 0.05 * i as f64).collect();
+        let qdd_ref: Vec<f64> = (0..n).map(|i| 0.2 * i as f64).collect();
+        let task = reference_of(&model, &q_ref, &qd_ref, &qdd_ref);
+        for law in TASK_LAWS {
+            for orientation in [0.0, 1.0] {
+                let mut ctrl = controller(&model, law, &[("orientation", orientation)]);
+                let mut input = Input {
+                    q: &q,
+                    qd: &qd,
+                    q_ref: &q_ref,
+                    qd_ref: &qd_ref,
+                    qdd_ref: &qdd_ref,
+                    task: None,
+                };
+                ctrl.activate(&input).unwrap();
+                let from_joints = ctrl.output(&input).unwrap().clone();
+                input.task = Some(&task);
+                let given = ctrl.output(&input).unwrap().clone();
+                assert_eq!(from_joints.tau_law, given.tau_law, "{} {law:?}", model.name);
+                let (ep, _) = tip_error(&model, &q, &task);
+                assert!(
+                    (given.e_norm - ep).abs() < 1e-12,
+                    "{} {law:?}: e_norm {} vs {ep}",
+                    model.name,
+                    given.e_norm
+                );
+                // no orientation in the reference: the activation orientation is held
+                let held = TaskReference {
+                    orientation: None,
+                    ..task
+                };
+                input.task = Some(&held);
+                let hold = ctrl.output(&input).unwrap().clone();
+                let mut ws = Workspace::new(&model);
+                forward_kinematics(&model, &mut ws, &q).unwrap();
+                let r0 = UnitQuaternion::from_matrix(&ws.o_m_f[model.tip_frame()].rotation);
+                let explicit = TaskReference {
+                    orientation: Some(rmc_core::control::OrientationReference {
+                        rotation: r0,
+                        angular_velocity: Vector3::zeros(),
+                        angular_acceleration: Vector3::zeros(),
+                    }),
+                    ..task
+                };
+                input.task = Some(&explicit);
+                let expl = ctrl.output(&input).unwrap().clone();
+                assert!(
+                    (&hold.tau_law - &expl.tau_law).amax() < 1e-9,
+                    "{} {law:?}",
+                    model.name
+                );
+            }
+        }
+    }
+}
+
+/// `output`, `commit` and `step` allocate nothing, for both laws, position and pose tasks, with the task
+/// reference given or computed from the joint reference.
+#[test]
+fn task_laws_do_not_allocate() {
+    for (model, q) in [
+        (panda(), PANDA_Q0.to_vec()),
+        (ur5(), UR5_Q0.to_vec()),
+        (planar(), vec![0.4, 0.9]),
+    ] {
+        let n = model.nv();
+        let q_ref: Vec<f64> = q.iter().map(|v| v + 0.1).collect();
+        let qd = vec![0.1; n];
+        let z = vec![0.0; n];
+        let task = reference_of(&model, &q_ref, &z, &z);
+        for law in TASK_LAWS {
+            for orientation in [0.0, 1.0] {
+                let mut ctrl = controller(&model, law, &[("orientation", orientation)]);
+                for t in [None, Some(&task)] {
+                    let input = Input {
+                        q: &q,
+                        qd: &qd,
+                        q_ref: &q_ref,
+                        qd_ref: &z,
+                        qdd_ref: &z,
+                        task: t,
+                    };
+                    ctrl.activate(&input).unwrap();
+                    let counts = [
+                        allocations(|| ctrl.output(&input).map(|_| ())),
+                        allocations(|| ctrl.commit(&input)),
+                        allocations(|| ctrl.step(&input).map(|_| ())),
+                    ];
+                    assert!(ctrl.step(&input).is_ok());
+                    assert_eq!(
+                        counts,
+                        [0, 0, 0],
+                        "{} {law:?} orientation={orientation} task={}",
+                        model.name,
+                        t.is_some()
+                    );
+                }
+            }
+        }
+    }
+    assert!(allocations(|| vec![0u8; 8]) > 0);
 }

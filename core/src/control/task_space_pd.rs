@@ -22,12 +22,15 @@
 //! `q̇ᵀ N K_D0 N q̇ ≥ 0`.
 //!
 //! **Defaults.** The task gains scale with the tip's effective mass (Khatib 1995) `m_u = (uᵀ J M⁻¹ Jᵀ u)⁻¹`
-//! along the coordinate axes `u`: `Λ̄ = diag(λ̄_p I₃, λ̄_o I₃)`, `λ̄` the harmonic mean of `m_u` over the
-//! sampled configurations and the axes the arm moves along (a diagonal, isotropic per block: kg for
-//! position, kg·m² for orientation; a planar arm's out-of-plane axis does not count; Panda 4.6 kg and
-//! 0.016 kg·m², UR5 6.9 kg and 0.046 kg·m²). `K_P = Λ̄ ω²`, `K_D = 2ζω Λ̄`. A direction of effective mass
-//! `m_u` then has the frequency `ω √(λ̄/m_u)`: constant gains cannot match an inertia that varies 50-fold
-//! over the workspace, so heavy directions settle slower (the inverse dynamics law has no such spread).
+//! along the coordinate axes `u`: `Λ̄ = diag(λ̄_p I₃, λ̄_o I₃)`, `λ̄` the mean of `m_u` over the sampled
+//! configurations and the axes the arm moves along, as `M̄` averages `M_ii` (a diagonal, isotropic per
+//! block: kg for position, kg·m² for orientation; a planar arm's out-of-plane axis does not count; Panda
+//! 5.0 kg and 0.031 kg·m², UR5 17 kg and 0.11 kg·m²; `m_u`, the mass felt with the other task coordinates
+//! free, stays finite at singularities, unlike `Λ_ii`). `K_P = Λ̄ ω²`, `K_D = 2ζω Λ̄`. A direction of effective mass
+//! `m_u` then has the frequency `ω √(λ̄/m_u)` and the damping ratio `ζ √(λ̄/m_u)`: constant gains cannot
+//! match an inertia that varies 100-fold over the workspace (UR5: 3.4 to 380 kg), so heavy directions
+//! settle slower and lighter ones faster, within the sampled-stability bound (the inverse dynamics law
+//! has no such spread).
 //! The posture gains are joint-space PD-type, `K_P0 = M̄ ω_0²`, `K_D0 = 2ζ ω_0 M̄` with `ω_0` from
 //! [`pd_omega`] (the joint-space defaults), lowered joint by joint until the projected posture alone meets
 //! half the sampled-stability bound, `max_q T·λ_max(M⁻¹ N K_D0 N) ≤ 0.25` ([`TaskSamples::posture_omega`]:
@@ -72,7 +75,7 @@ pub struct TaskSpacePd {
     ntau0: DVector<f64>,
 }
 
-/// The effective tip masses `(λ̄_p, λ̄_o)`: harmonic means of `(uᵀ J M⁻¹ Jᵀ u)⁻¹` over sampled configurations
+/// The effective tip masses `(λ̄_p, λ̄_o)`: arithmetic means of `(uᵀ J M⁻¹ Jᵀ u)⁻¹` over sampled configurations
 /// and the coordinate axes `u` the arm moves along. May allocate.
 pub fn effective_masses(model: &Model) -> Result<(f64, f64)> {
     let n = model.nv();
@@ -90,14 +93,14 @@ pub fn effective_masses(model: &Model) -> Result<(f64, f64)> {
             let row = jac.row(r).transpose();
             let a = row.dot(&chol.solve(&row));
             if a > 1e-12 {
-                sum[r / 3] += a;
+                sum[r / 3] += 1.0 / a;
                 count[r / 3] += 1;
             }
         }
     }
     let mean = |b: usize| {
-        if sum[b] > 0.0 {
-            count[b] as f64 / sum[b]
+        if count[b] > 0 {
+            sum[b] / count[b] as f64
         } else {
             1.0
         }
