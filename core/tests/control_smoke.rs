@@ -48,3 +48,34 @@ fn default_run_reaches_goal() {
     }
 }
 
+
+/// The task-space laws with the orientation task too (`orientation = true`, 6 task rows) reach the goal of
+/// the same default quintic: the tip within 1e-2 m (`final_error` is the tip position error for task-space
+/// laws).
+#[test]
+fn task_laws_with_orientation_reach_goal() {
+    let panda = Model::from_urdf_str(robots::PANDA_URDF, &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0)).unwrap();
+    let ur5 = Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap();
+    for model in [&panda, &ur5] {
+        for law in [LawKind::TaskSpacePd, LawKind::TaskSpaceId] {
+            let n = model.nv();
+            let band = |i: usize| {
+                let l = &model.joints[i].limits;
+                let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
+                let r = hi - lo;
+                (lo + 0.05 * r, hi - 0.05 * r)
+            };
+            let q0: Vec<f64> = (0..n).map(|i| 0.0f64.clamp(band(i).0, band(i).1)).collect();
+            let q1: Vec<f64> = (0..n).map(|i| (q0[i] + 0.5).clamp(band(i).0, band(i).1)).collect();
+            let reference = quintic(q0.clone(), q1, 2.0);
+            let plant = Plant::new(model, PlantConfig::default(), &q0).unwrap();
+            let mut cfg = ControllerConfig::new(law, n, 1000.0);
+            cfg.params.set("orientation", &[1.0]).unwrap();
+            let ctrl = Controller::configure(model, &cfg).unwrap();
+            let mut cl = ClosedLoop::new(plant, ctrl, &reference, 0).unwrap();
+            let s = cl.run(3000, |_| {}).unwrap();
+            eprintln!("{:?} {law:?} (orientation): {s:?}", model.name);
+            assert!(s.final_error < 1e-2, "{law:?} (orientation) on {}: {s:?}", model.name);
+        }
+    }
+}
