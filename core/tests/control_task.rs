@@ -242,7 +242,7 @@ fn dls_is_the_pseudo_inverse_and_n_projects_on_the_null_space() {
         );
         // rows of J that the arm cannot move along (the planar arm's y) are zero: J N = 0 regardless
         assert!((&j * &nm).amax() < 1e-9, "{}: J N ≠ 0", model.name);
-        let rank = if m <= n { n - m } else { 0 };
+        let rank = n.saturating_sub(m);
         assert!(
             (nm.trace() - rank as f64).abs() < 1e-9,
             "{} {kind:?}: tr N = {}",

@@ -14,7 +14,7 @@
 //! - the null-space projector `N = I − J^# J` ([`Dls::project_null`]). With the damped inverse above `J^# J`
 //!   is symmetric, so `N = Nᵀ = I − Jᵀ J^#ᵀ`: the same matrix projects joint accelerations and torques.
 //!
-//! Task rows follow [`frame_jacobian`](crate::frame_jacobian): world-aligned, linear rows first; the
+//! Task rows follow [`frame_jacobian`]: world-aligned, linear rows first; the
 //! position task uses rows 0–2 (`m = 3`), position + orientation all six (`m = 6`). For the position part the
 //! analytical Jacobian equals the geometric linear rows; for the orientation the geometric angular rows are
 //! used with the quaternion error (no Euler-angle representation singularity).
