@@ -6,9 +6,10 @@
 //! with the error-dependent Levenberg–Marquardt damping of Sugihara (2011, *IEEE T-RO* 27(5)): large far
 //! from the target (robust steps, also near singularities and for unreachable targets), vanishing at it
 //! (quadratic convergence even where `J` is ill-conditioned, which a fixed or manipulability-based damping
-//! would turn into slow linear convergence), `Π` the clamp onto the joint limits and `s` the step limit. A joint at a limit whose
-//! step points out of the range is removed from the step (its Jacobian column zeroed, the step recomputed:
-//! the projection of the Newton step onto the feasible directions), so the other joints still converge.
+//! would turn into slow linear convergence), `Π` the clamp onto the joint limits and `s` the step limit.
+//! A joint at a limit whose step points out of the range is removed from the step (its Jacobian column
+//! zeroed, the step recomputed: the projection of the Newton step onto the feasible directions), so the
+//! other joints still converge.
 //! Convergence: `‖x̃‖ ≤ tolerance` and `‖e_O‖ ≤ orientation_tolerance`.
 //!
 //! A task-space trajectory becomes a joint-space one ([`joint_trajectory`], [`joint_trajectory_fn`]) for
@@ -20,7 +21,8 @@
 //! `q̈_k = J^# (ẍ_d − J̇ q̇_k) + (I − J^# J) J̇ᵀ y`: the minimum-norm acceleration `J^# (ẍ_d − J̇ q̇)` alone is
 //! not the derivative of the minimum-norm velocity on a redundant arm, and the joint positions, warm-started
 //! with it, would drift along the null space away from the integral of `q̇` (6e-5 rad/s of inconsistency on
-//! a Panda circle at 1 kHz). `J̇` is [`frame_jacobian_dot`]. A sample not reached within the iteration limit is an error naming it and its time.
+//! a Panda circle at 1 kHz). `J̇` is [`frame_jacobian_dot`]. A sample not reached within the iteration
+//! limit is an error naming it and its time.
 
 use crate::control::task::{orientation_error, Damping, Dls, TaskKind};
 use crate::control::{KnownTrajectory, TaskReference};

@@ -45,6 +45,7 @@ pub fn task_reference_from_joints(
     qdd: &[f64],
     out: &mut TaskReference,
 ) -> Result<()> {
+    crate::error::check_len("qdd", qdd, model.nv())?;
     let jdqd = *frame_jacobian_dot_qd(model, ws, q, qd, frame)?;
     let jac = frame_jacobian(model, ws, q, frame)?;
     let mut v = jdqd;
