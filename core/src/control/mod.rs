@@ -8,8 +8,10 @@
 //! | [`pid-cascade`](pid_cascade) | per joint, motor side: `τ_m = C_A(C_V(C_P(q̃_m) + q̇_md − q̇_m) + q̈_md − â_m) + I q̈_md + F_m q̇_md` | `pid_cascade.rs`, `antiwindup.rs` |
 //! | [`partial-computed-torque`](partial_computed_torque) | `τ = M̄ (q̈_d + K_D' q̃̇ + K_P' q̃) + ĝ(q)`, `M̄` constant diagonal | `partial_computed_torque.rs` |
 //! | [`feedforward-computed-torque`](feedforward_computed_torque) | `τ = M̂(q_d) q̈_d + Ĉ(q_d, q̇_d) q̇_d + ĝ(q_d) + K_P q̃ + K_D q̃̇` | `feedforward_computed_torque.rs` |
+//! | [`task-space-pd`](task_space_pd) | `τ = ĝ(q) + Jᵀ (K_P x̃ − K_D ẋ_e) + N τ_0` | `task_space_pd.rs` |
+//! | [`task-space-id`](task_space_id) | `τ = M̂ q̈* + n̂`, `q̈* = J^# (ẍ_d + K_D x̃̇ + K_P x̃ − J̇ q̇) + N q̈_0` | `task_space_id.rs` |
 //!
-//! (`q̃ = q_d − q`.) Every law runs inside one [`Controller`], which owns the controller's model (which
+//! (`q̃ = q_d − q`; `x̃ = x_d − x_e` of the tip frame.) Every law runs inside one [`Controller`], which owns the controller's model (which
 //! may be wrong on purpose: `--model-error`), a [`Workspace`], the law's configured parameters and the
 //! serializable [`ControllerState`]:
 //!
@@ -44,6 +46,9 @@ pub mod pd_gravity;
 pub mod pid;
 pub mod pid_cascade;
 pub mod scheduling;
+pub mod task;
+pub mod task_space_id;
+pub mod task_space_pd;
 
 use crate::error::{check_finite, check_len, Error, Result};
 use crate::model::Model;
@@ -315,6 +320,8 @@ laws! {
     PidCascade => pid_cascade::PidCascade,
     PartialComputedTorque => partial_computed_torque::PartialComputedTorque,
     FeedforwardComputedTorque => feedforward_computed_torque::FeedforwardComputedTorque,
+    TaskSpacePd => task_space_pd::TaskSpacePd,
+    TaskSpaceId => task_space_id::TaskSpaceId,
 }
 
 impl LawKind {
