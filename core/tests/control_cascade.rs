@@ -76,6 +76,7 @@ fn one_joint(link_inertia: f64, effort: f64, kr: f64, i_m: f64) -> Model {
             rotor_inertia: i_m,
             armature: kr * kr * i_m,
             torque_constant: 0.0,
+            ..Drive::default()
         })
         .build()
         .unwrap()
@@ -272,6 +273,7 @@ fn tracking_error_shrinks_as_the_gear_ratio_grows() {
                 rotor_inertia: i_m,
                 armature: kr * kr * i_m,
                 torque_constant: 0.0,
+                ..Drive::default()
             };
             j.limits.effort = kr * tau_m_max;
         }

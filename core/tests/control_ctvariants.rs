@@ -280,6 +280,7 @@ fn feedforward_uses_the_table_only_for_its_own_reference() {
             ws: &mut ws,
             period: 1e-3,
             tick: 0,
+            schedule: None,
         };
         reference(0.0, &mut qr, &mut qdr, &mut qddr);
         let input = Input {
@@ -300,6 +301,7 @@ fn feedforward_uses_the_table_only_for_its_own_reference() {
             ws: &mut ws,
             period: 1e-3,
             tick,
+            schedule: None,
         };
         let input = Input {
             q: &q0,

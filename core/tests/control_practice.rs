@@ -753,6 +753,7 @@ fn every_estimator_works_with_every_law() {
                 let mut plant = Plant::new(&model, cfg, &q0).unwrap();
                 let mut ctrl = Controller::configure(&model, &config(&model, law, common)).unwrap();
                 let mut final_error = 0.0;
+                let (mut q_end, mut q_ref_end) = (vec![], vec![]);
                 run(&mut plant, &mut ctrl, &reference, 3000, |t| {
                     final_error = t
                         .q_true
@@ -760,8 +761,20 @@ fn every_estimator_works_with_every_law() {
                         .zip(t.q_ref)
                         .map(|(a, b)| (a - b).powi(2))
                         .sum::<f64>()
-                        .sqrt()
+                        .sqrt();
+                    q_end = t.q_true.to_vec();
+                    q_ref_end = t.q_ref.to_vec();
                 });
+                if law.space() == rmc_core::control::Space::Task {
+                    // a task-space law tracks the tip (m), not the joints: a redundant arm may reach it
+                    // in another configuration
+                    let mut ws = Workspace::new(&model);
+                    let tip = model.tip_frame();
+                    forward_kinematics(&model, &mut ws, &q_end).unwrap();
+                    let x = ws.o_m_f[tip].translation;
+                    forward_kinematics(&model, &mut ws, &q_ref_end).unwrap();
+                    final_error = (x - ws.o_m_f[tip].translation).norm();
+                }
                 assert!(
                     final_error < 1e-2,
                     "{} {law:?} {common:?}: {final_error}",
