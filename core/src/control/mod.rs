@@ -197,6 +197,14 @@ pub trait ControlLaw: Sized + Clone + std::fmt::Debug + Send {
     fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self>;
     /// The state at activation from the measured state (bumpless). May allocate.
     fn activate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>) -> Result<Self::State>;
+    /// The state at a re-activation, given the law's state from before (kept across
+    /// [`Controller::deactivate`], or restored with [`Controller::restore`]). Default: a fresh
+    /// [`activate`](Self::activate) (integrators and filters restart bumpless); a law whose state is
+    /// learned (an adaptive estimate) keeps it. May allocate.
+    fn reactivate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>, previous: Self::State) -> Result<Self::State> {
+        let _ = previous;
+        self.activate(ctx, input, qd)
+    }
     /// Writes `out.tau_law` (and diagnostics) for the input; `qd` is the velocity to use (`out.qd`).
     /// Changes no state. Real-time: allocation-free.
     fn output(&mut self, ctx: &mut Ctx, state: &Self::State, input: &Input, out: &mut Output) -> Result<()>;
@@ -244,8 +252,11 @@ macro_rules! laws {
                 Ok(match kind { $(LawKind::$variant => Law::$variant(<$ty>::configure(setup, params)?)),* })
             }
             fn kind(&self) -> LawKind { match self { $(Law::$variant(_) => LawKind::$variant),* } }
-            fn activate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>) -> Result<LawState> {
-                Ok(match self { $(Law::$variant(l) => LawState::$variant(l.activate(ctx, input, qd)?)),* })
+            fn activate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>, previous: Option<LawState>) -> Result<LawState> {
+                Ok(match (self, previous) {
+                    $((Law::$variant(l), Some(LawState::$variant(s))) => LawState::$variant(l.reactivate(ctx, input, qd, s)?),)*
+                    $((Law::$variant(l), _) => LawState::$variant(l.activate(ctx, input, qd)?),)*
+                })
             }
             fn output(&mut self, ctx: &mut Ctx, state: &LawState, input: &Input, out: &mut Output) -> Result<()> {
                 match (self, state) {
@@ -427,12 +438,14 @@ impl Controller {
         Ok(())
     }
 
-    /// Starts the controller from the measured state (bumpless). May allocate.
+    /// Starts the controller from the measured state (bumpless). A law state from before (an earlier
+    /// activation, or [`restore`](Self::restore)) goes to the law's [`ControlLaw::reactivate`]. May
+    /// allocate.
     pub fn activate(&mut self, input: &Input) -> Result<()> {
         self.check_input(input)?;
         self.out.qd.copy_from_slice(input.qd);
         let mut ctx = Ctx { model: &self.model, ws: &mut self.ws, period: self.period, tick: 0 };
-        let s = self.law.activate(&mut ctx, input, &self.out.qd)?;
+        let s = self.law.activate(&mut ctx, input, &self.out.qd, self.state.law.clone())?;
         self.state = ControllerState { law_kind: self.kind(), active: true, tick: 0, law: Some(s) };
         Ok(())
     }
