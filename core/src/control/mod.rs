@@ -4,6 +4,8 @@
 //! |---|---|---|
 //! | [`pd-gravity`](pd_gravity) | `τ = ĝ(q) + K_P q̃ − K_D q̇` | `pd_gravity.rs` |
 //! | [`computed-torque`](computed_torque) | `τ = M̂(q) (q̈_d + K_D q̃̇ + K_P q̃) + n̂(q, q̇)` | `computed_torque.rs` |
+//! | [`sliding-mode`](sliding_mode) | `τ = M̂(q) (q̈_d + K_D q̃̇ + K_P q̃ + w) + n̂`, `w = ρ z / max(‖z‖, ε)`, `z = DᵀQξ` | `sliding_mode.rs` |
+//! | [`adaptive`](adaptive) | `τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D s`, `π̂̇ = K_π⁻¹ Yᵀ s`, `s = q̃̇ + Λ q̃` | `adaptive.rs` |
 //!
 //! (`q̃ = q_d − q`.) Every law runs inside one [`Controller`], which owns the controller's model (which
 //! may be wrong on purpose: `--model-error`), a [`Workspace`], the law's configured parameters and the
@@ -23,10 +25,13 @@
 //! `output`, `commit` and `step` are real-time: allocation-free, no locks, no I/O (checked by
 //! `core/tests/control_alloc.rs`).
 
+pub mod adaptive;
 pub mod computed_torque;
 pub mod defaults;
+pub mod lyapunov;
 pub mod params;
 pub mod pd_gravity;
+pub mod sliding_mode;
 
 use crate::error::{check_finite, check_len, Error, Result};
 use crate::model::Model;
@@ -279,6 +284,8 @@ macro_rules! laws {
 laws! {
     PdGravity => pd_gravity::PdGravity,
     ComputedTorque => computed_torque::ComputedTorque,
+    SlidingMode => sliding_mode::SlidingMode,
+    Adaptive => adaptive::Adaptive,
 }
 
 impl LawKind {

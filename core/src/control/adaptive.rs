@@ -1,0 +1,447 @@
+//! Adaptive control of Slotine & Li ("On the adaptive control of robot manipulators", IJRR 6(3), 1987;
+//! Siciliano et al., *Robotics*, §8.5.4):
+//!
+//! `q̇_r = q̇_d + Λ q̃`, `q̈_r = q̈_d + Λ q̃̇`, `s = q̇_r − q̇ = q̃̇ + Λ q̃` (`q̃ = q_d − q`),
+//!
+//! `τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D s [+ k_s sat(s/φ)]`, `π̂̇ = K_π⁻¹ Yᵀ s`,
+//!
+//! with `Y π = M(q) q̈_r + C(q, q̇) q̇_r + g(q) + F_v q̇ + F_c σ(q̇) + diag(armature) q̈_r` linear in
+//! `π = [π_bodies (10n); F_v (n); F_c (n); armature (n)]` ([`regressor`](crate::regressor) with the
+//! Christoffel `C`, so `Ṁ − 2C` is skew; the friction block when `friction_columns`, the armature block
+//! `y_arm = diag(q̈_r)` when `armature_columns`).
+//!
+//! **Derivation** (signs as used here). The plant is `M q̈ + C q̇ + g + τ_f(q̇) = τ` (`M` with the armature).
+//! With `q̈ = q̈_r − ṡ` and `C q̇ = C q̇_r − C s`: `M ṡ + C s = Y π − τ`. With the law,
+//! `M ṡ + (C + K_D) s = −Y π̃`, where `π̃ = π̂ − π` (the residual is `−Y π̃`, not `+`). For
+//! `V = ½ sᵀ M s + ½ π̃ᵀ K_π π̃`: `V̇ = sᵀ(−C s − K_D s − Y π̃) + ½ sᵀ Ṁ s + π̃ᵀ K_π π̂̇ = −sᵀ K_D s + π̃ᵀ(K_π π̂̇ −
+//! Yᵀ s) = −sᵀ K_D s ≤ 0` with the update law. So `s` and `π̃` stay bounded, `s ∈ L₂`, and (Barbalat,
+//! bounded `ṡ` along a bounded reference) `s → 0`, hence `q̃ → 0` through the stable filter `q̃̇ + Λq̃ = s`.
+//! `π̂ → π` needs persistent excitation; without it only `Y π̂ → Y π` along the trajectory is implied.
+//!
+//! **Discretization**: explicit Euler over one period, `π̂_{k+1} = P(π̂_k + T K_π⁻¹ Y_kᵀ s_k)` with the
+//! regressor and `s` of this tick (computed in `output`, applied in `commit`), then the optional
+//! projection `P`:
+//! - each body's pseudo-inertia `J = [[Σ, h], [hᵀ, m]]`, `Σ = ½ tr(I_o) 1 − I_o` (linear in its 10
+//!   parameters), is clipped to `J ⪰ 0` by zeroing its negative eigenvalues (the nearest point in the
+//!   Frobenius norm of `J`; `J ⪰ 0` ⇔ `m ≥ 0` and the rotational inertia about the centre of mass positive
+//!   semidefinite with the triangle inequalities: Wensing, Kim & Slotine, IEEE RA-L 2018). Checked first by
+//!   a 4 × 4 Cholesky, so a consistent estimate costs no eigen-decomposition;
+//! - `F_v, F_c, armature ≥ 0` (clamped).
+//!
+//! The body projection is Euclidean in `J`, not in the `K_π` metric, so it may raise `½ π̃ᵀ K_π π̃` slightly
+//! when it acts; it is a safety net against estimates no body can have (switch `projection` off to get
+//! the textbook law).
+//!
+//! **Defaults** (no gains file):
+//! - `K_D = 2ζω M̄` (PD-type, [`defaults`](super::defaults), `ω` from [`pd_omega`]); `Λ = ω`, so that the
+//!   `q̃`-filter `q̃̇ + Λq̃ = s` and the `s`-loop `M ṡ ≈ −K_D s` (`2ζω`) share the bandwidth; the implied
+//!   stiffness is `Λ K_D = 2ζω² M̄`.
+//! - `K_π⁻¹ = γ diag(σ_j²)`: adaptation in relative units. Writing `π_j = σ_j θ_j`, the update is the
+//!   gradient law `θ̇ = γ (Y diag(σ))ᵀ s` with one scalar gain for dimensionless parameters. Scales per
+//!   parameter type of body `i` (model mass `m_i`, size `ℓ_i = max(√(tr I_o,i / 2m_i), 5 cm)`, the distance
+//!   of a point mass from the joint axis origin): `σ_m = m_i + m_f` with `m_f = 0.1 m_total / n`,
+//!   `σ_h = σ_m ℓ_i`, `σ_I = σ_m ℓ_i²` for every entry of `h` and `I_o` (an error in any entry is on the
+//!   scale of the body, not of that entry's nominal value, which may be zero by symmetry); friction
+//!   `σ_Fv = |F_v| + 0.1 K_D`, `σ_Fc = |F_c| + 0.02 τ_max` (1 N·m without an effort limit); armature
+//!   `σ_a = |a| + 0.1 M̄`. A payload of the body's own mass is then an error of order one in `θ`.
+//! - `γ = adaptation_rate / max_q λ_max(K_D^{-½} Y_s(q) diag(σ)² Y_s(q)ᵀ K_D^{-½})`, over the sampled
+//!   configurations, with `Y_s = Y(q, 0, 0, 0.1 rad · ω²)` (gravity plus a typical acceleration). In
+//!   the quasi-static limit `s ≈ −K_D⁻¹ Y π̃`, so `π̃̇ ≈ −K_π⁻¹ Yᵀ K_D⁻¹ Y π̃`, whose fastest mode then
+//!   decays at `adaptation_rate`; default `adaptation_rate = min_i ω_i / 2`, below the `s`-loop's `2ζω`
+//!   so that the two loops do not interact (the adaptation acts like an integral action on the torque).
+//! - `k_s = 0` (no robust term), `φ = 0.05 rad/s`; `friction_columns` on when the controller's model has
+//!   friction; `armature_columns` and `projection` on.
+//!
+//! `π̂` starts at the controller's model's parameters ([`dynamic_params`] and the armature) and stays in
+//! the state across deactivate/activate ([`ControlLaw::reactivate`]). Reported: `out.sliding = s`,
+//! `out.lyapunov = ½ sᵀ (M̂(q) + diag(armature)) s` with the controller's model (the true `M` is unknown
+//! to the controller).
+
+use super::defaults::{mean_inertia_diagonal, pd_omega, sample_configurations, OMEGA_MAX, SAMPLES, ZETA};
+use super::params::{Constraint, ParamSet, ParamSpec};
+use super::{ControlLaw, Ctx, Input, Output, Setup, Space};
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::workspace::{Workspace, PARAMS_PER_BODY};
+use crate::{dynamic_params, kinetic_energy, regressor, FrictionColumns};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix4};
+use serde::{Deserialize, Serialize};
+
+/// The layout of the parameter vector `π`: `10n` body parameters, then `n` viscous and `n` Coulomb
+/// coefficients (with friction), then `n` armatures (with armature columns).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ParamLayout {
+    /// Joints.
+    pub n: usize,
+    /// Whether `F_v`, `F_c` are estimated.
+    pub friction: bool,
+    /// Whether the armatures are estimated.
+    pub armature: bool,
+}
+
+impl ParamLayout {
+    /// Number of parameters `p`.
+    pub fn len(&self) -> usize {
+        PARAMS_PER_BODY * self.n + if self.friction { 2 * self.n } else { 0 } + if self.armature { self.n } else { 0 }
+    }
+
+    /// Whether there are no parameters (never for an arm).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Index of `F_v` of joint 0 (`F_c` follows `n` later), if estimated.
+    pub fn friction_offset(&self) -> Option<usize> {
+        self.friction.then_some(PARAMS_PER_BODY * self.n)
+    }
+
+    /// Index of the armature of joint 0, if estimated.
+    pub fn armature_offset(&self) -> Option<usize> {
+        self.armature.then_some(PARAMS_PER_BODY * self.n + if self.friction { 2 * self.n } else { 0 })
+    }
+
+    /// The regressor's friction columns.
+    pub fn friction_columns(&self) -> FrictionColumns {
+        if self.friction {
+            FrictionColumns::ViscousCoulomb
+        } else {
+            FrictionColumns::None
+        }
+    }
+
+    /// A name per parameter (`body3.m`, `body3.h_x`, `body3.I_xy`, `joint2.F_v`, `joint2.F_c`,
+    /// `joint2.armature`; 1-based), for FMU outputs and logs.
+    pub fn names(&self) -> Vec<String> {
+        const BODY: [&str; PARAMS_PER_BODY] = ["m", "h_x", "h_y", "h_z", "I_xx", "I_xy", "I_yy", "I_xz", "I_yz", "I_zz"];
+        let mut out: Vec<String> = (0..self.n).flat_map(|i| BODY.iter().map(move |b| format!("body{}.{b}", i + 1))).collect();
+        if self.friction {
+            out.extend((0..self.n).map(|i| format!("joint{}.F_v", i + 1)));
+            out.extend((0..self.n).map(|i| format!("joint{}.F_c", i + 1)));
+        }
+        if self.armature {
+            out.extend((0..self.n).map(|i| format!("joint{}.armature", i + 1)));
+        }
+        out
+    }
+
+    /// The parameters of `model` in this layout (what `π̂` starts from).
+    pub fn params_of(&self, model: &Model) -> Vec<f64> {
+        let mut pi = dynamic_params(model, self.friction_columns()).as_slice().to_vec();
+        if self.armature {
+            pi.extend(model.joints.iter().map(|j| j.drive.armature));
+        }
+        pi
+    }
+}
+
+/// Slotine–Li adaptive control.
+#[derive(Clone, Debug)]
+pub struct Adaptive {
+    /// `Λ` (1/s).
+    pub lambda: DVector<f64>,
+    /// `K_D` (N·m·s/rad).
+    pub kd: DVector<f64>,
+    /// The diagonal of `K_π⁻¹` (one entry per parameter, in the units of `π_j² / J`).
+    pub gamma: DVector<f64>,
+    /// Robust term gain `k_s` (N·m).
+    pub k_s: DVector<f64>,
+    /// Robust term boundary `φ` (rad/s).
+    pub phi: DVector<f64>,
+    /// Which parameters are estimated.
+    pub layout: ParamLayout,
+    /// Whether `π̂` is projected onto physically consistent values after each update.
+    pub projection: bool,
+    /// `π̂` at the first activation: the controller's model's parameters.
+    pub pi_0: Vec<f64>,
+    qd_r: DVector<f64>,
+    qdd_r: DVector<f64>,
+    y: DMatrix<f64>,
+    yts: DVector<f64>,
+}
+
+/// The evolving state: the estimate `π̂`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct AdaptiveState {
+    /// `π̂` in the law's [`ParamLayout`] (kg, kg·m, kg·m², N·m·s/rad, N·m, kg·m²).
+    pub pi_hat: Vec<f64>,
+}
+
+impl AdaptiveState {
+    /// `π̂` (for the FMU's `pi_hat` outputs).
+    pub fn pi_hat(&self) -> &[f64] {
+        &self.pi_hat
+    }
+}
+
+/// Per-parameter scales `σ_j` of the default `K_π` (see the module docs).
+pub fn parameter_scales(model: &Model, layout: &ParamLayout, kd: &[f64], mbar: &[f64]) -> Vec<f64> {
+    let n = model.nv();
+    let m_floor = 0.1 * model.total_mass() / n as f64;
+    let mut sigma = Vec::with_capacity(layout.len());
+    for b in &model.bodies {
+        let m = b.mass.max(0.0);
+        let trace = b.i_o.trace();
+        let len = if m > 0.0 && trace > 0.0 { (trace / (2.0 * m)).sqrt().max(0.05) } else { 0.05 };
+        let sm = m + m_floor;
+        sigma.push(sm);
+        sigma.extend([sm * len; 3]);
+        sigma.extend([sm * len * len; 6]);
+    }
+    if layout.friction {
+        sigma.extend(model.joints.iter().zip(kd).map(|(j, k)| j.friction.viscous.abs() + 0.1 * k));
+        sigma.extend(model.joints.iter().map(|j| {
+            let e = j.limits.effort;
+            j.friction.coulomb.abs() + if e.is_finite() && e > 0.0 { 0.02 * e } else { 1.0 }
+        }));
+    }
+    if layout.armature {
+        sigma.extend(model.joints.iter().zip(mbar).map(|(j, m)| j.drive.armature.abs() + 0.1 * m));
+    }
+    sigma
+}
+
+/// What the Slotine–Li regressor is evaluated at.
+#[derive(Clone, Copy, Debug)]
+pub struct RegressorInput<'a> {
+    /// `q` (rad).
+    pub q: &'a [f64],
+    /// `q̇` (rad/s; the friction columns use it).
+    pub qd: &'a [f64],
+    /// `q̇_r` (rad/s).
+    pub qd_r: &'a [f64],
+    /// `q̈_r` (rad/s²).
+    pub qdd_r: &'a [f64],
+}
+
+impl ParamLayout {
+    /// The full regressor `Y` (`n × p`: body, friction and armature columns) into `y`, so that `Y π` is
+    /// `M q̈_r + C q̇_r + g + F_v q̇ + F_c σ(q̇) + diag(armature) q̈_r` (the armature columns are
+    /// `diag(q̈_r)`; entries off their diagonal stay as they are, zero in a matrix made for this).
+    ///
+    /// Real-time: allocation-free.
+    pub fn regressor_into(&self, model: &Model, ws: &mut Workspace, x: &RegressorInput, y: &mut DMatrix<f64>) -> Result<()> {
+        if y.nrows() != self.n || y.ncols() != self.len() {
+            return Err(Error::SizeMismatch { what: "adaptive regressor columns", expected: self.len(), actual: y.ncols() });
+        }
+        let yr = regressor(model, ws, x.q, x.qd, x.qd_r, x.qdd_r, self.friction_columns())?;
+        let c = yr.ncols();
+        y.columns_mut(0, c).copy_from(&yr);
+        if let Some(off) = self.armature_offset() {
+            for (i, a) in x.qdd_r.iter().enumerate() {
+                y[(i, off + i)] = *a;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `γ` of the default `K_π` (see the module docs).
+fn default_gamma(model: &Model, layout: &ParamLayout, kd: &[f64], omega: &[f64], sigma: &[f64], rate: f64) -> Result<f64> {
+    let n = model.nv();
+    let p = layout.len();
+    let mut ws = Workspace::new(model);
+    let mut y = DMatrix::zeros(n, p);
+    let zero = vec![0.0; n];
+    let acc: Vec<f64> = omega.iter().map(|w| 0.1 * w * w).collect();
+    let mut worst = 0.0f64;
+    for q in sample_configurations(model, SAMPLES) {
+        layout.regressor_into(model, &mut ws, &RegressorInput { q: &q, qd: &zero, qd_r: &zero, qdd_r: &acc }, &mut y)?;
+        // A = K_D^{-½} Y diag(σ); λ_max(A Aᵀ)
+        let mut a = y.clone();
+        for j in 0..p {
+            for i in 0..n {
+                a[(i, j)] *= sigma[j] / kd[i].sqrt();
+            }
+        }
+        let g = &a * a.transpose();
+        worst = worst.max(g.symmetric_eigenvalues().max());
+    }
+    if !(worst > 0.0 && worst.is_finite()) {
+        return Err(Error::Control { law: Adaptive::NAME, reason: "the regressor vanishes at every sampled configuration: set gamma or K_pi".into() });
+    }
+    Ok(rate / worst)
+}
+
+/// Projects one body's 10 parameters onto `J ⪰ 0` (see the module docs).
+///
+/// Real-time: allocation-free.
+fn project_body(p: &mut [f64]) {
+    let (m, h) = (p[0], [p[1], p[2], p[3]]);
+    let i_o = Matrix3::new(p[4], p[5], p[7], p[5], p[6], p[8], p[7], p[8], p[9]);
+    let sigma = Matrix3::identity() * (0.5 * i_o.trace()) - i_o;
+    let mut j = Matrix4::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0).copy_from(&sigma);
+    for r in 0..3 {
+        j[(r, 3)] = h[r];
+        j[(3, r)] = h[r];
+    }
+    j[(3, 3)] = m;
+    if j.cholesky().is_some() {
+        return;
+    }
+    let eig = j.symmetric_eigen();
+    let mut clipped = Matrix4::zeros();
+    for k in 0..4 {
+        let l = eig.eigenvalues[k].max(0.0);
+        if l > 0.0 {
+            let v = eig.eigenvectors.column(k);
+            clipped += v * v.transpose() * l;
+        }
+    }
+    let s = clipped.fixed_view::<3, 3>(0, 0).into_owned();
+    let s = (s + s.transpose()) * 0.5;
+    let i_new = Matrix3::identity() * s.trace() - s;
+    p[0] = clipped[(3, 3)];
+    p[1] = 0.5 * (clipped[(0, 3)] + clipped[(3, 0)]);
+    p[2] = 0.5 * (clipped[(1, 3)] + clipped[(3, 1)]);
+    p[3] = 0.5 * (clipped[(2, 3)] + clipped[(3, 2)]);
+    p[4] = i_new[(0, 0)];
+    p[5] = i_new[(0, 1)];
+    p[6] = i_new[(1, 1)];
+    p[7] = i_new[(0, 2)];
+    p[8] = i_new[(1, 2)];
+    p[9] = i_new[(2, 2)];
+}
+
+/// Projects `π̂` onto physically consistent values: every body's pseudo-inertia `⪰ 0`, friction and
+/// armature `≥ 0`.
+///
+/// Real-time: allocation-free.
+pub fn project(layout: &ParamLayout, pi: &mut [f64]) {
+    let n = layout.n;
+    for body in pi[..PARAMS_PER_BODY * n].chunks_exact_mut(PARAMS_PER_BODY) {
+        project_body(body);
+    }
+    for v in &mut pi[PARAMS_PER_BODY * n..] {
+        *v = v.max(0.0);
+    }
+}
+
+impl ControlLaw for Adaptive {
+    type State = AdaptiveState;
+    const NAME: &'static str = "adaptive";
+    const TABLE: &'static str = "adaptive";
+    const PARAMS: &'static [ParamSpec] = &[
+        ParamSpec::joint(
+            "omega_n",
+            "rad/s",
+            Constraint::Positive,
+            "natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s)",
+        ),
+        ParamSpec::joint("zeta", "1", Constraint::Positive, "damping ratio (default 1)"),
+        ParamSpec::joint("Kd", "N.m.s/rad", Constraint::Positive, "gain on s, K_D (default 2 ζ ω M̄)"),
+        ParamSpec::joint("Lambda", "1/s", Constraint::Positive, "Λ of s = q̃̇ + Λ q̃ (default ω)"),
+        ParamSpec::scalar("adaptation_rate", "1/s", Constraint::Positive, "rate of the fastest quasi-static parameter mode, sets gamma (default min ω / 2)"),
+        ParamSpec::scalar("gamma", "1/J", Constraint::Positive, "K_π⁻¹ = gamma diag(σ²) (default from adaptation_rate)"),
+        ParamSpec::scalar("K_pi", "1", Constraint::Positive, "uniform K_π = K_pi I instead of the scaled default (mixed units)"),
+        ParamSpec::switch("friction_columns", "estimate viscous and Coulomb friction (default: on when the controller's model has friction)"),
+        ParamSpec::switch("armature_columns", "estimate the armatures (default true)"),
+        ParamSpec::switch("projection", "project π̂ onto physically consistent values after each update (default true)"),
+        ParamSpec::joint("k_s", "N.m", Constraint::NonNegative, "robust term k_s sat(s/φ) (default 0: off)"),
+        ParamSpec::joint("phi", "rad/s", Constraint::Positive, "boundary φ of the robust term (default 0.05 rad/s)"),
+    ];
+    const SPACE: Space = Space::Joint;
+    const SUMMARY: &'static str = "τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D s, π̂̇ = K_π⁻¹ Yᵀ s (Slotine–Li; Lyapunov ½sᵀMs)";
+
+    fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self> {
+        let model = setup.model;
+        let n = model.nv();
+        let mbar = mean_inertia_diagonal(model)?;
+        let zeta = params.joint("zeta", || vec![ZETA; n])?;
+        let omega_default = pd_omega(model, setup.period, zeta.as_slice(), &mbar, OMEGA_MAX)?;
+        let omega = params.joint("omega_n", move || omega_default)?;
+        let kd = params.joint("Kd", || (0..n).map(|i| 2.0 * zeta[i] * omega[i] * mbar[i]).collect())?;
+        let lambda = params.joint("Lambda", || omega.as_slice().to_vec())?;
+        let has_friction = model.joints.iter().any(|j| !j.friction.is_zero());
+        let layout = ParamLayout { n, friction: params.flag("friction_columns", has_friction)?, armature: params.flag("armature_columns", true)? };
+        let projection = params.flag("projection", true)?;
+        let k_s = params.joint("k_s", || vec![0.0; n])?;
+        let phi = params.joint("phi", || vec![0.05; n])?;
+        let p = layout.len();
+        let gamma = if params.is_set("K_pi") {
+            DVector::from_element(p, 1.0 / params.scalar("K_pi", 1.0)?)
+        } else {
+            let sigma = parameter_scales(model, &layout, kd.as_slice(), &mbar);
+            let w_min = omega.iter().copied().fold(f64::INFINITY, f64::min);
+            let rate = params.scalar("adaptation_rate", 0.5 * w_min)?;
+            let g = if params.is_set("gamma") {
+                params.scalar("gamma", 1.0)?
+            } else {
+                params.scalar("gamma", default_gamma(model, &layout, kd.as_slice(), omega.as_slice(), &sigma, rate)?)?
+            };
+            DVector::from_iterator(p, sigma.iter().map(|s| g * s * s))
+        };
+        Ok(Self {
+            lambda,
+            kd,
+            gamma,
+            k_s,
+            phi,
+            layout,
+            projection,
+            pi_0: layout.params_of(model),
+            qd_r: DVector::zeros(n),
+            qdd_r: DVector::zeros(n),
+            y: DMatrix::zeros(n, p),
+            yts: DVector::zeros(p),
+        })
+    }
+
+    fn activate(&mut self, _ctx: &mut Ctx, _input: &Input, _qd: &DVector<f64>) -> Result<Self::State> {
+        Ok(AdaptiveState { pi_hat: self.pi_0.clone() })
+    }
+
+    fn reactivate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>, previous: Self::State) -> Result<Self::State> {
+        if previous.pi_hat.len() == self.pi_0.len() && previous.pi_hat.iter().all(|v| v.is_finite()) {
+            Ok(previous)
+        } else {
+            self.activate(ctx, input, qd)
+        }
+    }
+
+    /// Real-time: allocation-free.
+    fn output(&mut self, ctx: &mut Ctx, state: &Self::State, input: &Input, out: &mut Output) -> Result<()> {
+        let n = self.qd_r.len();
+        if state.pi_hat.len() != self.y.ncols() {
+            return Err(Error::SizeMismatch { what: "adaptive state pi_hat", expected: self.y.ncols(), actual: state.pi_hat.len() });
+        }
+        let mut e2 = 0.0;
+        for i in 0..n {
+            let e = input.q_ref[i] - input.q[i];
+            let ed = input.qd_ref[i] - out.qd[i];
+            self.qd_r[i] = input.qd_ref[i] + self.lambda[i] * e;
+            self.qdd_r[i] = input.qdd_ref[i] + self.lambda[i] * ed;
+            out.sliding[i] = ed + self.lambda[i] * e;
+            e2 += e * e;
+        }
+        let x = RegressorInput { q: input.q, qd: out.qd.as_slice(), qd_r: self.qd_r.as_slice(), qdd_r: self.qdd_r.as_slice() };
+        self.layout.regressor_into(ctx.model, ctx.ws, &x, &mut self.y)?;
+        let pi_hat = nalgebra::DVectorView::from_slice(&state.pi_hat, state.pi_hat.len());
+        out.tau_law.gemv(1.0, &self.y, &pi_hat, 0.0);
+        for i in 0..n {
+            let s = out.sliding[i];
+            out.tau_law[i] += self.kd[i] * s;
+            if self.k_s[i] > 0.0 {
+                out.tau_law[i] += self.k_s[i] * (s / self.phi[i]).clamp(-1.0, 1.0);
+            }
+        }
+        out.e_norm = e2.sqrt();
+        out.lyapunov = kinetic_energy(ctx.model, ctx.ws, input.q, out.sliding.as_slice())?;
+        Ok(())
+    }
+
+    /// `π̂ += T K_π⁻¹ Yᵀ s` with the `Y` and `s` that [`output`](ControlLaw::output) just computed for this
+    /// input, then the projection.
+    ///
+    /// Real-time: allocation-free.
+    fn commit(&mut self, ctx: &mut Ctx, state: &mut Self::State, _input: &Input, out: &Output) -> Result<()> {
+        self.yts.gemv_tr(1.0, &self.y, &out.sliding, 0.0);
+        for ((p, g), ys) in state.pi_hat.iter_mut().zip(self.gamma.iter()).zip(self.yts.iter()) {
+            *p += ctx.period * g * ys;
+        }
+        if self.projection {
+            project(&self.layout, &mut state.pi_hat);
+        }
+        Ok(())
+    }
+}
