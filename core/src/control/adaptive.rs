@@ -36,19 +36,28 @@
 //! - `K_D = 2ζω M̄` (PD-type, [`defaults`](super::defaults), `ω` from [`pd_omega`]); `Λ = ω`, so that the
 //!   `q̃`-filter `q̃̇ + Λq̃ = s` and the `s`-loop `M ṡ ≈ −K_D s` (`2ζω`) share the bandwidth; the implied
 //!   stiffness is `Λ K_D = 2ζω² M̄`.
-//! - `K_π⁻¹ = γ diag(σ_j²)`: adaptation in relative units. Writing `π_j = σ_j θ_j`, the update is the
-//!   gradient law `θ̇ = γ (Y diag(σ))ᵀ s` with one scalar gain for dimensionless parameters. Scales per
-//!   parameter type of body `i` (model mass `m_i`, size `ℓ_i = max(√(tr I_o,i / 2m_i), 5 cm)`, the distance
-//!   of a point mass from the joint axis origin): `σ_m = m_i + m_f` with `m_f = 0.1 m_total / n`,
-//!   `σ_h = σ_m ℓ_i`, `σ_I = σ_m ℓ_i²` for every entry of `h` and `I_o` (an error in any entry is on the
-//!   scale of the body, not of that entry's nominal value, which may be zero by symmetry); friction
-//!   `σ_Fv = |F_v| + 0.1 K_D`, `σ_Fc = |F_c| + 0.02 τ_max` (1 N·m without an effort limit); armature
-//!   `σ_a = |a| + 0.1 M̄`. A payload of the body's own mass is then an error of order one in `θ`.
-//! - `γ = adaptation_rate / max_q λ_max(K_D^{-½} Y_s(q) diag(σ)² Y_s(q)ᵀ K_D^{-½})`, over the sampled
-//!   configurations, with `Y_s = Y(q, 0, 0, 0.1 rad · ω²)` (gravity plus a typical acceleration). In
-//!   the quasi-static limit `s ≈ −K_D⁻¹ Y π̃`, so `π̃̇ ≈ −K_π⁻¹ Yᵀ K_D⁻¹ Y π̃`, whose fastest mode then
-//!   decays at `adaptation_rate`; default `adaptation_rate = min_i ω_i / 2`, below the `s`-loop's `2ζω`
-//!   so that the two loops do not interact (the adaptation acts like an integral action on the torque).
+//! - `K_π⁻¹`: a preconditioned gradient law. In the quasi-static limit `s ≈ −K_D⁻¹ Y π̃`, so
+//!   `π̃̇ ≈ −K_π⁻¹ Yᵀ K_D⁻¹ Y π̃`. With a single scalar gain the parameters would adapt at rates spread
+//!   over orders of magnitude (a mass column is `g ℓ`, an inertia column `ℓ² q̈`: on the Panda at 20 % of
+//!   its velocity limits the inertias would adapt 10³ times slower than the masses), so each parameter is normalized by its column's energy over a typical
+//!   excitation ([`excitation_samples`]: the sampled configurations with 20 % of the velocity limits):
+//!   `K_π⁻¹ = γ diag(σ_j² / (c_j + δ max_k c_k))`, `c_j = mean ‖B^{-½} K_D^{-½} Y_j‖² σ_j²` (Jacobi
+//!   preconditioning in the relative parameters `θ_j = π_j/σ_j`, with `B = diag(2ζω)`). The floor
+//!   `δ = ` [`PRECONDITIONER_FLOOR`] caps the gain of parameters excited `10³` times less than the best
+//!   (they would drift on noise); unexcited ones (a zero column) never move. Scales per parameter type
+//!   of body `i` ([`parameter_scales`]; model mass `m_i`, size `ℓ_i = max(√(tr I_o,i / 2m_i), 5 cm)`,
+//!   the distance of a point mass from the joint frame origin): `σ_m = m_i + 0.1 m_total/n`, `σ_h = σ_m
+//!   ℓ_i`, `σ_I = σ_m ℓ_i²` for every entry (an error in any entry is on the scale of the body, not of
+//!   that entry's nominal value, which may be zero by symmetry); `σ_Fv = |F_v| + 0.1 K_D`, `σ_Fc = |F_c|
+//!   + 0.02 τ_max`; `σ_a = |a| + 0.1 M̄`.
+//!
+//!   `γ` makes the fastest quasi-static mode of `B^{-½} K_D^{-½} Y K_π⁻¹ Yᵀ K_D^{-½} B^{-½}` at any
+//!   sampled state equal to `adaptation_ratio` `κ = 0.5` ([`ADAPTATION_RATIO`]): on every joint the
+//!   adaptation (an integral action on the torque) stays at half the bandwidth `2ζω_i` of its `s`-loop,
+//!   which on the Panda differs by 7× between joints (the coupling bound leaves joints 1 and 3 at
+//!   `ω ≈ 3 rad/s`). With 20 % model error and a 1.5 kg payload on the Panda, `Y π̂ − Y π` along a
+//!   0.5 Hz sine falls from ≈ 3 N·m to ≈ 0.1 N·m within 10 s (`core/tests/control_adaptive.rs`); `κ`
+//!   up to 4 stayed stable there.
 //! - `k_s = 0` (no robust term), `φ = 0.05 rad/s`; `friction_columns` on when the controller's model has
 //!   friction; `armature_columns` and `projection` on.
 //!
@@ -235,31 +244,90 @@ impl ParamLayout {
     }
 }
 
-/// `γ` of the default `K_π` (see the module docs).
-fn default_gamma(model: &Model, layout: &ParamLayout, kd: &[f64], omega: &[f64], sigma: &[f64], rate: f64) -> Result<f64> {
+/// Default `adaptation_ratio` (see the module docs).
+pub const ADAPTATION_RATIO: f64 = 0.5;
+
+/// Relative floor `δ` of the preconditioner (see the module docs).
+pub const PRECONDITIONER_FLOOR: f64 = 1e-3;
+
+/// The excitation at which the default `K_π` is computed: `(q, q̇ = q̇_r, q̈_r)` per sampled
+/// configuration, with `|q̇_i| = v̄_i = 0.2 × velocity limit` (1 rad/s without one), `|q̈_r,i| = 2 s⁻¹ · v̄_i`
+/// and quasi-random signs (the side of mid-range of this and the next sampled configuration).
+pub fn excitation_samples(model: &Model) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let n = model.nv();
+    let qs = sample_configurations(model, SAMPLES + 1);
+    let vbar: Vec<f64> =
+        model.joints.iter().map(|j| if j.limits.velocity.is_finite() && j.limits.velocity > 0.0 { 0.2 * j.limits.velocity } else { 1.0 }).collect();
+    let side = |q: &[f64], i: usize| {
+        let (lo, hi) = super::defaults::sampling_range(model, i);
+        if q[i] >= 0.5 * (lo + hi) {
+            1.0
+        } else {
+            -1.0
+        }
+    };
+    (0..SAMPLES)
+        .map(|k| {
+            let v: Vec<f64> = (0..n).map(|i| vbar[i] * side(&qs[k], i)).collect();
+            let a: Vec<f64> = (0..n).map(|i| 2.0 * vbar[i] * side(&qs[k + 1], i)).collect();
+            (qs[k].clone(), v, a)
+        })
+        .collect()
+}
+
+/// The diagonal of the default `K_π⁻¹` for `K_D` and the scales `σ` ([`parameter_scales`]), with `γ`
+/// chosen so that the fastest quasi-static mode decays at `rate` (1/s), or `gamma` if given (see the
+/// module docs).
+pub fn default_adaptation_gains(
+    model: &Model,
+    layout: &ParamLayout,
+    kd: &[f64],
+    bandwidth: &[f64],
+    sigma: &[f64],
+    rate: f64,
+    gamma: Option<f64>,
+) -> Result<(DVector<f64>, f64)> {
     let n = model.nv();
     let p = layout.len();
     let mut ws = Workspace::new(model);
     let mut y = DMatrix::zeros(n, p);
-    let zero = vec![0.0; n];
-    let acc: Vec<f64> = omega.iter().map(|w| 0.1 * w * w).collect();
-    let mut worst = 0.0f64;
-    for q in sample_configurations(model, SAMPLES) {
-        layout.regressor_into(model, &mut ws, &RegressorInput { q: &q, qd: &zero, qd_r: &zero, qdd_r: &acc }, &mut y)?;
-        // A = K_D^{-½} Y diag(σ); λ_max(A Aᵀ)
-        let mut a = y.clone();
+    let samples = excitation_samples(model);
+    // A_k = K_D^{-½} Y_k diag(σ), one per sample
+    let mut a_k = Vec::with_capacity(samples.len());
+    for (q, v, a) in &samples {
+        layout.regressor_into(model, &mut ws, &RegressorInput { q, qd: v, qd_r: v, qdd_r: a }, &mut y)?;
+        let mut m = y.clone();
         for j in 0..p {
             for i in 0..n {
-                a[(i, j)] *= sigma[j] / kd[i].sqrt();
+                m[(i, j)] *= sigma[j] / (kd[i] * bandwidth[i]).sqrt();
             }
         }
-        let g = &a * a.transpose();
-        worst = worst.max(g.symmetric_eigenvalues().max());
+        a_k.push(m);
     }
-    if !(worst > 0.0 && worst.is_finite()) {
-        return Err(Error::Control { law: Adaptive::NAME, reason: "the regressor vanishes at every sampled configuration: set gamma or K_pi".into() });
+    // c_j: mean column energy; the preconditioner 1 / (c_j + δ max c)
+    let c: Vec<f64> = (0..p).map(|j| a_k.iter().map(|m| m.column(j).norm_squared()).sum::<f64>() / a_k.len() as f64).collect();
+    let c_max = c.iter().copied().fold(0.0, f64::max);
+    if !(c_max > 0.0 && c_max.is_finite()) {
+        return Err(Error::Control { law: Adaptive::NAME, reason: "the regressor vanishes at every sampled state: set gamma or K_pi".into() });
     }
-    Ok(rate / worst)
+    let pre: Vec<f64> = c.iter().map(|cj| 1.0 / (cj + PRECONDITIONER_FLOOR * c_max)).collect();
+    let gamma = match gamma {
+        Some(g) => g,
+        None => {
+            let mut worst = 0.0f64;
+            for m in &mut a_k {
+                for j in 0..p {
+                    let f = pre[j].sqrt();
+                    for i in 0..n {
+                        m[(i, j)] *= f;
+                    }
+                }
+                worst = worst.max((&*m * m.transpose()).symmetric_eigenvalues().max());
+            }
+            rate / worst
+        }
+    };
+    Ok((DVector::from_iterator(p, (0..p).map(|j| gamma * sigma[j] * sigma[j] * pre[j])), gamma))
 }
 
 /// Projects one body's 10 parameters onto `J ⪰ 0` (see the module docs).
@@ -331,8 +399,13 @@ impl ControlLaw for Adaptive {
         ParamSpec::joint("zeta", "1", Constraint::Positive, "damping ratio (default 1)"),
         ParamSpec::joint("Kd", "N.m.s/rad", Constraint::Positive, "gain on s, K_D (default 2 ζ ω M̄)"),
         ParamSpec::joint("Lambda", "1/s", Constraint::Positive, "Λ of s = q̃̇ + Λ q̃ (default ω)"),
-        ParamSpec::scalar("adaptation_rate", "1/s", Constraint::Positive, "rate of the fastest quasi-static parameter mode, sets gamma (default min ω / 2)"),
-        ParamSpec::scalar("gamma", "1/J", Constraint::Positive, "K_π⁻¹ = gamma diag(σ²) (default from adaptation_rate)"),
+        ParamSpec::scalar(
+            "adaptation_ratio",
+            "1",
+            Constraint::Positive,
+            "fastest quasi-static parameter mode over the s-loop bandwidth 2ζω, sets gamma (default 0.5)",
+        ),
+        ParamSpec::scalar("gamma", "1/J", Constraint::Positive, "scalar of K_π⁻¹ = gamma diag(σ²/(c + δ max c)) (default from adaptation_ratio)"),
         ParamSpec::scalar("K_pi", "1", Constraint::Positive, "uniform K_π = K_pi I instead of the scaled default (mixed units)"),
         ParamSpec::switch("friction_columns", "estimate viscous and Coulomb friction (default: on when the controller's model has friction)"),
         ParamSpec::switch("armature_columns", "estimate the armatures (default true)"),
@@ -362,14 +435,12 @@ impl ControlLaw for Adaptive {
             DVector::from_element(p, 1.0 / params.scalar("K_pi", 1.0)?)
         } else {
             let sigma = parameter_scales(model, &layout, kd.as_slice(), &mbar);
-            let w_min = omega.iter().copied().fold(f64::INFINITY, f64::min);
-            let rate = params.scalar("adaptation_rate", 0.5 * w_min)?;
-            let g = if params.is_set("gamma") {
-                params.scalar("gamma", 1.0)?
-            } else {
-                params.scalar("gamma", default_gamma(model, &layout, kd.as_slice(), omega.as_slice(), &sigma, rate)?)?
-            };
-            DVector::from_iterator(p, sigma.iter().map(|s| g * s * s))
+            let ratio = params.scalar("adaptation_ratio", ADAPTATION_RATIO)?;
+            let bandwidth: Vec<f64> = (0..n).map(|i| 2.0 * zeta[i] * omega[i]).collect();
+            let explicit = if params.is_set("gamma") { Some(params.scalar("gamma", 1.0)?) } else { None };
+            let (gains, g) = default_adaptation_gains(model, &layout, kd.as_slice(), &bandwidth, &sigma, ratio, explicit)?;
+            params.scalar("gamma", g)?;
+            gains
         };
         Ok(Self {
             lambda,
