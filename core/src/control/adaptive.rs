@@ -6,7 +6,7 @@
 //! `τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D s [+ k_s sat(s/φ)]`, `π̂̇ = K_π⁻¹ Yᵀ s`,
 //!
 //! with `Y π = M(q) q̈_r + C(q, q̇) q̇_r + g(q) + F_v q̇ + F_c σ(q̇) + diag(armature) q̈_r` linear in
-//! `π = [π_bodies (10n); F_v (n); F_c (n); armature (n)]` ([`regressor`](crate::regressor) with the
+//! `π = [π_bodies (10n); F_v (n); F_c (n); armature (n)]` ([`regressor`] with the
 //! Christoffel `C`, so `Ṁ − 2C` is skew; the friction block when `friction_columns`, the armature block
 //! `y_arm = diag(q̈_r)` when `armature_columns`).
 //!

@@ -5,7 +5,7 @@
 //! | [`pd-gravity`](pd_gravity) | `τ = ĝ(q) + K_P q̃ − K_D q̇` | `pd_gravity.rs` |
 //! | [`computed-torque`](computed_torque) | `τ = M̂(q) (q̈_d + K_D q̃̇ + K_P q̃) + n̂(q, q̇)` | `computed_torque.rs` |
 //! | [`sliding-mode`](sliding_mode) | `τ = M̂(q) (q̈_d + K_D q̃̇ + K_P q̃ + w) + n̂`, `w = ρ z / max(‖z‖, ε)`, `z = DᵀQξ` | `sliding_mode.rs` |
-//! | [`adaptive`](adaptive) | `τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D s`, `π̂̇ = K_π⁻¹ Yᵀ s`, `s = q̃̇ + Λ q̃` | `adaptive.rs` |
+//! | [`adaptive`] | `τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D s`, `π̂̇ = K_π⁻¹ Yᵀ s`, `s = q̃̇ + Λ q̃` | `adaptive.rs` |
 //!
 //! (`q̃ = q_d − q`.) Every law runs inside one [`Controller`], which owns the controller's model (which
 //! may be wrong on purpose: `--model-error`), a [`Workspace`], the law's configured parameters and the

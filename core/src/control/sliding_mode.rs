@@ -36,7 +36,7 @@
 //!   surface, where `z ≈ 0`) beyond what the sampled loop tolerates, and the nominal `K_P, K_D` already
 //!   stabilize 20 % errors.
 //! - `epsilon = 4 T ρ₀ max_i Q₂₂,i` (the units of `z`: rad with the default `P`): the layer's velocity gain
-//!   then takes `T ρ₀ Q₂₂/ε ≤ 0.25` ([`SAMPLED_BOUND`](super::defaults::SAMPLED_BOUND)`/2`), on top of the
+//!   then takes `T ρ₀ Q₂₂/ε ≤ 0.25` ([`SAMPLED_BOUND`]`/2`), on top of the
 //!   nominal `T k_d ≤ 0.5`.
 //!
 //! Reported: `out.sliding = z`, `out.lyapunov = ξᵀQξ`.
