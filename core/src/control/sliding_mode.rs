@@ -39,6 +39,11 @@
 //!   then takes `T ρ₀ Q₂₂/ε ≤ 0.25` ([`SAMPLED_BOUND`]`/2`), on top of the
 //!   nominal `T k_d ≤ 0.5`.
 //!
+//! On the Panda at 1 kHz with 20 % model error (`core/tests/control_sliding.rs`): the default gives
+//! `ρ₀ ≈ 14.8 rad/s²`, `ε ≈ 1.2e-3 rad` and a steady error of 1.5e-3 rad along a 0.5 Hz sine (computed
+//! torque's is 1.6e-2); shrinking `ε` lowers it to 3e-4 rad at `ε/5`, chattering starts between `ε/5`
+//! and `ε/10` (`T ρ₀ Q₂₂/ε` between 1.25 and 2.5) with a floor of 2.5e-4 rad, halved at 2 kHz.
+//!
 //! Reported: `out.sliding = z`, `out.lyapunov = ξᵀQξ`.
 
 use super::computed_torque::{unit_mass_gains, UNIT_MASS_PARAMS};
@@ -109,7 +114,12 @@ fn max_gravity_acceleration(model: &Model) -> Result<f64> {
             m[(i, i)] += j.drive.armature;
         }
         let g = gravity(model, &mut ws, &q)?.clone();
-        let acc = m.cholesky().ok_or(Error::NotPositiveDefinite { what: "M(q) + diag(armature)" })?.solve(&g);
+        let acc = m
+            .cholesky()
+            .ok_or(Error::NotPositiveDefinite {
+                what: "M(q) + diag(armature)",
+            })?
+            .solve(&g);
         worst = worst.max(acc.norm());
     }
     Ok(worst)
@@ -124,14 +134,39 @@ impl ControlLaw for SlidingMode {
         UNIT_MASS_PARAMS[1],
         UNIT_MASS_PARAMS[2],
         UNIT_MASS_PARAMS[3],
-        ParamSpec::scalar("rho_0", "rad/s2", Constraint::NonNegative, "constant part of the uncertainty bound ρ (default 0.25 max_q ‖M̂⁻¹ĝ‖)"),
-        ParamSpec::scalar("rho_1", "1/s2", Constraint::NonNegative, "ρ per unit of ‖ξ‖, ξ = [q̃; q̃̇] (rad/s² per rad; default 0)"),
-        ParamSpec::scalar("rho_2", "1/(rad.s2)", Constraint::NonNegative, "ρ per unit of ‖ξ‖² (default 0)"),
-        ParamSpec::scalar("epsilon", "rad", Constraint::Positive, "boundary-layer width on ‖z‖ (default 4 T ρ₀ max Q₂₂: T ρ₀ Q₂₂/ε = 0.25)"),
-        ParamSpec::choice("P", P_CHOICES, "P of H̃ᵀQ + QH̃ = −P: \"scaled\" = blockdiag(K_P, I) (default), \"identity\""),
+        ParamSpec::scalar(
+            "rho_0",
+            "rad/s2",
+            Constraint::NonNegative,
+            "constant part of the uncertainty bound ρ (default 0.25 max_q ‖M̂⁻¹ĝ‖)",
+        ),
+        ParamSpec::scalar(
+            "rho_1",
+            "1/s2",
+            Constraint::NonNegative,
+            "ρ per unit of ‖ξ‖, ξ = [q̃; q̃̇] (rad/s² per rad; default 0)",
+        ),
+        ParamSpec::scalar(
+            "rho_2",
+            "1/(rad.s2)",
+            Constraint::NonNegative,
+            "ρ per unit of ‖ξ‖² (default 0)",
+        ),
+        ParamSpec::scalar(
+            "epsilon",
+            "rad",
+            Constraint::Positive,
+            "boundary-layer width on ‖z‖ (default 4 T ρ₀ max Q₂₂: T ρ₀ Q₂₂/ε = 0.25)",
+        ),
+        ParamSpec::choice(
+            "P",
+            P_CHOICES,
+            "P of H̃ᵀQ + QH̃ = −P: \"scaled\" = blockdiag(K_P, I) (default), \"identity\"",
+        ),
     ];
     const SPACE: Space = Space::Joint;
-    const SUMMARY: &'static str = "τ = M̂(q)(q̈_d + K_D q̃̇ + K_P q̃ + w) + n̂, w = ρ z/max(‖z‖, ε), z = DᵀQξ (Lyapunov ξᵀQξ)";
+    const SUMMARY: &'static str =
+        "τ = M̂(q)(q̈_d + K_D q̃̇ + K_P q̃ + w) + n̂, w = ρ z/max(‖z‖, ε), z = DᵀQξ (Lyapunov ξᵀQξ)";
 
     fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self> {
         let (kp, kd) = unit_mass_gains(setup, params)?;
@@ -142,24 +177,53 @@ impl ControlLaw for SlidingMode {
             _ => vec![1.0; n],
         };
         let q_blocks = solve_lyapunov_decoupled(kp.as_slice(), kd.as_slice(), &p_q, &p_v)?;
-        let p_blocks = (0..n).map(|i| Matrix2::new(p_q[i], 0.0, 0.0, p_v[i])).collect();
-        let rho_0 =
-            if params.is_set("rho_0") { params.scalar("rho_0", 0.0)? } else { params.scalar("rho_0", 0.25 * max_gravity_acceleration(setup.model)?)? };
+        let p_blocks = (0..n)
+            .map(|i| Matrix2::new(p_q[i], 0.0, 0.0, p_v[i]))
+            .collect();
+        let rho_0 = if params.is_set("rho_0") {
+            params.scalar("rho_0", 0.0)?
+        } else {
+            params.scalar("rho_0", 0.25 * max_gravity_acceleration(setup.model)?)?
+        };
         let rho_1 = params.scalar("rho_1", 0.0)?;
         let rho_2 = params.scalar("rho_2", 0.0)?;
         let q22 = q_blocks.iter().map(|b| b[(1, 1)]).fold(0.0, f64::max);
         let eps_default = (2.0 / SAMPLED_BOUND) * setup.period * rho_0 * q22;
         // ρ₀ = 0 (a user's choice) leaves no boundary layer to derive: a small positive width instead
-        let epsilon = params.scalar("epsilon", if eps_default > 0.0 { eps_default } else { 1e-6 })?;
-        Ok(Self { kp, kd, rho_0, rho_1, rho_2, epsilon, p_blocks, q_blocks, y: DVector::zeros(n) })
+        let epsilon = params.scalar(
+            "epsilon",
+            if eps_default > 0.0 { eps_default } else { 1e-6 },
+        )?;
+        Ok(Self {
+            kp,
+            kd,
+            rho_0,
+            rho_1,
+            rho_2,
+            epsilon,
+            p_blocks,
+            q_blocks,
+            y: DVector::zeros(n),
+        })
     }
 
-    fn activate(&mut self, _ctx: &mut Ctx, _input: &Input, _qd: &DVector<f64>) -> Result<Self::State> {
+    fn activate(
+        &mut self,
+        _ctx: &mut Ctx,
+        _input: &Input,
+        _qd: &DVector<f64>,
+    ) -> Result<Self::State> {
         Ok(SlidingModeState {})
     }
 
     /// Real-time: allocation-free.
-    fn output(&mut self, ctx: &mut Ctx, _state: &Self::State, input: &Input, out: &mut Output) -> Result<()> {
+    fn output(
+        &mut self,
+        ctx: &mut Ctx,
+        _state: &Self::State,
+        input: &Input,
+        out: &mut Output,
+    ) -> Result<()> {
         let n = self.y.len();
         let (mut e2, mut xi2, mut z2, mut v) = (0.0, 0.0, 0.0, 0.0);
         for i in 0..n {
@@ -181,7 +245,13 @@ impl ControlLaw for SlidingMode {
         for i in 0..n {
             self.y[i] += gain * out.sliding[i];
         }
-        let tau = rnea(ctx.model, ctx.ws, input.q, out.qd.as_slice(), self.y.as_slice())?;
+        let tau = rnea(
+            ctx.model,
+            ctx.ws,
+            input.q,
+            out.qd.as_slice(),
+            self.y.as_slice(),
+        )?;
         for i in 0..n {
             out.tau_law[i] = tau[i] + ctx.model.joints[i].drive.armature * self.y[i];
         }
@@ -190,7 +260,13 @@ impl ControlLaw for SlidingMode {
         Ok(())
     }
 
-    fn commit(&mut self, _ctx: &mut Ctx, _state: &mut Self::State, _input: &Input, _out: &Output) -> Result<()> {
+    fn commit(
+        &mut self,
+        _ctx: &mut Ctx,
+        _state: &mut Self::State,
+        _input: &Input,
+        _out: &Output,
+    ) -> Result<()> {
         Ok(())
     }
 }
