@@ -10,6 +10,8 @@
 //! | [`feedforward-computed-torque`](feedforward_computed_torque) | `τ = M̂(q_d) q̈_d + Ĉ(q_d, q̇_d) q̇_d + ĝ(q_d) + K_P q̃ + K_D q̃̇` | `feedforward_computed_torque.rs` |
 //! | [`task-space-pd`](task_space_pd) | `τ = ĝ(q) + Jᵀ (K_P x̃ − K_D ẋ_e) + N τ_0` | `task_space_pd.rs` |
 //! | [`task-space-id`](task_space_id) | `τ = M̂ q̈* + n̂`, `q̈* = J^# (ẍ_d + K_D x̃̇ + K_P x̃ − J̇ q̇) + N q̈_0` | `task_space_id.rs` |
+//! | [`sliding-mode`](sliding_mode) | `τ = M̂(q) (q̈_d + K_D q̃̇ + K_P q̃ + w) + n̂`, `w = ρ z / max(‖z‖, ε)`, `z = DᵀQξ` | `sliding_mode.rs` |
+//! | [`adaptive`] | `τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D s`, `π̂̇ = K_π⁻¹ Yᵀ s`, `s = q̃̇ + Λ q̃` | `adaptive.rs` |
 //!
 //! (`q̃ = q_d − q`; `x̃ = x_d − x_e` of the tip frame.) Every law runs inside one [`Controller`], which owns the controller's model (which
 //! may be wrong on purpose: `--model-error`), a [`Workspace`], the law's configured parameters and the
@@ -33,6 +35,7 @@
 //! estimation before the law ([`estimator`]), gain-scheduling factors for PD-type laws ([`scheduling`]),
 //! friction feedforward, soft limits and the torque limit after it ([`limits`]).
 
+pub mod adaptive;
 pub mod antiwindup;
 pub mod common;
 pub mod computed_torque;
@@ -40,12 +43,14 @@ pub mod defaults;
 pub mod estimator;
 pub mod feedforward_computed_torque;
 pub mod limits;
+pub mod lyapunov;
 pub mod params;
 pub mod partial_computed_torque;
 pub mod pd_gravity;
 pub mod pid;
 pub mod pid_cascade;
 pub mod scheduling;
+pub mod sliding_mode;
 pub mod task;
 pub mod task_space_id;
 pub mod task_space_pd;
@@ -233,6 +238,14 @@ pub trait ControlLaw: Sized + Clone + std::fmt::Debug + Send {
     fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self>;
     /// The state at activation from the measured state (bumpless). May allocate.
     fn activate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>) -> Result<Self::State>;
+    /// The state at a re-activation, given the law's state from before (kept across
+    /// [`Controller::deactivate`], or restored with [`Controller::restore`]). Default: a fresh
+    /// [`activate`](Self::activate) (integrators and filters restart bumpless); a law whose state is
+    /// learned (an adaptive estimate) keeps it. May allocate.
+    fn reactivate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>, previous: Self::State) -> Result<Self::State> {
+        let _ = previous;
+        self.activate(ctx, input, qd)
+    }
     /// Writes `out.tau_law` (and diagnostics) for the input; `qd` is the velocity to use (`out.qd`).
     /// Changes no state. Real-time: allocation-free.
     fn output(
@@ -292,8 +305,11 @@ macro_rules! laws {
                 Ok(match kind { $(LawKind::$variant => Law::$variant(<$ty>::configure(setup, params)?)),* })
             }
             fn kind(&self) -> LawKind { match self { $(Law::$variant(_) => LawKind::$variant),* } }
-            fn activate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>) -> Result<LawState> {
-                Ok(match self { $(Law::$variant(l) => LawState::$variant(l.activate(ctx, input, qd)?)),* })
+            fn activate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>, previous: Option<LawState>) -> Result<LawState> {
+                Ok(match (self, previous) {
+                    $((Law::$variant(l), Some(LawState::$variant(s))) => LawState::$variant(l.reactivate(ctx, input, qd, s)?),)*
+                    $((Law::$variant(l), _) => LawState::$variant(l.activate(ctx, input, qd)?),)*
+                })
             }
             fn output(&mut self, ctx: &mut Ctx, state: &LawState, input: &Input, out: &mut Output) -> Result<()> {
                 match (self, state) {
@@ -322,6 +338,8 @@ laws! {
     FeedforwardComputedTorque => feedforward_computed_torque::FeedforwardComputedTorque,
     TaskSpacePd => task_space_pd::TaskSpacePd,
     TaskSpaceId => task_space_id::TaskSpaceId,
+    SlidingMode => sliding_mode::SlidingMode,
+    Adaptive => adaptive::Adaptive,
 }
 
 impl LawKind {
@@ -552,7 +570,9 @@ impl Controller {
         Ok(())
     }
 
-    /// Starts the controller from the measured state (bumpless). May allocate.
+    /// Starts the controller from the measured state (bumpless). A law state from before (an earlier
+    /// activation, or [`restore`](Self::restore)) goes to the law's [`ControlLaw::reactivate`]. May
+    /// allocate.
     pub fn activate(&mut self, input: &Input) -> Result<()> {
         self.check_input(input)?;
         // the estimate starts at the measured velocity: the law's activation sees what its first output will
@@ -565,7 +585,7 @@ impl Controller {
             tick: 0,
             schedule: None,
         };
-        let s = self.law.activate(&mut ctx, input, &self.out.qd)?;
+        let s = self.law.activate(&mut ctx, input, &self.out.qd, self.state.law.clone())?;
         self.state = ControllerState {
             law_kind: self.kind(),
             active: true,
