@@ -6,7 +6,7 @@ use clap::Args;
 use rmc_core::control::params::GainsFile;
 use rmc_core::control::{check_gains_file, Controller, ControllerConfig, KnownTrajectory, LawKind};
 use rmc_core::plant::{Integrator, Plant, PlantConfig};
-use rmc_core::simulation::{ClosedLoop, Record, Summary};
+use rmc_core::simulation::{ClosedLoop, Record, ReferenceSource, Summary};
 use rmc_core::trajectory::{check_within_limits, DefaultRun, JointTrajectory, Spline};
 use rmc_core::{dynamic_params, model_with_params, FrictionColumns, Inertia, Model};
 use std::io::{IsTerminal, Write};
@@ -29,6 +29,11 @@ pub struct SimArgs {
     /// Reference: quintic (q_start → q_goal in 2 s, hold 1 s), sine (10 s), excite (multi-sine, 10 s) or a CSV file `t,q_1..q_n`.
     #[arg(long, value_name = "quintic|sine|excite|FILE.csv", default_value = "quintic")]
     trajectory: String,
+    /// Move the tip along a straight line instead: the quintic between the tip poses at q_start and q_goal
+    /// (position and orientation, slerp), turned into a joint reference by inverse kinematics (damped least
+    /// squares, joint limits respected) for a joint-space controller.
+    #[arg(long)]
+    ik: bool,
     /// Simulated time (s); default: the trajectory's own duration.
     #[arg(long, value_name = "S")]
     duration: Option<f64>,
@@ -85,6 +90,35 @@ fn trajectory(args: &SimArgs, model: &Model) -> Result<(JointTrajectory, Default
     Ok((traj, run))
 }
 
+/// `--ik`: the tip's straight-line quintic from its pose at `q_start` to its pose at `q_goal` in 2 s, then
+/// held, solved for the joints tick by tick (warm-started, position and orientation).
+fn ik_reference(args: &SimArgs, model: &Model, run: &DefaultRun, period: f64, ticks: u64) -> Result<rmc_core::ik::JointTrajectory, CliError> {
+    if args.trajectory != "quintic" {
+        return Err(input("--ik moves the tip on the quintic of the default run: use it with --trajectory quintic"));
+    }
+    let mut ws = rmc_core::Workspace::new(model);
+    let tip = model.tip_frame();
+    let pose = |ws: &mut rmc_core::Workspace, q: &[f64]| -> Result<nalgebra::Isometry3<f64>, CliError> {
+        rmc_core::forward_kinematics(model, ws, q)?;
+        let x = ws.o_m_f[tip];
+        let r = nalgebra::UnitQuaternion::from_matrix(&x.rotation);
+        Ok(nalgebra::Isometry3::from_parts(nalgebra::Translation3::from(x.translation), r))
+    };
+    let (start, goal) = (pose(&mut ws, &run.q_start)?, pose(&mut ws, &run.q_goal)?);
+    let path = rmc_core::trajectory::TaskTrajectory::quintic(&start, &goal, rmc_core::trajectory::DefaultRun::QUINTIC_MOTION)?;
+    let config = rmc_core::ik::IkConfig { kind: rmc_core::control::task::TaskKind::Pose, ..Default::default() };
+    let sample = |t: f64| {
+        let s = path.sample(t);
+        rmc_core::control::TaskReference {
+            x: s.x,
+            xd: s.xd,
+            xdd: s.xdd,
+            orientation: Some(rmc_core::control::OrientationReference { rotation: s.rot, angular_velocity: s.w, angular_acceleration: s.wd }),
+        }
+    };
+    Ok(rmc_core::ik::joint_trajectory_fn(model, config, &run.q_start, 0.0, period, ticks as usize + 1, sample)?)
+}
+
 fn list() {
     for &k in LawKind::ALL {
         println!("{:<30} {}", k.name(), k.summary());
@@ -106,6 +140,9 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
     }
     let name = args.controller.as_deref().ok_or_else(|| input("--controller NAME is required"))?;
     let law = LawKind::from_name(name)?;
+    if args.ik && law.space() == rmc_core::control::Space::Task {
+        return Err(input(format!("--ik turns a task-space move into a joint reference for a joint-space controller; {} tracks the task space itself", law.name())));
+    }
     let model = args.arm.load()?;
     let n = model.nv();
     if !(args.rate > 0.0 && args.rate.is_finite()) {
@@ -147,11 +184,16 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
         }
         config = config.with_gains(&gains)?;
     }
+    let reference: Box<dyn ReferenceSource + '_> = if args.ik {
+        Box::new(ik_reference(args, &model, &run, period, ticks)?)
+    } else {
+        Box::new(move |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| traj.sample_into(t, q, qd, qdd))
+    };
     // the whole trajectory is known in advance: laws that precompute along it may
     let mut known = KnownTrajectory::default();
     let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     for k in 0..=ticks {
-        traj.sample_into(k as f64 * period, &mut q, &mut qd, &mut qdd);
+        reference.sample(k as f64 * period, &mut q, &mut qd, &mut qdd);
         known.q.push(q.clone());
         known.qd.push(qd.clone());
         known.qdd.push(qdd.clone());
@@ -184,8 +226,7 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
         ..PlantConfig::default()
     };
     let plant = Plant::new(&model, plant_cfg, &run.q_start)?;
-    let sampler = |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| traj.sample_into(t, q, qd, qdd);
-    let mut cl = ClosedLoop::new(plant, controller, &sampler, args.delay_cycles)?;
+    let mut cl = ClosedLoop::new(plant, controller, reference.as_ref(), args.delay_cycles)?;
 
     let mut records: Vec<Record> = Vec::new();
     let keep = args.out.is_some();
