@@ -63,7 +63,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
                 .joints
                 .iter()
                 .map(|j| {
-                    let (lo, hi) = if j.limits.lower.is_finite() && j.limits.upper.is_finite() { (j.limits.lower, j.limits.upper) } else { (-3.14, 3.14) };
+                    let (lo, hi) = if j.limits.lower.is_finite() && j.limits.upper.is_finite() { (j.limits.lower, j.limits.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
                     rng.gen_range(lo..=hi)
                 })
                 .collect();

@@ -23,7 +23,7 @@ fn states(model: &Model) -> Vec<State> {
     let mut ws = Workspace::new(model);
     (0..256)
         .map(|_| {
-            let q: Vec<f64> = model.joints.iter().map(|j| rng.gen_range(j.limits.lower.max(-3.14)..=j.limits.upper.min(3.14))).collect();
+            let q: Vec<f64> = model.joints.iter().map(|j| rng.gen_range(j.limits.lower.max(-std::f64::consts::PI)..=j.limits.upper.min(std::f64::consts::PI))).collect();
             let v: Vec<f64> = (0..model.nv()).map(|_| rng.gen_range(-2.0..2.0)).collect();
             let a: Vec<f64> = (0..model.nv()).map(|_| rng.gen_range(-2.0..2.0)).collect();
             let tau = rnea(model, &mut ws, &q, &v, &a).expect("sizes").as_slice().to_vec();

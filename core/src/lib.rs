@@ -22,6 +22,8 @@
 //! part first, joint frames at the URDF child link frames, inertial parameters per body
 //! `[m, m c, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz]` about the joint frame origin.
 #![warn(missing_docs)]
+// Comparisons written `!(x > 0.0)` reject NaN on purpose; numeric kernels index several arrays by joint.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 pub mod algorithms;
 pub mod control;

@@ -1,4 +1,5 @@
 //! Trajectories tested alone: endpoints, continuity across knots, derivatives against finite differences,
+#![allow(clippy::needless_range_loop)]
 //! limits, CSV errors, the default runs on the bundled arms, slerp angular velocity, no allocation.
 //!
 //! Finite-difference tolerances: the central difference `(f(t+h) − f(t−h))/2h` differs from `f'(t)` by

@@ -39,7 +39,7 @@ pub fn gravity<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> Result<&'
     for i in (0..n).rev() {
         let joint = &joints[i];
         out[i] = match joint.kind {
-            JointKind::Revolute => joint.axis.dot(&h_sub[i].cross(&g_local[i])) * -1.0,
+            JointKind::Revolute => -joint.axis.dot(&h_sub[i].cross(&g_local[i])),
             JointKind::Prismatic => -m_sub[i] * joint.axis.dot(&g_local[i]),
         };
         if i > 0 {
