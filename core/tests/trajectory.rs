@@ -1,5 +1,4 @@
 //! Trajectories tested alone: endpoints, continuity across knots, derivatives against finite differences,
-#![allow(clippy::needless_range_loop)]
 //! limits, CSV errors, the default runs on the bundled arms, slerp angular velocity, no allocation.
 //!
 //! Finite-difference tolerances: the central difference `(f(t+h) − f(t−h))/2h` differs from `f'(t)` by
@@ -7,6 +6,7 @@
 //! and trajectories whose derivatives scale as `Δq/T^k`, both terms are below `1e-8 (1 + |q|)/T^k`; the
 //! tests allow `1e-6 (1 + |q|)/T^k`, far below the size of any real mistake (a wrong coefficient gives
 //! errors of order `Δq/T^k`).
+#![allow(clippy::needless_range_loop)]
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
