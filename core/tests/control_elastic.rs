@@ -31,6 +31,9 @@
 //! - `ζ_J = 0.1`: like the rigid loop (`r` ≤ 1.02) down to `ω_min/ω_n` = 13 (1.3 ν*), a slowly growing
 //!   oscillation at 10.6 (`r` = 19), unstable and saturating at 7.5 (0.77 ν*) and below (rms 0.06–0.18 rad).
 //! - `ζ_J = 0` at K = 1e5 (`ω_min/ω_n` = 24): unstable, saturating (rms 1.06 rad).
+//!   (Not asserted: undamped, the arm diverged at K = 1e6 too but tracked like the rigid loop at K = 1e7
+//!   and 1e8, where every transmission mode is above the loop's Nyquist frequency of 3142 rad/s and the
+//!   continuous-time theory no longer applies.)
 use rmc_core::control::{Controller, ControllerConfig, LawKind};
 use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::robot_file::RobotFile;
