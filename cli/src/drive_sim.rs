@@ -1,5 +1,5 @@
 //! `rmc drive-sim`: simulated servo drives for every joint of a bridge configuration, on its
-//! SocketCAN buses (see `rmc_can::sim` for what the drives do and how time runs).
+//! SocketCAN buses (see `rmc_drive_sim` for what the drives do and how time runs).
 //!
 //! Logs state changes and faults to stderr (not frames). SIGINT / SIGTERM stop it cleanly
 //! (exit status 0).
@@ -7,9 +7,7 @@
 use crate::arm::ArmArgs;
 use crate::CliError;
 use clap::Args;
-use rmc_can::fault::FaultSpec;
-use rmc_can::sim::{DriveSim, SimOptions, DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_TORQUE_LAG_S};
-use rmc_can::BridgeConfig;
+use rmc_drive_sim::{DriveSim, FaultSpec, SimConfig, SimOptions, DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_TORQUE_LAG_S};
 use std::path::PathBuf;
 
 /// Arguments of `rmc drive-sim`.
@@ -70,17 +68,19 @@ fn input(e: impl std::fmt::Display) -> CliError {
 /// Builds the simulator (model, configuration, options) without opening any bus.
 fn build<F: embedded_can::Frame + Clone>(args: &DriveSimArgs) -> Result<DriveSim<F>, CliError> {
     let model = args.arm.load()?;
-    let mut cfg = BridgeConfig::from_file(&args.config).map_err(|e| input(format!("{}: {e}", args.config.display())))?;
-    cfg.faults.extend(args.faults.iter().copied());
+    let file = SimConfig::from_file(&args.config).map_err(|e| input(format!("{}: {e}", args.config.display())))?;
+    let mut faults = file.faults;
+    faults.extend(args.faults.iter().copied());
     let opts = SimOptions {
         torque_lag_s: args.torque_lag_ms * 1e-3,
         substeps: args.substeps,
         brake_torque_ratio: args.brake_torque_ratio,
         mit_timeout_cycles: args.mit_timeout_cycles,
         q0: args.q0.as_ref().map(|p| p.0.clone()),
+        faults,
         ..SimOptions::default()
     };
-    DriveSim::new(&model, &cfg, &opts).map_err(input)
+    DriveSim::new(&model, &file.bridge, &opts).map_err(input)
 }
 
 /// Runs the simulated drives until SIGINT / SIGTERM.
@@ -92,8 +92,8 @@ pub fn run(args: &DriveSimArgs) -> Result<(), CliError> {
 mod imp {
     use super::{build, input, DriveSimArgs};
     use crate::CliError;
-    use rmc_can::sim::runner::{self, RunOptions};
-    use rmc_can::sim::{DriveView, SimError};
+    use rmc_drive_sim::runner::{self, RunOptions};
+    use rmc_drive_sim::{DriveView, SimError};
     use rmc_can::transport::socketcan::SocketCanTransport;
     use rmc_can::transport::Transport;
     use std::sync::atomic::{AtomicBool, Ordering};
@@ -124,7 +124,7 @@ mod imp {
 
     pub(super) fn run(args: &DriveSimArgs) -> Result<(), CliError> {
         type F = <SocketCanTransport as Transport>::Frame;
-        let mut sim: rmc_can::sim::DriveSim<F> = build(args)?;
+        let mut sim: rmc_drive_sim::DriveSim<F> = build(args)?;
         let mut buses = Vec::new();
         for iface in sim.interfaces() {
             let joints: Vec<String> = sim.drives().filter(|d| d.interface == iface).map(|d| format!("`{}`", d.joint)).collect();
@@ -148,7 +148,7 @@ mod imp {
             };
             eprintln!("drive-sim:   {} node {} {kind}: joint `{}` at q = {:.4} rad", d.interface, d.node, d.joint, d.sample.q);
         }
-        let mut log = |e: &rmc_can::sim::SimEvent| eprintln!("drive-sim: {e}");
+        let mut log = |e: &rmc_drive_sim::SimEvent| eprintln!("drive-sim: {e}");
         let stats = runner::run(&mut sim, &mut buses, &STOP, RunOptions::default(), &mut log).map_err(input)?;
         eprintln!(
             "drive-sim: stopped after {} cycles ({:.3} s simulated): {} frames received, {} sent, {} not sent (tx queue full), {} bus error events",
@@ -169,7 +169,7 @@ mod imp {
     use crate::CliError;
 
     pub(super) fn run(args: &DriveSimArgs) -> Result<(), CliError> {
-        let _sim: rmc_can::sim::DriveSim<rmc_can::ClassicFrame> = build(args)?;
+        let _sim: rmc_drive_sim::DriveSim<rmc_can::ClassicFrame> = build(args)?;
         Err(input("drive-sim needs SocketCAN (Linux)"))
     }
 }

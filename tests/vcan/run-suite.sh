@@ -3,7 +3,8 @@
 #
 # The vcan test suite (entry point for `cargo xtask test`):
 #  1. builds the `vcan_*` integration-test binaries on the host
-#     (cargo test -p rmc-can --test 'vcan_*' --no-run; honours CARGO_TARGET_DIR),
+#     (cargo test -p rmc-can -p rmc-cli --test 'vcan_*' --no-run; honours CARGO_TARGET_DIR; the
+#     `rmc` binary that vcan_drive_sim starts is built with it),
 #  2. boots ONE vcan environment via tests/vcan/run-in-vm.sh (QEMU guest, or the host if it has
 #     vcan) and runs every binary there with `--ignored` (extra args are passed to each binary,
 #     e.g. a test-name filter or --nocapture), with candump logging all buses,
@@ -14,7 +15,7 @@
 # Exit: 0 all passed; 101 a test failed or no test ran; 125 harness failure (VM/setup);
 # cargo's exit code if the build failed.
 #
-# Environment: VCAN_SUITE_PACKAGES (default "rmc-can"), VCAN_SUITE_CARGO_ARGS (extra cargo args,
+# Environment: VCAN_SUITE_PACKAGES (default "rmc-can rmc-cli"), VCAN_SUITE_CARGO_ARGS (extra cargo args,
 # e.g. "--release"), VCAN_VM_TIMEOUT (default here 900 s), and the VCAN_VM_* of run-in-vm.sh.
 set -uo pipefail
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -29,7 +30,7 @@ t0=$(now)
 
 # ---- 1. build -----------------------------------------------------------------------------
 cargo_args=(test --no-run --message-format=json-render-diagnostics --test 'vcan_*')
-for p in ${VCAN_SUITE_PACKAGES:-rmc-can}; do cargo_args+=(-p "$p"); done
+for p in ${VCAN_SUITE_PACKAGES:-rmc-can rmc-cli}; do cargo_args+=(-p "$p"); done
 # shellcheck disable=SC2206
 cargo_args+=(${VCAN_SUITE_CARGO_ARGS:-})
 echo "vcan suite: cargo ${cargo_args[*]}"
@@ -56,7 +57,7 @@ while IFS= read -r line; do
   n=$((n + 1))
 done < "$ART/cargo-build.json"
 if [ $n = 0 ]; then
-  echo "vcan suite: no vcan_* test binaries found for packages: ${VCAN_SUITE_PACKAGES:-rmc-can}" >&2
+  echo "vcan suite: no vcan_* test binaries found for packages: ${VCAN_SUITE_PACKAGES:-rmc-can rmc-cli}" >&2
   exit 101
 fi
 t1=$(now)

@@ -127,10 +127,9 @@ fn test() -> Result<bool, String> {
     // 3. vcan suite (a QEMU guest when the host kernel has no CAN)
     let vcan = root().join("tests").join("vcan").join("run-suite.sh");
     if vcan.exists() {
-        // the vcan tests start the `rmc` binary (drive-sim) found next to their own deps/ folder
-        if !run(Command::new(cargo()).args(["build", "-p", "rmc-cli"]))? {
-            failed.push("rmc build for the vcan suite");
-        } else if !run(Command::new("bash").arg(&vcan))? {
+        // builds the vcan_* tests of rmc-can and rmc-cli (and with the latter the `rmc` binary
+        // that vcan_drive_sim starts)
+        if !run(Command::new("bash").arg(&vcan))? {
             failed.push("vcan suite");
         }
     }

@@ -1,0 +1,127 @@
+//! The I/O loop around a [`DriveSim`]: one [`Transport`](rmc_can::transport::Transport) per bus (index = the configuration's
+//! bus order), all polled together ([`PollSet`]); every received frame is handed to the simulator and its
+//! output sent at once. While no control cycle runs for [`RunOptions::idle_after`], the
+//! simulator's heartbeat producers are kept going on wall-clock time ([`DriveSim::idle`]).
+//!
+//! The loop ends when `stop` becomes true (checked at least every [`RunOptions::poll`]), e.g.
+//! set by a SIGINT/SIGTERM handler, and returns what it did. A full transmit queue
+//! ([`rmc_can::Error::TxQueueFull`]) drops that frame and is counted; any other transport error, or a
+//! plant failure, ends the loop with an error.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use rmc_can::transport::{Event, PollSet};
+
+use crate::{DriveSim, Output, SimError, SimEvent};
+
+/// Loop settings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunOptions {
+    /// Longest wait for frames before `stop` is checked again. Default 50 ms.
+    pub poll: Duration,
+    /// Wall-clock time without control cycles after which the heartbeat producers run on wall
+    /// clock ([`DriveSim::idle`]). Default 100 ms.
+    pub idle_after: Duration,
+    /// Frames taken from one bus before the next bus is served. Default 64.
+    pub batch: usize,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            poll: Duration::from_millis(50),
+            idle_after: Duration::from_millis(100),
+            batch: 64,
+        }
+    }
+}
+
+/// What a run did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RunStats {
+    /// Frames received (all buses).
+    pub received: u64,
+    /// Frames sent.
+    pub sent: u64,
+    /// Frames not sent because a transmit queue was full.
+    pub tx_queue_full: u64,
+    /// Controller error events received.
+    pub bus_errors: u64,
+    /// Control cycles simulated.
+    pub cycles: u64,
+}
+
+fn flush<T: PollSet>(
+    buses: &mut [T],
+    out: &mut Output<T::Frame>,
+    stats: &mut RunStats,
+    on_event: &mut dyn FnMut(&SimEvent),
+) -> Result<(), SimError> {
+    for e in &out.events {
+        on_event(e);
+    }
+    for o in &out.frames {
+        let Some(bus) = buses.get_mut(o.bus) else {
+            continue;
+        };
+        match bus.send(&o.frame) {
+            Ok(()) => stats.sent += 1,
+            Err(e) if !e.is_fatal() => stats.tx_queue_full += 1,
+            Err(e) => return Err(SimError::Can { source: e }),
+        }
+    }
+    out.clear();
+    Ok(())
+}
+
+/// Runs `sim` on `buses` (bus `i` = the configuration's `[[bus]]` number `i`) until `stop`.
+/// `on_event` receives every [`SimEvent`] (state changes, faults) for the log.
+pub fn run<T>(
+    sim: &mut DriveSim<T::Frame>,
+    buses: &mut [T],
+    stop: &AtomicBool,
+    opts: RunOptions,
+    on_event: &mut dyn FnMut(&SimEvent),
+) -> Result<RunStats, SimError>
+where
+    T: PollSet,
+    T::Frame: Clone,
+{
+    let mut stats = RunStats::default();
+    let mut out = Output::new();
+    let start_cycles = sim.cycles();
+    sim.start(&mut out);
+    flush(buses, &mut out, &mut stats, on_event)?;
+    let mut last_cycles = sim.cycles();
+    let mut last_progress = Instant::now();
+    let mut last_idle = Instant::now();
+    while !stop.load(Ordering::SeqCst) {
+        T::wait_any(buses, opts.poll)?;
+        for b in 0..buses.len() {
+            for _ in 0..opts.batch.max(1) {
+                match buses[b].receive(Duration::ZERO)? {
+                    None => break,
+                    Some(Event::Frame { frame, .. }) => {
+                        stats.received += 1;
+                        sim.handle(b, &frame, &mut out)?;
+                        flush(buses, &mut out, &mut stats, on_event)?;
+                    }
+                    Some(Event::BusError { .. }) => stats.bus_errors += 1,
+                }
+            }
+        }
+        let now = Instant::now();
+        if sim.cycles() != last_cycles {
+            last_cycles = sim.cycles();
+            last_progress = now;
+            last_idle = now;
+        } else if now.duration_since(last_progress) >= opts.idle_after {
+            sim.idle(now.duration_since(last_idle), &mut out);
+            last_idle = now;
+            flush(buses, &mut out, &mut stats, on_event)?;
+        }
+    }
+    stats.cycles = sim.cycles() - start_cycles;
+    Ok(stats)
+}

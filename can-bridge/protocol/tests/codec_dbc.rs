@@ -1,0 +1,119 @@
+//! The example configurations are valid, within the bus-load limit, and the committed DBC of
+//! `examples/bridge.toml` is exactly what the generator writes.
+
+use rmc_can::{busload, dbc, BridgeConfig, Error, Protocol};
+
+const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples");
+
+fn names(v: &[&str]) -> Vec<String> {
+    v.iter().map(|s| s.to_string()).collect()
+}
+
+fn panda_joints() -> Vec<String> {
+    (1..=7).map(|i| format!("panda_joint{i}")).collect()
+}
+
+#[test]
+fn committed_bridge_dbc_is_regenerated_byte_for_byte() {
+    let cfg = BridgeConfig::from_file(format!("{DIR}/bridge.toml")).unwrap();
+    let generated = dbc::generate(&cfg).unwrap();
+    let committed = std::fs::read_to_string(format!("{DIR}/bridge.dbc")).unwrap();
+    assert!(generated == committed, "examples/bridge.dbc is stale: regenerate it with\n  cargo run -p rmc-can --example encode_frames -- can-bridge/examples/bridge.toml --dbc can-bridge/examples/bridge.dbc");
+    assert!(generated.is_ascii());
+}
+
+#[test]
+fn panda_example_is_valid_and_fits() {
+    let cfg = BridgeConfig::from_file(format!("{DIR}/bridge.toml")).unwrap();
+    cfg.validate(&panda_joints()).unwrap();
+    let loads = busload::check(&cfg, busload::DEFAULT_LIMIT).unwrap();
+    assert_eq!(loads.len(), 4);
+    for l in &loads {
+        assert!(l.load() <= 0.8, "{}: {}", l.interface, l.load());
+    }
+    assert!(
+        (loads[0].load() - 0.70695).abs() < 1e-4,
+        "{}",
+        loads[0].load()
+    );
+    assert_eq!(
+        cfg.joints
+            .iter()
+            .filter(|j| j.protocol_kind() == Protocol::Cia402)
+            .count(),
+        4
+    );
+    // Missing a joint of the URDF is refused, naming it.
+    let mut more = panda_joints();
+    more.push("panda_finger_joint1".into());
+    assert!(
+        matches!(cfg.validate(&more), Err(Error::MissingJoint { joint }) if joint == "panda_finger_joint1")
+    );
+    // All seven as CiA 402 on one bus: refused with advice.
+    let one_bus = std::fs::read_to_string(format!("{DIR}/bridge.toml"))
+        .unwrap()
+        .replace("bus = \"can1\"", "bus = \"can0\"");
+    let cfg = BridgeConfig::from_toml_str(&one_bus).unwrap();
+    let e = cfg.validate(&panda_joints()).unwrap_err();
+    assert!(matches!(e, Error::BusOverloaded { .. }), "{e}");
+    assert!(e.to_string().contains("split"), "{e}");
+}
+
+#[test]
+fn ur5_example_is_valid_and_fits() {
+    let cfg = BridgeConfig::from_file(format!("{DIR}/ur5.toml")).unwrap();
+    let ur5 = names(&[
+        "shoulder_pan_joint",
+        "shoulder_lift_joint",
+        "elbow_joint",
+        "wrist_1_joint",
+        "wrist_2_joint",
+        "wrist_3_joint",
+    ]);
+    cfg.validate(&ur5).unwrap();
+    assert_eq!(cfg.master.rate_hz, 500);
+    for l in busload::check(&cfg, busload::DEFAULT_LIMIT).unwrap() {
+        assert!(l.load() < 0.6, "{}", l.load());
+    }
+    assert!(cfg.validate(&panda_joints()).is_err());
+    let text = dbc::generate(&cfg).unwrap();
+    assert!(text.contains("BO_ 385 shoulder_pan_joint_TPDO1: 4 shoulder_pan_joint"));
+    assert!(
+        text.contains("BA_ \"GenMsgCycleTime\" BO_ 128 2;"),
+        "SYNC every 2 ms at 500 Hz"
+    );
+    for bus in ["can0", "can1"] {
+        let one = dbc::generate_for_bus(&cfg, bus).unwrap();
+        assert!(one.contains("BO_ 0 NMT: 2 Master"));
+    }
+}
+
+#[test]
+fn dbc_signals_have_units_and_joint_scaling() {
+    let cfg = BridgeConfig::from_file(format!("{DIR}/bridge.toml")).unwrap();
+    let msgs = dbc::messages(&cfg).unwrap();
+    let t = msgs
+        .iter()
+        .find(|m| m.name == "panda_joint2_RPDO1")
+        .unwrap();
+    let tq = t.signals.iter().find(|s| s.name == "TargetTorque").unwrap();
+    // direction −1, gear 100, rated 450 mN·m: −0.045 N·m per per-mille step
+    assert!((tq.factor + 0.045).abs() < 1e-15 && tq.unit == "Nm" && tq.signed);
+    let p = msgs
+        .iter()
+        .find(|m| m.name == "panda_joint2_TPDO2")
+        .unwrap();
+    let pos = &p.signals[0];
+    let s = cfg.joints[1].cia402_scaling().unwrap();
+    assert!((pos.factor + s.position_step_rad()).abs() < 1e-18);
+    assert!((pos.offset - 131072.0 * s.position_step_rad()).abs() < 1e-12);
+    assert_eq!(pos.unit, "rad");
+    let text = dbc::generate(&cfg).unwrap();
+    assert!(text.contains("BO_TX_BU_ 127 : panda_joint5,panda_joint6,panda_joint7;"));
+    assert!(text.contains(" SG_ MotorId M : 0|8@1+"));
+    assert!(text.contains(" SG_ Velocity : 23|12@0+"));
+    assert!(text.contains(" SG_ Kp : 27|12@0+"));
+    assert!(text.contains(" SG_ Kd : 47|12@0+"));
+    assert!(text.contains(" SG_ Torque : 51|12@0+"));
+    assert!(text.contains(" SG_ panda_joint7_Torque m7 : 35|12@0+"));
+}
