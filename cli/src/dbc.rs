@@ -22,11 +22,11 @@ pub struct DbcArgs {
 
 /// The DBC text for `config` (one bus or all).
 pub fn generate(config: &Path, bus: Option<&str>) -> Result<String, CliError> {
-    let cfg = BridgeConfig::from_file(config).map_err(|e| CliError::Input(format!("{}: {e}", config.display())))?;
+    let in_file = |e: rmc_can::ConfigError| CliError::in_file(config, rmc_can::Error::from(e));
+    let cfg = BridgeConfig::from_file(config).map_err(in_file)?;
     let problems = cfg.structural_problems();
     if !problems.is_empty() {
-        let list: Vec<String> = problems.iter().map(|p| format!("  {p}")).collect();
-        return Err(CliError::Input(format!("{}: invalid configuration:\n{}", config.display(), list.join("\n"))));
+        return Err(CliError::in_file(config, CliError::InvalidConfig { problems }));
     }
     let text = match bus {
         Some(b) => {
@@ -38,17 +38,17 @@ pub fn generate(config: &Path, bus: Option<&str>) -> Result<String, CliError> {
         }
         None => rmc_can::dbc::generate(&cfg),
     };
-    text.map_err(|e| CliError::Input(format!("{}: {e}", config.display())))
+    text.map_err(in_file)
 }
 
 /// Writes the DBC to the output file or stdout.
 pub fn run(args: &DbcArgs) -> Result<(), CliError> {
     let text = generate(&args.config, args.bus.as_deref())?;
     match &args.output {
-        Some(path) => std::fs::write(path, text).map_err(|e| CliError::Input(format!("cannot write {}: {e}", path.display()))),
+        Some(path) => std::fs::write(path, text).map_err(|source| CliError::Write { target: path.display().to_string(), source }),
         None => {
             let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(|e| CliError::Input(format!("cannot write to stdout: {e}")))
+            out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(|source| CliError::Write { target: "to stdout".into(), source })
         }
     }
 }

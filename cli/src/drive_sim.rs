@@ -68,7 +68,7 @@ fn input(e: impl std::fmt::Display) -> CliError {
 /// Builds the simulator (model, configuration, options) without opening any bus.
 fn build<F: embedded_can::Frame + Clone>(args: &DriveSimArgs) -> Result<DriveSim<F>, CliError> {
     let model = args.arm.load()?;
-    let file = SimConfig::from_file(&args.config).map_err(|e| input(format!("{}: {e}", args.config.display())))?;
+    let file = SimConfig::from_file(&args.config).map_err(|e| CliError::in_file(&args.config, e))?;
     let mut faults = file.faults;
     faults.extend(args.faults.iter().copied());
     let opts = SimOptions {
@@ -80,7 +80,7 @@ fn build<F: embedded_can::Frame + Clone>(args: &DriveSimArgs) -> Result<DriveSim
         faults,
         ..SimOptions::default()
     };
-    DriveSim::new(&model, &file.bridge, &opts).map_err(input)
+    Ok(DriveSim::new(&model, &file.bridge, &opts)?)
 }
 
 /// Runs the simulated drives until SIGINT / SIGTERM.
@@ -93,7 +93,7 @@ mod imp {
     use super::{build, input, DriveSimArgs};
     use crate::CliError;
     use rmc_drive_sim::runner::{self, RunOptions};
-    use rmc_drive_sim::{DriveView, SimError};
+    use rmc_drive_sim::DriveView;
     use rmc_can::transport::socketcan::SocketCanTransport;
     use rmc_can::transport::Transport;
     use std::sync::atomic::{AtomicBool, Ordering};
@@ -129,7 +129,7 @@ mod imp {
         for iface in sim.interfaces() {
             let joints: Vec<String> = sim.drives().filter(|d| d.interface == iface).map(|d| format!("`{}`", d.joint)).collect();
             let joints = if joints.is_empty() { "no joint".to_string() } else { joints.join(", ") };
-            let t = SocketCanTransport::open(iface).map_err(|source| input(SimError::OpenBus { interface: iface.clone(), joints, source: Box::new(source) }))?;
+            let t = SocketCanTransport::open(iface).map_err(|source| rmc_drive_sim::Error::OpenBus { interface: iface.clone(), joints, source })?;
             buses.push(t);
         }
         install_signal_handlers()?;
@@ -149,7 +149,7 @@ mod imp {
             eprintln!("drive-sim:   {} node {} {kind}: joint `{}` at q = {:.4} rad", d.interface, d.node, d.joint, d.sample.q);
         }
         let mut log = |e: &rmc_drive_sim::SimEvent| eprintln!("drive-sim: {e}");
-        let stats = runner::run(&mut sim, &mut buses, &STOP, RunOptions::default(), &mut log).map_err(input)?;
+        let stats = runner::run(&mut sim, &mut buses, &STOP, RunOptions::default(), &mut log)?;
         eprintln!(
             "drive-sim: stopped after {} cycles ({:.3} s simulated): {} frames received, {} sent, {} not sent (tx queue full), {} bus error events",
             stats.cycles,

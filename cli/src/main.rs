@@ -19,6 +19,46 @@ pub enum CliError {
     /// Bad input files or arguments.
     #[error("{0}")]
     Input(String),
+    /// From the CAN protocol layer (configuration, DBC, transports).
+    #[error(transparent)]
+    Can(#[from] rmc_can::Error),
+    /// From the drive simulator.
+    #[error(transparent)]
+    DriveSim(#[from] rmc_drive_sim::Error),
+    /// An error about one input file: the file, then the error.
+    #[error("{}: {source}", path.display())]
+    InFile {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What is wrong with it.
+        source: Box<CliError>,
+    },
+    /// A bridge configuration with problems: every one of them, one per line.
+    #[error("invalid configuration:\n{}", indented(problems))]
+    InvalidConfig {
+        /// The problems, in the order found.
+        problems: Vec<rmc_can::ConfigError>,
+    },
+    /// An output that cannot be written.
+    #[error("cannot write {target}: {source}")]
+    Write {
+        /// The file, or `to stdout`.
+        target: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+}
+
+impl CliError {
+    /// `source` about the file `path`.
+    pub fn in_file(path: &std::path::Path, source: impl Into<CliError>) -> Self {
+        Self::InFile { path: path.to_path_buf(), source: Box::new(source.into()) }
+    }
+}
+
+/// One item per line, indented by two spaces.
+fn indented(items: &[impl std::fmt::Display]) -> String {
+    items.iter().map(|p| format!("  {p}")).collect::<Vec<_>>().join("\n")
 }
 
 #[derive(Parser)]

@@ -205,7 +205,7 @@ impl Master {
         )
     }
 
-    fn send_cia(&mut self, f: rmc_can::Result<F>) {
+    fn send_cia(&mut self, f: Result<F, rmc_can::CodecError>) {
         let f = f.unwrap_or_else(|e| self.fail(&format!("encode: {e}")));
         if let Err(e) = self.cia.send(&f) {
             self.fail(&format!("send: {e}"));
@@ -332,7 +332,7 @@ impl Master {
     }
 
     /// An MIT frame to the motor and its reply.
-    fn mit(&mut self, f: rmc_can::Result<F>) -> MitReply {
+    fn mit(&mut self, f: Result<F, rmc_can::CodecError>) -> MitReply {
         let f = f.unwrap_or_else(|e| self.fail(&format!("encode: {e}")));
         if let Err(e) = self.mit.send(&f) {
             self.fail(&format!("send: {e}"));

@@ -36,7 +36,7 @@ use nalgebra::DMatrix;
 use rmc_core::plant::{Integrator, Plant, PlantConfig};
 use rmc_core::{crba, Model, Workspace};
 
-use crate::error::SimError;
+use crate::error::Error;
 
 /// `ω·h` of the brake's spring-damper (see the module documentation).
 pub const BRAKE_OMEGA_STEP: f64 = 0.2;
@@ -130,16 +130,16 @@ impl Arm {
         lag_s: f64,
         substeps: u32,
         hold_nm: &[f64],
-    ) -> Result<Self, SimError> {
+    ) -> Result<Self, Error> {
         let n = model.nv();
         if q0.len() != n {
-            return Err(SimError::InitialPositions {
+            return Err(Error::InitialPositions {
                 expected: n,
                 actual: q0.len(),
             });
         }
         if hold_nm.len() != n {
-            return Err(SimError::InitialPositions {
+            return Err(Error::InitialPositions {
                 expected: n,
                 actual: hold_nm.len(),
             });
@@ -232,15 +232,10 @@ impl Arm {
 
     /// Advances one control period `dt` (s) with actuations `act` and brake states `engaged`
     /// (both in model order; a brake that engages anchors at the current position).
-    pub fn advance(
-        &mut self,
-        dt: f64,
-        act: &[Actuation],
-        engaged: &[bool],
-    ) -> Result<(), SimError> {
+    pub fn advance(&mut self, dt: f64, act: &[Actuation], engaged: &[bool]) -> Result<(), Error> {
         let n = self.nv();
         if act.len() != n || engaged.len() != n {
-            return Err(SimError::InitialPositions {
+            return Err(Error::InitialPositions {
                 expected: n,
                 actual: act.len().min(engaged.len()),
             });
@@ -284,7 +279,7 @@ impl Arm {
     }
 
     /// `M⁻¹` (with armature) at the current q, and each brake's sticking velocity for step `h`.
-    fn inverse_inertia(&mut self, h: f64) -> Result<(), SimError> {
+    fn inverse_inertia(&mut self, h: f64) -> Result<(), Error> {
         let n = self.nv();
         let mut m: DMatrix<f64> = crba(self.plant.model(), &mut self.ws, &self.q)?.clone();
         for i in 0..n {

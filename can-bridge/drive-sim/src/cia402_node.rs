@@ -42,7 +42,7 @@ use rmc_can::cia402::{
     Emcy, Heartbeat, ModeOfOperation, NmtCommand, NodeState, ObjectDictionary, QuickStopOption,
     Rpdo1, SdoRequest, SdoResponse, Statusword,
 };
-use rmc_can::Error;
+use rmc_can::CodecError;
 
 /// 0x603F error code (u16, ro): the last error's EMCY code, 0 after a reset.
 pub const ERROR_CODE: u16 = 0x603F;
@@ -497,7 +497,7 @@ impl Cia402Node {
                     }
                 }
             }
-            Err(Error::UnknownCommand { .. }) => {
+            Err(CodecError::UnknownCommand { .. }) => {
                 if let Ok(Some(f)) = self.od.serve(self.node_id, frame) {
                     o.send(Ok(f));
                 }

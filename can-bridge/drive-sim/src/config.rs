@@ -6,7 +6,7 @@ use std::path::Path;
 
 use rmc_can::BridgeConfig;
 
-use crate::error::SimError;
+use crate::error::Error;
 use crate::fault::FaultSpec;
 
 /// The bridge configuration and the faults of one file.
@@ -20,17 +20,17 @@ pub struct SimConfig {
 
 impl SimConfig {
     /// Parses a TOML text: the bridge's tables first, then the `[[fault]]` tables.
-    pub fn from_toml_str(text: &str) -> Result<Self, SimError> {
+    pub fn from_toml_str(text: &str) -> Result<Self, Error> {
         Ok(Self {
-            bridge: BridgeConfig::from_toml_str(text).map_err(SimError::ConfigFile)?,
+            bridge: BridgeConfig::from_toml_str(text).map_err(Error::ConfigFile)?,
             faults: FaultSpec::from_toml_tables(text)?,
         })
     }
 
     /// Reads and parses a TOML file.
-    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, SimError> {
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, Error> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| SimError::ConfigFile(rmc_can::Error::Io(e)))?;
+            .map_err(|e| Error::ConfigFile(rmc_can::ConfigError::Io(e)))?;
         Self::from_toml_str(&text)
     }
 }

@@ -8,17 +8,17 @@
 /// Everything that can go wrong when building or running a [`DriveSim`](crate::DriveSim).
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
-pub enum SimError {
+pub enum Error {
     /// The bridge configuration does not fit the arm (or is invalid in itself).
     #[error("configuration: {source}")]
     Config {
         /// The first problem found by [`BridgeConfig::validate`](rmc_can::BridgeConfig::validate).
-        source: rmc_can::Error,
+        source: rmc_can::ConfigError,
     },
     /// The configuration file cannot be read or does not parse (the bridge's tables or the
     /// simulator's `[[fault]]` tables).
     #[error(transparent)]
-    ConfigFile(rmc_can::Error),
+    ConfigFile(rmc_can::ConfigError),
     /// A fault entry (`[[fault]]` table or `NODE:KIND@T[:ARG]`) is malformed.
     #[error("fault `{spec}`: {reason}")]
     InvalidFault {
@@ -80,13 +80,16 @@ pub enum SimError {
         /// The joints configured on it, for the message.
         joints: String,
         /// The transport's error.
-        source: Box<rmc_can::Error>,
+        source: rmc_can::TransportError,
     },
     /// A CAN transport failed while running (receive, send, poll).
     #[error("CAN: {source}")]
     Can {
         /// The transport's error.
         #[from]
-        source: rmc_can::Error,
+        source: rmc_can::TransportError,
     },
 }
+
+/// Result alias of this crate.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -26,9 +26,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::SimError as Error;
-
-type Result<T, E = Error> = std::result::Result<T, E>;
+use crate::error::{Error, Result};
 
 /// Kind names as written in TOML and on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -310,7 +308,7 @@ impl FaultSpec {
     /// The `[[fault]]` tables of a configuration file's text, in file order.
     pub fn from_toml_tables(text: &str) -> Result<Vec<Self>> {
         let tables: FaultTables =
-            toml::from_str(text).map_err(|e| Error::ConfigFile(rmc_can::Error::ConfigParse(e)))?;
+            toml::from_str(text).map_err(|e| Error::ConfigFile(rmc_can::ConfigError::Parse(e)))?;
         tables
             .fault
             .into_iter()

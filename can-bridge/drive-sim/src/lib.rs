@@ -73,7 +73,7 @@ use rmc_can::frame::standard_id;
 pub use arm::{Actuation, Arm, Brake, BRAKE_OMEGA_STEP};
 pub use cia402_node::{error_register_bits, ERROR_CODE, QUICK_STOP_MIN_NS, STOPPED_VELOCITY};
 pub use config::SimConfig;
-pub use error::SimError;
+pub use error::{Error, Result};
 pub use event::{drive_state_name, nmt_state_name, EventKind, SimEvent};
 pub use fault::{FaultKind, FaultKindName, FaultSpec};
 pub use options::{
@@ -170,7 +170,7 @@ impl<F> NodeOut<F> {
 
     /// Queues a frame (encoding errors cannot happen for the validated node ids; they are
     /// dropped rather than panicking).
-    pub(crate) fn send(&mut self, frame: rmc_can::Result<F>) {
+    pub(crate) fn send(&mut self, frame: Result<F, rmc_can::CodecError>) {
         if let Ok(frame) = frame {
             self.tx.push(Tx {
                 frame,
@@ -180,7 +180,7 @@ impl<F> NodeOut<F> {
     }
 
     /// Queues a feedback frame.
-    pub(crate) fn feedback(&mut self, frame: rmc_can::Result<F>) {
+    pub(crate) fn feedback(&mut self, frame: Result<F, rmc_can::CodecError>) {
         if let Ok(frame) = frame {
             self.tx.push(Tx {
                 frame,
@@ -243,10 +243,10 @@ struct Delayed<F> {
 }
 
 /// Checks that every fault targets a configured node, and EMCY faults a CiA 402 node.
-fn check_faults(cfg: &BridgeConfig, faults: &[FaultSpec]) -> Result<(), SimError> {
+fn check_faults(cfg: &BridgeConfig, faults: &[FaultSpec]) -> Result<(), Error> {
     for f in faults {
         if !cfg.joints.iter().any(|j| j.node_id == f.node) {
-            return Err(SimError::FaultTarget {
+            return Err(Error::FaultTarget {
                 spec: f.to_string(),
                 reason: format!("no joint has node id {}", f.node),
             });
@@ -257,7 +257,7 @@ fn check_faults(cfg: &BridgeConfig, faults: &[FaultSpec]) -> Result<(), SimError
                 .iter()
                 .any(|j| j.node_id == f.node && j.protocol_kind() == Protocol::Cia402)
         {
-            return Err(SimError::FaultTarget {
+            return Err(Error::FaultTarget {
                 spec: f.to_string(),
                 reason: "EMCY needs a CiA 402 node".into(),
             });
@@ -342,18 +342,18 @@ impl<F: Frame + Clone> DriveSim<F> {
     /// The simulator of `cfg` on arm `model`, with the faults of `opts`. Validates `cfg`
     /// against the model's movable joints and the faults against `cfg`; every configured joint
     /// drives the model joint of its name.
-    pub fn new(model: &Model, cfg: &BridgeConfig, opts: &SimOptions) -> Result<Self, SimError> {
+    pub fn new(model: &Model, cfg: &BridgeConfig, opts: &SimOptions) -> Result<Self, Error> {
         opts.check()?;
         let names = model.joint_names();
         cfg.validate(&names)
-            .map_err(|source| SimError::Config { source })?;
+            .map_err(|source| Error::Config { source })?;
         check_faults(cfg, &opts.faults)?;
         let n = model.nv();
         let period_ns = (1e9 / f64::from(cfg.master.rate_hz)).round().max(1.0) as u64;
         let dt = period_ns as f64 * 1e-9;
         let q0 = match &opts.q0 {
             Some(q0) if q0.len() != n => {
-                return Err(SimError::InitialPositions {
+                return Err(Error::InitialPositions {
                     expected: n,
                     actual: q0.len(),
                 })
@@ -379,29 +379,28 @@ impl<F: Frame + Clone> DriveSim<F> {
             let joint = names
                 .iter()
                 .position(|m| m == &j.name)
-                .ok_or_else(|| SimError::Joint {
+                .ok_or_else(|| Error::Joint {
                     joint: j.name.clone(),
                     reason: "not a movable joint of the model".into(),
                 })?;
-            let bus =
-                interfaces
-                    .iter()
-                    .position(|i| i == &j.bus)
-                    .ok_or_else(|| SimError::Joint {
-                        joint: j.name.clone(),
-                        reason: format!("bus `{}` is not declared", j.bus),
-                    })?;
+            let bus = interfaces
+                .iter()
+                .position(|i| i == &j.bus)
+                .ok_or_else(|| Error::Joint {
+                    joint: j.name.clone(),
+                    reason: format!("bus `{}` is not declared", j.bus),
+                })?;
             hold[joint] = opts.brake_torque_ratio * j.max_torque_nm;
             let node = match j.protocol {
                 JointProtocol::Cia402(_) => {
-                    let s = j.cia402_scaling().ok_or_else(|| SimError::Joint {
+                    let s = j.cia402_scaling().ok_or_else(|| Error::Joint {
                         joint: j.name.clone(),
                         reason: "no CiA 402 scaling".into(),
                     })?;
                     Node::Cia402(Cia402Node::new(j.node_id, s))
                 }
                 JointProtocol::Mit(p) => {
-                    let s = j.mit_scaling().ok_or_else(|| SimError::Joint {
+                    let s = j.mit_scaling().ok_or_else(|| Error::Joint {
                         joint: j.name.clone(),
                         reason: "invalid MIT ranges".into(),
                     })?;
@@ -602,7 +601,7 @@ impl<F: Frame + Clone> DriveSim<F> {
 
     /// Handles one frame received on bus `bus`. Frames that are not for a simulated node, or do
     /// not decode, are ignored. Errors only if the plant fails.
-    pub fn handle(&mut self, bus: usize, frame: &F, out: &mut Output<F>) -> Result<(), SimError> {
+    pub fn handle(&mut self, bus: usize, frame: &F, out: &mut Output<F>) -> Result<(), Error> {
         self.start(out);
         if bus >= self.interfaces.len() {
             self.ignored += 1;
@@ -685,7 +684,7 @@ impl<F: Frame + Clone> DriveSim<F> {
         }
     }
 
-    fn on_sync(&mut self, bus: usize, frame: &F, out: &mut Output<F>) -> Result<(), SimError> {
+    fn on_sync(&mut self, bus: usize, frame: &F, out: &mut Output<F>) -> Result<(), Error> {
         if Sync::decode(frame).is_err() {
             self.ignored += 1;
             return Ok(());
@@ -712,7 +711,7 @@ impl<F: Frame + Clone> DriveSim<F> {
         Ok(())
     }
 
-    fn on_mit(&mut self, k: usize, frame: &F, out: &mut Output<F>) -> Result<(), SimError> {
+    fn on_mit(&mut self, k: usize, frame: &F, out: &mut Output<F>) -> Result<(), Error> {
         if frame.data().len() != 8 {
             self.ignored += 1;
             return Ok(());
@@ -750,7 +749,7 @@ impl<F: Frame + Clone> DriveSim<F> {
         }
     }
 
-    fn advance_cycle(&mut self, out: &mut Output<F>) -> Result<(), SimError> {
+    fn advance_cycle(&mut self, out: &mut Output<F>) -> Result<(), Error> {
         for d in &self.drives {
             self.act[d.joint] = d.node.actuation();
             self.braked[d.joint] = d.node.braked();

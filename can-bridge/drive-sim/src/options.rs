@@ -2,7 +2,7 @@
 
 use rmc_core::plant::Integrator;
 
-use crate::error::SimError;
+use crate::error::Error;
 use crate::fault::FaultSpec;
 
 /// Default time constant of the torque lag (the drive's closed current loop), s: 0.5 ms, a
@@ -57,30 +57,30 @@ impl Default for SimOptions {
 
 impl SimOptions {
     /// Checks the ranges.
-    pub fn check(&self) -> Result<(), SimError> {
+    pub fn check(&self) -> Result<(), Error> {
         if !(self.torque_lag_s.is_finite() && self.torque_lag_s >= 0.0) {
-            return Err(SimError::InvalidOption {
+            return Err(Error::InvalidOption {
                 name: "torque-lag",
                 value: self.torque_lag_s,
                 reason: "must be finite and >= 0 s",
             });
         }
         if let Some(0) = self.substeps {
-            return Err(SimError::InvalidOption {
+            return Err(Error::InvalidOption {
                 name: "substeps",
                 value: 0.0,
                 reason: "must be at least 1",
             });
         }
         if !(self.brake_torque_ratio.is_finite() && self.brake_torque_ratio > 0.0) {
-            return Err(SimError::InvalidOption {
+            return Err(Error::InvalidOption {
                 name: "brake-torque-ratio",
                 value: self.brake_torque_ratio,
                 reason: "must be finite and > 0",
             });
         }
         if let Some(0) = self.mit_timeout_cycles {
-            return Err(SimError::InvalidOption {
+            return Err(Error::InvalidOption {
                 name: "mit-timeout-cycles",
                 value: 0.0,
                 reason: "must be at least 1",
@@ -88,7 +88,7 @@ impl SimOptions {
         }
         if let Some(q0) = &self.q0 {
             if let Some(bad) = q0.iter().find(|v| !v.is_finite()) {
-                return Err(SimError::InvalidOption {
+                return Err(Error::InvalidOption {
                     name: "q0",
                     value: *bad,
                     reason: "must be finite",

@@ -5,7 +5,7 @@
 //!
 //! The loop ends when `stop` becomes true (checked at least every [`RunOptions::poll`]), e.g.
 //! set by a SIGINT/SIGTERM handler, and returns what it did. A full transmit queue
-//! ([`rmc_can::Error::TxQueueFull`]) drops that frame and is counted; any other transport error, or a
+//! ([`rmc_can::TransportError::TxQueueFull`]) drops that frame and is counted; any other transport error, or a
 //! plant failure, ends the loop with an error.
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use rmc_can::transport::{Event, PollSet};
 
-use crate::{DriveSim, Output, SimError, SimEvent};
+use crate::{DriveSim, Error, Output, SimEvent};
 
 /// Loop settings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,7 +57,7 @@ fn flush<T: PollSet>(
     out: &mut Output<T::Frame>,
     stats: &mut RunStats,
     on_event: &mut dyn FnMut(&SimEvent),
-) -> Result<(), SimError> {
+) -> Result<(), Error> {
     for e in &out.events {
         on_event(e);
     }
@@ -68,7 +68,7 @@ fn flush<T: PollSet>(
         match bus.send(&o.frame) {
             Ok(()) => stats.sent += 1,
             Err(e) if !e.is_fatal() => stats.tx_queue_full += 1,
-            Err(e) => return Err(SimError::Can { source: e }),
+            Err(e) => return Err(Error::Can { source: e }),
         }
     }
     out.clear();
@@ -83,7 +83,7 @@ pub fn run<T>(
     stop: &AtomicBool,
     opts: RunOptions,
     on_event: &mut dyn FnMut(&SimEvent),
-) -> Result<RunStats, SimError>
+) -> Result<RunStats, Error>
 where
     T: PollSet,
     T::Frame: Clone,

@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use rmc_can::cia402::{Emcy, NodeState, ObjectAddress, SdoData, SdoRequest, Tpdo1};
 use rmc_can::mit::{MitCommand, MitSpecial};
-use rmc_can::{BridgeConfig, Error};
+use rmc_can::{BridgeConfig, CodecError};
 use rmc_drive_sim::{FaultSpec, SimConfig, SimOptions};
 
 /// The planar CiA 402 bench with faults in the CLI form.
@@ -205,7 +205,7 @@ fn wrong_dlc_hits_the_next_feedback_frame_once() {
     assert_eq!(t1[0].data().len(), 3);
     assert!(matches!(
         Tpdo1::decode(1, &t1[0]),
-        Err(Error::WrongDlc { dlc: 3, .. })
+        Err(CodecError::WrongDlc { dlc: 3, .. })
     ));
     assert_eq!(f.with_id(0x182)[0].data().len(), 6);
     assert!(f.tpdo2(1).is_some() && f.tpdo2(2).is_some());

@@ -218,7 +218,6 @@ fn run(args: &[String]) -> Result<(), String> {
     cfg.validate(&own).map_err(|e| format!("{path}: {e}"))?;
 
     let mut out = Out { frames: Vec::new() };
-    let e = |e: rmc_can::Error| e.to_string();
     let cia_bus = cfg
         .joints
         .iter()
@@ -233,31 +232,31 @@ fn run(args: &[String]) -> Result<(), String> {
             node_id: 0,
         }
         .encode()
-        .map_err(e)?;
+        .map_err(text)?;
         out.push("NMT", &bus, &f, json!({"Command": 1, "NodeId": 0}));
-        let f: ClassicFrame = Sync::default().encode().map_err(e)?;
+        let f: ClassicFrame = Sync::default().encode().map_err(text)?;
         out.push("SYNC", &bus, &f, json!({}));
         let f: ClassicFrame = Heartbeat {
             node_id: cfg.master.node_id,
             state: NodeState::Operational,
         }
         .encode()
-        .map_err(e)?;
+        .map_err(text)?;
         out.push("Master_Heartbeat", &bus, &f, json!({"NMTState": 5}));
     }
     for (k, j) in cfg.joints.iter().enumerate() {
         if only_bus.as_ref().is_some_and(|b| *b != j.bus) {
             continue;
         }
-        cia402(&mut out, k, j).map_err(e)?;
-        mit(&mut out, k, j).map_err(e)?;
+        cia402(&mut out, k, j).map_err(text)?;
+        mit(&mut out, k, j).map_err(text)?;
     }
     if let Some(p) = dbc_path {
         let text = match &only_bus {
             Some(b) => dbc::generate_for_bus(&cfg, b),
             None => dbc::generate(&cfg),
         }
-        .map_err(e)?;
+        .map_err(text)?;
         std::fs::write(&p, text).map_err(|err| format!("{p}: {err}"))?;
     }
     let text = serde_json::to_string_pretty(&json!({"frames": out.frames}))
@@ -265,6 +264,11 @@ fn run(args: &[String]) -> Result<(), String> {
     let mut stdout = std::io::stdout().lock();
     writeln!(stdout, "{text}").map_err(|err| format!("stdout: {err}"))?;
     Ok(())
+}
+
+/// An error's message.
+fn text(e: impl std::fmt::Display) -> String {
+    e.to_string()
 }
 
 fn main() -> ExitCode {

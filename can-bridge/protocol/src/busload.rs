@@ -17,7 +17,7 @@
 //! worst case, so a 1 Mbit/s bus at an 80 % limit carries two.
 
 use crate::config::{BridgeConfig, JointProtocol};
-use crate::error::{Error, Result};
+use crate::error::ConfigError;
 
 /// Default limit on the worst-case load of a bus, fraction of its bitrate.
 pub const DEFAULT_LIMIT: f64 = 0.8;
@@ -183,7 +183,7 @@ fn mbit(bps: f64) -> String {
 
 /// Plans every bus and refuses the configuration if one exceeds `limit` (fraction of its
 /// bitrate, worst-case stuffing), with advice on what to change.
-pub fn check(cfg: &BridgeConfig, limit: f64) -> Result<Vec<BusLoad>> {
+pub fn check(cfg: &BridgeConfig, limit: f64) -> Result<Vec<BusLoad>, ConfigError> {
     let loads = plan(cfg);
     let hb = cfg.master.heartbeat_ms;
     for l in &loads {
@@ -215,7 +215,7 @@ pub fn check(cfg: &BridgeConfig, limit: f64) -> Result<Vec<BusLoad>> {
             fit_mit,
             max_rate
         );
-        return Err(Error::BusOverloaded {
+        return Err(ConfigError::BusOverloaded {
             bus: l.interface.clone(),
             load_percent: 100.0 * l.load(),
             limit_percent: 100.0 * limit,
@@ -273,7 +273,7 @@ mod tests {
         let cfg = BridgeConfig::from_toml_str(&t).unwrap();
         let e = check(&cfg, DEFAULT_LIMIT).unwrap_err();
         let m = e.to_string();
-        assert!(matches!(e, Error::BusOverloaded { .. }));
+        assert!(matches!(e, ConfigError::BusOverloaded { .. }));
         for needle in [
             "can0",
             "6 CiA 402",
@@ -290,7 +290,7 @@ mod tests {
         let names: Vec<String> = (1..=6).map(|i| format!("j{i}")).collect();
         assert!(matches!(
             cfg.validate(&names),
-            Err(Error::BusOverloaded { .. })
+            Err(ConfigError::BusOverloaded { .. })
         ));
         let l = &plan(&cfg)[0];
         assert!(l.load() > 2.0 && l.load_nominal() > 1.6);

@@ -48,7 +48,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::busload;
 use crate::cia402::{self, Cia402Scaling};
-use crate::error::{Error, Result};
+use crate::error::{CodecError, ConfigError};
 use crate::mit::{MitRanges, MitScaling};
 
 /// Default bus bitrate, bit/s.
@@ -240,6 +240,20 @@ pub struct MitParams {
     pub master_id: u16,
 }
 
+impl MitParams {
+    /// The field ranges these parameters give; an error for an empty or non-finite range.
+    pub fn ranges(&self) -> Result<MitRanges, CodecError> {
+        MitRanges::symmetric(
+            self.p_max,
+            self.v_max,
+            self.t_max,
+            self.t_max_reply,
+            self.kp_max,
+            self.kd_max,
+        )
+    }
+}
+
 /// Protocol and protocol-specific parameters of a joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum JointProtocol {
@@ -301,10 +315,7 @@ impl JointConfig {
     #[must_use]
     pub fn mit_ranges(&self) -> Option<MitRanges> {
         match self.protocol {
-            JointProtocol::Mit(p) => {
-                MitRanges::symmetric(p.p_max, p.v_max, p.t_max, p.t_max_reply, p.kp_max, p.kd_max)
-                    .ok()
-            }
+            JointProtocol::Mit(p) => p.ranges().ok(),
             JointProtocol::Cia402(_) => None,
         }
     }
@@ -391,17 +402,17 @@ struct RawJoint {
 }
 
 impl RawJoint {
-    fn into_joint(self) -> Result<JointConfig> {
+    fn into_joint(self) -> Result<JointConfig, ConfigError> {
         let joint = self.name.clone();
         let protocol = self.protocol.name();
-        let missing = |key| Error::MissingKey {
+        let missing = |key| ConfigError::MissingKey {
             joint: joint.clone(),
             protocol,
             key,
         };
         let forbid = |key: &'static str, present: bool| {
             if present {
-                Err(Error::ForbiddenKey {
+                Err(ConfigError::ForbiddenKey {
                     joint: joint.clone(),
                     protocol,
                     key,
@@ -469,8 +480,8 @@ fn invalid(
     key: &'static str,
     value: impl fmt::Display,
     reason: &'static str,
-) -> Error {
-    Error::InvalidValue {
+) -> ConfigError {
+    ConfigError::InvalidValue {
         context,
         key,
         value: value.to_string(),
@@ -478,7 +489,7 @@ fn invalid(
     }
 }
 
-fn positive(out: &mut Vec<Error>, context: &str, key: &'static str, v: f64) {
+fn positive(out: &mut Vec<ConfigError>, context: &str, key: &'static str, v: f64) {
     if !(v.is_finite() && v > 0.0) {
         out.push(invalid(
             context.to_string(),
@@ -489,7 +500,7 @@ fn positive(out: &mut Vec<Error>, context: &str, key: &'static str, v: f64) {
     }
 }
 
-fn node_range(out: &mut Vec<Error>, context: &str, key: &'static str, v: u8) {
+fn node_range(out: &mut Vec<ConfigError>, context: &str, key: &'static str, v: u8) {
     if !(1..=127).contains(&v) {
         out.push(invalid(context.to_string(), key, v, "must be in 1..=127"));
     }
@@ -498,13 +509,13 @@ fn node_range(out: &mut Vec<Error>, context: &str, key: &'static str, v: u8) {
 impl BridgeConfig {
     /// Parses a TOML text. Unknown keys, keys of the other protocol and missing required keys
     /// are errors that name the key (and joint). Does not run [`BridgeConfig::validate`].
-    pub fn from_toml_str(text: &str) -> Result<Self> {
+    pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
         let raw: RawConfig = toml::from_str(text)?;
         let joints = raw
             .joint
             .into_iter()
             .map(RawJoint::into_joint)
-            .collect::<Result<Vec<_>>>()?;
+            .collect::<Result<Vec<_>, ConfigError>>()?;
         Ok(Self {
             buses: raw.bus,
             joints,
@@ -514,7 +525,7 @@ impl BridgeConfig {
     }
 
     /// Reads and parses a TOML file.
-    pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Self> {
+    pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Self, ConfigError> {
         Self::from_toml_str(&std::fs::read_to_string(path)?)
     }
 
@@ -540,7 +551,7 @@ impl BridgeConfig {
 
     /// Validates against the arm's movable (non-locked) joint names and the default bus-load
     /// limit ([`busload::DEFAULT_LIMIT`]); returns the first problem found.
-    pub fn validate(&self, movable_joints: &[String]) -> Result<()> {
+    pub fn validate(&self, movable_joints: &[String]) -> Result<(), ConfigError> {
         match self.validate_all(movable_joints).into_iter().next() {
             Some(e) => Err(e),
             None => Ok(()),
@@ -550,7 +561,7 @@ impl BridgeConfig {
     /// Every problem found, in the order: values, buses, node ids, CAN id collisions, joint
     /// coverage, bus load (the bus load is checked only when nothing else is wrong).
     #[must_use]
-    pub fn validate_all(&self, movable_joints: &[String]) -> Vec<Error> {
+    pub fn validate_all(&self, movable_joints: &[String]) -> Vec<ConfigError> {
         let mut out = self.structural_problems();
         // Coverage of the URDF's movable joints.
         let mut count: BTreeMap<&str, usize> = BTreeMap::new();
@@ -559,12 +570,12 @@ impl BridgeConfig {
         }
         for m in movable_joints {
             if !count.contains_key(m.as_str()) {
-                out.push(Error::MissingJoint { joint: m.clone() });
+                out.push(ConfigError::MissingJoint { joint: m.clone() });
             }
         }
         for j in &self.joints {
             if !movable_joints.iter().any(|m| m == &j.name) {
-                out.push(Error::UnknownJoint {
+                out.push(ConfigError::UnknownJoint {
                     joint: j.name.clone(),
                 });
             }
@@ -580,7 +591,7 @@ impl BridgeConfig {
     /// Problems that do not depend on the URDF: values, buses, duplicate joints and node ids,
     /// CAN id collisions.
     #[must_use]
-    pub fn structural_problems(&self) -> Vec<Error> {
+    pub fn structural_problems(&self) -> Vec<ConfigError> {
         let mut out = Vec::new();
         // [master], [safety]
         node_range(&mut out, "[master]", "node_id", self.master.node_id);
@@ -629,7 +640,7 @@ impl BridgeConfig {
         }
         for (i, b) in self.buses.iter().enumerate() {
             if self.buses[..i].iter().any(|o| o.interface == b.interface) {
-                out.push(Error::DuplicateBus {
+                out.push(ConfigError::DuplicateBus {
                     interface: b.interface.clone(),
                 });
             }
@@ -654,12 +665,12 @@ impl BridgeConfig {
         for (i, j) in self.joints.iter().enumerate() {
             let ctx = format!("joint `{}`", j.name);
             if self.joints[..i].iter().any(|o| o.name == j.name) {
-                out.push(Error::DuplicateJoint {
+                out.push(ConfigError::DuplicateJoint {
                     joint: j.name.clone(),
                 });
             }
             if self.bus(&j.bus).is_none() {
-                out.push(Error::UnknownBus {
+                out.push(ConfigError::UnknownBus {
                     joint: j.name.clone(),
                     bus: j.bus.clone(),
                 });
@@ -707,7 +718,7 @@ impl BridgeConfig {
             let on_bus: Vec<&JointConfig> = self.joints_on(&b.interface).collect();
             for (i, j) in on_bus.iter().enumerate() {
                 if let Some(o) = on_bus[..i].iter().find(|o| o.node_id == j.node_id) {
-                    out.push(Error::DuplicateNodeId {
+                    out.push(ConfigError::DuplicateNodeId {
                         bus: b.interface.clone(),
                         node_id: j.node_id,
                         first: o.name.clone(),
@@ -727,7 +738,7 @@ impl BridgeConfig {
 
 /// CAN id collisions among the frames of the joints `on_bus` (and NMT/SYNC/master heartbeat
 /// when a CiA 402 joint is there). MIT motors may share their reply (master) id.
-fn cob_id_collisions(bus: &str, on_bus: &[&JointConfig], master_node: u8) -> Vec<Error> {
+fn cob_id_collisions(bus: &str, on_bus: &[&JointConfig], master_node: u8) -> Vec<ConfigError> {
     let mut users: Vec<(u16, String, bool)> = Vec::new(); // (id, user, is an MIT reply)
     if on_bus.iter().any(|j| j.protocol_kind() == Protocol::Cia402) {
         users.push((cia402::nmt::NMT_ID, "NMT".into(), false));
@@ -767,7 +778,7 @@ fn cob_id_collisions(bus: &str, on_bus: &[&JointConfig], master_node: u8) -> Vec
     for w in users.windows(2) {
         let (a, b) = (&w[0], &w[1]);
         if a.0 == b.0 && !(a.2 && b.2) {
-            out.push(Error::CobIdCollision {
+            out.push(ConfigError::CobIdCollision {
                 bus: bus.to_string(),
                 id: u32::from(a.0),
                 first: a.1.clone(),
@@ -840,7 +851,7 @@ master_id = 0x7F
         let t = BASE.replace("counts_per_rad = 20000.0", "");
         let e = BridgeConfig::from_toml_str(&t).unwrap_err();
         assert!(
-            matches!(&e, Error::MissingKey { joint, key: "counts_per_rad", .. } if joint == "a"),
+            matches!(&e, ConfigError::MissingKey { joint, key: "counts_per_rad", .. } if joint == "a"),
             "{e}"
         );
         let t = BASE.replace(
@@ -849,7 +860,7 @@ master_id = 0x7F
         );
         let e = BridgeConfig::from_toml_str(&t).unwrap_err();
         assert!(
-            matches!(&e, Error::ForbiddenKey { joint, key: "master_id", .. } if joint == "a"),
+            matches!(&e, ConfigError::ForbiddenKey { joint, key: "master_id", .. } if joint == "a"),
             "{e}"
         );
         let t = BASE.replace("t_max = 18", "t_max = 18\ncounts_per_rad = 3.0");
@@ -861,7 +872,7 @@ master_id = 0x7F
         let t = BASE.replace("p_max = 12.5", "");
         assert!(matches!(
             BridgeConfig::from_toml_str(&t),
-            Err(Error::MissingKey { key: "p_max", .. })
+            Err(ConfigError::MissingKey { key: "p_max", .. })
         ));
     }
 
@@ -886,10 +897,10 @@ master_id = 0x7F
     fn validation_errors_name_joints() {
         let c = BridgeConfig::from_toml_str(BASE).unwrap();
         assert!(
-            matches!(c.validate(&names(&["a", "b", "c"])), Err(Error::MissingJoint { joint }) if joint == "c")
+            matches!(c.validate(&names(&["a", "b", "c"])), Err(ConfigError::MissingJoint { joint }) if joint == "c")
         );
         assert!(
-            matches!(c.validate(&names(&["a"])), Err(Error::UnknownJoint { joint }) if joint == "b")
+            matches!(c.validate(&names(&["a"])), Err(ConfigError::UnknownJoint { joint }) if joint == "b")
         );
 
         let t = BASE.replace(
@@ -898,28 +909,31 @@ master_id = 0x7F
         );
         let c = BridgeConfig::from_toml_str(&t).unwrap();
         assert!(
-            matches!(c.validate(&names(&["a", "b"])), Err(Error::UnknownBus { joint, bus }) if joint == "b" && bus == "can9")
+            matches!(c.validate(&names(&["a", "b"])), Err(ConfigError::UnknownBus { joint, bus }) if joint == "b" && bus == "can9")
         );
 
         let t = BASE.replace("node_id = 2", "node_id = 1");
         let c = BridgeConfig::from_toml_str(&t).unwrap();
         let e = c.validate(&names(&["a", "b"])).unwrap_err();
         assert!(
-            matches!(&e, Error::DuplicateNodeId { node_id: 1, first, second, .. } if first == "a" && second == "b"),
+            matches!(&e, ConfigError::DuplicateNodeId { node_id: 1, first, second, .. } if first == "a" && second == "b"),
             "{e}"
         );
 
         let t = BASE.replace("name = \"b\"", "name = \"a\"");
         let c = BridgeConfig::from_toml_str(&t).unwrap();
         assert!(
-            matches!(c.validate(&names(&["a"])), Err(Error::DuplicateJoint { joint }) if joint == "a")
+            matches!(c.validate(&names(&["a"])), Err(ConfigError::DuplicateJoint { joint }) if joint == "a")
         );
 
         // MIT master id 0 on a bus with CiA 402: collides with NMT.
         let t = BASE.replace("master_id = 0x7F", "master_id = 0");
         let c = BridgeConfig::from_toml_str(&t).unwrap();
         let e = c.validate(&names(&["a", "b"])).unwrap_err();
-        assert!(matches!(&e, Error::CobIdCollision { id: 0, .. }), "{e}");
+        assert!(
+            matches!(&e, ConfigError::CobIdCollision { id: 0, .. }),
+            "{e}"
+        );
 
         let t = BASE.replace("gear_ratio = 100", "gear_ratio = -1");
         let c = BridgeConfig::from_toml_str(&t).unwrap();
@@ -933,7 +947,7 @@ master_id = 0x7F
         let c = BridgeConfig::from_toml_str(&t).unwrap();
         assert!(matches!(
             c.validate(&names(&["a", "b"])),
-            Err(Error::DuplicateBus { .. })
+            Err(ConfigError::DuplicateBus { .. })
         ));
     }
 

@@ -37,7 +37,7 @@ use std::fmt::Write as _;
 
 use crate::cia402::{nmt, pdo, sdo};
 use crate::config::{BridgeConfig, JointConfig, JointProtocol};
-use crate::error::{Error, Result};
+use crate::error::ConfigError;
 use crate::mit::{self, MitRanges};
 
 /// The node name of the bridge.
@@ -223,9 +223,9 @@ struct Builder<'a> {
 }
 
 impl<'a> Builder<'a> {
-    fn add(&mut self, m: Message, bus: &str) -> Result<()> {
+    fn add(&mut self, m: Message, bus: &str) -> Result<(), ConfigError> {
         if let Some((old, old_bus)) = self.messages.get(&m.id) {
-            return Err(Error::CobIdCollision {
+            return Err(ConfigError::CobIdCollision {
                 bus: if old_bus == bus {
                     bus.to_string()
                 } else {
@@ -254,7 +254,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn build(mut self) -> Result<Vec<Message>> {
+    fn build(mut self) -> Result<Vec<Message>, ConfigError> {
         let master = vec![MASTER_NODE.to_string()];
         let cyc = period_ms(self.cfg.master.rate_hz);
         let hb = u32::from(self.cfg.master.heartbeat_ms);
@@ -319,13 +319,10 @@ impl<'a> Builder<'a> {
             match j.protocol {
                 JointProtocol::Cia402(_) => self.cia402_joint(j, &master, cyc, hb)?,
                 JointProtocol::Mit(p) => {
-                    let Some(ranges) = j.mit_ranges() else {
-                        return Err(Error::InvalidRange {
-                            field: "MIT ranges",
-                            min: 0.0,
-                            max: p.p_max,
-                        });
-                    };
+                    let ranges = p.ranges().map_err(|source| ConfigError::Codec {
+                        joint: j.name.clone(),
+                        source,
+                    })?;
                     self.mit_command(j, &ranges, cyc)?;
                     let entry = replies.entry(p.master_id).or_insert_with(|| {
                         let mut motor = raw_int("MotorId", 0, 8, &master, "motor id (byte 0), selects the motor");
@@ -351,7 +348,7 @@ impl<'a> Builder<'a> {
                         m.other_senders.push(me);
                     }
                     if m.signals.iter().any(|s| s.mux == Mux::Value(id)) {
-                        return Err(Error::CobIdCollision {
+                        return Err(ConfigError::CobIdCollision {
                             bus: format!("{} (one DBC)", j.bus),
                             id: u32::from(p.master_id),
                             first: format!("another MIT motor {id} replying on this master id"),
@@ -377,7 +374,7 @@ impl<'a> Builder<'a> {
         master: &[String],
         cyc: u32,
         hb: u32,
-    ) -> Result<()> {
+    ) -> Result<(), ConfigError> {
         let Some(s) = j.cia402_scaling() else {
             return Ok(());
         };
@@ -540,7 +537,7 @@ impl<'a> Builder<'a> {
         )
     }
 
-    fn mit_command(&mut self, j: &JointConfig, r: &MitRanges, cyc: u32) -> Result<()> {
+    fn mit_command(&mut self, j: &JointConfig, r: &MitRanges, cyc: u32) -> Result<(), ConfigError> {
         let jn = sanitize(&j.name);
         let me = vec![jn.clone()];
         let (pf, po) = mit_position(j, r);
@@ -665,7 +662,7 @@ fn mit_reply_signals(j: &JointConfig, r: &MitRanges, master: &[String]) -> Vec<S
 }
 
 /// The messages of all buses of `cfg`, sorted by id.
-pub fn messages(cfg: &BridgeConfig) -> Result<Vec<Message>> {
+pub fn messages(cfg: &BridgeConfig) -> Result<Vec<Message>, ConfigError> {
     Builder {
         cfg,
         joints: cfg.joints.iter().collect(),
@@ -675,7 +672,7 @@ pub fn messages(cfg: &BridgeConfig) -> Result<Vec<Message>> {
 }
 
 /// The messages of bus `interface`, sorted by id.
-pub fn messages_for_bus(cfg: &BridgeConfig, interface: &str) -> Result<Vec<Message>> {
+pub fn messages_for_bus(cfg: &BridgeConfig, interface: &str) -> Result<Vec<Message>, ConfigError> {
     Builder {
         cfg,
         joints: cfg.joints_on(interface).collect(),
@@ -685,14 +682,14 @@ pub fn messages_for_bus(cfg: &BridgeConfig, interface: &str) -> Result<Vec<Messa
 }
 
 /// A DBC file describing every frame of every bus of `cfg`. Fails with
-/// [`Error::CobIdCollision`] if two buses use one id for different frames (then generate one
+/// [`ConfigError::CobIdCollision`] if two buses use one id for different frames (then generate one
 /// file per bus with [`generate_for_bus`]).
-pub fn generate(cfg: &BridgeConfig) -> Result<String> {
+pub fn generate(cfg: &BridgeConfig) -> Result<String, ConfigError> {
     Ok(render(cfg, &messages(cfg)?, "all buses"))
 }
 
 /// A DBC file describing the frames of bus `interface`.
-pub fn generate_for_bus(cfg: &BridgeConfig, interface: &str) -> Result<String> {
+pub fn generate_for_bus(cfg: &BridgeConfig, interface: &str) -> Result<String, ConfigError> {
     Ok(render(cfg, &messages_for_bus(cfg, interface)?, interface))
 }
 
@@ -945,7 +942,10 @@ rated_torque_mnm = 100
 counts_per_rad = 100
 "#;
         let cfg = BridgeConfig::from_toml_str(t).unwrap();
-        assert!(matches!(generate(&cfg), Err(Error::CobIdCollision { .. })));
+        assert!(matches!(
+            generate(&cfg),
+            Err(ConfigError::CobIdCollision { .. })
+        ));
         let d0 = generate_for_bus(&cfg, "can0").unwrap();
         assert!(d0.contains("BO_ 513 a_RPDO1: 4 Master") && !d0.contains("b_RPDO1"));
     }

@@ -1,15 +1,19 @@
-//! The crate's single error type.
+//! The crate's errors, in three layers, and [`Error`], which wraps them.
 //!
-//! Codec variants carry only `Copy` data (no allocation), so decoding on the real-time path never
-//! allocates even when it fails. Configuration variants name the key and the joint they concern.
+//! * [`CodecError`]: what the codecs refuse (ids, DLCs, field ranges, SDO answers). `Copy`, no
+//!   allocation, so decoding on the real-time path never allocates even when it fails.
+//! * [`ConfigError`]: what is wrong with a bridge configuration; names the key, joint or bus.
+//! * [`TransportError`]: what a bus does (full transmit queue, I/O); a send cannot fail with a
+//!   configuration problem.
+//!
+//! [`Error`] is any of the three (`?` converts each into it), for callers that mix the layers.
 
 use std::io;
 
-/// Every error of `rmc-can`.
-#[derive(Debug, thiserror::Error)]
+/// An error of the codecs: a frame or a value they refuse.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[non_exhaustive]
-pub enum Error {
-    // ----- codecs -----
+pub enum CodecError {
     /// A frame arrived with a CAN identifier other than the one the decoder expects.
     #[error("wrong CAN id 0x{actual:03X}, expected 0x{expected:03X}")]
     WrongId {
@@ -156,11 +160,18 @@ pub enum Error {
         /// What is wrong.
         reason: &'static str,
     },
+}
 
-    // ----- configuration -----
+/// A problem of a bridge configuration (parsing, values, buses, joints, CAN ids, bus load).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ConfigError {
     /// The TOML text does not parse into the configuration schema.
     #[error("configuration: {0}")]
-    ConfigParse(#[from] toml::de::Error),
+    Parse(#[from] toml::de::Error),
+    /// The configuration file cannot be read.
+    #[error("I/O: {0}")]
+    Io(#[from] io::Error),
     /// A key the protocol of a joint requires is missing.
     #[error("joint `{joint}` (protocol {protocol}): missing key `{key}`")]
     MissingKey {
@@ -237,6 +248,14 @@ pub enum Error {
         /// Second joint.
         second: String,
     },
+    /// A joint whose protocol parameters the codecs refuse (an empty or non-finite MIT range).
+    #[error("joint `{joint}`: {source}")]
+    Codec {
+        /// Joint name.
+        joint: String,
+        /// What the codec refused.
+        source: CodecError,
+    },
     /// Two frames on one bus would share a CAN identifier.
     #[error("bus `{bus}`: CAN id 0x{id:03X} is used by both {first} and {second}")]
     CobIdCollision {
@@ -265,8 +284,12 @@ pub enum Error {
         /// What to change.
         advice: String,
     },
+}
 
-    // ----- transport -----
+/// An error of a CAN transport.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum TransportError {
     /// The kernel's transmit queue is full (ENOBUFS). Not fatal: retry in the next cycle.
     #[error("{interface}: transmit queue full (ENOBUFS), frame not sent")]
     TxQueueFull {
@@ -279,6 +302,33 @@ pub enum Error {
     /// An operating-system I/O error.
     #[error("I/O: {0}")]
     Io(#[from] io::Error),
+    /// A frame from the bus that does not decode (a malformed error frame).
+    #[error(transparent)]
+    Decode(#[from] CodecError),
+}
+
+impl TransportError {
+    /// `false` for errors after which the caller can simply go on (a full transmit queue);
+    /// `true` for everything else.
+    #[must_use]
+    pub fn is_fatal(&self) -> bool {
+        !matches!(self, Self::TxQueueFull { .. })
+    }
+}
+
+/// Any error of `rmc-can`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// From a codec.
+    #[error(transparent)]
+    Codec(#[from] CodecError),
+    /// From the configuration.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// From a transport.
+    #[error(transparent)]
+    Transport(#[from] TransportError),
 }
 
 impl Error {
@@ -286,7 +336,10 @@ impl Error {
     /// `true` for everything else.
     #[must_use]
     pub fn is_fatal(&self) -> bool {
-        !matches!(self, Error::TxQueueFull { .. })
+        match self {
+            Self::Transport(e) => e.is_fatal(),
+            Self::Codec(_) | Self::Config(_) => true,
+        }
     }
 }
 

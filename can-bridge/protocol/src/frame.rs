@@ -6,7 +6,7 @@
 
 use embedded_can::{ExtendedId, Frame, Id, StandardId};
 
-use crate::error::{Error, Result};
+use crate::error::CodecError;
 
 /// Largest data length of a classic CAN frame, bytes.
 pub const MAX_DLC: usize = 8;
@@ -96,40 +96,40 @@ pub fn raw_id(id: Id) -> u32 {
 }
 
 /// Builds a data frame with an 11-bit identifier. Real-time: allocation-free.
-pub fn build<F: Frame>(id: u16, data: &[u8]) -> Result<F> {
-    let sid = StandardId::new(id).ok_or(Error::FieldOutOfRange {
+pub fn build<F: Frame>(id: u16, data: &[u8]) -> Result<F, CodecError> {
+    let sid = StandardId::new(id).ok_or(CodecError::FieldOutOfRange {
         field: "11-bit CAN id",
         value: i64::from(id),
         min: 0,
         max: 0x7FF,
     })?;
-    F::new(sid, data).ok_or(Error::FrameConstruction {
+    F::new(sid, data).ok_or(CodecError::FrameConstruction {
         id: u32::from(id),
         len: data.len(),
     })
 }
 
 /// Builds a data frame with a 29-bit identifier. Real-time: allocation-free.
-pub fn build_extended<F: Frame>(id: u32, data: &[u8]) -> Result<F> {
-    let eid = ExtendedId::new(id).ok_or(Error::FieldOutOfRange {
+pub fn build_extended<F: Frame>(id: u32, data: &[u8]) -> Result<F, CodecError> {
+    let eid = ExtendedId::new(id).ok_or(CodecError::FieldOutOfRange {
         field: "29-bit CAN id",
         value: i64::from(id),
         min: 0,
         max: 0x1FFF_FFFF,
     })?;
-    F::new(eid, data).ok_or(Error::FrameConstruction {
+    F::new(eid, data).ok_or(CodecError::FrameConstruction {
         id,
         len: data.len(),
     })
 }
 
 /// The 11-bit id of a data frame; errors for extended ids and remote frames.
-pub fn standard_id<F: Frame>(frame: &F) -> Result<u16> {
+pub fn standard_id<F: Frame>(frame: &F) -> Result<u16, CodecError> {
     match frame.id() {
-        Id::Extended(e) => Err(Error::ExtendedId { id: e.as_raw() }),
+        Id::Extended(e) => Err(CodecError::ExtendedId { id: e.as_raw() }),
         Id::Standard(s) => {
             if frame.is_remote_frame() {
-                Err(Error::RemoteFrame {
+                Err(CodecError::RemoteFrame {
                     id: u32::from(s.as_raw()),
                 })
             } else {
@@ -141,10 +141,15 @@ pub fn standard_id<F: Frame>(frame: &F) -> Result<u16> {
 
 /// Checks that `frame` is a data frame with 11-bit id `expected_id` and a data length in
 /// `min..=max`, and returns its data. Real-time: allocation-free.
-pub fn expect<F: Frame>(frame: &F, expected_id: u16, min: usize, max: usize) -> Result<&[u8]> {
+pub fn expect<F: Frame>(
+    frame: &F,
+    expected_id: u16,
+    min: usize,
+    max: usize,
+) -> Result<&[u8], CodecError> {
     let id = standard_id(frame)?;
     if id != expected_id {
-        return Err(Error::WrongId {
+        return Err(CodecError::WrongId {
             expected: u32::from(expected_id),
             actual: u32::from(id),
         });
@@ -153,10 +158,10 @@ pub fn expect<F: Frame>(frame: &F, expected_id: u16, min: usize, max: usize) -> 
 }
 
 /// Checks only the data length of `frame` (`min..=max`), and returns its data.
-pub fn expect_dlc<F: Frame>(frame: &F, min: usize, max: usize) -> Result<&[u8]> {
+pub fn expect_dlc<F: Frame>(frame: &F, min: usize, max: usize) -> Result<&[u8], CodecError> {
     let data = frame.data();
     if data.len() < min || data.len() > max || data.len() > MAX_DLC {
-        return Err(Error::WrongDlc {
+        return Err(CodecError::WrongDlc {
             id: raw_id(frame.id()),
             dlc: data.len(),
             min,
@@ -167,20 +172,20 @@ pub fn expect_dlc<F: Frame>(frame: &F, min: usize, max: usize) -> Result<&[u8]> 
 }
 
 /// Checks that `node_id` is a valid CANopen / MIT node id (1..=127).
-pub fn check_node_id(node_id: u8) -> Result<u8> {
+pub fn check_node_id(node_id: u8) -> Result<u8, CodecError> {
     if (1..=127).contains(&node_id) {
         Ok(node_id)
     } else {
-        Err(Error::InvalidNodeId { node_id })
+        Err(CodecError::InvalidNodeId { node_id })
     }
 }
 
 /// Checks that a physical input is finite.
-pub(crate) fn finite(field: &'static str, value: f64) -> Result<f64> {
+pub(crate) fn finite(field: &'static str, value: f64) -> Result<f64, CodecError> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(Error::NotFinite { field, value })
+        Err(CodecError::NotFinite { field, value })
     }
 }
 
@@ -200,7 +205,10 @@ mod tests {
         let r = ClassicFrame::new_remote(StandardId::new(5).unwrap(), 4).unwrap();
         assert!(r.is_remote_frame());
         assert!(r.data().is_empty());
-        assert!(matches!(standard_id(&r), Err(Error::RemoteFrame { id: 5 })));
+        assert!(matches!(
+            standard_id(&r),
+            Err(CodecError::RemoteFrame { id: 5 })
+        ));
     }
 
     #[test]
@@ -209,14 +217,14 @@ mod tests {
         assert!(expect(&f, 0x181, 4, 4).is_ok());
         assert!(matches!(
             expect(&f, 0x182, 4, 4),
-            Err(Error::WrongId {
+            Err(CodecError::WrongId {
                 expected: 0x182,
                 actual: 0x181
             })
         ));
         assert!(matches!(
             expect(&f, 0x181, 8, 8),
-            Err(Error::WrongDlc {
+            Err(CodecError::WrongDlc {
                 dlc: 4,
                 min: 8,
                 max: 8,
@@ -226,7 +234,7 @@ mod tests {
         let e: ClassicFrame = build_extended(0x181, &[0; 4]).unwrap();
         assert!(matches!(
             expect(&e, 0x181, 4, 4),
-            Err(Error::ExtendedId { .. })
+            Err(CodecError::ExtendedId { .. })
         ));
     }
 }

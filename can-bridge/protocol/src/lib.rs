@@ -14,7 +14,8 @@
 //!
 //! Codecs are pure functions generic over [`embedded_can::Frame`]; they allocate nothing and
 //! never panic on any input (every id, DLC and payload is checked and refused with a typed
-//! [`Error`]).
+//! [`CodecError`]). Errors come in three layers — [`CodecError`], [`ConfigError`],
+//! [`TransportError`] — which [`Error`] wraps.
 
 #![warn(missing_docs)]
 
@@ -31,5 +32,5 @@ pub use config::{
     BridgeConfig, BusConfig, Direction, JointConfig, JointProtocol, MasterConfig, Protocol,
     SafetyConfig, StopMode,
 };
-pub use error::{Error, Result};
+pub use error::{CodecError, ConfigError, Error, Result, TransportError};
 pub use frame::ClassicFrame;

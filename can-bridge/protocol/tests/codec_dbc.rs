@@ -1,7 +1,7 @@
 //! The example configurations are valid, within the bus-load limit, and the committed DBC of
 //! `examples/bridge.toml` is exactly what the generator writes.
 
-use rmc_can::{busload, dbc, BridgeConfig, Error, Protocol};
+use rmc_can::{busload, dbc, BridgeConfig, ConfigError, Protocol};
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples");
 
@@ -47,7 +47,7 @@ fn panda_example_is_valid_and_fits() {
     let mut more = panda_joints();
     more.push("panda_finger_joint1".into());
     assert!(
-        matches!(cfg.validate(&more), Err(Error::MissingJoint { joint }) if joint == "panda_finger_joint1")
+        matches!(cfg.validate(&more), Err(ConfigError::MissingJoint { joint }) if joint == "panda_finger_joint1")
     );
     // All seven as CiA 402 on one bus: refused with advice.
     let one_bus = std::fs::read_to_string(format!("{DIR}/bridge.toml"))
@@ -55,7 +55,7 @@ fn panda_example_is_valid_and_fits() {
         .replace("bus = \"can1\"", "bus = \"can0\"");
     let cfg = BridgeConfig::from_toml_str(&one_bus).unwrap();
     let e = cfg.validate(&panda_joints()).unwrap_err();
-    assert!(matches!(e, Error::BusOverloaded { .. }), "{e}");
+    assert!(matches!(e, ConfigError::BusOverloaded { .. }), "{e}");
     assert!(e.to_string().contains("split"), "{e}");
 }
 

@@ -14,7 +14,7 @@ use rmc_can::mit::{
     self, MitCommand, MitCommandFrame, MitCommandRaw, MitRanges, MitReply, MitReplyRaw,
 };
 use rmc_can::transport::decode_error_frame;
-use rmc_can::{busload, dbc, BridgeConfig, ClassicFrame, Error};
+use rmc_can::{busload, dbc, BridgeConfig, ClassicFrame, CodecError};
 
 /// Any classic frame: 11- or 29-bit id, 0..=8 bytes, data or remote.
 fn any_frame() -> impl Strategy<Value = ClassicFrame> {
@@ -113,12 +113,12 @@ proptest! {
     fn wrong_id_and_dlc_are_typed_errors(f in std_frame(), n in node()) {
         let id = f.raw_id();
         let len = f.data().len();
-        let check = |expected_id: u32, dlc_ok: bool, r: Result<(), Error>| {
+        let check = |expected_id: u32, dlc_ok: bool, r: Result<(), CodecError>| {
             match r {
                 Ok(()) => prop_assert!(id == expected_id && dlc_ok),
-                Err(Error::WrongId { expected, actual }) => prop_assert!(expected == expected_id && actual == id && id != expected_id),
-                Err(Error::WrongDlc { dlc, .. }) => prop_assert!(id == expected_id && !dlc_ok && dlc == len),
-                Err(Error::UnknownCommand { .. } | Error::InvalidNodeId { .. } | Error::FieldOutOfRange { .. }) => prop_assert!(id == expected_id && dlc_ok),
+                Err(CodecError::WrongId { expected, actual }) => prop_assert!(expected == expected_id && actual == id && id != expected_id),
+                Err(CodecError::WrongDlc { dlc, .. }) => prop_assert!(id == expected_id && !dlc_ok && dlc == len),
+                Err(CodecError::UnknownCommand { .. } | CodecError::InvalidNodeId { .. } | CodecError::FieldOutOfRange { .. }) => prop_assert!(id == expected_id && dlc_ok),
                 Err(e) => prop_assert!(false, "unexpected {e}"),
             }
             Ok(())
@@ -136,9 +136,9 @@ proptest! {
         check(n32, len == 8, MitCommandFrame::decode(n, &f, &MitRanges::AK80_9).map(|_| ()))?;
         match MitReply::decode(n, 0x7F, &f, &MitRanges::AK80_9) {
             Ok(_) => prop_assert!(id == 0x7F && (6..=8).contains(&len) && f.data()[0] == n),
-            Err(Error::WrongMotorId { expected, actual }) => prop_assert!(expected == n && actual != n),
-            Err(Error::WrongId { .. }) => prop_assert!(id != 0x7F),
-            Err(Error::WrongDlc { .. }) => prop_assert!(!(6..=8).contains(&len)),
+            Err(CodecError::WrongMotorId { expected, actual }) => prop_assert!(expected == n && actual != n),
+            Err(CodecError::WrongId { .. }) => prop_assert!(id != 0x7F),
+            Err(CodecError::WrongDlc { .. }) => prop_assert!(!(6..=8).contains(&len)),
             Err(e) => prop_assert!(false, "unexpected {e}"),
         }
     }

@@ -140,7 +140,7 @@ fn sdo_transfer(
         .iter()
         .find_map(|f| SdoResponse::decode(drive.node, f).ok())
         .expect("an SDO response");
-    resp.answer_to(&req)
+    Ok(resp.answer_to(&req)?)
 }
 
 #[test]
@@ -204,10 +204,10 @@ fn cia402_master_and_drive_session() {
     assert!(
         matches!(
             e,
-            rmc_can::Error::SdoAbort {
+            rmc_can::Error::Codec(rmc_can::CodecError::SdoAbort {
                 code: 0x0609_0030,
                 ..
-            }
+            })
         ),
         "{e}"
     );
@@ -215,10 +215,10 @@ fn cia402_master_and_drive_session() {
     assert!(
         matches!(
             e,
-            rmc_can::Error::SdoAbort {
+            rmc_can::Error::Codec(rmc_can::CodecError::SdoAbort {
                 code: 0x0601_0002,
                 ..
-            }
+            })
         ),
         "{e}"
     );

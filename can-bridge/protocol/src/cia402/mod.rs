@@ -30,7 +30,7 @@ pub mod units;
 
 use embedded_can::Frame;
 
-use crate::error::{Error, Result};
+use crate::error::CodecError;
 use crate::frame::standard_id;
 
 pub use nmt::{Emcy, Heartbeat, Nmt, NmtCommand, NodeState, Sync};
@@ -94,7 +94,7 @@ pub enum Message {
 
 impl Message {
     /// Decodes any frame of the profile by its COB-ID. Real-time: allocation-free.
-    pub fn decode<F: Frame>(frame: &F) -> Result<Self> {
+    pub fn decode<F: Frame>(frame: &F) -> Result<Self, CodecError> {
         let id = standard_id(frame)?;
         if id == nmt::NMT_ID {
             return Nmt::decode(frame).map(Self::Nmt);
@@ -103,7 +103,7 @@ impl Message {
             return Sync::decode(frame).map(Self::Sync);
         }
         let node_id = (id & 0x7F) as u8;
-        let unknown = Error::UnknownCobId {
+        let unknown = CodecError::UnknownCobId {
             id: u32::from(id),
             protocol: "CiA 301/402",
         };
@@ -138,7 +138,7 @@ impl Message {
     }
 
     /// Encodes the message. Real-time: allocation-free.
-    pub fn encode<F: Frame>(&self) -> Result<F> {
+    pub fn encode<F: Frame>(&self) -> Result<F, CodecError> {
         match self {
             Self::Nmt(m) => m.encode(),
             Self::Sync(m) => m.encode(),
@@ -224,12 +224,12 @@ mod tests {
         let f = ClassicFrame::standard(0x300 + 1, &[0; 8]).unwrap();
         assert!(matches!(
             Message::decode(&f),
-            Err(Error::UnknownCobId { id: 0x301, .. })
+            Err(CodecError::UnknownCobId { id: 0x301, .. })
         ));
         let f = ClassicFrame::standard(0x180, &[0; 4]).unwrap();
         assert!(matches!(
             Message::decode(&f),
-            Err(Error::UnknownCobId { .. })
+            Err(CodecError::UnknownCobId { .. })
         ));
     }
 }

@@ -12,7 +12,7 @@
 
 use embedded_can::Frame;
 
-use crate::error::{Error, Result};
+use crate::error::CodecError;
 use crate::frame::{build, check_node_id, expect};
 
 /// COB-ID of NMT commands.
@@ -85,7 +85,7 @@ impl Nmt {
     }
 
     /// Encodes the frame (id 0x000, DLC 2).
-    pub fn encode<F: Frame>(&self) -> Result<F> {
+    pub fn encode<F: Frame>(&self) -> Result<F, CodecError> {
         if self.node_id != 0 {
             check_node_id(self.node_id)?;
         }
@@ -93,15 +93,15 @@ impl Nmt {
     }
 
     /// Decodes an NMT frame.
-    pub fn decode<F: Frame>(frame: &F) -> Result<Self> {
+    pub fn decode<F: Frame>(frame: &F) -> Result<Self, CodecError> {
         let d = expect(frame, NMT_ID, 2, 2)?;
-        let command = NmtCommand::from_code(d[0]).ok_or(Error::UnknownCommand {
+        let command = NmtCommand::from_code(d[0]).ok_or(CodecError::UnknownCommand {
             what: "NMT command",
             value: d[0],
             id: u32::from(NMT_ID),
         })?;
         if d[1] > 127 {
-            return Err(Error::InvalidNodeId { node_id: d[1] });
+            return Err(CodecError::InvalidNodeId { node_id: d[1] });
         }
         Ok(Self {
             command,
@@ -119,7 +119,7 @@ pub struct Sync {
 
 impl Sync {
     /// Encodes the frame (id 0x080, DLC 0 or 1).
-    pub fn encode<F: Frame>(&self) -> Result<F> {
+    pub fn encode<F: Frame>(&self) -> Result<F, CodecError> {
         match self.counter {
             None => build(SYNC_ID, &[]),
             Some(c) => build(SYNC_ID, &[check_sync_counter(c)?]),
@@ -127,7 +127,7 @@ impl Sync {
     }
 
     /// Decodes a SYNC frame.
-    pub fn decode<F: Frame>(frame: &F) -> Result<Self> {
+    pub fn decode<F: Frame>(frame: &F) -> Result<Self, CodecError> {
         let d = expect(frame, SYNC_ID, 0, 1)?;
         Ok(Self {
             counter: match d.first() {
@@ -138,11 +138,11 @@ impl Sync {
     }
 }
 
-fn check_sync_counter(c: u8) -> Result<u8> {
+fn check_sync_counter(c: u8) -> Result<u8, CodecError> {
     if (1..=SYNC_COUNTER_MAX).contains(&c) {
         Ok(c)
     } else {
-        Err(Error::FieldOutOfRange {
+        Err(CodecError::FieldOutOfRange {
             field: "SYNC counter",
             value: i64::from(c),
             min: 1,
@@ -236,17 +236,17 @@ pub struct Heartbeat {
 
 impl Heartbeat {
     /// Encodes the frame (id 0x700 + node, DLC 1).
-    pub fn encode<F: Frame>(&self) -> Result<F> {
+    pub fn encode<F: Frame>(&self) -> Result<F, CodecError> {
         let n = check_node_id(self.node_id)?;
         build(HEARTBEAT_BASE + u16::from(n), &[self.state.code()])
     }
 
     /// Decodes the heartbeat of node `node_id`.
-    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self> {
+    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self, CodecError> {
         let n = check_node_id(node_id)?;
         let id = HEARTBEAT_BASE + u16::from(n);
         let d = expect(frame, id, 1, 1)?;
-        let state = NodeState::from_code(d[0]).ok_or(Error::UnknownCommand {
+        let state = NodeState::from_code(d[0]).ok_or(CodecError::UnknownCommand {
             what: "heartbeat state",
             value: d[0],
             id: u32::from(id),
@@ -326,7 +326,7 @@ impl Emcy {
     }
 
     /// Encodes the frame (id 0x080 + node, DLC 8).
-    pub fn encode<F: Frame>(&self) -> Result<F> {
+    pub fn encode<F: Frame>(&self) -> Result<F, CodecError> {
         let n = check_node_id(self.node_id)?;
         let c = self.error_code.to_le_bytes();
         let v = self.vendor;
@@ -346,7 +346,7 @@ impl Emcy {
     }
 
     /// Decodes the EMCY of node `node_id`.
-    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self> {
+    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self, CodecError> {
         let n = check_node_id(node_id)?;
         let d = expect(frame, EMCY_BASE + u16::from(n), 8, 8)?;
         Ok(Self {
@@ -383,12 +383,12 @@ mod tests {
         let bad = ClassicFrame::standard(0, &[0x03, 1]).unwrap();
         assert!(matches!(
             Nmt::decode(&bad),
-            Err(Error::UnknownCommand { value: 3, .. })
+            Err(CodecError::UnknownCommand { value: 3, .. })
         ));
         let bad = ClassicFrame::standard(0, &[0x01, 200]).unwrap();
         assert!(matches!(
             Nmt::decode(&bad),
-            Err(Error::InvalidNodeId { node_id: 200 })
+            Err(CodecError::InvalidNodeId { node_id: 200 })
         ));
     }
 
@@ -403,10 +403,13 @@ mod tests {
         let bad = ClassicFrame::standard(0x80, &[241]).unwrap();
         assert!(matches!(
             Sync::decode(&bad),
-            Err(Error::FieldOutOfRange { .. })
+            Err(CodecError::FieldOutOfRange { .. })
         ));
         let bad = ClassicFrame::standard(0x80, &[1, 2]).unwrap();
-        assert!(matches!(Sync::decode(&bad), Err(Error::WrongDlc { .. })));
+        assert!(matches!(
+            Sync::decode(&bad),
+            Err(CodecError::WrongDlc { .. })
+        ));
     }
 
     #[test]

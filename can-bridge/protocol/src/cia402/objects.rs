@@ -1,6 +1,6 @@
 //! Object dictionary indices of CiA 301 / CiA 402 used here, and the modes of operation.
 
-use crate::error::{Error, Result};
+use crate::error::CodecError;
 
 /// 0x1000 device type (u32, const).
 pub const DEVICE_TYPE: u16 = 0x1000;
@@ -99,7 +99,7 @@ impl ModeOfOperation {
     }
 
     /// The mode of an object value.
-    pub fn from_code(code: i8) -> Result<Self> {
+    pub fn from_code(code: i8) -> Result<Self, CodecError> {
         Ok(match code {
             0 => Self::NoMode,
             1 => Self::ProfilePosition,
@@ -111,7 +111,7 @@ impl ModeOfOperation {
             9 => Self::CyclicSyncVelocity,
             10 => Self::CyclicSyncTorque,
             c => {
-                return Err(Error::FieldOutOfRange {
+                return Err(CodecError::FieldOutOfRange {
                     field: "mode of operation",
                     value: i64::from(c),
                     min: 0,

@@ -14,7 +14,7 @@ use super::pdo;
 use super::sdo::{AbortCode, ObjectAddress, SdoData, SdoRequest, SdoResponse};
 use super::state::{Controlword, Statusword};
 use super::units::Cia402Scaling;
-use crate::error::{Error, Result};
+use crate::error::CodecError;
 use crate::frame::{check_node_id, expect};
 
 /// Data type of an entry.
@@ -255,11 +255,11 @@ impl ObjectDictionary {
     /// Serves an SDO request frame addressed to `node_id`: decodes it, answers it, encodes the
     /// response. A request with an unsupported command byte (segmented/block transfer) is
     /// answered with abort 0x05040001; a frame that is no SDO request of this node is an error.
-    pub fn serve<F: Frame>(&mut self, node_id: u8, frame: &F) -> Result<Option<F>> {
+    pub fn serve<F: Frame>(&mut self, node_id: u8, frame: &F) -> Result<Option<F>, CodecError> {
         let n = check_node_id(node_id)?;
         let response = match SdoRequest::decode(n, frame) {
             Ok(req) => self.handle(&req),
-            Err(Error::UnknownCommand { .. }) => {
+            Err(CodecError::UnknownCommand { .. }) => {
                 let d = expect(frame, super::sdo::REQUEST_BASE + u16::from(n), 8, 8)?;
                 Some(SdoResponse::Abort {
                     address: ObjectAddress::new(u16::from_le_bytes([d[1], d[2]]), d[3]),
@@ -310,7 +310,7 @@ impl ObjectDictionary {
         self.get_or(obj::TARGET_TORQUE, 0) as i16
     }
     /// Modes of operation 0x6060.
-    pub fn mode_of_operation(&self) -> Result<ModeOfOperation> {
+    pub fn mode_of_operation(&self) -> Result<ModeOfOperation, CodecError> {
         ModeOfOperation::from_code(self.get_or(obj::MODES_OF_OPERATION, 0) as i8)
     }
     /// Producer heartbeat time 0x1017, ms (0 = off).

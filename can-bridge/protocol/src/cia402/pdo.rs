@@ -12,7 +12,7 @@ use embedded_can::Frame;
 
 use super::objects::{self, mapping_entry};
 use super::state::{Controlword, Statusword};
-use crate::error::Result;
+use crate::error::CodecError;
 use crate::frame::{build, check_node_id, expect};
 
 /// Base COB-ID of RPDO1.
@@ -75,7 +75,7 @@ fn le16(a: u16, b: u16) -> [u8; 4] {
 
 impl Rpdo1 {
     /// Encodes for drive `node_id` (0x200 + node, DLC 4).
-    pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F> {
+    pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F, CodecError> {
         let n = check_node_id(node_id)?;
         build(
             RPDO1_BASE + u16::from(n),
@@ -83,7 +83,7 @@ impl Rpdo1 {
         )
     }
     /// Decodes the RPDO1 of drive `node_id`.
-    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self> {
+    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self, CodecError> {
         let n = check_node_id(node_id)?;
         let d = expect(frame, RPDO1_BASE + u16::from(n), 4, 4)?;
         Ok(Self {
@@ -95,7 +95,7 @@ impl Rpdo1 {
 
 impl Tpdo1 {
     /// Encodes for drive `node_id` (0x180 + node, DLC 4).
-    pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F> {
+    pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F, CodecError> {
         let n = check_node_id(node_id)?;
         build(
             TPDO1_BASE + u16::from(n),
@@ -103,7 +103,7 @@ impl Tpdo1 {
         )
     }
     /// Decodes the TPDO1 of drive `node_id`.
-    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self> {
+    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self, CodecError> {
         let n = check_node_id(node_id)?;
         let d = expect(frame, TPDO1_BASE + u16::from(n), 4, 4)?;
         Ok(Self {
@@ -115,7 +115,7 @@ impl Tpdo1 {
 
 impl Tpdo2 {
     /// Encodes for drive `node_id` (0x280 + node, DLC 8).
-    pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F> {
+    pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F, CodecError> {
         let n = check_node_id(node_id)?;
         let p = self.position_actual.to_le_bytes();
         let v = self.velocity_actual.to_le_bytes();
@@ -125,7 +125,7 @@ impl Tpdo2 {
         )
     }
     /// Decodes the TPDO2 of drive `node_id`.
-    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self> {
+    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self, CodecError> {
         let n = check_node_id(node_id)?;
         let d = expect(frame, TPDO2_BASE + u16::from(n), 8, 8)?;
         Ok(Self {
@@ -138,7 +138,7 @@ impl Tpdo2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::error::Error;
+    use crate::error::CodecError;
     use crate::frame::ClassicFrame;
 
     #[test]
@@ -168,15 +168,18 @@ mod tests {
         assert_eq!(f.raw_id(), 0x283);
         assert_eq!(f.data(), &[4, 3, 2, 1, 0xFE, 0xFF, 0xFF, 0xFF]);
         assert_eq!(Tpdo2::decode(3, &f).unwrap().velocity_actual, -2);
-        assert!(matches!(Tpdo2::decode(4, &f), Err(Error::WrongId { .. })));
+        assert!(matches!(
+            Tpdo2::decode(4, &f),
+            Err(CodecError::WrongId { .. })
+        ));
         let short = ClassicFrame::standard(0x183, &[0; 3]).unwrap();
         assert!(matches!(
             Tpdo1::decode(3, &short),
-            Err(Error::WrongDlc { dlc: 3, .. })
+            Err(CodecError::WrongDlc { dlc: 3, .. })
         ));
         assert!(matches!(
             Rpdo1::default().encode::<ClassicFrame>(0),
-            Err(Error::InvalidNodeId { node_id: 0 })
+            Err(CodecError::InvalidNodeId { node_id: 0 })
         ));
     }
 }

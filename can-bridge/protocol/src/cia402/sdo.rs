@@ -12,12 +12,12 @@
 //! | 0x80    | both      | abort transfer, `b4..7` = abort code u32 LE |
 //!
 //! Segmented and block transfers are not supported (their command bytes decode to
-//! [`Error::UnknownCommand`]; a server answers them with abort 0x05040001).
+//! [`CodecError::UnknownCommand`]; a server answers them with abort 0x05040001).
 //! All functions are pure. Real-time: allocation-free.
 
 use embedded_can::Frame;
 
-use crate::error::{Error, Result};
+use crate::error::CodecError;
 use crate::frame::{build, check_node_id, expect};
 
 /// Base COB-ID of SDO requests, client → server (plus node id).
@@ -116,9 +116,9 @@ pub struct SdoData {
 
 impl SdoData {
     /// `len` bytes of `bytes` (`len` in 1..=4; the rest are zeroed).
-    pub fn new(len: usize, bytes: [u8; 4]) -> Result<Self> {
+    pub fn new(len: usize, bytes: [u8; 4]) -> Result<Self, CodecError> {
         if !(1..=4).contains(&len) {
-            return Err(Error::FieldOutOfRange {
+            return Err(CodecError::FieldOutOfRange {
                 field: "SDO expedited data length",
                 value: len as i64,
                 min: 1,
@@ -200,39 +200,39 @@ impl SdoData {
         let shift = 64 - bits;
         (raw << shift) >> shift
     }
-    fn expect_len(&self, n: usize) -> Result<()> {
+    fn expect_len(&self, n: usize) -> Result<(), CodecError> {
         if self.len() == n {
             Ok(())
         } else {
-            Err(Error::SdoSize {
+            Err(CodecError::SdoSize {
                 expected: n,
                 actual: self.len(),
             })
         }
     }
     /// The value as u8 (exactly 1 byte).
-    pub fn to_u8(&self) -> Result<u8> {
+    pub fn to_u8(&self) -> Result<u8, CodecError> {
         self.expect_len(1).map(|()| self.bytes[0])
     }
     /// The value as i8 (exactly 1 byte).
-    pub fn to_i8(&self) -> Result<i8> {
+    pub fn to_i8(&self) -> Result<i8, CodecError> {
         self.to_u8().map(|v| v as i8)
     }
     /// The value as u16 (exactly 2 bytes).
-    pub fn to_u16(&self) -> Result<u16> {
+    pub fn to_u16(&self) -> Result<u16, CodecError> {
         self.expect_len(2)
             .map(|()| u16::from_le_bytes([self.bytes[0], self.bytes[1]]))
     }
     /// The value as i16 (exactly 2 bytes).
-    pub fn to_i16(&self) -> Result<i16> {
+    pub fn to_i16(&self) -> Result<i16, CodecError> {
         self.to_u16().map(|v| v as i16)
     }
     /// The value as u32 (exactly 4 bytes).
-    pub fn to_u32(&self) -> Result<u32> {
+    pub fn to_u32(&self) -> Result<u32, CodecError> {
         self.expect_len(4).map(|()| self.as_u32())
     }
     /// The value as i32 (exactly 4 bytes).
-    pub fn to_i32(&self) -> Result<i32> {
+    pub fn to_i32(&self) -> Result<i32, CodecError> {
         self.to_u32().map(|v| v as i32)
     }
 }
@@ -363,13 +363,13 @@ impl SdoRequest {
     }
 
     /// Encodes the request to server `node_id` (id 0x600 + node, DLC 8).
-    pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F> {
+    pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F, CodecError> {
         let n = check_node_id(node_id)?;
         build(REQUEST_BASE + u16::from(n), &self.to_bytes())
     }
 
     /// Decodes a request to server `node_id` (server side).
-    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self> {
+    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self, CodecError> {
         let n = check_node_id(node_id)?;
         let id = REQUEST_BASE + u16::from(n);
         let d = expect(frame, id, 8, 8)?;
@@ -385,7 +385,7 @@ impl SdoRequest {
                     address,
                     data: data_of(d, len),
                 }),
-                None => Err(Error::UnknownCommand {
+                None => Err(CodecError::UnknownCommand {
                     what: "SDO client command",
                     value: c,
                     id: u32::from(id),
@@ -426,13 +426,13 @@ impl SdoResponse {
     }
 
     /// Encodes the response of server `node_id` (id 0x580 + node, DLC 8).
-    pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F> {
+    pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F, CodecError> {
         let n = check_node_id(node_id)?;
         build(RESPONSE_BASE + u16::from(n), &self.to_bytes())
     }
 
     /// Decodes a response of server `node_id` (client side).
-    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self> {
+    pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self, CodecError> {
         let n = check_node_id(node_id)?;
         let id = RESPONSE_BASE + u16::from(n);
         let d = expect(frame, id, 8, 8)?;
@@ -448,7 +448,7 @@ impl SdoResponse {
                     address,
                     data: data_of(d, len),
                 }),
-                None => Err(Error::UnknownCommand {
+                None => Err(CodecError::UnknownCommand {
                     what: "SDO server command",
                     value: c,
                     id: u32::from(id),
@@ -458,12 +458,12 @@ impl SdoResponse {
     }
 
     /// Client side: checks that this response answers `request` and turns an abort into
-    /// [`Error::SdoAbort`]. Returns the value read (`Some`) or `None` for a write
+    /// [`CodecError::SdoAbort`]. Returns the value read (`Some`) or `None` for a write
     /// acknowledgement.
-    pub fn answer_to(&self, request: &SdoRequest) -> Result<Option<SdoData>> {
+    pub fn answer_to(&self, request: &SdoRequest) -> Result<Option<SdoData>, CodecError> {
         let want = request.address();
         let got = self.address();
-        let mismatch = Error::SdoMismatch {
+        let mismatch = CodecError::SdoMismatch {
             index: got.index,
             subindex: got.subindex,
             expected_index: want.index,
@@ -473,7 +473,7 @@ impl SdoResponse {
             return Err(mismatch);
         }
         match (*self, request) {
-            (Self::Abort { code, .. }, _) => Err(Error::SdoAbort {
+            (Self::Abort { code, .. }, _) => Err(CodecError::SdoAbort {
                 index: got.index,
                 subindex: got.subindex,
                 code: code.0,
@@ -494,9 +494,9 @@ pub fn heartbeat_consumer_entry(node_id: u8, time_ms: u16) -> u32 {
 
 /// Inverse of [`heartbeat_consumer_entry`]: `(node_id, time_ms)`; bits 24..31 are reserved
 /// and must be zero.
-pub fn parse_heartbeat_consumer_entry(value: u32) -> Result<(u8, u16)> {
+pub fn parse_heartbeat_consumer_entry(value: u32) -> Result<(u8, u16), CodecError> {
     if value >> 24 != 0 {
-        return Err(Error::FieldOutOfRange {
+        return Err(CodecError::FieldOutOfRange {
             field: "0x1016 reserved bits 24..31",
             value: i64::from(value >> 24),
             min: 0,
@@ -576,7 +576,7 @@ mod tests {
                 address: a,
                 data: SdoData::u16(1)
             }),
-            Err(Error::SdoAbort {
+            Err(CodecError::SdoAbort {
                 code: 0x0601_0002,
                 ..
             })
@@ -587,12 +587,12 @@ mod tests {
         assert_eq!(ack.to_bytes()[0], 0x60);
         assert!(matches!(
             ack.answer_to(&SdoRequest::Read { address: a }),
-            Err(Error::SdoMismatch { .. })
+            Err(CodecError::SdoMismatch { .. })
         ));
         let seg = ClassicFrame::standard(0x581, &[0x41, 0, 0x10, 0, 0, 0, 0, 0]).unwrap();
         assert!(matches!(
             SdoResponse::decode(1, &seg),
-            Err(Error::UnknownCommand { value: 0x41, .. })
+            Err(CodecError::UnknownCommand { value: 0x41, .. })
         ));
     }
 

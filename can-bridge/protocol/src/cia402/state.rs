@@ -26,7 +26,7 @@
 //! and [`master_controlword`] (master: which controlword brings the drive to operation enabled).
 //! Real-time: allocation-free.
 
-use crate::error::{Error, Result};
+use crate::error::CodecError;
 
 /// The states of the CiA 402 power drive system.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -124,7 +124,7 @@ impl Statusword {
     }
 
     /// Decodes the state by mask; a bit pattern of no state is an error.
-    pub const fn state(self) -> Result<DriveState> {
+    pub const fn state(self) -> Result<DriveState, CodecError> {
         let sw = self.0;
         Ok(match (sw & 0x4F, sw & 0x6F) {
             (0x00, _) => DriveState::NotReadyToSwitchOn,
@@ -135,7 +135,7 @@ impl Statusword {
             (_, 0x23) => DriveState::SwitchedOn,
             (_, 0x27) => DriveState::OperationEnabled,
             (_, 0x07) => DriveState::QuickStopActive,
-            _ => return Err(Error::InvalidStatusword { statusword: sw }),
+            _ => return Err(CodecError::InvalidStatusword { statusword: sw }),
         })
     }
 
@@ -411,7 +411,7 @@ mod tests {
         }
         assert!(matches!(
             Statusword(0x0001).state(),
-            Err(Error::InvalidStatusword { statusword: 1 })
+            Err(CodecError::InvalidStatusword { statusword: 1 })
         ));
     }
 

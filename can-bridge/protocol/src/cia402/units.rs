@@ -16,7 +16,7 @@
 //! `1 / (c_v · N)` rad/s of joint velocity. All functions are pure. Real-time: allocation-free.
 
 use crate::config::Direction;
-use crate::error::{Error, Result};
+use crate::error::CodecError;
 use crate::frame::finite;
 
 /// Scaling of one CiA 402 joint.
@@ -38,12 +38,12 @@ pub struct Cia402Scaling {
     pub max_torque_nm: f64,
 }
 
-fn to_i32(field: &'static str, x: f64) -> Result<i32> {
+fn to_i32(field: &'static str, x: f64) -> Result<i32, CodecError> {
     let r = x.round();
     if r >= f64::from(i32::MIN) && r <= f64::from(i32::MAX) {
         Ok(r as i32)
     } else {
-        Err(Error::FieldOutOfRange {
+        Err(CodecError::FieldOutOfRange {
             field,
             value: if r > 0.0 { i64::MAX } else { i64::MIN },
             min: i64::from(i32::MIN),
@@ -77,7 +77,7 @@ impl Cia402Scaling {
 
     /// Joint torque `tau` (N·m) → target torque (‰ of rated motor torque), clamped to
     /// ±`max_torque_nm` and to the i16 range. NaN/∞ is an error.
-    pub fn torque_to_permille(&self, tau: f64) -> Result<i16> {
+    pub fn torque_to_permille(&self, tau: f64) -> Result<i16, CodecError> {
         let tau = finite("joint torque", tau)?.clamp(-self.max_torque_nm, self.max_torque_nm);
         let pm = (self.sign() * tau / self.torque_step_nm()).round();
         Ok(pm.clamp(f64::from(i16::MIN), f64::from(i16::MAX)) as i16)
@@ -97,7 +97,7 @@ impl Cia402Scaling {
     }
 
     /// Joint position (rad) → encoder counts; an error when outside the i32 range.
-    pub fn rad_to_counts(&self, q: f64) -> Result<i32> {
+    pub fn rad_to_counts(&self, q: f64) -> Result<i32, CodecError> {
         let q = finite("joint position", q)?;
         let rel = (self.sign() * q / self.position_step_rad()).round();
         to_i32("position counts", rel + f64::from(self.offset_counts))
@@ -110,7 +110,7 @@ impl Cia402Scaling {
     }
 
     /// Joint velocity (rad/s) → counts/s; an error when outside the i32 range.
-    pub fn rad_s_to_velocity_counts(&self, qd: f64) -> Result<i32> {
+    pub fn rad_s_to_velocity_counts(&self, qd: f64) -> Result<i32, CodecError> {
         let qd = finite("joint velocity", qd)?;
         to_i32(
             "velocity counts",

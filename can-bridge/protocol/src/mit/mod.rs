@@ -27,7 +27,7 @@ pub mod units;
 
 use embedded_can::Frame;
 
-use crate::error::{Error, Result};
+use crate::error::CodecError;
 use crate::frame::{build, check_node_id, expect};
 
 pub use units::{MitFeedback, MitScaling};
@@ -86,26 +86,26 @@ pub struct Range {
 
 impl Range {
     /// `[min, max]`; an error unless finite with `min < max`.
-    pub fn new(field: &'static str, min: f64, max: f64) -> Result<Self> {
+    pub fn new(field: &'static str, min: f64, max: f64) -> Result<Self, CodecError> {
         let ok = min.is_finite() && max.is_finite() && min < max;
         if ok {
             Ok(Self { min, max })
         } else {
-            Err(Error::InvalidRange { field, min, max })
+            Err(CodecError::InvalidRange { field, min, max })
         }
     }
 
     /// `[-max, max]`.
-    pub fn symmetric(field: &'static str, max: f64) -> Result<Self> {
+    pub fn symmetric(field: &'static str, max: f64) -> Result<Self, CodecError> {
         Self::new(field, -max, max)
     }
 
     /// `[0, max]`.
-    pub fn positive(field: &'static str, max: f64) -> Result<Self> {
+    pub fn positive(field: &'static str, max: f64) -> Result<Self, CodecError> {
         Self::new(field, 0.0, max)
     }
 
-    fn encode(&self, field: &'static str, x: f64, bits: u32) -> Result<u16> {
+    fn encode(&self, field: &'static str, x: f64, bits: u32) -> Result<u16, CodecError> {
         let x = crate::frame::finite(field, x)?;
         Ok(float_to_uint(x, self.min, self.max, bits))
     }
@@ -173,7 +173,7 @@ impl MitRanges {
         t_max_reply: f64,
         kp_max: f64,
         kd_max: f64,
-    ) -> Result<Self> {
+    ) -> Result<Self, CodecError> {
         Ok(Self {
             p: Range::symmetric("p_max", p_max)?,
             v: Range::symmetric("v_max", v_max)?,
@@ -258,7 +258,7 @@ impl MitCommand {
     /// A command whose bytes would read `FF FF FF FF FF FF FF FC..FE` (every field at its
     /// maximum, torque raw 0xFFC–0xFFE) would be taken by the motor for a mode frame (exit motor
     /// mode, set zero); its torque is lowered to raw 0xFFB (at most 3 steps) instead.
-    pub fn to_raw(&self, r: &MitRanges) -> Result<MitCommandRaw> {
+    pub fn to_raw(&self, r: &MitRanges) -> Result<MitCommandRaw, CodecError> {
         let mut raw = MitCommandRaw {
             p: r.p.encode("MIT position", self.position, P_BITS)?,
             v: r.v.encode("MIT velocity", self.velocity, V_BITS)?,
@@ -285,7 +285,7 @@ impl MitCommand {
     }
 
     /// Encodes the command for motor `motor_id` (CAN id = motor id, DLC 8).
-    pub fn encode<F: Frame>(&self, motor_id: u8, r: &MitRanges) -> Result<F> {
+    pub fn encode<F: Frame>(&self, motor_id: u8, r: &MitRanges) -> Result<F, CodecError> {
         let id = check_node_id(motor_id)?;
         build(u16::from(id), &self.to_raw(r)?.to_bytes())
     }
@@ -334,7 +334,7 @@ impl MitSpecial {
     }
 
     /// Encodes for motor `motor_id`.
-    pub fn encode<F: Frame>(self, motor_id: u8) -> Result<F> {
+    pub fn encode<F: Frame>(self, motor_id: u8) -> Result<F, CodecError> {
         let id = check_node_id(motor_id)?;
         build(u16::from(id), &self.to_bytes())
     }
@@ -352,7 +352,7 @@ pub enum MitCommandFrame {
 impl MitCommandFrame {
     /// Decodes a frame to motor `motor_id`: a special frame if its bytes are one (as the
     /// firmware checks first), otherwise an impedance command.
-    pub fn decode<F: Frame>(motor_id: u8, frame: &F, r: &MitRanges) -> Result<Self> {
+    pub fn decode<F: Frame>(motor_id: u8, frame: &F, r: &MitRanges) -> Result<Self, CodecError> {
         let id = check_node_id(motor_id)?;
         let d = expect(frame, u16::from(id), 8, 8)?;
         if let Some(s) = MitSpecial::from_bytes(d) {
@@ -425,11 +425,11 @@ impl MitReplyRaw {
     }
 }
 
-fn check_master_id(master_id: u16) -> Result<u16> {
+fn check_master_id(master_id: u16) -> Result<u16, CodecError> {
     if master_id <= MAX_STD_ID {
         Ok(master_id)
     } else {
-        Err(Error::FieldOutOfRange {
+        Err(CodecError::FieldOutOfRange {
             field: "MIT master id",
             value: i64::from(master_id),
             min: 0,
@@ -451,7 +451,7 @@ impl MitReply {
     }
 
     /// Quantises (after clamping); NaN/∞ is an error.
-    pub fn to_raw(&self, r: &MitRanges) -> Result<MitReplyRaw> {
+    pub fn to_raw(&self, r: &MitRanges) -> Result<MitReplyRaw, CodecError> {
         Ok(MitReplyRaw {
             motor_id: self.motor_id,
             p: r.p.encode("MIT position", self.position, P_BITS)?,
@@ -461,7 +461,7 @@ impl MitReply {
     }
 
     /// Encodes the reply (simulator side) with CAN id `master_id`.
-    pub fn encode<F: Frame>(&self, master_id: u16, r: &MitRanges) -> Result<F> {
+    pub fn encode<F: Frame>(&self, master_id: u16, r: &MitRanges) -> Result<F, CodecError> {
         let id = check_master_id(master_id)?;
         check_node_id(self.motor_id)?;
         let head = self.to_raw(r)?.to_bytes();
@@ -474,7 +474,7 @@ impl MitReply {
 
     /// The motor id (byte 0) of a reply frame on `master_id`, to dispatch replies of motors
     /// that share one master id.
-    pub fn peek_motor_id<F: Frame>(master_id: u16, frame: &F) -> Result<u8> {
+    pub fn peek_motor_id<F: Frame>(master_id: u16, frame: &F) -> Result<u8, CodecError> {
         let d = expect(frame, check_master_id(master_id)?, 6, 8)?;
         Ok(d[0])
     }
@@ -485,11 +485,11 @@ impl MitReply {
         master_id: u16,
         frame: &F,
         r: &MitRanges,
-    ) -> Result<Self> {
+    ) -> Result<Self, CodecError> {
         let motor_id = check_node_id(motor_id)?;
         let d = expect(frame, check_master_id(master_id)?, 6, 8)?;
         if d[0] != motor_id {
-            return Err(Error::WrongMotorId {
+            return Err(CodecError::WrongMotorId {
                 expected: motor_id,
                 actual: d[0],
             });
@@ -566,7 +566,7 @@ mod tests {
         };
         assert!(matches!(
             bad.to_raw(&MitRanges::AK80_9),
-            Err(Error::NotFinite { .. })
+            Err(CodecError::NotFinite { .. })
         ));
     }
 
@@ -635,7 +635,7 @@ mod tests {
         assert!((d.torque - 18.0).abs() <= r.t_reply.step(T_BITS));
         assert!(matches!(
             MitReply::decode(6, 0x7F, &f, &r),
-            Err(Error::WrongMotorId {
+            Err(CodecError::WrongMotorId {
                 expected: 6,
                 actual: 5
             })
@@ -644,7 +644,7 @@ mod tests {
         let short = ClassicFrame::standard(0x7F, &[5, 0, 0, 0, 0]).unwrap();
         assert!(matches!(
             MitReply::decode(5, 0x7F, &short, &r),
-            Err(Error::WrongDlc {
+            Err(CodecError::WrongDlc {
                 dlc: 5,
                 min: 6,
                 max: 8,

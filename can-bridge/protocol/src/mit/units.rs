@@ -16,7 +16,7 @@
 
 use super::{MitCommand, MitRanges, MitReply, P_BITS};
 use crate::config::Direction;
-use crate::error::Result;
+use crate::error::CodecError;
 use crate::frame::finite;
 
 /// Scaling of one MIT joint.
@@ -59,7 +59,14 @@ impl MitScaling {
     /// The motor command for joint set-points: position `q` (rad), velocity `qd` (rad/s),
     /// stiffness `kp` (N·m/rad), damping `kd` (N·m·s/rad), feed-forward torque `tau` (N·m,
     /// clamped to ±`max_torque_nm`). The codec clamps further to the motor's ranges.
-    pub fn command(&self, q: f64, qd: f64, kp: f64, kd: f64, tau: f64) -> Result<MitCommand> {
+    pub fn command(
+        &self,
+        q: f64,
+        qd: f64,
+        kp: f64,
+        kd: f64,
+        tau: f64,
+    ) -> Result<MitCommand, CodecError> {
         let n = self.gear_ratio;
         let tau = finite("joint torque", tau)?.clamp(-self.max_torque_nm, self.max_torque_nm);
         Ok(MitCommand {
@@ -72,7 +79,7 @@ impl MitScaling {
     }
 
     /// A pure torque command (Kp = Kd = 0, p = v = 0): the usual mode of a torque bridge.
-    pub fn torque_command(&self, tau: f64) -> Result<MitCommand> {
+    pub fn torque_command(&self, tau: f64) -> Result<MitCommand, CodecError> {
         let mut c = self.command(0.0, 0.0, 0.0, 0.0, tau)?;
         c.position = 0.0;
         Ok(c)
@@ -90,7 +97,7 @@ impl MitScaling {
     }
 
     /// Motor reply values for joint values (simulator side; the codec clamps to the ranges).
-    pub fn reply(&self, motor_id: u8, q: f64, qd: f64, tau: f64) -> Result<MitReply> {
+    pub fn reply(&self, motor_id: u8, q: f64, qd: f64, tau: f64) -> Result<MitReply, CodecError> {
         let n = self.gear_ratio;
         Ok(MitReply {
             motor_id,

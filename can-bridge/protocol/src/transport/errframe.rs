@@ -5,7 +5,7 @@
 //! status, `data[2]` protocol violation type, `data[3]` its location, `data[4]` transceiver
 //! status, `data[6]`/`data[7]` TX/RX error counters (with `CAN_ERR_CNT`).
 
-use crate::error::{Error, Result};
+use crate::error::CodecError;
 
 /// `CAN_ERR_FLAG`: the id marks an error frame.
 pub const CAN_ERR_FLAG: u32 = 0x2000_0000;
@@ -113,15 +113,15 @@ impl BusErrorReport {
 
 /// Decodes an error frame from its id (with or without `CAN_ERR_FLAG`) and 8 data bytes.
 /// Real-time: allocation-free.
-pub fn decode_error_frame(can_id: u32, data: &[u8]) -> Result<BusErrorReport> {
+pub fn decode_error_frame(can_id: u32, data: &[u8]) -> Result<BusErrorReport, CodecError> {
     if data.len() != 8 {
-        return Err(Error::MalformedErrorFrame {
+        return Err(CodecError::MalformedErrorFrame {
             reason: "error frames carry 8 data bytes",
         });
     }
     let class = can_id & CAN_ERR_MASK;
     if class == 0 {
-        return Err(Error::MalformedErrorFrame {
+        return Err(CodecError::MalformedErrorFrame {
             reason: "no error class bit set",
         });
     }

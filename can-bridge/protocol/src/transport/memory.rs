@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 use embedded_can::{Frame, Id};
 
 use super::{BusErrorReport, Event, Filter, Timestamp, Transport};
-use crate::error::{Error, Result};
+use crate::error::TransportError;
 use crate::frame::ClassicFrame;
 
 #[derive(Debug, Default)]
@@ -72,12 +72,15 @@ impl MemoryBus {
         }
     }
 
-    fn lock(&self) -> Result<MutexGuard<'_, State>> {
-        self.shared.state.lock().map_err(|_| Error::BusClosed)
+    fn lock(&self) -> Result<MutexGuard<'_, State>, TransportError> {
+        self.shared
+            .state
+            .lock()
+            .map_err(|_| TransportError::BusClosed)
     }
 
     /// Connects a new endpoint (it receives every frame sent after this call).
-    pub fn endpoint(&self) -> Result<MemoryEndpoint> {
+    pub fn endpoint(&self) -> Result<MemoryEndpoint, TransportError> {
         let mut s = self.lock()?;
         let index = match s.endpoints.iter().position(Option::is_none) {
             Some(i) => {
@@ -96,30 +99,30 @@ impl MemoryBus {
     }
 
     /// Current bus time.
-    pub fn time(&self) -> Result<Duration> {
+    pub fn time(&self) -> Result<Duration, TransportError> {
         Ok(self.lock()?.time)
     }
 
     /// Sets the bus time (stamped on frames sent from now on).
-    pub fn set_time(&self, t: Duration) -> Result<()> {
+    pub fn set_time(&self, t: Duration) -> Result<(), TransportError> {
         self.lock()?.time = t;
         Ok(())
     }
 
     /// Moves the bus time forward by `dt`.
-    pub fn advance(&self, dt: Duration) -> Result<()> {
+    pub fn advance(&self, dt: Duration) -> Result<(), TransportError> {
         let mut s = self.lock()?;
         s.time += dt;
         Ok(())
     }
 
     /// Frames sent on the bus so far.
-    pub fn frames_sent(&self) -> Result<u64> {
+    pub fn frames_sent(&self) -> Result<u64, TransportError> {
         Ok(self.lock()?.sent)
     }
 
     /// Delivers an error event (as a controller's error frame) to every endpoint.
-    pub fn inject_error(&self, report: BusErrorReport) -> Result<()> {
+    pub fn inject_error(&self, report: BusErrorReport) -> Result<(), TransportError> {
         let mut s = self.lock()?;
         let timestamp = Timestamp::Virtual(s.time);
         let cap = s.capacity;
@@ -156,12 +159,15 @@ pub struct MemoryEndpoint {
 }
 
 impl MemoryEndpoint {
-    fn lock(&self) -> Result<MutexGuard<'_, State>> {
-        self.shared.state.lock().map_err(|_| Error::BusClosed)
+    fn lock(&self) -> Result<MutexGuard<'_, State>, TransportError> {
+        self.shared
+            .state
+            .lock()
+            .map_err(|_| TransportError::BusClosed)
     }
 
     /// Events dropped because this endpoint's queue was full.
-    pub fn dropped(&self) -> Result<u64> {
+    pub fn dropped(&self) -> Result<u64, TransportError> {
         let s = self.lock()?;
         Ok(s.endpoints
             .get(self.index)
@@ -170,7 +176,7 @@ impl MemoryEndpoint {
     }
 
     /// Events waiting in this endpoint's queue.
-    pub fn pending(&self) -> Result<usize> {
+    pub fn pending(&self) -> Result<usize, TransportError> {
         let s = self.lock()?;
         Ok(s.endpoints
             .get(self.index)
@@ -191,9 +197,9 @@ impl Drop for MemoryEndpoint {
 
 impl Transport for MemoryEndpoint {
     type Frame = ClassicFrame;
-    type Error = Error;
+    type Error = TransportError;
 
-    fn send(&mut self, frame: &ClassicFrame) -> Result<()> {
+    fn send(&mut self, frame: &ClassicFrame) -> Result<(), TransportError> {
         let mut s = self.lock()?;
         let timestamp = Timestamp::Virtual(s.time);
         let cap = s.capacity;
@@ -220,7 +226,10 @@ impl Transport for MemoryEndpoint {
         Ok(())
     }
 
-    fn receive(&mut self, timeout: Duration) -> Result<Option<Event<ClassicFrame>>> {
+    fn receive(
+        &mut self,
+        timeout: Duration,
+    ) -> Result<Option<Event<ClassicFrame>>, TransportError> {
         let deadline = Instant::now().checked_add(timeout);
         let mut s = self.lock()?;
         loop {
@@ -228,7 +237,7 @@ impl Transport for MemoryEndpoint {
                 .endpoints
                 .get_mut(self.index)
                 .and_then(Option::as_mut)
-                .ok_or(Error::BusClosed)?;
+                .ok_or(TransportError::BusClosed)?;
             if let Some(e) = q.events.pop_front() {
                 return Ok(Some(e));
             }
@@ -242,18 +251,18 @@ impl Transport for MemoryEndpoint {
                 .shared
                 .arrived
                 .wait_timeout(s, left)
-                .map_err(|_| Error::BusClosed)?
+                .map_err(|_| TransportError::BusClosed)?
                 .0;
         }
     }
 
-    fn set_filters(&mut self, filters: &[Filter]) -> Result<()> {
+    fn set_filters(&mut self, filters: &[Filter]) -> Result<(), TransportError> {
         let mut s = self.lock()?;
         let q = s
             .endpoints
             .get_mut(self.index)
             .and_then(Option::as_mut)
-            .ok_or(Error::BusClosed)?;
+            .ok_or(TransportError::BusClosed)?;
         q.filters = Some(filters.to_vec());
         Ok(())
     }

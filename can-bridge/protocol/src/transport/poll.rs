@@ -8,18 +8,18 @@
 use std::time::{Duration, Instant};
 
 use super::{MemoryEndpoint, Transport};
-use crate::error::Error;
+use crate::error::TransportError;
 
 /// Transports that can be waited on together.
-pub trait PollSet: Transport<Error = Error> + Sized {
+pub trait PollSet: Transport<Error = TransportError> + Sized {
     /// Waits until a frame or error event may be ready on one of `buses`, or `timeout`
     /// passes, or a signal interrupts the wait. Spurious returns are allowed.
-    fn wait_any(buses: &mut [Self], timeout: Duration) -> Result<(), Error>;
+    fn wait_any(buses: &mut [Self], timeout: Duration) -> Result<(), TransportError>;
 }
 
 #[cfg(target_os = "linux")]
 impl PollSet for super::socketcan::SocketCanTransport {
-    fn wait_any(buses: &mut [Self], timeout: Duration) -> Result<(), Error> {
+    fn wait_any(buses: &mut [Self], timeout: Duration) -> Result<(), TransportError> {
         use std::os::fd::AsRawFd;
         let mut fds: Vec<libc::pollfd> = buses
             .iter()
@@ -40,7 +40,7 @@ impl PollSet for super::socketcan::SocketCanTransport {
         if n < 0 {
             let e = std::io::Error::last_os_error();
             if e.kind() != std::io::ErrorKind::Interrupted {
-                return Err(Error::Io(e));
+                return Err(TransportError::Io(e));
             }
         }
         Ok(())
@@ -48,7 +48,7 @@ impl PollSet for super::socketcan::SocketCanTransport {
 }
 
 impl PollSet for MemoryEndpoint {
-    fn wait_any(buses: &mut [Self], timeout: Duration) -> Result<(), Error> {
+    fn wait_any(buses: &mut [Self], timeout: Duration) -> Result<(), TransportError> {
         let deadline = Instant::now() + timeout;
         loop {
             for b in buses.iter() {

@@ -2,7 +2,7 @@
 //! timestamps (SO_TIMESTAMPNS, read with `recvmsg` by the `socketcan` crate).
 //!
 //! * `send` reports ENOBUFS (the interface's transmit queue is full) as the non-fatal
-//!   [`Error::TxQueueFull`]; other failures as [`Error::Io`].
+//!   [`TransportError::TxQueueFull`]; other failures as [`TransportError::Io`].
 //! * `receive` waits with `ppoll` (nanosecond timeout), returns data/remote frames as
 //!   [`Event::Frame`] with [`Timestamp::Kernel`], and error frames decoded by
 //!   [`decode_error_frame`] (bus off, error passive/warning, ...) as [`Event::BusError`].
@@ -15,7 +15,7 @@ use std::time::{Duration, SystemTime};
 use ::socketcan::{CanFilter, CanFrame, CanSocket, EmbeddedFrame, Socket, SocketOptions};
 
 use super::{decode_error_frame, Event, Filter, Timestamp, Transport};
-use crate::error::{Error, Result};
+use crate::error::TransportError;
 
 /// `CAN_EFF_FLAG`: set in a filter mask so that extended frames never match 11-bit filters.
 const CAN_EFF_FLAG: u32 = 0x8000_0000;
@@ -30,7 +30,7 @@ pub struct SocketCanTransport {
 impl SocketCanTransport {
     /// Opens `interface` (e.g. `can0`, `vcan0`): blocking raw socket, all error classes
     /// reported as error frames, SO_TIMESTAMPNS on.
-    pub fn open(interface: &str) -> Result<Self> {
+    pub fn open(interface: &str) -> Result<Self, TransportError> {
         let socket = CanSocket::open(interface)?;
         socket.set_nonblocking(false)?;
         socket.set_error_filter_accept_all()?;
@@ -54,7 +54,7 @@ impl SocketCanTransport {
     }
 
     /// Waits until the socket is readable or `timeout` passes; `true` if readable.
-    fn wait_readable(&self, timeout: Duration) -> Result<bool> {
+    fn wait_readable(&self, timeout: Duration) -> Result<bool, TransportError> {
         let mut pfd = libc::pollfd {
             fd: self.socket.as_raw_fd(),
             events: libc::POLLIN,
@@ -72,7 +72,7 @@ impl SocketCanTransport {
             }
             let e = std::io::Error::last_os_error();
             if e.kind() != std::io::ErrorKind::Interrupted {
-                return Err(Error::Io(e));
+                return Err(TransportError::Io(e));
             }
         }
     }
@@ -87,21 +87,21 @@ fn kernel_time(t: SystemTime) -> Timestamp {
 
 impl Transport for SocketCanTransport {
     type Frame = CanFrame;
-    type Error = Error;
+    type Error = TransportError;
 
-    fn send(&mut self, frame: &CanFrame) -> Result<()> {
+    fn send(&mut self, frame: &CanFrame) -> Result<(), TransportError> {
         self.socket.write_frame(frame).map_err(|e| {
             if e.raw_os_error() == Some(libc::ENOBUFS) {
-                Error::TxQueueFull {
+                TransportError::TxQueueFull {
                     interface: self.interface.clone(),
                 }
             } else {
-                Error::Io(e)
+                TransportError::Io(e)
             }
         })
     }
 
-    fn receive(&mut self, timeout: Duration) -> Result<Option<Event<CanFrame>>> {
+    fn receive(&mut self, timeout: Duration) -> Result<Option<Event<CanFrame>>, TransportError> {
         if !self.wait_readable(timeout)? {
             return Ok(None);
         }
@@ -115,7 +115,7 @@ impl Transport for SocketCanTransport {
             {
                 return Ok(None)
             }
-            Err(e) => return Err(Error::Io(e)),
+            Err(e) => return Err(TransportError::Io(e)),
         };
         let timestamp = kernel_time(t);
         Ok(Some(match frame {
@@ -127,7 +127,7 @@ impl Transport for SocketCanTransport {
         }))
     }
 
-    fn set_filters(&mut self, filters: &[Filter]) -> Result<()> {
+    fn set_filters(&mut self, filters: &[Filter]) -> Result<(), TransportError> {
         let f: Vec<CanFilter> = filters
             .iter()
             .map(|f| {
