@@ -58,7 +58,7 @@ mod tests {
     use super::*;
 
     fn example(name: &str) -> PathBuf {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../can-bridge/examples").join(name)
+        Path::new(rmc_can_fixtures::EXAMPLES_DIR).join(name)
     }
 
     #[test]

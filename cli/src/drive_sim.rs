@@ -190,7 +190,7 @@ mod tests {
     }
 
     fn parse(extra: &[&str]) -> Result<DriveSimArgs, clap::Error> {
-        let config = root("can-bridge/examples/bridge.toml");
+        let config = format!("{}/bridge.toml", rmc_can_fixtures::EXAMPLES_DIR);
         let urdf = root("core/robots/panda.urdf");
         let mut argv = vec!["drive-sim", "--config", &config, "--urdf", &urdf, "--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"];
         argv.extend_from_slice(extra);
@@ -221,7 +221,7 @@ mod tests {
         let args = parse(&["--brake-torque-ratio", "0"]).unwrap();
         assert!(build::<rmc_can::ClassicFrame>(&args).is_err());
         // The fingers not locked: a movable joint without a [[joint]] entry.
-        let config = root("can-bridge/examples/bridge.toml");
+        let config = format!("{}/bridge.toml", rmc_can_fixtures::EXAMPLES_DIR);
         let urdf = root("core/robots/panda.urdf");
         let args = Cli::try_parse_from(["drive-sim", "--config", &config, "--urdf", &urdf]).unwrap().args;
         let e = build::<rmc_can::ClassicFrame>(&args).err().unwrap().to_string();

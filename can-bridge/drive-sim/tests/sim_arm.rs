@@ -16,11 +16,7 @@ use rmc_drive_sim::{SimOptions, DEFAULT_MAX_STEP_S};
 const PANDA_Q0: [f64; 7] = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
 
 fn panda_bench() -> (Bench, BridgeConfig) {
-    let cfg = BridgeConfig::from_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../examples/bridge.toml"
-    ))
-    .unwrap();
+    let cfg = BridgeConfig::from_toml_str(rmc_can_fixtures::PANDA_BRIDGE).unwrap();
     let opts = SimOptions {
         q0: Some(PANDA_Q0.to_vec()),
         ..SimOptions::default()

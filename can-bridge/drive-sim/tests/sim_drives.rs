@@ -475,34 +475,9 @@ fn mit_rounds_advance_time_until_a_sync_appears() {
     );
 }
 
-const TWO_BUSES: &str = r#"
-[master]
-rate_hz = 1000
-[[bus]]
-interface = "can0"
-[[bus]]
-interface = "can1"
-[[joint]]
-name = "joint1"
-bus = "can0"
-protocol = "cia402"
-node_id = 1
-max_torque_nm = 100.0
-rated_torque_mnm = 1000
-counts_per_rad = 1000.0
-[[joint]]
-name = "joint2"
-bus = "can1"
-protocol = "cia402"
-node_id = 1
-max_torque_nm = 50.0
-rated_torque_mnm = 1000
-counts_per_rad = 1000.0
-"#;
-
 #[test]
 fn one_cycle_per_round_of_syncs_on_several_buses() {
-    let mut b = Bench::new(&planar2(), TWO_BUSES, SimOptions::default());
+    let mut b = Bench::new(&planar2(), TWO_BUSES_ONE_NODE_ID, SimOptions::default());
     assert_eq!(b.recv(0).heartbeats(1), vec![NodeState::BootUp]);
     assert_eq!(b.recv(1).heartbeats(1), vec![NodeState::BootUp]);
     for bus in 0..2 {

@@ -264,13 +264,8 @@ mod tests {
 
     #[test]
     fn overload_message_says_what_to_change() {
-        let mut t = String::from("[[bus]]\ninterface = \"can0\"\n");
-        for i in 1..=6 {
-            t += &format!(
-                "[[joint]]\nname = \"j{i}\"\nbus = \"can0\"\nprotocol = \"cia402\"\nnode_id = {i}\nmax_torque_nm = 10\nrated_torque_mnm = 1000\ncounts_per_rad = 1000\n"
-            );
-        }
-        let cfg = BridgeConfig::from_toml_str(&t).unwrap();
+        let cfg =
+            BridgeConfig::from_toml_str(&rmc_can_fixtures::cia402_joints_on_one_bus(6)).unwrap();
         let e = check(&cfg, DEFAULT_LIMIT).unwrap_err();
         let m = e.to_string();
         assert!(matches!(e, ConfigError::BusOverloaded { .. }));

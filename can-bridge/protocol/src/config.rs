@@ -793,35 +793,7 @@ fn cob_id_collisions(bus: &str, on_bus: &[&JointConfig], master_node: u8) -> Vec
 mod tests {
     use super::*;
 
-    const BASE: &str = r#"
-[[bus]]
-interface = "can0"
-
-[[joint]]
-name = "a"
-bus = "can0"
-protocol = "cia402"
-node_id = 1
-gear_ratio = 100
-max_torque_nm = 50.0
-rated_torque_mnm = 1000
-counts_per_rad = 20000.0
-
-[[joint]]
-name = "b"
-bus = "can0"
-protocol = "mit"
-node_id = 2
-max_torque_nm = 10.0
-p_max = 12.5
-v_max = 50
-t_max = 18
-master_id = 0x7F
-"#;
-
-    fn names(v: &[&str]) -> Vec<String> {
-        v.iter().map(|s| s.to_string()).collect()
-    }
+    use rmc_can_fixtures::{names, CIA402_AND_MIT as BASE};
 
     #[test]
     fn parses_with_defaults() {

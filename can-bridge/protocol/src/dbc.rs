@@ -867,23 +867,9 @@ mod tests {
 
     #[test]
     fn motorola_start_bits_match_the_mit_layout() {
-        let t = r#"
-[[bus]]
-interface = "can0"
-[[joint]]
-name = "j"
-bus = "can0"
-protocol = "mit"
-node_id = 1
-max_torque_nm = 18
-p_max = 12.5
-v_max = 50
-t_max = 18
-master_id = 0x10
-"#;
-        let cfg = BridgeConfig::from_toml_str(t).unwrap();
+        let cfg = BridgeConfig::from_toml_str(rmc_can_fixtures::ONE_MIT_JOINT).unwrap();
         let msgs = messages(&cfg).unwrap();
-        let cmd = msgs.iter().find(|m| m.name == "j_MIT_Cmd").unwrap();
+        let cmd = msgs.iter().find(|m| m.name == "m_MIT_Cmd").unwrap();
         let raw = mit::MitCommandRaw {
             p: 0xABCD,
             v: 0x123,
@@ -894,9 +880,9 @@ master_id = 0x10
         let bytes = raw.to_bytes();
         let got: Vec<u64> = cmd.signals.iter().map(|s| s.extract_raw(&bytes)).collect();
         assert_eq!(got, vec![0xABCD, 0x123, 0x456, 0x789, 0xABC]);
-        let rep = msgs.iter().find(|m| m.name == "MIT_Reply_010").unwrap();
+        let rep = msgs.iter().find(|m| m.name == "MIT_Reply_020").unwrap();
         let head = mit::MitReplyRaw {
-            motor_id: 1,
+            motor_id: 9,
             p: 0x1234,
             v: 0xFED,
             t: 0x0A5,
@@ -907,7 +893,7 @@ master_id = 0x10
         b[6] = 33;
         b[7] = 7;
         let got: Vec<u64> = rep.signals.iter().map(|s| s.extract_raw(&b)).collect();
-        assert_eq!(got, vec![1, 0x1234, 0xFED, 0x0A5, 33, 7]);
+        assert_eq!(got, vec![9, 0x1234, 0xFED, 0x0A5, 33, 7]);
     }
 
     #[test]
@@ -919,34 +905,12 @@ master_id = 0x10
 
     #[test]
     fn collisions_between_buses_are_reported() {
-        let t = r#"
-[[bus]]
-interface = "can0"
-[[bus]]
-interface = "can1"
-[[joint]]
-name = "a"
-bus = "can0"
-protocol = "cia402"
-node_id = 1
-max_torque_nm = 1
-rated_torque_mnm = 100
-counts_per_rad = 100
-[[joint]]
-name = "b"
-bus = "can1"
-protocol = "cia402"
-node_id = 1
-max_torque_nm = 1
-rated_torque_mnm = 100
-counts_per_rad = 100
-"#;
-        let cfg = BridgeConfig::from_toml_str(t).unwrap();
+        let cfg = BridgeConfig::from_toml_str(rmc_can_fixtures::TWO_BUSES_ONE_NODE_ID).unwrap();
         assert!(matches!(
             generate(&cfg),
             Err(ConfigError::CobIdCollision { .. })
         ));
         let d0 = generate_for_bus(&cfg, "can0").unwrap();
-        assert!(d0.contains("BO_ 513 a_RPDO1: 4 Master") && !d0.contains("b_RPDO1"));
+        assert!(d0.contains("BO_ 513 joint1_RPDO1: 4 Master") && !d0.contains("joint2_RPDO1"));
     }
 }

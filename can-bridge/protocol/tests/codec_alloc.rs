@@ -42,11 +42,7 @@ fn allocations(f: impl FnOnce()) -> usize {
 
 #[test]
 fn one_control_cycle_allocates_nothing() {
-    let cfg = BridgeConfig::from_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../examples/bridge.toml"
-    ))
-    .unwrap();
+    let cfg = BridgeConfig::from_toml_str(rmc_can_fixtures::PANDA_BRIDGE).unwrap();
     let cia = cfg.joints[0].cia402_scaling().unwrap();
     let mit = cfg.joints[4].mit_scaling().unwrap();
     let mut od = ObjectDictionary::cia402_drive(1, &cia);

@@ -2,15 +2,10 @@
 //! `examples/bridge.toml` is exactly what the generator writes.
 
 use rmc_can::{busload, dbc, BridgeConfig, ConfigError, Protocol};
-
-const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples");
-
-fn names(v: &[&str]) -> Vec<String> {
-    v.iter().map(|s| s.to_string()).collect()
-}
+use rmc_can_fixtures::{names, EXAMPLES_DIR as DIR, PANDA_JOINTS, UR5_JOINTS};
 
 fn panda_joints() -> Vec<String> {
-    (1..=7).map(|i| format!("panda_joint{i}")).collect()
+    names(&PANDA_JOINTS)
 }
 
 #[test]
@@ -50,9 +45,7 @@ fn panda_example_is_valid_and_fits() {
         matches!(cfg.validate(&more), Err(ConfigError::MissingJoint { joint }) if joint == "panda_finger_joint1")
     );
     // All seven as CiA 402 on one bus: refused with advice.
-    let one_bus = std::fs::read_to_string(format!("{DIR}/bridge.toml"))
-        .unwrap()
-        .replace("bus = \"can1\"", "bus = \"can0\"");
+    let one_bus = rmc_can_fixtures::PANDA_BRIDGE.replace("bus = \"can1\"", "bus = \"can0\"");
     let cfg = BridgeConfig::from_toml_str(&one_bus).unwrap();
     let e = cfg.validate(&panda_joints()).unwrap_err();
     assert!(matches!(e, ConfigError::BusOverloaded { .. }), "{e}");
@@ -62,14 +55,7 @@ fn panda_example_is_valid_and_fits() {
 #[test]
 fn ur5_example_is_valid_and_fits() {
     let cfg = BridgeConfig::from_file(format!("{DIR}/ur5.toml")).unwrap();
-    let ur5 = names(&[
-        "shoulder_pan_joint",
-        "shoulder_lift_joint",
-        "elbow_joint",
-        "wrist_1_joint",
-        "wrist_2_joint",
-        "wrist_3_joint",
-    ]);
+    let ur5 = names(&UR5_JOINTS);
     cfg.validate(&ur5).unwrap();
     assert_eq!(cfg.master.rate_hz, 500);
     for l in busload::check(&cfg, busload::DEFAULT_LIMIT).unwrap() {

@@ -386,8 +386,5 @@ fn cia_scaling(
 }
 
 fn mit_config() -> BridgeConfig {
-    BridgeConfig::from_toml_str(
-        "[[bus]]\ninterface = \"can0\"\n[[joint]]\nname = \"m\"\nbus = \"can0\"\nprotocol = \"mit\"\nnode_id = 9\nmax_torque_nm = 5\np_max = 12.5\nv_max = 50\nt_max = 18\nmaster_id = 0x20\n",
-    )
-    .unwrap()
+    BridgeConfig::from_toml_str(rmc_can_fixtures::ONE_MIT_JOINT).unwrap()
 }

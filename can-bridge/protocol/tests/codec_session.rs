@@ -145,11 +145,7 @@ fn sdo_transfer(
 
 #[test]
 fn cia402_master_and_drive_session() {
-    let cfg = BridgeConfig::from_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../examples/bridge.toml"
-    ))
-    .unwrap();
+    let cfg = BridgeConfig::from_toml_str(rmc_can_fixtures::PANDA_BRIDGE).unwrap();
     let joint = &cfg.joints[1]; // panda_joint2: direction −1, offset
     let s = joint.cia402_scaling().unwrap();
     let bus = MemoryBus::new();
@@ -304,11 +300,7 @@ fn cia402_master_and_drive_session() {
 
 #[test]
 fn mit_session_with_shared_master_id() {
-    let cfg = BridgeConfig::from_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../examples/bridge.toml"
-    ))
-    .unwrap();
+    let cfg = BridgeConfig::from_toml_str(rmc_can_fixtures::PANDA_BRIDGE).unwrap();
     let j5 = cfg.joint("panda_joint5").unwrap();
     let j6 = cfg.joint("panda_joint6").unwrap();
     let master_id = j5.mit_master_id().unwrap();
