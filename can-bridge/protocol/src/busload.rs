@@ -1,4 +1,6 @@
-//! Bus-load planning for classic CAN with 11-bit identifiers.
+//! Bus load of classic CAN with 11-bit identifiers: the frame math. Planning a configuration
+//! with it is [`BridgeConfig::bus_loads`](crate::BridgeConfig::bus_loads) /
+//! [`check_bus_load`](crate::BridgeConfig::check_bus_load), beside its validation.
 //!
 //! A data frame with `n` data bytes has `44 + 8n` bits (SOF, id, RTR, IDE, r0, DLC, data, CRC,
 //! CRC delimiter, ACK slot + delimiter, EOF) plus 3 bits of interframe space. Bit stuffing
@@ -15,9 +17,6 @@
 //! any model sends). Heartbeats (DLC 1) of each CiA 402 drive and of the master are amortised
 //! over `heartbeat_ms`. Six CiA 402 joints at 1 kHz need 1.661 Mbit/s nominal and 2.005 Mbit/s
 //! worst case, so a 1 Mbit/s bus at an 80 % limit carries two.
-
-use crate::config::{BridgeConfig, JointProtocol};
-use crate::error::ConfigError;
 
 /// Default limit on the worst-case load of a bus, fraction of its bitrate.
 pub const DEFAULT_LIMIT: f64 = 0.8;
@@ -130,6 +129,34 @@ pub struct BusLoad {
 }
 
 impl BusLoad {
+    /// The plan of bus `interface` at `bitrate` bit/s carrying `cia402` CiA 402 and `mit` MIT
+    /// joints at `rate_hz`, with heartbeats every `heartbeat_ms`.
+    #[must_use]
+    pub fn new(
+        interface: &str,
+        bitrate: u32,
+        rate_hz: u32,
+        heartbeat_ms: u16,
+        cia402: u32,
+        mit: u32,
+    ) -> Self {
+        let nominal = cycle_bits(cia402, mit, Stuffing::None);
+        let worst = cycle_bits(cia402, mit, Stuffing::WorstCase);
+        Self {
+            interface: interface.to_string(),
+            bitrate,
+            rate_hz,
+            cia402_joints: cia402,
+            mit_joints: mit,
+            cycle_bits_nominal: nominal,
+            cycle_bits_worst: worst,
+            bits_per_s_nominal: f64::from(nominal) * f64::from(rate_hz)
+                + heartbeat_bits_per_s(cia402, heartbeat_ms, Stuffing::None),
+            bits_per_s_worst: f64::from(worst) * f64::from(rate_hz)
+                + heartbeat_bits_per_s(cia402, heartbeat_ms, Stuffing::WorstCase),
+        }
+    }
+
     /// Worst-case load, fraction of the bitrate.
     #[must_use]
     pub fn load(&self) -> f64 {
@@ -141,89 +168,6 @@ impl BusLoad {
     pub fn load_nominal(&self) -> f64 {
         self.bits_per_s_nominal / f64::from(self.bitrate)
     }
-}
-
-/// The load of every bus of `cfg` (in `[[bus]]` order).
-#[must_use]
-pub fn plan(cfg: &BridgeConfig) -> Vec<BusLoad> {
-    let rate = cfg.master.rate_hz;
-    let hb = cfg.master.heartbeat_ms;
-    cfg.buses
-        .iter()
-        .map(|b| {
-            let (mut cia, mut mit) = (0u32, 0u32);
-            for j in cfg.joints_on(&b.interface) {
-                match j.protocol {
-                    JointProtocol::Cia402(_) => cia += 1,
-                    JointProtocol::Mit(_) => mit += 1,
-                }
-            }
-            let nominal = cycle_bits(cia, mit, Stuffing::None);
-            let worst = cycle_bits(cia, mit, Stuffing::WorstCase);
-            BusLoad {
-                interface: b.interface.clone(),
-                bitrate: b.bitrate,
-                rate_hz: rate,
-                cia402_joints: cia,
-                mit_joints: mit,
-                cycle_bits_nominal: nominal,
-                cycle_bits_worst: worst,
-                bits_per_s_nominal: f64::from(nominal) * f64::from(rate)
-                    + heartbeat_bits_per_s(cia, hb, Stuffing::None),
-                bits_per_s_worst: f64::from(worst) * f64::from(rate)
-                    + heartbeat_bits_per_s(cia, hb, Stuffing::WorstCase),
-            }
-        })
-        .collect()
-}
-
-fn mbit(bps: f64) -> String {
-    format!("{:.3} Mbit/s", bps / 1e6)
-}
-
-/// Plans every bus and refuses the configuration if one exceeds `limit` (fraction of its
-/// bitrate, worst-case stuffing), with advice on what to change.
-pub fn check(cfg: &BridgeConfig, limit: f64) -> Result<Vec<BusLoad>, ConfigError> {
-    let loads = plan(cfg);
-    let hb = cfg.master.heartbeat_ms;
-    for l in &loads {
-        if l.load() <= limit {
-            continue;
-        }
-        let mut joints = Vec::new();
-        if l.cia402_joints > 0 {
-            joints.push(format!("{} CiA 402 joint(s)", l.cia402_joints));
-        }
-        if l.mit_joints > 0 {
-            joints.push(format!("{} MIT joint(s)", l.mit_joints));
-        }
-        let fit_cia = max_joints(true, l.rate_hz, hb, l.bitrate, limit);
-        let fit_mit = max_joints(false, l.rate_hz, hb, l.bitrate, limit);
-        let hb_bps = heartbeat_bits_per_s(l.cia402_joints, hb, Stuffing::WorstCase);
-        let max_rate = ((limit * f64::from(l.bitrate) - hb_bps) / f64::from(l.cycle_bits_worst))
-            .floor()
-            .max(0.0);
-        let advice = format!(
-            "{} need {} worst case ({} without stuff bits) of {}; split them over more buses or put fewer joints on this bus \
-             (at {} Hz one bus carries at most {} CiA 402 or {} MIT joints), or lower [master] rate_hz to at most {} Hz",
-            joints.join(" and "),
-            mbit(l.bits_per_s_worst),
-            mbit(l.bits_per_s_nominal),
-            mbit(f64::from(l.bitrate)),
-            l.rate_hz,
-            fit_cia,
-            fit_mit,
-            max_rate
-        );
-        return Err(ConfigError::BusOverloaded {
-            bus: l.interface.clone(),
-            load_percent: 100.0 * l.load(),
-            limit_percent: 100.0 * limit,
-            rate_hz: l.rate_hz,
-            advice,
-        });
-    }
-    Ok(loads)
 }
 
 #[cfg(test)]
@@ -260,34 +204,5 @@ mod tests {
         assert_eq!(max_joints(false, 1000, 100, 1_000_000, 0.8), 2);
         // at 500 Hz four CiA 402 joints fit.
         assert_eq!(max_joints(true, 500, 100, 1_000_000, 0.8), 4);
-    }
-
-    #[test]
-    fn overload_message_says_what_to_change() {
-        let cfg =
-            BridgeConfig::from_toml_str(&rmc_can_fixtures::cia402_joints_on_one_bus(6)).unwrap();
-        let e = check(&cfg, DEFAULT_LIMIT).unwrap_err();
-        let m = e.to_string();
-        assert!(matches!(e, ConfigError::BusOverloaded { .. }));
-        for needle in [
-            "can0",
-            "6 CiA 402",
-            "2.010",
-            "1.665",
-            "split",
-            "fewer joints",
-            "at most 2 CiA 402",
-            "rate_hz",
-            "396 Hz",
-        ] {
-            assert!(m.contains(needle), "`{needle}` missing in: {m}");
-        }
-        let names: Vec<String> = (1..=6).map(|i| format!("j{i}")).collect();
-        assert!(matches!(
-            cfg.validate(&names),
-            Err(ConfigError::BusOverloaded { .. })
-        ));
-        let l = &plan(&cfg)[0];
-        assert!(l.load() > 2.0 && l.load_nominal() > 1.6);
     }
 }

@@ -7,8 +7,9 @@
 //!   PDOs, the power state machine (drive and master side) and unit conversions.
 //! * [`mit`] — MIT mode (Mini Cheetah / CubeMars AK / Damiao): command/reply codecs, special
 //!   frames, joint ↔ motor scaling.
-//! * [`config`] — the bridge configuration (TOML) and its validation.
-//! * [`busload`] — worst-case bus-load planning; [`dbc`] — DBC generation.
+//! * [`config`] — the bridge configuration (TOML), its validation and bus-load plan.
+//! * [`busload`] — bits on the wire per frame and cycle, bus load with worst-case bit stuffing;
+//!   [`dbc`] — DBC generation.
 //! * [`transport`] — a transport trait with SocketCAN and in-memory implementations, and a poll
 //!   over several buses.
 //!

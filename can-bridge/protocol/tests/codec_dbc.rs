@@ -21,7 +21,7 @@ fn committed_bridge_dbc_is_regenerated_byte_for_byte() {
 fn panda_example_is_valid_and_fits() {
     let cfg = BridgeConfig::from_file(format!("{DIR}/bridge.toml")).unwrap();
     cfg.validate(&panda_joints()).unwrap();
-    let loads = busload::check(&cfg, busload::DEFAULT_LIMIT).unwrap();
+    let loads = cfg.check_bus_load(busload::DEFAULT_LIMIT).unwrap();
     assert_eq!(loads.len(), 4);
     for l in &loads {
         assert!(l.load() <= 0.8, "{}: {}", l.interface, l.load());
@@ -58,7 +58,7 @@ fn ur5_example_is_valid_and_fits() {
     let ur5 = names(&UR5_JOINTS);
     cfg.validate(&ur5).unwrap();
     assert_eq!(cfg.master.rate_hz, 500);
-    for l in busload::check(&cfg, busload::DEFAULT_LIMIT).unwrap() {
+    for l in cfg.check_bus_load(busload::DEFAULT_LIMIT).unwrap() {
         assert!(l.load() < 0.6, "{}", l.load());
     }
     assert!(cfg.validate(&panda_joints()).is_err());

@@ -35,6 +35,7 @@ pub fn panda() -> Model {
     Model::from_urdf_str(rmc_core::robots::PANDA_URDF, &opts).unwrap()
 }
 
+#[allow(unused_imports)] // each test binary uses some of them
 pub use rmc_can_fixtures::{PLANAR_CIA, PLANAR_MIT, PLANAR_MIXED, TWO_BUSES_ONE_NODE_ID};
 
 /// Frames the master received in one step.
