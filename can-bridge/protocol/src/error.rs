@@ -10,6 +10,8 @@
 
 use std::io;
 
+use crate::cia402::abort::AbortCode;
+
 /// An error of the codecs: a frame or a value they refuse.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -129,14 +131,14 @@ pub enum CodecError {
         expected_subindex: u8,
     },
     /// The SDO server aborted the transfer.
-    #[error("SDO abort 0x{code:08X} ({}) for 0x{index:04X}:{subindex}", crate::cia402::sdo::AbortCode(*code).description())]
+    #[error("SDO abort 0x{:08X} ({}) for 0x{index:04X}:{subindex}", code.0, code.description())]
     SdoAbort {
         /// Object index.
         index: u16,
         /// Object subindex.
         subindex: u8,
         /// CiA 301 abort code.
-        code: u32,
+        code: AbortCode,
     },
     /// An SDO reply carried a value of another size than the object's type.
     #[error("SDO value of {actual} bytes where {expected} were expected")]

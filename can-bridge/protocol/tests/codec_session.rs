@@ -201,7 +201,7 @@ fn cia402_master_and_drive_session() {
         matches!(
             e,
             rmc_can::Error::Codec(rmc_can::CodecError::SdoAbort {
-                code: 0x0609_0030,
+                code: rmc_can::cia402::AbortCode::VALUE_RANGE_EXCEEDED,
                 ..
             })
         ),
@@ -212,7 +212,7 @@ fn cia402_master_and_drive_session() {
         matches!(
             e,
             rmc_can::Error::Codec(rmc_can::CodecError::SdoAbort {
-                code: 0x0601_0002,
+                code: rmc_can::cia402::AbortCode::READ_ONLY,
                 ..
             })
         ),

@@ -20,6 +20,7 @@
 //! (which handles NMT, SYNC, RPDO1, SDO requests) as well as for a master (TPDOs, EMCY,
 //! heartbeats, SDO responses).
 
+pub mod abort;
 pub mod nmt;
 pub mod objects;
 pub mod od;
@@ -33,11 +34,12 @@ use embedded_can::Frame;
 use crate::error::CodecError;
 use crate::frame::standard_id;
 
+pub use abort::AbortCode;
 pub use nmt::{Emcy, Heartbeat, Nmt, NmtCommand, NodeState, Sync};
 pub use objects::ModeOfOperation;
 pub use od::ObjectDictionary;
 pub use pdo::{Rpdo1, Tpdo1, Tpdo2};
-pub use sdo::{AbortCode, ObjectAddress, SdoData, SdoRequest, SdoResponse};
+pub use sdo::{ObjectAddress, SdoData, SdoRequest, SdoResponse};
 pub use state::{
     drive_transition, master_controlword, Command, Controlword, DriveEvents, DriveState,
     DriveStateMachine, QuickStopOption, Statusword,
