@@ -26,6 +26,7 @@ pub mod config;
 pub mod dbc;
 pub mod error;
 pub mod frame;
+pub mod layout;
 pub mod mit;
 pub mod transport;
 

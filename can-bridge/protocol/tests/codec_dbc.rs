@@ -84,7 +84,7 @@ fn dbc_signals_have_units_and_joint_scaling() {
         .unwrap();
     let tq = t.signals.iter().find(|s| s.name == "TargetTorque").unwrap();
     // direction −1, gear 100, rated 450 mN·m: −0.045 N·m per per-mille step
-    assert!((tq.factor + 0.045).abs() < 1e-15 && tq.unit == "Nm" && tq.signed);
+    assert!((tq.factor + 0.045).abs() < 1e-15 && tq.unit == "Nm" && tq.field.signed);
     let p = msgs
         .iter()
         .find(|m| m.name == "panda_joint2_TPDO2")

@@ -8,6 +8,7 @@
 //! | EMCY      | 0x080 + node  | 8   | error code u16 LE, error register u8, 5 vendor bytes       |
 //! | heartbeat | 0x700 + node  | 1   | NMT state (0x00, 0x04, 0x05, 0x7F)                         |
 //!
+//! The layouts are declared once in [`crate::layout`], which these codecs are tested against.
 //! All functions here are pure. Real-time: allocation-free.
 
 use embedded_can::Frame;

@@ -6,7 +6,9 @@
 //! | TPDO1 | 0x180 + node | 4   | statusword 0x6041 u16, torque actual 0x6077 i16 (‰)  |
 //! | TPDO2 | 0x280 + node | 8   | position actual 0x6064 i32 (counts), velocity actual 0x606C i32 (counts/s) |
 //!
-//! Real-time: allocation-free.
+//! The layouts are declared once in [`crate::layout`] ([`RPDO1`](crate::layout::RPDO1),
+//! [`TPDO1`](crate::layout::TPDO1), [`TPDO2`](crate::layout::TPDO2)), which this codec is tested
+//! against. Real-time: allocation-free.
 
 use embedded_can::Frame;
 

@@ -15,6 +15,10 @@
 //! [b6 = temperature]   [b7 = error code]      (model specific, optional)
 //! ```
 //!
+//! These bit fields are declared once, in [`crate::layout::MIT_COMMAND`] and
+//! [`crate::layout::MIT_REPLY`] (the DBC is generated from them, this codec is tested against
+//! them).
+//!
 //! Special frames to the motor: `FF FF FF FF FF FF FF FC` enter motor mode, `… FD` exit motor
 //! mode, `… FE` set the current position as zero.
 //!
