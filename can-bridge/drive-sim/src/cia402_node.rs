@@ -34,8 +34,9 @@
 
 use embedded_can::Frame;
 
-use crate::faults::NS_PER_MS;
-use crate::{Clock, EventKind, JointSample, NodeOut};
+use crate::clock::{Clock, NS_PER_MS};
+use crate::event::EventKind;
+use crate::node::{JointSample, NodeOut};
 use rmc_can::cia402::od::{Access, DataType};
 use rmc_can::cia402::{
     objects as obj, sdo, Cia402Scaling, Controlword, DriveEvents, DriveState, DriveStateMachine,
@@ -44,8 +45,6 @@ use rmc_can::cia402::{
 };
 use rmc_can::CodecError;
 
-/// 0x603F error code (u16, ro): the last error's EMCY code, 0 after a reset.
-pub const ERROR_CODE: u16 = 0x603F;
 /// Shortest quick stop, ns of simulated time (the brake's engagement time): 10 ms.
 pub const QUICK_STOP_MIN_NS: u64 = 10 * NS_PER_MS;
 /// A joint slower than this has stopped (ends a quick stop), rad/s.
@@ -76,7 +75,7 @@ pub fn error_register_bits(code: u16) -> u8 {
 fn dictionary(node_id: u8, scaling: &Cia402Scaling) -> ObjectDictionary {
     let mut od = ObjectDictionary::cia402_drive(node_id, scaling);
     od.add(
-        ERROR_CODE,
+        obj::ERROR_CODE,
         0,
         "error code",
         DataType::U16,
@@ -172,7 +171,7 @@ impl Cia402Node {
 
     fn set_error(&mut self, register: u8, code: u16) {
         self.od.set(obj::ERROR_REGISTER, 0, i64::from(register));
-        self.od.set(ERROR_CODE, 0, i64::from(code));
+        self.od.set(obj::ERROR_CODE, 0, i64::from(code));
     }
 
     fn cst(&self) -> bool {
@@ -539,7 +538,7 @@ impl Cia402Node {
         let code = if reg == 0 {
             Emcy::ERROR_RESET
         } else {
-            self.od.get(ERROR_CODE, 0).unwrap_or(0) as u16
+            self.od.get(obj::ERROR_CODE, 0).unwrap_or(0) as u16
         };
         self.set_error(reg, code);
         let (master, _) = self.consumer();

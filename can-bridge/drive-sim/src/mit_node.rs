@@ -20,7 +20,8 @@
 use embedded_can::Frame;
 
 use crate::arm::Actuation;
-use crate::{EventKind, JointSample, NodeOut};
+use crate::event::EventKind;
+use crate::node::{JointSample, NodeOut};
 use rmc_can::mit::{MitCommand, MitCommandFrame, MitScaling, MitSpecial, P_BITS};
 
 /// The motor.

@@ -24,6 +24,8 @@ pub const TPDO2_COMM: u16 = 0x1801;
 pub const TPDO1_MAPPING: u16 = 0x1A00;
 /// 0x1A01 TPDO2 mapping.
 pub const TPDO2_MAPPING: u16 = 0x1A01;
+/// 0x603F error code (u16, ro): the last error's EMCY code, 0 after a reset.
+pub const ERROR_CODE: u16 = 0x603F;
 /// 0x6040 controlword (u16, rw).
 pub const CONTROLWORD: u16 = 0x6040;
 /// 0x6041 statusword (u16, ro).

@@ -12,11 +12,9 @@
 
 use embedded_can::Frame;
 
+use crate::clock::NS_PER_MS;
 use crate::fault::FaultKind;
 use rmc_can::frame::{build, standard_id};
-
-/// Nanoseconds per millisecond.
-pub(crate) const NS_PER_MS: u64 = 1_000_000;
 
 /// End of a timed fault.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
