@@ -9,18 +9,21 @@
 //! arg = 0x2310
 //! ```
 //!
-//! `T` is the time after start in seconds (a suffix `s` or `ms` is accepted); `ARG` is an
-//! integer (decimal or `0x` hex) whose meaning depends on the kind:
+//! `T` is the time after start in seconds of simulated time (a suffix `s` or `ms` is accepted);
+//! `ARG` is an integer (decimal or `0x` hex) whose meaning depends on the kind. Each fault acts
+//! from the first cycle at which simulated time reaches `T`; durations are simulated time too.
+//! This is the one table of the fault kinds: [`FaultKind`] has one variant per row, named as
+//! the row.
 //!
-//! | kind        | effect from time T                                    | ARG                          |
-//! |-------------|-------------------------------------------------------|------------------------------|
-//! | `drop`      | drop the node's next ARG frames                       | frame count, default 1       |
-//! | `delay`     | delay every frame of the node                         | delay in ms, required        |
-//! | `silent`    | the node sends nothing                                | duration in ms, default forever |
-//! | `emcy`      | send EMCY with this code and go to fault (CiA 402)    | error code, required (0x2310 over-current, 0x4200 temperature, ...) |
-//! | `reboot`    | reset: boot-up frame, NMT pre-operational, state machine restarts | none             |
-//! | `wrong-dlc` | send the next feedback frame with a wrong DLC         | DLC 0..=8, default correct − 1 |
-//! | `frozen`    | feedback values stop changing                         | duration in ms, default forever |
+//! | kind        | ARG | effect | acts on |
+//! |-------------|-----|--------|---------|
+//! | `drop`      | frame count, default 1 | the node's next ARG frames are not sent | transmit side (`tx_faults.rs`) |
+//! | `delay`     | ms, required | every later frame is held back ARG ms (released at the first cycle at or after its due time, so delays round up to whole periods) | transmit side |
+//! | `silent`    | ms, default for ever | nothing is sent for ARG ms; the node keeps receiving and running | transmit side |
+//! | `wrong-dlc` | DLC 0..=8, default one less than correct | the next feedback frame (TPDO1, MIT reply) is sent with DLC ARG, truncated or zero-padded | transmit side |
+//! | `frozen`    | ms, default for ever | the feedback values (position, velocity, torque) stop changing; the statusword stays live | transmit side |
+//! | `emcy`      | error code, required (0x2310 over-current, 0x4200 temperature, ...) | EMCY with this code, the drive enters fault (CiA 402 only) | the node ([`crate::cia402_node`]) |
+//! | `reboot`    | none | reset: boot-up frame, NMT pre-operational, the state machine starts over (MIT: out of motor mode, zero offset back to the configured one) | the node ([`crate::cia402_node`], [`crate::mit_node`]) |
 
 use std::fmt;
 
@@ -79,21 +82,21 @@ impl FaultKindName {
     }
 }
 
-/// A fault and its parameter.
+/// A fault kind (one row of the table in the module documentation) with its ARG.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FaultKind {
     /// Drop the next `count` frames.
-    DropFrames {
+    Drop {
         /// Frames to drop.
         count: u32,
     },
     /// Delay every frame by `delay_ms`.
-    DelayFrames {
+    Delay {
         /// Delay, ms.
         delay_ms: u32,
     },
     /// Send nothing for `duration_ms` (`None` = for ever).
-    GoSilent {
+    Silent {
         /// Duration, ms.
         duration_ms: Option<u32>,
     },
@@ -110,7 +113,7 @@ pub enum FaultKind {
         dlc: Option<u8>,
     },
     /// Freeze the feedback values for `duration_ms` (`None` = for ever).
-    FrozenFeedback {
+    Frozen {
         /// Duration, ms.
         duration_ms: Option<u32>,
     },
@@ -121,13 +124,13 @@ impl FaultKind {
     #[must_use]
     pub const fn name(&self) -> FaultKindName {
         match self {
-            Self::DropFrames { .. } => FaultKindName::Drop,
-            Self::DelayFrames { .. } => FaultKindName::Delay,
-            Self::GoSilent { .. } => FaultKindName::Silent,
+            Self::Drop { .. } => FaultKindName::Drop,
+            Self::Delay { .. } => FaultKindName::Delay,
+            Self::Silent { .. } => FaultKindName::Silent,
             Self::Emcy { .. } => FaultKindName::Emcy,
             Self::Reboot => FaultKindName::Reboot,
             Self::WrongDlc { .. } => FaultKindName::WrongDlc,
-            Self::FrozenFeedback { .. } => FaultKindName::Frozen,
+            Self::Frozen { .. } => FaultKindName::Frozen,
         }
     }
 
@@ -135,9 +138,9 @@ impl FaultKind {
     #[must_use]
     pub fn arg(&self) -> Option<i64> {
         match *self {
-            Self::DropFrames { count } => Some(i64::from(count)),
-            Self::DelayFrames { delay_ms } => Some(i64::from(delay_ms)),
-            Self::GoSilent { duration_ms } | Self::FrozenFeedback { duration_ms } => {
+            Self::Drop { count } => Some(i64::from(count)),
+            Self::Delay { delay_ms } => Some(i64::from(delay_ms)),
+            Self::Silent { duration_ms } | Self::Frozen { duration_ms } => {
                 duration_ms.map(i64::from)
             }
             Self::Emcy { code } => Some(i64::from(code)),
@@ -212,17 +215,17 @@ impl FaultSpec {
             }
         };
         let kind = match kind {
-            FaultKindName::Drop => FaultKind::DropFrames {
+            FaultKindName::Drop => FaultKind::Drop {
                 count: u32_arg("frame count")?.unwrap_or(1),
             },
-            FaultKindName::Delay => FaultKind::DelayFrames {
+            FaultKindName::Delay => FaultKind::Delay {
                 delay_ms: u32_arg("delay")?
                     .ok_or_else(|| bad(&shown, "delay needs ARG = delay in ms"))?,
             },
-            FaultKindName::Silent => FaultKind::GoSilent {
+            FaultKindName::Silent => FaultKind::Silent {
                 duration_ms: u32_arg("duration")?,
             },
-            FaultKindName::Frozen => FaultKind::FrozenFeedback {
+            FaultKindName::Frozen => FaultKind::Frozen {
                 duration_ms: u32_arg("duration")?,
             },
             FaultKindName::Emcy => {
@@ -354,16 +357,16 @@ mod tests {
         assert_eq!(f.to_string(), "3:emcy@2.5:0x2310");
         assert_eq!(
             FaultSpec::parse("2:drop@1").unwrap().kind,
-            FaultKind::DropFrames { count: 1 }
+            FaultKind::Drop { count: 1 }
         );
         assert_eq!(
             FaultSpec::parse("2:drop@1:10").unwrap().kind,
-            FaultKind::DropFrames { count: 10 }
+            FaultKind::Drop { count: 10 }
         );
         assert_eq!(FaultSpec::parse("1:silent@500ms").unwrap().at_s, 0.5);
         assert_eq!(
             FaultSpec::parse("1:silent@2s:300").unwrap().kind,
-            FaultKind::GoSilent {
+            FaultKind::Silent {
                 duration_ms: Some(300)
             }
         );
@@ -377,11 +380,11 @@ mod tests {
         );
         assert_eq!(
             FaultSpec::parse("1:frozen@1").unwrap().kind,
-            FaultKind::FrozenFeedback { duration_ms: None }
+            FaultKind::Frozen { duration_ms: None }
         );
         assert_eq!(
             FaultSpec::parse("4:delay@1:5").unwrap().kind,
-            FaultKind::DelayFrames { delay_ms: 5 }
+            FaultKind::Delay { delay_ms: 5 }
         );
     }
 

@@ -43,7 +43,7 @@
 //!    torque for the next period and sends TPDO1 + TPDO2 with the sampled values.
 //!
 //! The drives: [`cia402_node`] (CiA 301/402 CST drive) and [`mit_node`] (MIT motor); the faults:
-//! [`fault`] (what can be injected, one table) and [`tx_faults`] (their transmit side).
+//! [`fault`] (what can be injected, one table) and `tx_faults.rs` (their transmit side).
 //!
 //! | file | what |
 //! |---|---|
@@ -72,7 +72,7 @@ mod options;
 mod output;
 pub mod runner;
 mod sim;
-pub mod tx_faults;
+mod tx_faults;
 
 pub use arm::{Actuation, Arm, Brake, BRAKE_OMEGA_STEP};
 pub use cia402_node::{error_register_bits, QUICK_STOP_MIN_NS, STOPPED_VELOCITY};

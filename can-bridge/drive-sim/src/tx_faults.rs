@@ -1,14 +1,7 @@
-//! Fault injection on the transmit side of a simulated node, in simulated time.
-//!
-//! | kind        | effect (from the cycle at which simulated time reaches T)                    |
-//! |-------------|------------------------------------------------------------------------------|
-//! | `drop`      | the node's next ARG frames are not sent                                      |
-//! | `delay`     | every later frame is held back ARG ms of simulated time (released at the first cycle at or after its due time, so delays round up to whole periods) |
-//! | `silent`    | nothing is sent for ARG ms of simulated time (for ever without ARG); the node keeps receiving and running |
-//! | `wrong-dlc` | the next feedback frame (TPDO1, MIT reply) is sent with DLC ARG (default one less), truncated or zero-padded |
-//! | `frozen`    | the feedback values (position, velocity, torque) stop changing for ARG ms (for ever without ARG); the statusword stays live |
-//!
-//! `emcy` and `reboot` act on the node itself (see [`crate::cia402_node`], [`crate::mit_node`]).
+//! The transmit side of a simulated node's faults, in simulated time: `drop`, `delay`,
+//! `silent`, `wrong-dlc` and `frozen` of the fault table in [`crate::fault`] (`emcy` and
+//! `reboot` act on the node itself). [`TxFaults`] holds what is in effect and decides where
+//! each frame the node sends goes ([`Route`]).
 
 use embedded_can::Frame;
 
@@ -68,14 +61,12 @@ impl TxFaults {
     /// Applies a transmit-side fault at simulated time `now` (ns); `false` if `kind` is none.
     pub(crate) fn apply(&mut self, kind: FaultKind, now: u64) -> bool {
         match kind {
-            FaultKind::DropFrames { count } => {
-                self.drop_left = self.drop_left.saturating_add(count)
-            }
-            FaultKind::DelayFrames { delay_ms } => self.delay_ns = u64::from(delay_ms) * NS_PER_MS,
-            FaultKind::GoSilent { duration_ms } => {
+            FaultKind::Drop { count } => self.drop_left = self.drop_left.saturating_add(count),
+            FaultKind::Delay { delay_ms } => self.delay_ns = u64::from(delay_ms) * NS_PER_MS,
+            FaultKind::Silent { duration_ms } => {
                 self.silent = Some(Until::from_ms(now, duration_ms))
             }
-            FaultKind::FrozenFeedback { duration_ms } => {
+            FaultKind::Frozen { duration_ms } => {
                 self.frozen = Some(Until::from_ms(now, duration_ms));
             }
             FaultKind::WrongDlc { dlc } => self.wrong_dlc = Some(dlc),
@@ -141,23 +132,23 @@ mod tests {
     fn routes_in_simulated_time() {
         let mut t = TxFaults::default();
         assert_eq!(t.route(0), Route::Send);
-        t.apply(FaultKind::DropFrames { count: 2 }, 0);
+        t.apply(FaultKind::Drop { count: 2 }, 0);
         assert_eq!(
             (t.route(1), t.route(2), t.route(3)),
             (Route::Drop, Route::Drop, Route::Send)
         );
         t.apply(
-            FaultKind::GoSilent {
+            FaultKind::Silent {
                 duration_ms: Some(2),
             },
             10,
         );
         assert_eq!(t.route(10 + 2 * NS_PER_MS - 1), Route::Drop);
         assert_eq!(t.route(10 + 2 * NS_PER_MS), Route::Send);
-        t.apply(FaultKind::DelayFrames { delay_ms: 3 }, 0);
+        t.apply(FaultKind::Delay { delay_ms: 3 }, 0);
         assert_eq!(t.route(5 * NS_PER_MS), Route::Delay(8 * NS_PER_MS));
         assert_eq!(t.suppressed, 3);
-        t.apply(FaultKind::FrozenFeedback { duration_ms: None }, 7);
+        t.apply(FaultKind::Frozen { duration_ms: None }, 7);
         assert!(t.frozen(u64::MAX));
         assert!(!t.apply(FaultKind::Reboot, 0));
         t.clear();
