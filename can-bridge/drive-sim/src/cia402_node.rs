@@ -37,7 +37,7 @@ use embedded_can::Frame;
 use crate::clock::{Clock, NS_PER_MS};
 use crate::event::EventKind;
 use crate::node::{JointSample, NodeOut};
-use rmc_can::cia402::od::{Access, DataType};
+use rmc_can::cia402::drive_dictionary::{Access, DataType};
 use rmc_can::cia402::{
     objects as obj, sdo, Cia402Scaling, Controlword, DriveEvents, DriveState, DriveStateMachine,
     Emcy, Heartbeat, ModeOfOperation, NmtCommand, NodeState, ObjectDictionary, QuickStopOption,

@@ -10,6 +10,8 @@ use crate::error::CodecError;
 
 /// Largest data length of a classic CAN frame, bytes.
 pub const MAX_DLC: usize = 8;
+/// Largest 11-bit CAN identifier.
+pub const MAX_STANDARD_ID: u16 = 0x7FF;
 
 /// A classic CAN 2.0 frame (11- or 29-bit id, 0–8 data bytes, data or remote).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -101,7 +103,7 @@ pub fn build<F: Frame>(id: u16, data: &[u8]) -> Result<F, CodecError> {
         field: "11-bit CAN id",
         value: i64::from(id),
         min: 0,
-        max: 0x7FF,
+        max: i64::from(MAX_STANDARD_ID),
     })?;
     F::new(sid, data).ok_or(CodecError::FrameConstruction {
         id: u32::from(id),

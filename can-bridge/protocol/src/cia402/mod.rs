@@ -1,5 +1,6 @@
-//! CANopen CiA 301 / CiA 402 in cyclic synchronous torque mode (CST): pure codecs, an SDO
-//! server object dictionary, the power state machine and unit conversions.
+//! CANopen CiA 301 / CiA 402 in cyclic synchronous torque mode (CST): pure codecs, a drive's
+//! object dictionary (the SDO server side, [`drive_dictionary`]; the indices are in
+//! [`objects`]), the power state machine and unit conversions.
 //!
 //! COB-IDs follow the CiA 301 predefined connection set (function code in bits 7–10, node id
 //! 1..=127 in bits 0–6):
@@ -21,9 +22,9 @@
 //! heartbeats, SDO responses).
 
 pub mod abort;
+pub mod drive_dictionary;
 pub mod nmt;
 pub mod objects;
-pub mod od;
 pub mod pdo;
 pub mod sdo;
 pub mod state;
@@ -35,9 +36,9 @@ use crate::error::CodecError;
 use crate::frame::standard_id;
 
 pub use abort::AbortCode;
+pub use drive_dictionary::ObjectDictionary;
 pub use nmt::{Emcy, Heartbeat, Nmt, NmtCommand, NodeState, Sync};
 pub use objects::ModeOfOperation;
-pub use od::ObjectDictionary;
 pub use pdo::{Rpdo1, Tpdo1, Tpdo2};
 pub use sdo::{ObjectAddress, SdoData, SdoRequest, SdoResponse};
 pub use state::{

@@ -1,4 +1,6 @@
-//! Object dictionary indices of CiA 301 / CiA 402 used here, and the modes of operation.
+//! Object dictionary indices of CiA 301 / CiA 402 used here, and the modes of operation: the
+//! names both sides use (a master in its SDO requests, a drive in its dictionary,
+//! [`super::drive_dictionary`]).
 
 use crate::error::CodecError;
 

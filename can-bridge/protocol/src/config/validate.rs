@@ -9,6 +9,7 @@ use super::types::{BridgeConfig, JointConfig, JointProtocol, Protocol};
 use crate::busload::{self, BusLoad, Stuffing};
 use crate::cia402;
 use crate::error::ConfigError;
+use crate::frame::MAX_STANDARD_ID;
 
 fn invalid(
     context: String,
@@ -257,7 +258,7 @@ fn joint_value_problems(j: &JointConfig, out: &mut Vec<ConfigError>) {
             ] {
                 positive(out, &ctx, key, v);
             }
-            if p.master_id > crate::mit::MAX_STD_ID {
+            if p.master_id > MAX_STANDARD_ID {
                 out.push(invalid(
                     ctx,
                     "master_id",

@@ -32,7 +32,7 @@ pub mod units;
 use embedded_can::Frame;
 
 use crate::error::CodecError;
-use crate::frame::{build, check_node_id, expect};
+use crate::frame::{build, check_node_id, expect, MAX_STANDARD_ID};
 
 pub use units::{MitFeedback, MitScaling};
 
@@ -46,8 +46,6 @@ pub const KP_BITS: u32 = 12;
 pub const KD_BITS: u32 = 12;
 /// Bits of the torque field.
 pub const T_BITS: u32 = 12;
-/// Largest 11-bit CAN id (the master id range).
-pub const MAX_STD_ID: u16 = 0x7FF;
 
 /// `x ∈ [min, max]` → `bits`-bit unsigned: `⌊(x − min) · (2^bits − 1) / (max − min)⌋` after
 /// clamping `x`, truncating as the reference firmware does.
@@ -430,14 +428,14 @@ impl MitReplyRaw {
 }
 
 fn check_master_id(master_id: u16) -> Result<u16, CodecError> {
-    if master_id <= MAX_STD_ID {
+    if master_id <= MAX_STANDARD_ID {
         Ok(master_id)
     } else {
         Err(CodecError::FieldOutOfRange {
             field: "MIT master id",
             value: i64::from(master_id),
             min: 0,
-            max: i64::from(MAX_STD_ID),
+            max: i64::from(MAX_STANDARD_ID),
         })
     }
 }

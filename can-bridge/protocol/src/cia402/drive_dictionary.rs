@@ -1,5 +1,7 @@
-//! An object dictionary for an SDO server (a simulated drive), with typed entries, access
-//! rights, value ranges and CiA 301 abort codes.
+//! A drive's object dictionary: what an SDO server (the drive side of CiA 301) holds and
+//! answers SDO requests from — typed entries, access rights, value ranges, CiA 301 abort codes.
+//! The simulated drives of `rmc-drive-sim` and the test drives use it; a master does not (it is
+//! an SDO client: [`super::sdo`]). The indices themselves are named in [`super::objects`].
 //!
 //! The dictionary is built once (allocating); [`ObjectDictionary::read`],
 //! [`ObjectDictionary::write`], [`ObjectDictionary::handle`] and [`ObjectDictionary::serve`] do
