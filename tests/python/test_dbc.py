@@ -1,6 +1,6 @@
 """Cross-check of rmc-can's frame encoders against its generated DBC with cantools.
 
-For each bridge configuration the Rust example `encode_frames` (can-bridge/examples) prints
+For each bridge configuration the Rust example `encode_frames` (can-bridge/protocol/examples) prints
 JSON of frames made by the Rust encoders, together with the physical joint-side values they
 were made from, and writes the DBC file. cantools decodes every frame with that DBC; each
 signal must come back within one quantisation step (|factor| of the signal).
