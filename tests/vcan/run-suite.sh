@@ -43,6 +43,8 @@ if [ $brc != 0 ]; then echo "vcan suite: build failed (cargo exit $brc)" >&2; ex
 n=0
 while IFS= read -r line; do
   [[ $line == *'"reason":"compiler-artifact"'* ]] || continue
+  # only the test targets (not the `rmc` binary cargo builds for vcan_drive_sim's CARGO_BIN_EXE_rmc)
+  [[ $line == *'"kind":["test"]'* ]] || continue
   [[ $line =~ \"executable\":\"([^\"]+)\" ]] || continue
   exe=${BASH_REMATCH[1]}
   [[ $line =~ \"manifest_path\":\"([^\"]+)\" ]] || continue
