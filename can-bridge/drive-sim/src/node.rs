@@ -1,10 +1,8 @@
 //! What the simulator and its drive nodes ([`crate::cia402_node`], [`crate::mit_node`]) pass
 //! each other: the joint state a node samples, and the frames and events a node call produces.
+//! (The nodes import this module, not the simulator.)
 
-use crate::arm::Actuation;
-use crate::cia402_node::Cia402Node;
 use crate::event::EventKind;
-use crate::mit_node::MitNode;
 
 /// A joint's sampled state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -57,36 +55,6 @@ impl<F> NodeOut<F> {
                 frame,
                 feedback: true,
             });
-        }
-    }
-}
-
-/// One simulated drive's protocol node.
-#[derive(Debug, Clone)]
-pub(crate) enum Node {
-    Cia402(Cia402Node),
-    Mit(MitNode),
-}
-
-impl Node {
-    pub(crate) fn node_id(&self) -> u8 {
-        match self {
-            Self::Cia402(c) => c.node_id,
-            Self::Mit(m) => m.node_id,
-        }
-    }
-
-    pub(crate) fn actuation(&self) -> Actuation {
-        match self {
-            Self::Cia402(c) => Actuation::Torque(c.torque_command()),
-            Self::Mit(m) => m.actuation(),
-        }
-    }
-
-    pub(crate) fn braked(&self) -> bool {
-        match self {
-            Self::Cia402(c) => c.braked(),
-            Self::Mit(m) => m.braked(),
         }
     }
 }

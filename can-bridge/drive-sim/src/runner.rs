@@ -13,7 +13,10 @@ use std::time::{Duration, Instant};
 
 use rmc_can::transport::{Event, PollSet};
 
-use crate::{DriveSim, Error, Output, SimEvent};
+use crate::error::Error;
+use crate::event::SimEvent;
+use crate::output::Output;
+use crate::sim::DriveSim;
 
 /// Loop settings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -24,6 +24,7 @@ pub mod busload;
 pub mod cia402;
 pub mod config;
 pub mod dbc;
+pub mod direction;
 pub mod error;
 pub mod frame;
 pub mod layout;

@@ -4,12 +4,11 @@
 
 use embedded_can::Frame;
 
-use super::{Delayed, DriveSim};
+use super::{Delayed, DriveSim, Node};
 use crate::clock::Clock;
 use crate::error::Error;
 use crate::event::{EventKind, SimEvent};
 use crate::fault::{FaultKind, FaultSpec};
-use crate::node::Node;
 use crate::output::{Outgoing, Output};
 use crate::tx_faults::{with_dlc, Route};
 

@@ -10,9 +10,11 @@ use embedded_can::Frame;
 use rmc_can::cia402::{DriveState, NodeState, ObjectDictionary};
 
 use crate::arm::{Actuation, Arm};
+use crate::cia402_node::Cia402Node;
 use crate::clock::Clock;
 use crate::fault::FaultSpec;
-use crate::node::{JointSample, Node, NodeOut};
+use crate::mit_node::MitNode;
+use crate::node::{JointSample, NodeOut};
 use crate::tx_faults::TxFaults;
 
 /// The protocol-specific view of a simulated drive.
@@ -85,6 +87,36 @@ pub struct DriveSim<F> {
     braked: Vec<bool>,
     scratch: NodeOut<F>,
     ignored: u64,
+}
+
+/// One simulated drive's protocol node.
+#[derive(Debug, Clone)]
+enum Node {
+    Cia402(Cia402Node),
+    Mit(MitNode),
+}
+
+impl Node {
+    fn node_id(&self) -> u8 {
+        match self {
+            Self::Cia402(c) => c.node_id,
+            Self::Mit(m) => m.node_id,
+        }
+    }
+
+    fn actuation(&self) -> Actuation {
+        match self {
+            Self::Cia402(c) => Actuation::Torque(c.torque_command()),
+            Self::Mit(m) => m.actuation(),
+        }
+    }
+
+    fn braked(&self) -> bool {
+        match self {
+            Self::Cia402(c) => c.braked(),
+            Self::Mit(m) => m.braked(),
+        }
+    }
 }
 
 /// One simulated drive: its joint, bus, protocol node and transmit-side faults.

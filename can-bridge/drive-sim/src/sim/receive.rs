@@ -7,9 +7,8 @@ use embedded_can::Frame;
 use rmc_can::cia402::{nmt, pdo, sdo, Nmt, Sync};
 use rmc_can::frame::standard_id;
 
-use super::DriveSim;
+use super::{DriveSim, Node};
 use crate::error::Error;
-use crate::node::Node;
 use crate::output::Output;
 
 impl<F: Frame + Clone> DriveSim<F> {

@@ -6,13 +6,13 @@ use embedded_can::Frame;
 use rmc_can::config::{BridgeConfig, JointConfig, JointProtocol, Protocol};
 use rmc_core::Model;
 
-use super::{Drive, DriveSim, Scheduled};
+use super::{Drive, DriveSim, Node, Scheduled};
 use crate::arm::{Actuation, Arm};
 use crate::cia402_node::Cia402Node;
 use crate::error::Error;
 use crate::fault::{FaultKind, FaultSpec};
 use crate::mit_node::MitNode;
-use crate::node::{Node, NodeOut};
+use crate::node::NodeOut;
 use crate::options::SimOptions;
 use crate::tx_faults::TxFaults;
 

@@ -487,7 +487,7 @@ impl ObjectDictionary {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::Direction;
+    use crate::direction::Direction;
     use crate::frame::ClassicFrame;
 
     fn od() -> ObjectDictionary {

@@ -15,7 +15,7 @@
 //! step is `N · T_r / 10⁶` N·m of joint torque, `1 / (c · N)` rad of joint position and
 //! `1 / (c_v · N)` rad/s of joint velocity. All functions are pure. Real-time: allocation-free.
 
-use crate::config::Direction;
+use crate::direction::Direction;
 use crate::error::CodecError;
 use crate::frame::finite;
 

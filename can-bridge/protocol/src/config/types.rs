@@ -6,6 +6,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::cia402::Cia402Scaling;
+pub use crate::direction::Direction;
 use crate::error::CodecError;
 use crate::mit::{MitRanges, MitScaling};
 
@@ -17,48 +18,6 @@ pub const DEFAULT_MASTER_NODE_ID: u8 = 127;
 pub const DEFAULT_HEARTBEAT_MS: u16 = 100;
 /// Default control rate, Hz.
 pub const DEFAULT_RATE_HZ: u32 = 1000;
-
-/// Sign between motor and joint motion (`+1` or `-1` in TOML).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(try_from = "i64", into = "i64")]
-pub enum Direction {
-    /// +1: motor and joint turn the same way.
-    #[default]
-    Positive,
-    /// −1: opposite.
-    Negative,
-}
-
-impl Direction {
-    /// `+1.0` or `-1.0`.
-    #[must_use]
-    pub const fn sign(self) -> f64 {
-        match self {
-            Self::Positive => 1.0,
-            Self::Negative => -1.0,
-        }
-    }
-}
-
-impl TryFrom<i64> for Direction {
-    type Error = String;
-    fn try_from(v: i64) -> Result<Self, String> {
-        match v {
-            1 => Ok(Self::Positive),
-            -1 => Ok(Self::Negative),
-            v => Err(format!("direction must be 1 or -1, not {v}")),
-        }
-    }
-}
-
-impl From<Direction> for i64 {
-    fn from(d: Direction) -> i64 {
-        match d {
-            Direction::Positive => 1,
-            Direction::Negative => -1,
-        }
-    }
-}
 
 /// One CAN bus.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]

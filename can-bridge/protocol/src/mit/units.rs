@@ -15,7 +15,7 @@
 //! Real-time: allocation-free.
 
 use super::{MitCommand, MitRanges, MitReply, P_BITS};
-use crate::config::Direction;
+use crate::direction::Direction;
 use crate::error::CodecError;
 use crate::frame::finite;
 
