@@ -9,7 +9,9 @@
 //!   frames, joint ↔ motor scaling.
 //! * [`config`] — the bridge configuration (TOML), its validation and bus-load plan.
 //! * [`busload`] — bits on the wire per frame and cycle, bus load with worst-case bit stuffing;
-//!   [`dbc`] — DBC generation.
+//!   [`dbc`] — DBC generation from [`layout`], where every frame's bits are declared once.
+//! * [`frame`] — frame helpers and a plain classic frame; [`direction`] — the motor ↔ joint
+//!   sign both protocols' unit conversions apply.
 //! * [`transport`] — a transport trait with SocketCAN and in-memory implementations, and a poll
 //!   over several buses.
 //!
