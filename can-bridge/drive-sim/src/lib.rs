@@ -1,0 +1,89 @@
+//! A simulated drive node: one process that answers for every joint of a bridge
+//! configuration, on its buses, as real CiA 402 drives and MIT motors would, with the joints
+//! moving as one arm.
+//!
+//! [`DriveSim`] is a pure, I/O-free state machine: its inputs are received frames (with the
+//! index of the bus they came from) and, while no control cycles run, the wall-clock time that
+//! passed ([`DriveSim::idle`]); its outputs are frames to send (with their bus) and
+//! [`SimEvent`]s for a log. [`runner`] is the thin I/O loop over [`Transport`](rmc_can::transport::Transport)s
+//! (SocketCAN in `rmc drive-sim`, the in-memory bus in tests).
+//!
+//! The crate sits on the protocol layer (`rmc-can`: codecs, transports, the bridge
+//! configuration) and the dynamics core (`rmc-core`: the plant). It reads the configuration file
+//! as the bridge does, plus its own `[[fault]]` tables ([`SimConfig`], [`fault`]).
+//!
+//! # Time
+//!
+//! Simulated time is `t = n · Δt` with `Δt = 1 / [master] rate_hz` and `n` the number of
+//! control cycles so far (never accumulated, never read from a clock). A cycle is:
+//!
+//! * **SYNC-driven** (as soon as a SYNC was seen on any bus, for ever after): each SYNC that
+//!   is the first of its cycle advances the arm one period. With several buses the master sends
+//!   one SYNC per bus per cycle: the arm advances when a bus's SYNC count exceeds the cycle
+//!   count, so n = max over buses of the SYNCs received. A slow host (an emulated guest)
+//!   therefore slows the simulation down instead of falsifying it.
+//! * **MIT rounds** (no SYNC seen yet, e.g. an MIT-only arm): a cycle ends when every MIT motor
+//!   has received a frame since the last cycle, or — if the master skips a motor — when a motor
+//!   receives its second frame (the cycle ends before that frame is handled).
+//!
+//! Everything timed runs on simulated time: the plant, torque lags, fault times `T` and
+//! durations, EMCY/SDO/PDO behaviour, the heartbeat consumer, delayed frames, quick stops.
+//! The only exception is the heartbeat producer, which also runs on wall-clock time while no
+//! cycles run ([`DriveSim::idle`]), so that a master sees heartbeats before it starts SYNC.
+//!
+//! # One cycle
+//!
+//! 1. Each drive's actuation (CiA 402: the torque latched at the previous SYNC; MIT: the
+//!    impedance law of its last command) and brake state are handed to the [`Arm`], which
+//!    advances `Δt` (torque lag, brake, plant; see [`arm`](Arm)).
+//! 2. Frames whose delay fault expires are sent; each drive samples its joint (position,
+//!    velocity, lagged motor torque) unless its feedback is frozen; faults due at `t` fire;
+//!    heartbeat producers/consumers and MIT command timeouts run.
+//! 3. (SYNC) every CiA 402 drive on that bus steps its state machine, latches its target
+//!    torque for the next period and sends TPDO1 + TPDO2 with the sampled values.
+//!
+//! The drives: [`cia402_node`] (CiA 301/402 CST drive) and [`mit_node`] (MIT motor); the faults:
+//! [`fault`] (what can be injected, one table) and `tx_faults.rs` (their transmit side).
+//!
+//! | file | what |
+//! |---|---|
+//! | `sim/` | [`DriveSim`]: `mod.rs` the state and inspection, `setup.rs` building it, `receive.rs` frames in, `cycle.rs` one period and the routing of frames out |
+//! | `arm.rs` | the arm behind the drives: plant, torque lags, brakes |
+//! | `cia402_node.rs`, `mit_node.rs` | one simulated drive of each protocol |
+//! | `node.rs`, `output.rs`, `clock.rs`, `event.rs` | what passes between them: joint samples and node output, frames and events out, simulated time |
+//! | `fault.rs`, `tx_faults.rs`, `config.rs` | faults: their vocabulary and `[[fault]]` tables, their transmit side, the file as the simulator reads it |
+//! | `options.rs`, `error.rs`, `runner.rs` | settings beyond the configuration, errors, the I/O loop |
+//!
+//! Not real-time: the simulator stands in for hardware on a test bench, so it allocates where
+//! convenient (events, the inertia matrix once per cycle); it never panics on any input frame.
+
+#![warn(missing_docs)]
+
+pub mod arm;
+pub mod cia402_node;
+mod clock;
+mod config;
+mod error;
+mod event;
+pub mod fault;
+pub mod mit_node;
+mod node;
+mod options;
+mod output;
+pub mod runner;
+mod sim;
+mod tx_faults;
+
+pub use arm::{Actuation, Arm, Brake, BRAKE_OMEGA_STEP};
+pub use cia402_node::{error_register_bits, QUICK_STOP_MIN_NS, STOPPED_VELOCITY};
+pub use clock::Clock;
+pub use config::SimConfig;
+pub use error::{Error, Result};
+pub use event::{drive_state_name, nmt_state_name, EventKind, SimEvent};
+pub use fault::{FaultKind, FaultKindName, FaultSpec};
+pub use node::JointSample;
+pub use options::{
+    SimOptions, DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_MAX_STEP_S, DEFAULT_TORQUE_LAG_S,
+};
+pub use output::{Outgoing, Output};
+pub use sim::{DriveInfo, DriveSim, DriveView};
