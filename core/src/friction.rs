@@ -5,8 +5,6 @@
 //! Without Stribeck data `F_s = F_c` and the law is viscous + Coulomb. `τ_f` opposes motion: the plant
 //! is `M q̈ + C q̇ + g + τ_f(q̇) = τ`.
 
-use crate::error::{check_len, Result};
-use crate::model::Model;
 use serde::{Deserialize, Serialize};
 
 /// How `σ(q̇)` is evaluated.
@@ -87,18 +85,6 @@ impl Friction {
     pub fn is_zero(&self) -> bool {
         self.viscous == 0.0 && self.coulomb == 0.0 && self.stribeck.is_none_or(|s| s.static_torque == 0.0)
     }
-}
-
-/// Friction torques of every joint into `out`.
-///
-/// Real-time: allocation-free.
-pub fn friction_torque(model: &Model, qd: &[f64], out: &mut [f64]) -> Result<()> {
-    check_len("qd", qd, model.nv())?;
-    check_len("out", out, model.nv())?;
-    for ((o, j), &v) in out.iter_mut().zip(&model.joints).zip(qd) {
-        *o = j.friction.torque(v);
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -16,7 +16,7 @@
 //! | [`forward_dynamics`] | `q̈ = (M + diag(armature))⁻¹ (τ − C q̇ − g − τ_f)` | `algorithms/forward_dynamics.rs` |
 //! | [`forward_kinematics`] | `world_M_f(q)` | `algorithms/kinematics.rs` |
 //! | [`frame_jacobian`], [`frame_jacobian_dot_qd`] | `J(q)`, `J̇ q̇` | `algorithms/jacobian.rs` |
-//! | [`friction_torque`] | viscous + Coulomb + Stribeck | `friction.rs` |
+//! | [`friction_torque`] | `τ_f(q̇)`: viscous + Coulomb + Stribeck | `algorithms/friction.rs` |
 //!
 //! Units are SI throughout (rad, m, s, kg, N·m). Conventions follow Pinocchio: spatial vectors linear
 //! part first, joint frames at the URDF child link frames, inertial parameters per body
@@ -50,7 +50,8 @@ pub use algorithms::kinematics::{forward_kinematics, frame_placement};
 pub use algorithms::regressor::{dynamic_params, model_with_params, regressor, FrictionColumns};
 pub use algorithms::rnea::{nle, rnea};
 pub use error::{Error, Result};
-pub use friction::{friction_torque, Friction, SignModel, Stribeck};
+pub use algorithms::friction::friction_torque;
+pub use friction::{Friction, SignModel, Stribeck};
 pub use model::{Drive, Frame, Joint, JointKind, JointLimits, Model, ModelBuilder};
 pub use robot_file::RobotFile;
 pub use spatial::{Force, Inertia, Motion, Se3};

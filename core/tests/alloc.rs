@@ -43,7 +43,6 @@ fn hot_paths_do_not_allocate() {
     let q: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 - 0.3).collect();
     let v: Vec<f64> = (0..n).map(|i| 0.5 - 0.1 * i as f64).collect();
     let a: Vec<f64> = (0..n).map(|i| 0.2 * i as f64).collect();
-    let mut tf = vec![0.0; n];
     let tcp = model.frame_index("panda_hand_tcp").unwrap();
     let mut plant = Plant::new(&model, PlantConfig { counts_per_rad: Some(1e5), position_noise: 1e-4, substeps: 4, ..Default::default() }, &q).unwrap();
     let (mut mq, mut mv) = (vec![0.0; n], vec![0.0; n]);
@@ -59,7 +58,7 @@ fn hot_paths_do_not_allocate() {
         ("forward_kinematics", allocations(|| forward_kinematics(&model, &mut ws, &q))),
         ("frame_jacobian", allocations(|| frame_jacobian(&model, &mut ws, &q, tcp).map(|_| ()))),
         ("frame_jacobian_dot_qd", allocations(|| frame_jacobian_dot_qd(&model, &mut ws, &q, &v, tcp).map(|_| ()))),
-        ("friction_torque", allocations(|| friction_torque(&model, &v, &mut tf))),
+        ("friction_torque", allocations(|| friction_torque(&model, &mut ws, &v).map(|_| ()))),
         ("kinetic_energy", allocations(|| kinetic_energy(&model, &mut ws, &q, &v))),
         ("potential_energy", allocations(|| potential_energy(&model, &mut ws, &q))),
         ("plant.step", allocations(|| plant.step(&a, 1e-3))),

@@ -121,9 +121,8 @@ proptest! {
         let qdd = forward_dynamics(&m2, &mut ws2, &q, &v, tau.as_slice()).unwrap().clone();
         let mm = crba(&m2, &mut ws2, &q).unwrap().clone() + DMatrix::identity(n, n) * armature;
         let nl = nle(&m2, &mut ws2, &q, &v).unwrap().clone();
-        let mut tf = vec![0.0; n];
-        friction_torque(&m2, &v, &mut tf).unwrap();
-        let resid = mm * qdd + nl + dv(&tf) - tau;
+        let tf = friction_torque(&m2, &mut ws2, &v).unwrap().clone();
+        let resid = mm * qdd + nl + tf - tau;
         prop_assert!(max_abs(resid.iter().copied()) <= 1e-8 * (1.0 + max_abs(v.iter().copied())) * 10.0);
     }
 
@@ -138,9 +137,8 @@ proptest! {
         let pi = dynamic_params(&m2, FrictionColumns::ViscousCoulomb);
         prop_assert_eq!(pi.len(), 12 * n);
         let y = regressor(&m2, &mut ws, &q, &v, &v, &a, FrictionColumns::ViscousCoulomb).unwrap().clone_owned();
-        let mut tf = vec![0.0; n];
-        friction_torque(&m2, &v, &mut tf).unwrap();
-        let want = rnea(&m2, &mut ws, &q, &v, &a).unwrap().clone() + dv(&tf);
+        let tf = friction_torque(&m2, &mut ws, &v).unwrap().clone();
+        let want = rnea(&m2, &mut ws, &q, &v, &a).unwrap().clone() + tf;
         prop_assert!(max_abs((&y * &pi - &want).iter().copied()) <= 1e-10 * (1.0 + max_abs(want.iter().copied())));
     }
 

@@ -6,6 +6,7 @@ pub mod coriolis;
 pub mod crba;
 pub mod energy;
 pub mod forward_dynamics;
+pub mod friction;
 pub mod gravity;
 pub mod jacobian;
 pub mod kinematics;
