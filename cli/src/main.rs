@@ -1,4 +1,6 @@
 //! `rmc`: robot motion control from the command line.
+// The doc comments of the argument structs are clap's --help text, written for a terminal, not rustdoc.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
 mod arm;
 mod bench;

@@ -294,7 +294,7 @@ pub enum Error {
     },
 }
 
-/// Result with [`Error`].
+/// Result with [`Error`](enum@Error).
 pub type Result<T> = std::result::Result<T, Error>;
 
 /// Checks the length of an input vector.

@@ -1,4 +1,4 @@
-//! The algorithms, one per file. Each writes into a [`Workspace`](crate::Workspace) and is
+//! The algorithms, one per file. Each writes into a [`Workspace`] and is
 //! allocation-free.
 
 pub mod aba;

@@ -1,6 +1,6 @@
 //! A simulated arm to test controllers against: fixed-step integration of
 //! `(M(q) + diag(armature)) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇) = sat(τ)` (see
-//! [`forward_dynamics`](crate::forward_dynamics)).
+//! [`forward_dynamics`]).
 //!
 //! The commanded torque is held constant over one control period `dt` (sample-and-hold, as a drive does
 //! between two SYNCs) and the plant takes `substeps` integration steps of `h = dt / substeps` with
