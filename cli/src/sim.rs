@@ -198,6 +198,7 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
         known.qd.push(qd.clone());
         known.qdd.push(qdd.clone());
     }
+    let q0 = known.q[0].clone();
     config.trajectory = Some(known);
     let controller = Controller::configure(&ctrl_model, &config)?;
 
@@ -225,7 +226,8 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
         payload,
         ..PlantConfig::default()
     };
-    let plant = Plant::new(&model, plant_cfg, &run.q_start)?;
+    // the plant starts at rest where the reference starts (q_start for the default runs, a CSV's first row)
+    let plant = Plant::new(&model, plant_cfg, &q0)?;
     let mut cl = ClosedLoop::new(plant, controller, reference.as_ref(), args.delay_cycles)?;
 
     let mut records: Vec<Record> = Vec::new();

@@ -92,3 +92,27 @@ fn bad_arguments_are_clear_errors() {
         assert!(err.contains(want), "{args:?}: expected `{want}` in: {err}");
     }
 }
+
+#[test]
+fn a_csv_reference_is_followed_from_its_first_point() {
+    // a cubic-spline reference off the default start (joint 1 from 0.3 rad): the plant starts there at rest
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("ref.csv");
+    let mut text = String::from("t,q1,q2,q3,q4,q5,q6,q7\n");
+    for k in 0..=20 {
+        let t = k as f64 * 0.1;
+        let s = (std::f64::consts::PI * t / 2.0).sin();
+        text += &format!("{t},{},{},0,-1.5,0,1.6,0\n", 0.3 + 0.2 * s, -0.3 * s);
+    }
+    std::fs::write(&path, text).unwrap();
+    let (ok, out, err) = sim(&["--controller", "computed-torque", "--trajectory", path.to_str().unwrap(), "--json"]);
+    assert!(ok, "{err}");
+    let s: Value = serde_json::from_str(out.trim()).unwrap();
+    assert!((s["sim_time_s"].as_f64().unwrap() - 2.0).abs() < 1e-9, "{out}");
+    // started on the reference: the error never grows beyond the tracking error of a smooth move (1e-3 rad)
+    assert!(s["max_error"].as_f64().unwrap() < 1e-3, "{out}");
+    // a CSV with the wrong number of joints names the line
+    std::fs::write(&path, "t,q1\n0,0\n1,0.1\n").unwrap();
+    let (ok, _, err) = sim(&["--controller", "computed-torque", "--trajectory", path.to_str().unwrap()]);
+    assert!(!ok && err.contains("line"), "{err}");
+}
