@@ -91,32 +91,55 @@ fn trajectory(args: &SimArgs, model: &Model) -> Result<(JointTrajectory, Default
 }
 
 /// `--ik`: the tip's straight-line quintic from its pose at `q_start` to its pose at `q_goal` in 2 s, then
-/// held, solved for the joints tick by tick (warm-started, position and orientation).
+/// held, as a joint trajectory by second-order closed-loop IK (position and orientation, the joint
+/// quintic as the null-space posture; see `rmc_core::ik::Clik`). Where the line cannot be followed from
+/// `q_start` (a singular start, a joint limit in the way) the tip leaves it smoothly and a warning says by
+/// how much.
 fn ik_reference(args: &SimArgs, model: &Model, run: &DefaultRun, period: f64, ticks: u64) -> Result<rmc_core::ik::JointTrajectory, CliError> {
+    use rmc_core::control::{OrientationReference, TaskReference};
+    use rmc_core::ik::{PathConfig, Ticks};
     if args.trajectory != "quintic" {
         return Err(input("--ik moves the tip on the quintic of the default run: use it with --trajectory quintic"));
     }
     let mut ws = rmc_core::Workspace::new(model);
     let tip = model.tip_frame();
-    let pose = |ws: &mut rmc_core::Workspace, q: &[f64]| -> Result<nalgebra::Isometry3<f64>, CliError> {
-        rmc_core::forward_kinematics(model, ws, q)?;
+    let mut pose = |q: &[f64]| -> Result<nalgebra::Isometry3<f64>, CliError> {
+        rmc_core::forward_kinematics(model, &mut ws, q)?;
         let x = ws.o_m_f[tip];
-        let r = nalgebra::UnitQuaternion::from_matrix(&x.rotation);
+        let r = rmc_core::control::task::rotation_to_quaternion(&x.rotation);
         Ok(nalgebra::Isometry3::from_parts(nalgebra::Translation3::from(x.translation), r))
     };
-    let (start, goal) = (pose(&mut ws, &run.q_start)?, pose(&mut ws, &run.q_goal)?);
-    let path = rmc_core::trajectory::TaskTrajectory::quintic(&start, &goal, rmc_core::trajectory::DefaultRun::QUINTIC_MOTION)?;
-    let config = rmc_core::ik::IkConfig { kind: rmc_core::control::task::TaskKind::Pose, ..Default::default() };
+    let (start, goal) = (pose(&run.q_start)?, pose(&run.q_goal)?);
+    let path = rmc_core::trajectory::TaskTrajectory::quintic(&start, &goal, DefaultRun::QUINTIC_MOTION)?;
+    // any deviation is accepted here and reported below
+    let config = PathConfig { kind: rmc_core::control::task::TaskKind::Pose, max_deviation: f64::INFINITY, max_orientation_deviation: f64::INFINITY, ..PathConfig::default() };
     let sample = |t: f64| {
         let s = path.sample(t);
-        rmc_core::control::TaskReference {
-            x: s.x,
-            xd: s.xd,
-            xdd: s.xdd,
-            orientation: Some(rmc_core::control::OrientationReference { rotation: s.rot, angular_velocity: s.w, angular_acceleration: s.wd }),
-        }
+        TaskReference { x: s.x, xd: s.xd, xdd: s.xdd, orientation: Some(OrientationReference { rotation: s.rot, angular_velocity: s.w, angular_acceleration: s.wd }) }
     };
-    Ok(rmc_core::ik::joint_trajectory_fn(model, config, &run.q_start, 0.0, period, ticks as usize + 1, sample)?)
+    // the null space follows the joint-space quintic between the same configurations
+    let quintic = run.quintic();
+    let posture = |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| quintic.sample_into(t, q, qd, qdd);
+    let traj = rmc_core::ik::joint_trajectory_with_posture(model, &config, &run.q_start, Ticks { t0: 0.0, dt: period, count: ticks as usize + 1 }, sample, &posture)?;
+    let d = traj.deviation();
+    if d.position > 1e-6 || d.orientation > 1e-5 {
+        let sigma = rmc_core::frame_jacobian(model, &mut rmc_core::Workspace::new(model), &run.q_start, tip)?.singular_values().min();
+        let why = if sigma < 1e-6 { format!("J(q_start) is singular: smallest singular value {sigma:.1e}") } else { "a singularity or a joint limit (5 % margin) is in the way".to_string() };
+        // where the last sample is
+        let (t_end, q_end) = (traj.t()[traj.t().len() - 1], &traj.q()[traj.q().len() - 1]);
+        let end = pose(q_end)?;
+        let target = path.sample(t_end);
+        let (p_end, o_end) = ((end.translation.vector - target.x).norm(), (target.rot * end.rotation.inverse()).angle());
+        let then = if p_end <= 1e-6 && o_end <= 1e-5 { "then returns to it".to_string() } else { format!("and ends {p_end:.1e} m, {o_end:.1e} rad off it") };
+        eprintln!(
+            "warning: --ik: the tip cannot follow the straight line from q_start ({why}): it leaves it by up to {:.1} mm (t = {:.3} s) and {:.1e} rad (t = {:.3} s), {then}",
+            1e3 * d.position, d.position_t, d.orientation, d.orientation_t
+        );
+    }
+    if d.limit > 0.0 {
+        eprintln!("warning: --ik: the joint reference passes a joint limit by {:.2e}", d.limit);
+    }
+    Ok(traj)
 }
 
 fn list() {
