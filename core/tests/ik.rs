@@ -255,12 +255,13 @@ fn joint_limits_are_respected() {
 
 /// Newton on the pose converges quadratically from 0.05 rad away (per joint) on the UR5 and the Panda:
 /// `r_{k+1} ≤ C r_k²` with `r = ‖x̃‖ + ‖e_O‖`, checked while `r_k > 1e-7` (below, rounding and the damping
-/// floor `λ̄² = 1e-8` take over) with `C = 10` (measured ≈ 1–3: `C` is about the curvature of FK over the
-/// smallest singular value). Linear convergence, as a wrong sign or frame of `e_O` against the angular
-/// rows of `J` would give, fails this at once.
+/// floor `λ̄² = 1e-8` take over) with `C = 10` (`C` is about the curvature of FK over the smallest
+/// singular value; measured at most 5). Linear convergence, as a wrong sign or frame of `e_O` against
+/// the angular rows of `J` would give, fails this at once.
 #[test]
 fn newton_converges_quadratically() {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(13);
+    let mut worst: f64 = 0.0;
     for model in [ur5(), panda()] {
         let n = model.nv();
         for _ in 0..10 {
@@ -291,6 +292,7 @@ fn newton_converges_quadratically() {
             }
             for w in residuals.windows(2) {
                 if w[0] > 1e-7 {
+                    worst = worst.max(w[1] / (w[0] * w[0]));
                     assert!(
                         w[1] <= 10.0 * w[0] * w[0],
                         "{}: residuals {residuals:?}",
@@ -301,6 +303,7 @@ fn newton_converges_quadratically() {
             assert!(residuals[5] < 1e-10, "{}: {residuals:?}", model.name);
         }
     }
+    eprintln!("largest r_(k+1) / r_k²: {worst:.2}");
 }
 
 /// The tip pose of `q` as an isometry.
@@ -355,11 +358,11 @@ fn consistency(traj: &JointTrajectory) -> (f64, f64, f64, f64) {
 /// Straight lines between well-conditioned poses (singular values of `J` above `ε` all along) on the
 /// UR5, the Panda and the Kinova, through [`joint_trajectory`] at 1 kHz with its defaults (strict:
 /// 1e-6 m, 1e-5 rad): FK of every sample lies on the path within 1e-6 m / 1e-5 rad, so within 1e-6 m of
-/// the straight segment (measured: ≤ 1e-10 m, the RK4 error of a 1 ms step fed back with `ω = 10`);
-/// `J q̇ = ẋ_d` (1e-6 relative: the task velocity error `ė` the CLIK leaves, measured ≤ 1e-9); `q̇`, `q̈`
-/// agree with the central differences of `q`, `q̇` within their Taylor bound (see [`consistency`]; absolute
-/// tolerances 1e-5 rad/s and 1e-3 rad/s² hold too, measured ≈ 1e-6 and 1e-5); the interpolated reference
-/// hits the samples.
+/// the straight segment (measured ≤ 2e-13 m: the RK4 error of a 1 ms step, fed back with `ω = 10`);
+/// `J q̇ = ẋ_d` (1e-6 relative: the task velocity error `ė` the CLIK leaves, measured ≤ 2e-8); `q̇`, `q̈`
+/// agree with the central differences of `q`, `q̇` within their Taylor bound (see [`consistency`]; measured
+/// at half of it, i.e. the leading Taylor term itself) and within the absolute tolerances 1e-5 rad/s and
+/// 1e-3 rad/s² (measured ≤ 7e-7 and 2e-6); the interpolated reference hits the samples.
 #[test]
 fn straight_line_is_followed_at_every_tick() {
     let cases = [
@@ -454,8 +457,8 @@ fn straight_line_is_followed_at_every_tick() {
 /// trajectory starts with the matching `q̇₀ = J^# ẋ_d(0)`, every sample is on the circle within the strict
 /// defaults, `q̇`, `q̈` are consistent (Taylor bounds), and the redundant arm's null space does not drift:
 /// the configuration after lap 3 is within 1e-4 rad of that after lap 2 (a periodic orbit, the posture
-/// spring toward `q_start`; measured 4e-7), whereas the minimum-norm motion (`ω_p = 0`) keeps moving along
-/// the self-motion (measured 3e-3 rad per lap).
+/// spring toward `q_start`; measured 9e-11), whereas the minimum-norm motion (`ω_p = 0`) keeps moving along
+/// the self-motion (measured 0.7 rad per lap).
 #[test]
 fn circle_on_the_redundant_arm_is_periodic() {
     let model = panda();
@@ -614,12 +617,12 @@ fn singular_start_leaves_the_line_smoothly_and_returns() {
 /// The Panda's default run: its straight line needs the elbow (joint 4, starting at the edge of its
 /// band `upper − 5 %`) to open past the band, which no self-motion avoids (the null space near `q_start`
 /// is joint 1 against joint 3). The trajectory keeps every joint inside `[lower + 5 %, upper − 5 %]`
-/// (the default `limit_margin`) within 2e-3 rad (a joint is faded out of the task while `q̈_i` passes its
-/// bound by up to `a_s` = 5 rad/s², so it may go a little past: measured 6e-4 rad), has no jump
-/// (largest step per tick 5 mrad), stays consistent (Taylor bounds), and, with the joint quintic as the
-/// posture, is back on the path at the end of the 1 s hold within 1e-5 m / 1e-4 rad (measured 1.1e-6 m,
-/// still converging at `ω = 10`; with `q_start` held as the posture the self-motion ends on a branch
-/// where the goal pose needs the elbow past the band: 4.5 mm off).
+/// (the default `limit_margin`) within `a_s / ω_L² = 5e-4` rad (a joint is faded out of the task while
+/// `q̈_i` passes its bound by up to `a_s` = 0.2 rad/s², so it may go a little past: measured 5e-5 rad),
+/// has no jump (largest step per tick below 5 mrad, measured 1 mrad), stays consistent (Taylor bounds),
+/// and, with the joint quintic as the posture, is back on the path at the end of the 1 s hold within
+/// 1e-5 m / 1e-4 rad (measured 1.1e-6 m, still converging at `ω = 10`; with `q_start` held as the posture
+/// the self-motion ends on a branch where the goal pose needs the elbow past the band: 4.5 mm off).
 #[test]
 fn joint_limits_bound_the_trajectory_of_a_redundant_arm() {
     let model = panda();
@@ -645,7 +648,7 @@ fn joint_limits_bound_the_trajectory_of_a_redundant_arm() {
     for q in traj.q() {
         for (i, v) in q.iter().enumerate() {
             assert!(
-                *v >= run.band_lo[i] - 2e-3 && *v <= run.band_hi[i] + 2e-3,
+                *v >= run.band_lo[i] - 5e-4 && *v <= run.band_hi[i] + 5e-4,
                 "joint {i}: {v} outside [{}, {}]",
                 run.band_lo[i],
                 run.band_hi[i]

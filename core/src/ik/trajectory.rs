@@ -26,12 +26,15 @@
 //!   stays bounded through and near singularities, where the path cannot be followed and the tip leaves
 //!   it; [`PathDeviation`] reports by how much.
 //! - Joint limits `q_i^± = upper/lower ∓ limit_margin · (upper − lower)` (by default the control layer's
-//!   soft-stop margin, so that the reference never asks a controller to press into its soft stops) as
+//!   soft-stop margin, so that the reference does not ask a controller to press into its soft stops) as
 //!   bounds on `q̈` (saturation in the null space, Flacco, De Luca & Khatib, 2015, *IEEE T-RO* 31(3)): a
-//!   joint whose `q̈_i` would pass its bound is held at it (`h_i = 0`, `q̈_i = β_i`) and the others redo
-//!   the task, most violating joint first. With `q̈_i` at `β_i` the joint is a critically damped
-//!   spring–damper on the limit, which it therefore never passes from inside; the bound is met exactly
-//!   when a joint is saturated, so `q̈` stays continuous in `(q, q̇, t)`.
+//!   joint whose `q̈_i` would pass its bound by `δ_i` is faded out of the task, `h_i = 1 − σ(δ_i / a_s)`
+//!   (`σ(x) = 3x² − 2x³` on `[0, 1]`, `a_s` = `limit_softness`), and held at the bound instead; the others
+//!   redo the task, and the passes repeat (at most `n + 1`, `h` never raised) until no bound is passed.
+//!   Held (`h_i = 0`, `q̈_i = β_i`) the joint is a critically damped spring–damper on the limit, which it
+//!   therefore does not pass from inside; fading instead of switching keeps `q̈` continuous in
+//!   `(q, q̇, t)` (a switch would jump where the damping of the reduced task differs), at the price of a
+//!   small excursion past the bound while `h_i` falls (`≈ a_s / ω_L²`, measured ≤ 5e-5 rad on the Panda).
 
 use crate::control::defaults::{sample_configurations, SAMPLES};
 use crate::control::limits::SOFT_STOP_MARGIN;
@@ -57,12 +60,13 @@ pub struct PathConfig {
     /// `ω_p`, the bandwidth of the null-space posture tracking (rad/s), default 5; 0: the minimum-norm
     /// motion (the null space then drifts).
     pub posture_omega: f64,
-    /// `ε`, the singular value below which damping starts (units of `J`); `None`: [`SINGULAR_FRACTION`]` · σ̄`.
+    /// `ε`, the singular value below which damping starts (units of `J`); `None`:
+    /// [`SINGULAR_FRACTION`]` · σ̄`.
     pub epsilon: Option<f64>,
     /// `λ_max`, the damping at a singularity (units of `J`); `None`: [`SINGULAR_FRACTION`]` · σ̄`.
     pub lambda_max: Option<f64>,
     /// The joint limits kept, as a margin inside each finite range (fraction of the range, < 0.5),
-    /// default the control layer's soft-stop margin [`SOFT_STOP_MARGIN`] (the default runs start inside).
+    /// default the control layer's soft-stop margin, 0.05 (the default runs start inside).
     pub limit_margin: f64,
     /// `ω_L`, the bandwidth of the braking toward a limit (rad/s), default 20.
     pub limit_omega: f64,
@@ -326,8 +330,8 @@ impl Clik {
         Ok((e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm()))
     }
 
-    /// `q̇ = (J H)^#_Λ ẋ_d`, the damped minimum-norm rates of `target`'s velocity at `q` (the initial
-    /// state of [`joint_trajectory`]).
+    /// `q̇ = J^#_Λ ẋ_d` (all joints active), the damped minimum-norm rates of `target`'s velocity at `q` (the
+    /// initial state of [`joint_trajectory`]; joint limits are not checked here).
     ///
     /// Real-time: allocation-free.
     pub fn velocity(&mut self, target: &TaskReference, q: &[f64], qd: &mut [f64]) -> Result<()> {
