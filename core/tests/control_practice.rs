@@ -343,7 +343,8 @@ fn estimators_start_bumpless() {
 // friction
 
 /// The Panda with Coulomb friction (2 N·m on joints 1–4, 0.5 N·m on 5–7, exact sign) in the plant and in
-/// the controller's model. PD + gravity's low default gains on joints 1 and 3 (ω ≈ 3 rad/s, coupling
+/// the controller's model (the feedforward off explicitly in the first case: it is on by default).
+/// PD + gravity's low default gains on joints 1 and 3 (ω ≈ 3 rad/s, coupling
 /// bound) leave errors of `F_c / K_P`; the feedforward `τ_f(q̇_d)` removes most of it along the move:
 /// the RMS tracking error must at least halve.
 #[test]
@@ -356,7 +357,7 @@ fn friction_feedforward_lowers_the_tracking_error() {
     let reference = quintic(q0.clone(), q1, 2.0);
     let mut results = Vec::new();
     for common in [
-        "",
+        "friction_compensation = false",
         "friction_compensation = true",
         "friction_compensation = true\nfriction_velocity = \"measured\"",
     ] {
@@ -1026,5 +1027,6 @@ fn common_table_is_validated_and_reports_its_defaults() {
     for (m, j) in margin.iter().zip(&model.joints) {
         assert!((m - 0.05 * (j.limits.upper - j.limits.lower)).abs() < 1e-12);
     }
-    assert_eq!(used("friction_compensation"), vec![0.0]);
+    // model-based laws compensate the friction of their model by default
+    assert_eq!(used("friction_compensation"), vec![1.0]);
 }

@@ -7,8 +7,8 @@
 //! 2. **Gain scheduling** ([`scheduling`](super::scheduling)): `s_i(q) = M_ii(q)/M̄_ii`, handed to the law
 //!    as [`Ctx::schedule`](super::Ctx) (PD-type laws multiply `K_P`, `K_D` by it).
 //! 3. The law writes `τ_law'`.
-//! 4. **Friction feedforward** (`friction_compensation`, off by default): `τ_f(v)` of the controller's
-//!    model (`joints[i].friction`: viscous, Coulomb, Stribeck; Olsson et al., "Friction models and
+//! 4. **Friction feedforward** (`friction_compensation`, on by default except for `adaptive` and
+//!    `pid-cascade`): `τ_f(v)` of the controller's model (`joints[i].friction`: viscous, Coulomb, Stribeck; Olsson et al., "Friction models and
 //!    friction compensation", Eur. J. Control 4, 1998) evaluated at `v = q̇_d` (`friction_velocity =
 //!    "reference"`, the default: a smooth signal, no chattering around `q̇ = 0` from noise on `q̂̇`) or at
 //!    `v = q̂̇` (`"measured"`). It is a feedforward belonging to the command, so it is included in
@@ -26,7 +26,7 @@
 //! | `velocity_cutoff_hz` | `rate / 20` (a tenth of the Nyquist frequency) for order 1, `rate / 5` for order 2 |
 //! | `differentiator_order` | 1 (2: Butterworth) |
 //! | `observer_bandwidth` | `2π · rate / 20` rad/s |
-//! | `friction_compensation` | `false` |
+//! | `friction_compensation` | `true`, except for `adaptive` and `pid-cascade` ([`friction_compensation_default`]) |
 //! | `friction_velocity` | `"reference"` (`"measured"`) |
 //! | `torque_limit` | URDF effort (none if absent) |
 //! | `velocity_limit` | none (the URDF velocity limits are a good value; costs one `M(q)` per tick) |
@@ -46,7 +46,7 @@ use super::estimator::{EstimatorState, VelocityEstimator, ESTIMATOR_NAMES};
 use super::limits::Limits;
 use super::params::{Constraint, ParamSet, ParamSpec};
 use super::scheduling::{checked_mean_inertia, inertia_schedule};
-use super::{Input, Output};
+use super::{Input, LawKind, Output};
 use crate::error::Result;
 use crate::model::Model;
 use crate::workspace::Workspace;
@@ -65,7 +65,7 @@ pub const COMMON_PARAMS: &[ParamSpec] = &[
     ParamSpec::scalar("velocity_cutoff_hz", "Hz", Constraint::Positive, "differentiator cutoff, below rate/2 (default rate/20 for order 1, rate/5 for order 2)"),
     ParamSpec::integer("differentiator_order", Constraint::Range(1.0, 2.0), "differentiator low-pass order: 1 (default) or 2 (Butterworth)"),
     ParamSpec::scalar("observer_bandwidth", "rad/s", Constraint::Positive, "observer error-dynamics double pole ω_o (default 2π rate/20)"),
-    ParamSpec::switch("friction_compensation", "add the model's friction τ_f(v) to the command (default false)"),
+    ParamSpec::switch("friction_compensation", "add the model's friction τ_f(v) to the command (default true; false for adaptive, which estimates the friction itself, and pid-cascade, whose torque feedforward has the viscous friction)"),
     ParamSpec::choice("friction_velocity", FRICTION_VELOCITY_NAMES, "v of the friction feedforward: \"reference\" q̇_d (default) or \"measured\" (the velocity the law uses)"),
     ParamSpec::joint("torque_limit", "N.m", Constraint::Positive, "|τ| limit (default the URDF effort limit)"),
     ParamSpec::joint("velocity_limit", "rad/s", Constraint::Positive, "|q̇| limit, enforced through the command's model acceleration (default none; e.g. the URDF velocity limits)"),
@@ -76,6 +76,18 @@ pub const COMMON_PARAMS: &[ParamSpec] = &[
     ParamSpec::joint("soft_stop_damping", "N.m.s/rad", Constraint::NonNegative, "soft stop damper D_s (default 2 ω_s M̄)"),
     ParamSpec::switch("gain_scheduling", "scale PD-type laws' K_P, K_D by M_ii(q)/M̄_ii (default false)"),
 ];
+
+/// Whether `friction_compensation` is on by default for `law`: a model-based command compensates the
+/// friction its model has, except where the law already accounts for it: [`adaptive`](super::adaptive)
+/// estimates viscous and Coulomb friction through its regressor (`friction_columns`, on when the model
+/// has friction; a feedforward of the model's friction on top would leave the estimate to learn the
+/// model's error instead), and [`pid-cascade`](super::pid_cascade) has the viscous friction in its own
+/// decentralized torque feedforward `F_m q̇_md` (the common layer's would count it twice: on the KUKA
+/// iiwa, viscous 0.5 N·m·s/rad per joint, its default move then ends 1.7e-2 rad from the goal instead of
+/// 2.4e-3).
+pub fn friction_compensation_default(law: LawKind) -> bool {
+    !matches!(law, LawKind::Adaptive | LawKind::PidCascade)
+}
 
 /// At which velocity the friction feedforward is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -112,7 +124,7 @@ pub struct Common {
 
 impl Common {
     /// Resolves the `[common]` parameters for `model` at the period `period` (s). May allocate.
-    pub fn configure(model: &Model, period: f64, p: &mut ParamSet) -> Result<Self> {
+    pub fn configure(model: &Model, period: f64, law: LawKind, p: &mut ParamSet) -> Result<Self> {
         let n = model.nv();
         let rate = 1.0 / period;
         let mbar = checked_mean_inertia(model)?;
@@ -132,7 +144,7 @@ impl Common {
             "observer" => VelocityEstimator::observer(n, bandwidth, period)?,
             _ => VelocityEstimator::Measured,
         };
-        let compensate = p.flag("friction_compensation", false)?;
+        let compensate = p.flag("friction_compensation", friction_compensation_default(law))?;
         let fv = if p.choice("friction_velocity", 0)? == 0 {
             FrictionVelocity::Reference
         } else {

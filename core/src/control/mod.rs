@@ -242,7 +242,13 @@ pub trait ControlLaw: Sized + Clone + std::fmt::Debug + Send {
     /// [`Controller::deactivate`], or restored with [`Controller::restore`]). Default: a fresh
     /// [`activate`](Self::activate) (integrators and filters restart bumpless); a law whose state is
     /// learned (an adaptive estimate) keeps it. May allocate.
-    fn reactivate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>, previous: Self::State) -> Result<Self::State> {
+    fn reactivate(
+        &mut self,
+        ctx: &mut Ctx,
+        input: &Input,
+        qd: &DVector<f64>,
+        previous: Self::State,
+    ) -> Result<Self::State> {
         let _ = previous;
         self.activate(ctx, input, qd)
     }
@@ -468,7 +474,7 @@ impl Controller {
         };
         let law = Law::configure(config.law, &setup, &mut params)?;
         let mut common_params = config.common.clone();
-        let common = Common::configure(model, period, &mut common_params)?;
+        let common = Common::configure(model, period, config.law, &mut common_params)?;
         let n = model.nv();
         Ok(Self {
             model: model.clone(),
@@ -585,7 +591,9 @@ impl Controller {
             tick: 0,
             schedule: None,
         };
-        let s = self.law.activate(&mut ctx, input, &self.out.qd, self.state.law.clone())?;
+        let s = self
+            .law
+            .activate(&mut ctx, input, &self.out.qd, self.state.law.clone())?;
         self.state = ControllerState {
             law_kind: self.kind(),
             active: true,
