@@ -164,6 +164,7 @@ fn lyapunov_run(rate_hz: f64) -> (f64, f64, f64, f64) {
             model: &ctrl_model,
             period: 1.0 / rate_hz,
             trajectory: None,
+            gain_scheduling: false,
         },
         &mut params,
     )

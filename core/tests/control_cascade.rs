@@ -193,6 +193,7 @@ fn x_r(model: &Model, set: &[(&str, &[f64])]) -> f64 {
             model,
             period: 1e-3,
             trajectory: None,
+            gain_scheduling: false,
         },
         &mut params,
     )

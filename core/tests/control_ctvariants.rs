@@ -2,7 +2,7 @@
 //! computed torque (core/src/control/feedforward_computed_torque.rs): the sampled bound of the defaults,
 //! reaching the goal, the tabulated feedforward equal to the online one bit for bit, its serde round trip,
 //! and allocation-free output/commit.
-use rmc_core::control::defaults::{mean_inertia_diagonal, sampled_rate, SAMPLED_BOUND};
+use rmc_core::control::defaults::{mean_inertia_diagonal, sampled_rate_with, SAMPLED_BOUND};
 use rmc_core::control::feedforward_computed_torque::FeedforwardComputedTorque;
 use rmc_core::control::{
     ControlLaw, Controller, ControllerConfig, ControllerState, Ctx, Input, KnownTrajectory,
@@ -119,7 +119,8 @@ fn resolved(c: &Controller, key: &str) -> Vec<f64> {
 #[test]
 fn partial_ct_defaults_are_pd_type_and_meet_the_sampled_bound() {
     // K_P = M̄ ω², K_D = 2ζω M̄ (y-gains ω², 2ζω; 1e-12 relative: the same products), and
-    // max_q T·λ_max(M(q)⁻¹ K_D) ≤ 0.5 over the configurations defaults.rs samples (to 1e-6 relative:
+    // max_q T·λ_max(M(q)⁻¹ K_D(q)) ≤ 0.5 over the configurations defaults.rs samples for the damping the
+    // law runs with, K_D(q) = K_D s(q) under the default [common] gain scheduling (to 1e-6 relative:
     // pd_omega stops at the bound with a 1e-9 margin).
     for model in [panda(), ur5()] {
         let n = model.nv();
@@ -149,7 +150,8 @@ fn partial_ct_defaults_are_pd_type_and_meet_the_sampled_bound() {
                 i + 1
             );
         }
-        let (rate, _) = sampled_rate(&model, 1e-3, &kd).unwrap();
+        assert!(c.common().gain_scheduling);
+        let (rate, _, _) = sampled_rate_with(&model, 1e-3, &kd, Some(&mbar)).unwrap();
         assert!(
             rate <= SAMPLED_BOUND * (1.0 + 1e-6),
             "{}: {rate}",
@@ -266,6 +268,7 @@ fn feedforward_uses_the_table_only_for_its_own_reference() {
             model: &model,
             period: 1e-3,
             trajectory: Some(&table),
+            gain_scheduling: false,
         },
         &mut params,
     )

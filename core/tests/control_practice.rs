@@ -176,10 +176,13 @@ fn rms(sum2: f64, count: usize) -> f64 {
 /// On a 2^17 counts/rev encoder the raw backward difference has a quantization error of up to one count
 /// per period (4.8e-5 rad / 1 ms = 0.048 rad/s). Used by PD + gravity in the loop along the default move,
 /// the estimates must be more accurate against the plant's true velocity (RMS over joints and ticks) by
-/// a factor 4 for the first-order differentiator at 50 Hz and the observer (lag ≈ 3 ms × 0.7 rad/s² plus
-/// filtered quantization noise, measured 4e-3 and 1.4e-3 rad/s against 1.8e-2), and 2 for the
-/// second-order one, whose default cutoff (200 Hz, four times higher, for the stability of the velocity
-/// loop; see estimator.rs) passes more of the noise (measured 8.4e-3).
+/// a factor 3.5 for the first-order differentiator at 50 Hz (lag ≈ 3 ms × the acceleration plus filtered
+/// quantization noise, measured 4.4e-3 rad/s against 1.73e-2), 4 for the observer (measured 1.5e-3), and
+/// 1.8 for the second-order differentiator, whose default cutoff (200 Hz, four times higher, for the
+/// stability of the velocity loop; see estimator.rs) passes more of the noise (measured 9.3e-3 against
+/// 1.81e-2). (The lag grew with the default loop: with gain scheduling, on by default, the Panda's joints
+/// 1 and 3 get ω ≈ 11 rad/s instead of 3; unscheduled the first-order one measured 4e-3 and the
+/// second-order one 8.4e-3 against 1.8e-2.)
 #[test]
 fn estimators_beat_the_backward_difference_on_a_quantized_encoder() {
     let model = panda();
@@ -190,12 +193,12 @@ fn estimators_beat_the_backward_difference_on_a_quantized_encoder() {
         (
             "differentiator, order 1",
             "velocity_estimator = \"differentiator\"",
-            4.0,
+            3.5,
         ),
         (
             "differentiator, order 2",
             "velocity_estimator = \"differentiator\"\ndifferentiator_order = 2",
-            2.0,
+            1.8,
         ),
         ("observer", "velocity_estimator = \"observer\"", 4.0),
     ];
@@ -343,10 +346,10 @@ fn estimators_start_bumpless() {
 // friction
 
 /// The Panda with Coulomb friction (2 N·m on joints 1–4, 0.5 N·m on 5–7, exact sign) in the plant and in
-/// the controller's model (the feedforward off explicitly in the first case: it is on by default).
-/// PD + gravity's low default gains on joints 1 and 3 (ω ≈ 3 rad/s, coupling
-/// bound) leave errors of `F_c / K_P`; the feedforward `τ_f(q̇_d)` removes most of it along the move:
-/// the RMS tracking error must at least halve.
+/// the controller's model. Without the feedforward (off explicitly: it is on by default), PD + gravity's
+/// gains leave errors of `F_c / K_P` (largest on joint 7, `M̄_77` small; RMS 0.13 rad measured); the
+/// feedforward `τ_f(q̇_d)` removes most of it along the move (1.0e-2 rad at `q̇_d`, 2.0e-2 at the measured
+/// velocity): the RMS tracking error must at least halve.
 #[test]
 fn friction_feedforward_lowers_the_tracking_error() {
     let mut model = panda();
@@ -579,9 +582,11 @@ fn generalized_eigenvalues(m: &DMatrix<f64>, k: &DVector<f64>) -> Vec<f64> {
 /// Over the configurations the defaults sample, the spread of each mode's `ln λ_j(M(q)⁻¹ K_P(q))` (the
 /// log of the squared closed-loop natural frequencies of PD + gravity, modes sorted by frequency): its
 /// standard deviation over the configurations, averaged over the modes, must be smaller with scheduling
-/// on the Panda and the UR5. (The worst single mode's `max_q λ_j / min_q λ_j` is printed too: it
-/// improves on the Panda but not on the UR5, where the extreme configurations are those in which the
-/// coupling, which a diagonal schedule does not touch, dominates.)
+/// where the schedule acts, and unchanged where it does not. The schedule only lowers a joint's gains
+/// where its apparent inertia falls below `M̄/c` (the fastest modes): it acts on the Panda (aligned axes
+/// near `q2 = 0`, `q6 = 0`) and at no sampled configuration of the UR5, whose spreads are then equal (to
+/// 1e-12 relative: the same numbers). (The worst single mode's `max_q λ_j / min_q λ_j` is printed too:
+/// on the Panda it grows, as the schedule lowers the fast modes only where they occur.)
 #[test]
 fn gain_scheduling_narrows_the_spread_of_natural_frequencies() {
     for model in [panda(), ur5()] {
@@ -599,12 +604,22 @@ fn gain_scheduling_narrows_the_spread_of_natural_frequencies() {
         let mbar = plain.common().mbar.clone();
         let mut ws = Workspace::new(&model);
         let mut m = DMatrix::zeros(n, n);
+        let mut scratch = rmc_core::control::scheduling::ScheduleScratch::new(n);
         // ln λ_j per configuration, without [0] and with [1] scheduling
         let mut logs: [Vec<Vec<f64>>; 2] = [Vec::new(), Vec::new()];
+        let mut active = false;
         for q in sample_configurations(&model, SAMPLES) {
             joint_inertia(&model, &mut ws, &q, &mut m).unwrap();
             let mut s = DVector::zeros(n);
-            rmc_core::control::scheduling::inertia_schedule(&m, &mbar, &mut s);
+            rmc_core::control::scheduling::inertia_schedule(
+                &m,
+                &mbar,
+                rmc_core::control::scheduling::schedule_ratio(1.0 / RATE),
+                &mut scratch,
+                &mut s,
+            )
+            .unwrap();
+            active |= s.iter().any(|s| *s < 1.0);
             for (c, k) in [kp.clone(), kp.component_mul(&s)].iter().enumerate() {
                 logs[c].push(
                     generalized_eigenvalues(&m, k)
@@ -633,20 +648,33 @@ fn gain_scheduling_narrows_the_spread_of_natural_frequencies() {
             "{}: mean over modes of std_q ln λ_j: without {:.3}, with {:.3}; worst mode max/min λ: without {:.1}, with {:.1}",
             model.name, without.0, with.0, without.1, with.1
         );
-        assert!(
-            with.0 < without.0,
-            "{}: {with:?} vs {without:?}",
+        assert_eq!(
+            active,
+            model.name == "panda",
+            "{}: schedule active",
             model.name
         );
+        if active {
+            assert!(
+                with.0 < without.0,
+                "{}: {with:?} vs {without:?}",
+                model.name
+            );
+        } else {
+            assert!(
+                (with.0 - without.0).abs() <= 1e-12 * without.0,
+                "{}: {with:?} vs {without:?}",
+                model.name
+            );
+        }
     }
 }
 
-/// With scheduling, PD + gravity's command is `ĝ + s(q) (K_P q̃ + K_D (q̇_d − q̇))`, `s_i` the clamped
-/// `M_ii(q)/M̄_ii` (checked in one tick against an independent evaluation, 1e-9 relative); and the law
-/// still brings both arms to the goal of the default move (1e-2 rad, as control_smoke.rs), given 5 s
-/// instead of 3: the default gains were sized without scheduling, and at the Panda's start
-/// configuration `M_11`, `M_33` are 0.12 and 0.19 × `M̄`, so the slow joints 1 and 3 (ω ≈ 3 rad/s)
-/// start at half their unscheduled bandwidth (clamp 0.25).
+/// With scheduling (the default for PD + gravity), the command is `ĝ + s(q) (K_P q̃ + K_D (q̇_d − q̇))`,
+/// `s_i = min(m_i(q)/M̄_ii, 4)` with the apparent inertia `m_i = 1/(M⁻¹)_ii` (checked in one tick against
+/// an independent evaluation through nalgebra's inverse, 1e-9 relative); and the law brings both arms to
+/// the goal of the default move (1e-2 rad, as control_smoke.rs) at 3 s, and still at 5 s (the default
+/// gains are sized for the scheduled loop).
 #[test]
 fn scheduled_pd_gravity_scales_its_gains_and_reaches_the_goal() {
     for model in [panda(), ur5()] {
@@ -685,8 +713,9 @@ fn scheduled_pd_gravity_scales_its_gains_and_reaches_the_goal() {
         let mut m = DMatrix::zeros(n, n);
         joint_inertia(&model, &mut ws, &q0, &mut m).unwrap();
         let g = gravity(&model, &mut ws, &q0).unwrap().clone();
+        let m_inv = m.clone().try_inverse().unwrap();
         for i in 0..n {
-            let s = (m[(i, i)] / mbar[i]).clamp(0.25, 4.0);
+            let s = (10.0 / m_inv[(i, i)] / mbar[i]).min(1.0);
             let expected = g[i] + s * (kp[i] * (q1[i] - q0[i]) - kd[i] * qd[i]);
             assert!(
                 (out.tau_law[i] - expected).abs() <= 1e-9 * expected.abs().max(1.0),
@@ -719,6 +748,7 @@ fn scheduled_pd_gravity_scales_its_gains_and_reaches_the_goal() {
             "{}: scheduled PD + gravity error {at_3s:.2e} rad at 3 s, {final_error:.2e} rad at 5 s",
             model.name
         );
+        assert!(at_3s < 1e-2, "{} at 3 s: {at_3s}", model.name);
         assert!(final_error < 1e-2, "{}: {final_error}", model.name);
     }
 }
@@ -1027,6 +1057,7 @@ fn common_table_is_validated_and_reports_its_defaults() {
     for (m, j) in margin.iter().zip(&model.joints) {
         assert!((m - 0.05 * (j.limits.upper - j.limits.lower)).abs() < 1e-12);
     }
-    // model-based laws compensate the friction of their model by default
+    // model-based laws compensate the friction of their model, and PD-type laws are scheduled
     assert_eq!(used("friction_compensation"), vec![1.0]);
+    assert_eq!(used("gain_scheduling"), vec![1.0]);
 }

@@ -104,6 +104,7 @@ fn configured(model: &Model, params: &mut ParamSet) -> SlidingMode {
             model,
             period: 1e-3,
             trajectory: None,
+            gain_scheduling: false,
         },
         params,
     )

@@ -4,7 +4,8 @@
 //!
 //! 1. **Velocity estimation** ([`estimator`](super::estimator)): the estimate `q̂̇` replaces the measured
 //!    `q̇` for the law (`out.qd`), for the friction feedforward and for the soft limits.
-//! 2. **Gain scheduling** ([`scheduling`](super::scheduling)): `s_i(q) = M_ii(q)/M̄_ii`, handed to the law
+//! 2. **Gain scheduling** ([`scheduling`](super::scheduling), on by default for the laws that apply it):
+//!    `s_i(q) = min(1, c m_i(q)/M̄_ii)` with `m_i = 1/(M⁻¹)_ii` the apparent inertia, handed to the law
 //!    as [`Ctx::schedule`](super::Ctx) (PD-type laws multiply `K_P`, `K_D` by it).
 //! 3. The law writes `τ_law'`.
 //! 4. **Friction feedforward** (`friction_compensation`, on by default except for `adaptive` and
@@ -35,7 +36,7 @@
 //! | `soft_stop_margin` | 5 % of the range (0 disables; continuous joints have none) |
 //! | `soft_stop_stiffness` | `16 M̄_ii ω_s²` (damping ratio ¼ at `M̄`), within `T² λ_max(M⁻¹K_s) ≤ ¼` |
 //! | `soft_stop_damping` | `2 ω_s M̄_ii` |
-//! | `gain_scheduling` | `false` |
+//! | `gain_scheduling` | `true` for the PD-type joint-space laws, which apply it (`pd-gravity`, `pid`, `pid-cascade`, `partial-computed-torque`, `feedforward-computed-torque`); `false` for the others, which ignore it ([`gain_scheduling_default`]) |
 //!
 //! "None" is stored as [`NO_LIMIT`](super::limits::NO_LIMIT) (`f64::MAX`); a velocity or acceleration
 //! limit of [`UNLIMITED`](super::limits::UNLIMITED) = 1e300 or more is none too (write `1e300` in a gains
@@ -45,7 +46,7 @@ use super::defaults::joint_inertia;
 use super::estimator::{EstimatorState, VelocityEstimator, ESTIMATOR_NAMES};
 use super::limits::Limits;
 use super::params::{Constraint, ParamSet, ParamSpec};
-use super::scheduling::{checked_mean_inertia, inertia_schedule};
+use super::scheduling::{checked_mean_inertia, inertia_schedule, schedule_ratio, ScheduleScratch};
 use super::{Input, LawKind, Output};
 use crate::error::Result;
 use crate::model::Model;
@@ -74,7 +75,7 @@ pub const COMMON_PARAMS: &[ParamSpec] = &[
     ParamSpec::joint("soft_stop_margin", "rad", Constraint::NonNegative, "soft stops act within this distance of a position limit (default 5 % of the range; 0 disables)"),
     ParamSpec::joint("soft_stop_stiffness", "N.m/rad", Constraint::NonNegative, "soft stop spring K_s (default 16 M̄ ω_s², within T² λ_max(M⁻¹K_s) ≤ 1/4)"),
     ParamSpec::joint("soft_stop_damping", "N.m.s/rad", Constraint::NonNegative, "soft stop damper D_s (default 2 ω_s M̄)"),
-    ParamSpec::switch("gain_scheduling", "scale PD-type laws' K_P, K_D by M_ii(q)/M̄_ii (default false)"),
+    ParamSpec::switch("gain_scheduling", "scale PD-type laws' feedback gains by min(1, c m_i(q)/M̄_ii), m_i = 1/(M⁻¹)_ii the apparent inertia, c = 0.5/(2 T ω_max) (default true for the PD-type joint-space laws, which apply it)"),
 ];
 
 /// Whether `friction_compensation` is on by default for `law`: a model-based command compensates the
@@ -83,10 +84,28 @@ pub const COMMON_PARAMS: &[ParamSpec] = &[
 /// has friction; a feedforward of the model's friction on top would leave the estimate to learn the
 /// model's error instead), and [`pid-cascade`](super::pid_cascade) has the viscous friction in its own
 /// decentralized torque feedforward `F_m q̇_md` (the common layer's would count it twice: on the KUKA
-/// iiwa, viscous 0.5 N·m·s/rad per joint, its default move then ends 1.7e-2 rad from the goal instead of
-/// 2.4e-3).
+/// iiwa, viscous 0.5 N·m·s/rad per joint, its default move then ends 1.6e-2 rad from the goal instead of
+/// 8.4e-4; adaptive's ends 1.8e-3 instead of 6.3e-6).
 pub fn friction_compensation_default(law: LawKind) -> bool {
     !matches!(law, LawKind::Adaptive | LawKind::PidCascade)
+}
+
+/// Whether `gain_scheduling` is on by default for `law`: for the PD-type joint-space laws, which multiply
+/// their feedback gains by [`Ctx::schedule`](super::Ctx) and size their default `ω` for the scheduled
+/// loop. Their constant gains must otherwise be low enough for the configurations where aligned axes
+/// leave a mode with almost no inertia (see [`scheduling`](super::scheduling)): on the Kinova Jaco
+/// (`M_11` from 0.003 to 1.1 kg·m²) that left joint 1 at `ω = 0.5 rad/s`, and PD + gravity ended the
+/// default move 6.7e-2 rad from the goal (1e-2 required), feedforward computed torque and the cascade
+/// diverged. The other laws ignore the factors, so computing them would only cost time.
+pub fn gain_scheduling_default(law: LawKind) -> bool {
+    matches!(
+        law,
+        LawKind::PdGravity
+            | LawKind::Pid
+            | LawKind::PidCascade
+            | LawKind::PartialComputedTorque
+            | LawKind::FeedforwardComputedTorque
+    )
 }
 
 /// At which velocity the friction feedforward is evaluated.
@@ -118,8 +137,11 @@ pub struct Common {
     pub gain_scheduling: bool,
     /// `M̄` (kg·m² / kg).
     pub mbar: Vec<f64>,
+    /// Control period `T` (s).
+    pub period: f64,
     m_q: DMatrix<f64>,
     schedule: DVector<f64>,
+    schedule_scratch: ScheduleScratch,
 }
 
 impl Common {
@@ -151,15 +173,17 @@ impl Common {
             FrictionVelocity::Measured
         };
         let limits = Limits::configure(model, period, &mbar, p)?;
-        let gain_scheduling = p.flag("gain_scheduling", false)?;
+        let gain_scheduling = p.flag("gain_scheduling", gain_scheduling_default(law))?;
         Ok(Self {
             estimator,
             friction: compensate.then_some(fv),
             limits,
             gain_scheduling,
             mbar,
+            period,
             m_q: DMatrix::zeros(n, n),
             schedule: DVector::from_element(n, 1.0),
+            schedule_scratch: ScheduleScratch::new(n),
         })
     }
 
@@ -196,7 +220,13 @@ impl Common {
             .output(model, ws, &state.estimator, input.q, input.qd, &mut out.qd)?;
         if self.gain_scheduling {
             joint_inertia(model, ws, input.q, &mut self.m_q)?;
-            inertia_schedule(&self.m_q, &self.mbar, &mut self.schedule);
+            inertia_schedule(
+                &self.m_q,
+                &self.mbar,
+                schedule_ratio(self.period),
+                &mut self.schedule_scratch,
+                &mut self.schedule,
+            )?;
         }
         Ok(())
     }

@@ -18,7 +18,13 @@
 //! O(q̃)` (the model term's difference between `q_d` and `q`): a PD around the trajectory, locally
 //! stable for `K_P`, `K_D` large against the variation of the dynamics along it.
 //!
-//! Defaults (PD-type, [`defaults`](super::defaults)): `K_P = M̄ ω²`, `K_D = 2ζω M̄`.
+//! Defaults (PD-type, [`defaults`](super::defaults)): `K_P = M̄ ω²`, `K_D = 2ζω M̄`; with `[common]
+//! gain_scheduling` (the default) both multiplied by `s_i(q)` ([`scheduling`](super::scheduling)), `ω`
+//! checked on that scheduled loop. The model term is evaluated at `q_d`, so near an unstable equilibrium
+//! `K_P` must exceed the gravity gradient `‖∂g/∂q‖` (Kelly, "PD control with desired gravity
+//! compensation of robotic manipulators", IJRR 16(5), 1997): with the unscheduled defaults the Kinova
+//! Jaco's joint 4 (`ω = 1.5 rad/s`, `K_P = 0.04 N·m/rad` against `∂g_4/∂q_4 ≈ −0.6 N·m/rad` along the
+//! move) diverged on the default move (1.36 rad); scheduled, `K_P,4` is 2.8 N·m/rad (at `s = 1`).
 
 use super::params::{Constraint, ParamSet, ParamSpec};
 use super::pd_gravity::{pd_gains, PD_PARAMS};
@@ -246,7 +252,9 @@ impl ControlLaw for FeedforwardComputedTorque {
         let mut e2 = 0.0;
         for i in 0..n {
             let e = input.q_ref[i] - input.q[i];
-            out.tau_law[i] += self.kp[i] * e + self.kd[i] * (input.qd_ref[i] - out.qd[i]);
+            // [common] gain_scheduling: K_P, K_D scaled by s_i(q)
+            let s = ctx.schedule.map_or(1.0, |s| s[i]);
+            out.tau_law[i] += s * (self.kp[i] * e + self.kd[i] * (input.qd_ref[i] - out.qd[i]));
             e2 += e * e;
         }
         out.e_norm = e2.sqrt();

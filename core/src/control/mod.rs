@@ -188,6 +188,9 @@ pub struct Setup<'a> {
     pub period: f64,
     /// A trajectory known in advance, for laws that precompute along it (feedforward computed torque).
     pub trajectory: Option<&'a crate::control::KnownTrajectory>,
+    /// Whether the common layer hands the law the gain-scheduling factors [`Ctx::schedule`] (`[common]
+    /// gain_scheduling`): a law that applies them sizes its default gains for the scheduled loop.
+    pub gain_scheduling: bool,
 }
 
 /// A trajectory known in advance, sampled at every control tick `k` (`t = k T`): `q_d`, `q̇_d`, `q̈_d`
@@ -212,8 +215,9 @@ pub struct Ctx<'a> {
     pub period: f64,
     /// Ticks committed since activation (`t − t_activate = tick · T`).
     pub tick: u64,
-    /// Gain-scheduling factors `s_i(q) = M_ii(q)/M̄_ii` of this tick (clamped; see [`scheduling`]) when
-    /// `[common] gain_scheduling` is on, else `None`. PD-type laws multiply their `K_P`, `K_D` by them.
+    /// Gain-scheduling factors `s_i(q) = min(1, c m_i(q)/M̄_ii)` of this tick ([`scheduling`]: `m_i` the
+    /// apparent inertia) when `[common] gain_scheduling` is on, else `None`. PD-type laws multiply their
+    /// `K_P`, `K_D` by them.
     pub schedule: Option<&'a DVector<f64>>,
 }
 
@@ -466,15 +470,17 @@ impl Controller {
             });
         }
         let period = 1.0 / config.rate_hz;
+        // the common layer first: the law's default gains depend on whether it is scheduled
+        let mut common_params = config.common.clone();
+        let common = Common::configure(model, period, config.law, &mut common_params)?;
         let mut params = config.params.clone();
         let setup = Setup {
             model,
             period,
             trajectory: config.trajectory.as_ref(),
+            gain_scheduling: common.gain_scheduling,
         };
         let law = Law::configure(config.law, &setup, &mut params)?;
-        let mut common_params = config.common.clone();
-        let common = Common::configure(model, period, config.law, &mut common_params)?;
         let n = model.nv();
         Ok(Self {
             model: model.clone(),

@@ -13,8 +13,11 @@
 //! only).
 //!
 //! Defaults (PD-type, [`defaults`](super::defaults)): `K_P = M̄ ω²`, `K_D = 2ζω M̄`, i.e. the `y`-gains
-//! `ω²`, `2ζω`; `ω` from [`pd_omega`](super::defaults::pd_omega), so that the sampled bound
-//! `max_q T·λ_max(M(q)⁻¹ K_D) ≤ 0.5` holds.
+//! `ω²`, `2ζω`; `ω` from [`pd_omega_with`](super::defaults::pd_omega_with), so that the sampled bound
+//! `max_q T·λ_max(M(q)⁻¹ K_D) ≤ 0.5` holds. With `[common] gain_scheduling` (the default) the feedback
+//! gains are multiplied by `s_i(q)` ([`scheduling`](super::scheduling)) and the bound is checked for
+//! `K_D s(q)`: `τ = M̄ q̈_d + s(q)(K_P q̃ + K_D q̃̇) + ĝ(q)` (the feedforward `M̄ q̈_d` is not feedback and
+//! keeps `M̄`).
 
 use super::defaults::joint_inertia;
 use super::params::{ParamSet, ParamSpec};
@@ -85,10 +88,13 @@ impl ControlLaw for PartialComputedTorque {
         for i in 0..g.len() {
             let e = input.q_ref[i] - input.q[i];
             self.ed[i] = input.qd_ref[i] - out.qd[i];
-            out.tau_law[i] =
-                self.mbar[i] * input.qdd_ref[i] + self.kp[i] * e + self.kd[i] * self.ed[i] + g[i];
+            // [common] gain_scheduling: K_P, K_D scaled by s_i(q)
+            let s = ctx.schedule.map_or(1.0, |s| s[i]);
+            out.tau_law[i] = self.mbar[i] * input.qdd_ref[i]
+                + s * (self.kp[i] * e + self.kd[i] * self.ed[i])
+                + g[i];
             e2 += e * e;
-            vp += 0.5 * self.kp[i] * e * e;
+            vp += 0.5 * s * self.kp[i] * e * e;
         }
         out.e_norm = e2.sqrt();
         joint_inertia(ctx.model, ctx.ws, input.q, &mut self.m)?;

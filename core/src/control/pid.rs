@@ -20,13 +20,17 @@
 //!   the model-free default ends within 1.5e-4 rad). With the gravity model the default integral is a
 //!   slow trim (`K_I = K_P ω/27`): the critically damped one adds a tail of 1.06e-2 rad on the Panda's
 //!   joints 1 and 3 after the default move, against 7.1e-3 rad with the trim and 5.5e-3 rad with PD +
-//!   gravity.
+//!   gravity. (These numbers are for the unscheduled gains, `[common] gain_scheduling = false`. With the
+//!   default scheduling, which lets joints 1 and 3 keep `ω ≈ 11 rad/s`, the model-free default ends the
+//!   default move within 4.9e-3 rad and the default with the gravity model within 1.4e-3 rad.)
 //!
 //! Defaults (PD-type, [`defaults`](super::defaults)): `K_P = M̄ ω²`, `K_D = 2ζω M̄`, and with
 //! `ω = √(K_P/M̄)`: `K_I = (4/27) K_P ω` without the gravity model — for `ζ = 1` the largest `K_I` for
 //! which `M̄ s³ + K_D s² + K_P s + K_I` keeps real roots (the integral pole meets the slower PD pole:
 //! poles `−ω/3` (double) and `−4ω/3`), `T_i = 6.75/ω` — and `K_I = K_P ω/27` (`T_i = 27/ω`, the integral
-//! pole near `−ω/27`, the PD poles nearly unchanged) with it.
+//! pole near `−ω/27`, the PD poles nearly unchanged) with it. With `[common] gain_scheduling` (the
+//! default) `K_P`, `K_I` and `K_D` are multiplied by `s_i(q)` ([`scheduling`](super::scheduling)): the
+//! integrand is `s_i K_I q̃_i`, so the integral keeps its value where the schedule changes.
 
 use super::antiwindup::{AntiWindup, Integrator};
 use super::params::{Constraint, ParamSet, ParamSpec};
@@ -175,9 +179,10 @@ impl ControlLaw for Pid {
         for i in 0..n {
             let e = input.q_ref[i] - input.q[i];
             let ed = input.qd_ref[i] - out.qd[i];
-            out.tau_law[i] += self.kp[i] * e
-                + self.kd[i] * ed
-                + state.integral[i].output(self.ki[i] * e, ctx.period);
+            // [common] gain_scheduling: K_P, K_I, K_D scaled by s_i(q)
+            let s = ctx.schedule.map_or(1.0, |s| s[i]);
+            out.tau_law[i] += s * (self.kp[i] * e + self.kd[i] * ed)
+                + state.integral[i].output(s * self.ki[i] * e, ctx.period);
             e2 += e * e;
         }
         out.e_norm = e2.sqrt();
@@ -196,8 +201,9 @@ impl ControlLaw for Pid {
         for (i, integral) in state.integral.iter_mut().enumerate() {
             let e = input.q_ref[i] - input.q[i];
             let excess = out.tau[i] - out.tau_law[i];
+            let s = ctx.schedule.map_or(1.0, |s| s[i]);
             integral.advance(
-                self.ki[i] * e,
+                s * self.ki[i] * e,
                 ctx.period,
                 excess,
                 self.anti_windup,

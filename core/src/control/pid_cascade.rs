@@ -38,8 +38,12 @@
 //!
 //! The high-frequency velocity gain of each structure (`F_e`, `K_V T_V`, `K_A (1 + K_V T_f)`,
 //! `K_A (1 + K_V T_V T_f)`) is `2 ζ_eff ω I` with `ζ_eff` = `ζ + 1/2`, `ζ + ρ/2`, `ζ + 1/2`, `ζ + 3/2`; the
-//! default `ω` per joint is [`pd_omega`] with `ζ_eff`, so the sampled bound of
-//! [`defaults`](super::defaults) holds for that gain on the coupled arm.
+//! default `ω` per joint is [`pd_omega_with`] with `ζ_eff`, so the sampled bound of
+//! [`defaults`](super::defaults) holds for that gain on the coupled arm. With `[common] gain_scheduling`
+//! (the default) the loop whose gain is proportional to `I` (`C_P` and `F_e` of `pi`, `C_V` of `p-pi`,
+//! `C_A` otherwise) is multiplied by `s_i(q)` ([`scheduling`](super::scheduling)), as if the joint's
+//! inertia were `s_i I` there, and the check is made on that scheduled loop; the feedforward `I q̈_md`
+//! keeps `I`.
 //!
 //! Discretization: every PI integral with Tustin's rule ([`Integrator`]), the velocity filter with its
 //! exact zero-order-hold step `v_f ← v_f + (1 − e^{−T/T_f})(q̇_m − v_f)`. Anti-windup (`anti_windup`) of
@@ -55,14 +59,17 @@
 //! `pi-pi-pi`), not on the Panda without drive data: with `k_r = 1` the sampled bound holds joints 1 and
 //! 3 to `ω ≈ 2.6 rad/s` (the `q1 − q3` mode at `q2 ≈ 0`), so `X_R = ρ I ω³` is small there, and joint
 //! 3's gravity (0 → 2.8 N·m along the move) leaves 0.14 rad (`p-pi`; 0.04–0.09 rad with the other
-//! structures) after the 1 s hold; with the feedforward the default move ends within 3.5e-3 rad. The
+//! structures) after the 1 s hold; with the feedforward the default move ends within 3.5e-3 rad (these
+//! numbers without gain scheduling; with the default `[common] gain_scheduling`, whose check leaves
+//! joints 1 and 3 at `ω ≈ 10 rad/s`, the default move ends within 2.9e-3 rad without the feedforward and
+//! 2.0e-3 with it). The
 //! decentralized premise (a disturbance reduced by `1/k_r`) is what a geared arm with rotor inertia
 //! provides (see `core/tests/control_cascade.rs`). The innermost
 //! integral is preloaded at activation so that the command is `ĝ(q)` (plus the feedback of the initial
 //! error): bumpless.
 
 use super::antiwindup::{AntiWindup, Integrator};
-use super::defaults::{mean_inertia_diagonal, pd_omega, OMEGA_MAX, ZETA};
+use super::defaults::{mean_inertia_diagonal, pd_omega_with, OMEGA_MAX, ZETA};
 use super::params::{Constraint, ParamSet, ParamSpec};
 use super::pid::GRAVITY_DEFAULT;
 use super::{ControlLaw, Ctx, Input, Output, Setup, Space};
@@ -396,7 +403,14 @@ impl PidCascade {
             p.joint("omega_n", Vec::new)?
         } else {
             let zeta_eff: Vec<f64> = zeta.iter().map(|z| structure.zeta_eff(*z)).collect();
-            let w = pd_omega(setup.model, setup.period, &zeta_eff, mbar, OMEGA_MAX)?;
+            let w = pd_omega_with(
+                setup.model,
+                setup.period,
+                &zeta_eff,
+                mbar,
+                OMEGA_MAX,
+                setup.gain_scheduling,
+            )?;
             p.joint("omega_n", move || w)?
         };
         let d = (0..n)
@@ -647,7 +661,9 @@ impl ControlLaw for PidCascade {
                 v_d: kr * input.qd_ref[i],
                 a_d: kr * input.qdd_ref[i],
             };
-            let (mut tau_m, scratch) = self.joint_output(i, state, &m, outer, ctx.period);
+            // [common] gain_scheduling: the feedback gains proportional to I scaled by s_i(q)
+            let s = ctx.schedule.map_or(1.0, |s| s[i]);
+            let (mut tau_m, scratch) = self.joint_output(i, s, state, &m, outer, ctx.period);
             self.scratch[i] = scratch;
             if self.torque_feedforward {
                 tau_m += self.inertia[i] * m.a_d + self.viscous[i] * m.v_d;
@@ -676,7 +692,8 @@ impl ControlLaw for PidCascade {
         let (h, h_outer) = (ctx.period, self.outer_divider as f64 * ctx.period);
         let aw = self.anti_windup;
         for i in 0..self.gear_ratio.len() {
-            let (s, g, tt) = (self.scratch[i], self.gains[i], self.tt[i]);
+            let sched = ctx.schedule.map_or(1.0, |s| s[i]);
+            let (s, g, tt) = (self.scratch[i], self.scheduled_gains(i, sched), self.tt[i]);
             let kr = self.gear_ratio[i];
             // the torque the limit removed, motor side
             let d_tau = (out.tau[i] - out.tau_law[i]) / kr;
@@ -721,18 +738,39 @@ struct Motor {
 }
 
 impl PidCascade {
-    /// The loops of joint `i` (motor torque before feedforward) and what `commit` needs.
+    /// The gains of joint `i` with the loop whose gain is proportional to `I` scaled by the schedule
+    /// `s` (`C_P` and `F_e` of `pi`, `C_V` of `p-pi`, `C_A` of `p-p-pi` and `pi-pi-pi`; the outer loops'
+    /// gains do not depend on `I`): the default feedback gains for the inertia `s I` (the feedforward
+    /// `I q̈_md` keeps `I`).
+    ///
+    /// Real-time: allocation-free.
+    fn scheduled_gains(&self, i: usize, s: f64) -> LoopGains {
+        let mut g = self.gains[i];
+        match self.structure {
+            Structure::Pi => {
+                g.kp *= s;
+                g.fe *= s;
+            }
+            Structure::PPi => g.kv *= s,
+            Structure::PPPi | Structure::PiPiPi => g.ka *= s,
+        }
+        g
+    }
+
+    /// The loops of joint `i` (motor torque before feedforward) with the schedule `s`, and what
+    /// `commit` needs.
     ///
     /// Real-time: allocation-free.
     fn joint_output(
         &self,
         i: usize,
+        s_i: f64,
         state: &PidCascadeState,
         m: &Motor,
         outer: bool,
         h: f64,
     ) -> (f64, Scratch) {
-        let g = self.gains[i];
+        let g = self.scheduled_gains(i, s_i);
         let mut s = Scratch::default();
         let e = m.q_d - m.q;
         let h_outer = self.outer_divider as f64 * h;
