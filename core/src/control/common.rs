@@ -4,11 +4,12 @@
 //!
 //! 1. **Velocity estimation** ([`estimator`](super::estimator)): the estimate `q̂̇` replaces the measured
 //!    `q̇` for the law (`out.qd`), for the friction feedforward and for the soft limits.
-//! 2. **Gain scheduling** ([`scheduling`](super::scheduling)): `s_i(q) = M_ii(q)/M̄_ii`, handed to the law
+//! 2. **Gain scheduling** ([`scheduling`](super::scheduling), on by default for the laws that apply it):
+//!    `s_i(q) = min(1, c m_i(q)/M̄_ii)` with `m_i = 1/(M⁻¹)_ii` the apparent inertia, handed to the law
 //!    as [`Ctx::schedule`](super::Ctx) (PD-type laws multiply `K_P`, `K_D` by it).
 //! 3. The law writes `τ_law'`.
-//! 4. **Friction feedforward** (`friction_compensation`, off by default): `τ_f(v)` of the controller's
-//!    model (`joints[i].friction`: viscous, Coulomb, Stribeck; Olsson et al., "Friction models and
+//! 4. **Friction feedforward** (`friction_compensation`, on by default except for `adaptive` and
+//!    `pid-cascade`): `τ_f(v)` of the controller's model (`joints[i].friction`: viscous, Coulomb, Stribeck; Olsson et al., "Friction models and
 //!    friction compensation", Eur. J. Control 4, 1998) evaluated at `v = q̇_d` (`friction_velocity =
 //!    "reference"`, the default: a smooth signal, no chattering around `q̇ = 0` from noise on `q̂̇`) or at
 //!    `v = q̂̇` (`"measured"`). It is a feedforward belonging to the command, so it is included in
@@ -26,7 +27,7 @@
 //! | `velocity_cutoff_hz` | `rate / 20` (a tenth of the Nyquist frequency) for order 1, `rate / 5` for order 2 |
 //! | `differentiator_order` | 1 (2: Butterworth) |
 //! | `observer_bandwidth` | `2π · rate / 20` rad/s |
-//! | `friction_compensation` | `false` |
+//! | `friction_compensation` | `true`, except for `adaptive` and `pid-cascade` ([`friction_compensation_default`]) |
 //! | `friction_velocity` | `"reference"` (`"measured"`) |
 //! | `torque_limit` | URDF effort (none if absent) |
 //! | `velocity_limit` | none (the URDF velocity limits are a good value; costs one `M(q)` per tick) |
@@ -35,7 +36,7 @@
 //! | `soft_stop_margin` | 5 % of the range (0 disables; continuous joints have none) |
 //! | `soft_stop_stiffness` | `16 M̄_ii ω_s²` (damping ratio ¼ at `M̄`), within `T² λ_max(M⁻¹K_s) ≤ ¼` |
 //! | `soft_stop_damping` | `2 ω_s M̄_ii` |
-//! | `gain_scheduling` | `false` |
+//! | `gain_scheduling` | `true` for the PD-type joint-space laws, which apply it (`pd-gravity`, `pid`, `pid-cascade`, `partial-computed-torque`, `feedforward-computed-torque`); `false` for the others, which ignore it ([`gain_scheduling_default`]) |
 //!
 //! "None" is stored as [`NO_LIMIT`](super::limits::NO_LIMIT) (`f64::MAX`); a velocity or acceleration
 //! limit of [`UNLIMITED`](super::limits::UNLIMITED) = 1e300 or more is none too (write `1e300` in a gains
@@ -45,8 +46,8 @@ use super::defaults::joint_inertia;
 use super::estimator::{EstimatorState, VelocityEstimator, ESTIMATOR_NAMES};
 use super::limits::Limits;
 use super::params::{Constraint, ParamSet, ParamSpec};
-use super::scheduling::{checked_mean_inertia, inertia_schedule};
-use super::{Input, Output};
+use super::scheduling::{checked_mean_inertia, inertia_schedule, schedule_ratio, ScheduleScratch};
+use super::{Input, LawKind, Output};
 use crate::error::Result;
 use crate::model::Model;
 use crate::workspace::Workspace;
@@ -65,7 +66,7 @@ pub const COMMON_PARAMS: &[ParamSpec] = &[
     ParamSpec::scalar("velocity_cutoff_hz", "Hz", Constraint::Positive, "differentiator cutoff, below rate/2 (default rate/20 for order 1, rate/5 for order 2)"),
     ParamSpec::integer("differentiator_order", Constraint::Range(1.0, 2.0), "differentiator low-pass order: 1 (default) or 2 (Butterworth)"),
     ParamSpec::scalar("observer_bandwidth", "rad/s", Constraint::Positive, "observer error-dynamics double pole ω_o (default 2π rate/20)"),
-    ParamSpec::switch("friction_compensation", "add the model's friction τ_f(v) to the command (default false)"),
+    ParamSpec::switch("friction_compensation", "add the model's friction τ_f(v) to the command (default true; false for adaptive, which estimates the friction itself, and pid-cascade, whose torque feedforward has the viscous friction)"),
     ParamSpec::choice("friction_velocity", FRICTION_VELOCITY_NAMES, "v of the friction feedforward: \"reference\" q̇_d (default) or \"measured\" (the velocity the law uses)"),
     ParamSpec::joint("torque_limit", "N.m", Constraint::Positive, "|τ| limit (default the URDF effort limit)"),
     ParamSpec::joint("velocity_limit", "rad/s", Constraint::Positive, "|q̇| limit, enforced through the command's model acceleration (default none; e.g. the URDF velocity limits)"),
@@ -74,8 +75,38 @@ pub const COMMON_PARAMS: &[ParamSpec] = &[
     ParamSpec::joint("soft_stop_margin", "rad", Constraint::NonNegative, "soft stops act within this distance of a position limit (default 5 % of the range; 0 disables)"),
     ParamSpec::joint("soft_stop_stiffness", "N.m/rad", Constraint::NonNegative, "soft stop spring K_s (default 16 M̄ ω_s², within T² λ_max(M⁻¹K_s) ≤ 1/4)"),
     ParamSpec::joint("soft_stop_damping", "N.m.s/rad", Constraint::NonNegative, "soft stop damper D_s (default 2 ω_s M̄)"),
-    ParamSpec::switch("gain_scheduling", "scale PD-type laws' K_P, K_D by M_ii(q)/M̄_ii (default false)"),
+    ParamSpec::switch("gain_scheduling", "scale PD-type laws' feedback gains by min(1, c m_i(q)/M̄_ii), m_i = 1/(M⁻¹)_ii the apparent inertia, c = 0.5/(2 T ω_max) (default true for the PD-type joint-space laws, which apply it)"),
 ];
+
+/// Whether `friction_compensation` is on by default for `law`: a model-based command compensates the
+/// friction its model has, except where the law already accounts for it: [`adaptive`](super::adaptive)
+/// estimates viscous and Coulomb friction through its regressor (`friction_columns`, on when the model
+/// has friction; a feedforward of the model's friction on top would leave the estimate to learn the
+/// model's error instead), and [`pid-cascade`](super::pid_cascade) has the viscous friction in its own
+/// decentralized torque feedforward `F_m q̇_md` (the common layer's would count it twice: on the KUKA
+/// iiwa, viscous 0.5 N·m·s/rad per joint, its default move then ends 1.6e-2 rad from the goal instead of
+/// 8.4e-4; adaptive's ends 1.8e-3 instead of 6.3e-6).
+pub fn friction_compensation_default(law: LawKind) -> bool {
+    !matches!(law, LawKind::Adaptive | LawKind::PidCascade)
+}
+
+/// Whether `gain_scheduling` is on by default for `law`: for the PD-type joint-space laws, which multiply
+/// their feedback gains by [`Ctx::schedule`](super::Ctx) and size their default `ω` for the scheduled
+/// loop. Their constant gains must otherwise be low enough for the configurations where aligned axes
+/// leave a mode with almost no inertia (see [`scheduling`](super::scheduling)): on the Kinova Jaco
+/// (`M_11` from 0.003 to 1.1 kg·m²) that left joint 1 at `ω = 0.5 rad/s`, and PD + gravity ended the
+/// default move 6.7e-2 rad from the goal (1e-2 required), feedforward computed torque and the cascade
+/// diverged. The other laws ignore the factors, so computing them would only cost time.
+pub fn gain_scheduling_default(law: LawKind) -> bool {
+    matches!(
+        law,
+        LawKind::PdGravity
+            | LawKind::Pid
+            | LawKind::PidCascade
+            | LawKind::PartialComputedTorque
+            | LawKind::FeedforwardComputedTorque
+    )
+}
 
 /// At which velocity the friction feedforward is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -106,13 +137,16 @@ pub struct Common {
     pub gain_scheduling: bool,
     /// `M̄` (kg·m² / kg).
     pub mbar: Vec<f64>,
+    /// Control period `T` (s).
+    pub period: f64,
     m_q: DMatrix<f64>,
     schedule: DVector<f64>,
+    schedule_scratch: ScheduleScratch,
 }
 
 impl Common {
     /// Resolves the `[common]` parameters for `model` at the period `period` (s). May allocate.
-    pub fn configure(model: &Model, period: f64, p: &mut ParamSet) -> Result<Self> {
+    pub fn configure(model: &Model, period: f64, law: LawKind, p: &mut ParamSet) -> Result<Self> {
         let n = model.nv();
         let rate = 1.0 / period;
         let mbar = checked_mean_inertia(model)?;
@@ -132,22 +166,24 @@ impl Common {
             "observer" => VelocityEstimator::observer(n, bandwidth, period)?,
             _ => VelocityEstimator::Measured,
         };
-        let compensate = p.flag("friction_compensation", false)?;
+        let compensate = p.flag("friction_compensation", friction_compensation_default(law))?;
         let fv = if p.choice("friction_velocity", 0)? == 0 {
             FrictionVelocity::Reference
         } else {
             FrictionVelocity::Measured
         };
         let limits = Limits::configure(model, period, &mbar, p)?;
-        let gain_scheduling = p.flag("gain_scheduling", false)?;
+        let gain_scheduling = p.flag("gain_scheduling", gain_scheduling_default(law))?;
         Ok(Self {
             estimator,
             friction: compensate.then_some(fv),
             limits,
             gain_scheduling,
             mbar,
+            period,
             m_q: DMatrix::zeros(n, n),
             schedule: DVector::from_element(n, 1.0),
+            schedule_scratch: ScheduleScratch::new(n),
         })
     }
 
@@ -184,7 +220,13 @@ impl Common {
             .output(model, ws, &state.estimator, input.q, input.qd, &mut out.qd)?;
         if self.gain_scheduling {
             joint_inertia(model, ws, input.q, &mut self.m_q)?;
-            inertia_schedule(&self.m_q, &self.mbar, &mut self.schedule);
+            inertia_schedule(
+                &self.m_q,
+                &self.mbar,
+                schedule_ratio(self.period),
+                &mut self.schedule_scratch,
+                &mut self.schedule,
+            )?;
         }
         Ok(())
     }
