@@ -33,13 +33,8 @@ pub struct ArmArgs {
 }
 
 fn parse_lock(s: &str) -> Result<(String, f64), String> {
-    let (name, value) = s
-        .split_once('=')
-        .ok_or_else(|| format!("expected JOINT=VALUE, got `{s}`"))?;
-    let v: f64 = value
-        .trim()
-        .parse()
-        .map_err(|_| format!("lock value `{value}` of `{name}` is not a number"))?;
+    let (name, value) = s.split_once('=').ok_or_else(|| format!("expected JOINT=VALUE, got `{s}`"))?;
+    let v: f64 = value.trim().parse().map_err(|_| format!("lock value `{value}` of `{name}` is not a number"))?;
     if !v.is_finite() {
         return Err(format!("lock value of `{name}` must be finite"));
     }
@@ -53,10 +48,7 @@ fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
     }
     let mut out = [0.0f64; 3];
     for (o, p) in out.iter_mut().zip(parts) {
-        *o = p
-            .trim()
-            .parse()
-            .map_err(|_| format!("`{p}` is not a number"))?;
+        *o = p.trim().parse().map_err(|_| format!("`{p}` is not a number"))?;
         if !o.is_finite() {
             return Err(format!("`{p}` is not finite"));
         }

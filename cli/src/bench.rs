@@ -63,7 +63,11 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
                 .joints
                 .iter()
                 .map(|j| {
-                    let (lo, hi) = if j.limits.lower.is_finite() && j.limits.upper.is_finite() { (j.limits.lower, j.limits.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
+                    let (lo, hi) = if j.limits.lower.is_finite() && j.limits.upper.is_finite() {
+                        (j.limits.lower, j.limits.upper)
+                    } else {
+                        (-std::f64::consts::PI, std::f64::consts::PI)
+                    };
                     rng.gen_range(lo..=hi)
                 })
                 .collect();
@@ -82,16 +86,59 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     let (c, r) = (args.calls, args.repeats);
     let bb = std::hint::black_box;
     let results = [
-        ("rnea", median_ns(c, r, |i| { let s = &states[i % m]; bb(rnea(&model, &mut ws, &s.q, &s.v, &s.a).map(|x| x[0]).ok()); })),
-        ("crba", median_ns(c, r, |i| { let s = &states[i % m]; bb(crba(&model, &mut ws, &s.q).map(|x| x[(0, 0)]).ok()); })),
-        ("gravity", median_ns(c, r, |i| { let s = &states[i % m]; bb(gravity(&model, &mut ws, &s.q).map(|x| x[0]).ok()); })),
-        ("nle", median_ns(c, r, |i| { let s = &states[i % m]; bb(nle(&model, &mut ws, &s.q, &s.v).map(|x| x[0]).ok()); })),
-        ("aba", median_ns(c, r, |i| { let s = &states[i % m]; bb(aba(&model, &mut ws, &s.q, &s.v, &s.tau).map(|x| x[0]).ok()); })),
-        ("coriolis", median_ns(c, r, |i| { let s = &states[i % m]; bb(coriolis(&model, &mut ws, &s.q, &s.v).map(|x| x[(0, 0)]).ok()); })),
-        ("regressor", median_ns(c, r, |i| { let s = &states[i % m]; bb(regressor(&model, &mut ws, &s.q, &s.v, &s.v, &s.a, FrictionColumns::None).map(|x| x[(0, 0)]).ok()); })),
+        (
+            "rnea",
+            median_ns(c, r, |i| {
+                let s = &states[i % m];
+                bb(rnea(&model, &mut ws, &s.q, &s.v, &s.a).map(|x| x[0]).ok());
+            }),
+        ),
+        (
+            "crba",
+            median_ns(c, r, |i| {
+                let s = &states[i % m];
+                bb(crba(&model, &mut ws, &s.q).map(|x| x[(0, 0)]).ok());
+            }),
+        ),
+        (
+            "gravity",
+            median_ns(c, r, |i| {
+                let s = &states[i % m];
+                bb(gravity(&model, &mut ws, &s.q).map(|x| x[0]).ok());
+            }),
+        ),
+        (
+            "nle",
+            median_ns(c, r, |i| {
+                let s = &states[i % m];
+                bb(nle(&model, &mut ws, &s.q, &s.v).map(|x| x[0]).ok());
+            }),
+        ),
+        (
+            "aba",
+            median_ns(c, r, |i| {
+                let s = &states[i % m];
+                bb(aba(&model, &mut ws, &s.q, &s.v, &s.tau).map(|x| x[0]).ok());
+            }),
+        ),
+        (
+            "coriolis",
+            median_ns(c, r, |i| {
+                let s = &states[i % m];
+                bb(coriolis(&model, &mut ws, &s.q, &s.v).map(|x| x[(0, 0)]).ok());
+            }),
+        ),
+        (
+            "regressor",
+            median_ns(c, r, |i| {
+                let s = &states[i % m];
+                bb(regressor(&model, &mut ws, &s.q, &s.v, &s.v, &s.a, FrictionColumns::None).map(|x| x[(0, 0)]).ok());
+            }),
+        ),
     ];
     if args.json {
-        let obj: serde_json::Map<String, serde_json::Value> = results.iter().map(|(k, v)| (format!("{k}_ns"), serde_json::json!((v * 10.0).round() / 10.0))).collect();
+        let obj: serde_json::Map<String, serde_json::Value> =
+            results.iter().map(|(k, v)| (format!("{k}_ns"), serde_json::json!((v * 10.0).round() / 10.0))).collect();
         println!("{}", serde_json::Value::Object(obj));
     } else {
         println!("{} ({} DOF), median of {} × {} calls on random states within the limits:", model.name, n, r, c);

@@ -32,7 +32,11 @@ pub fn generate(config: &Path, bus: Option<&str>) -> Result<String, CliError> {
         Some(b) => {
             if cfg.bus(b).is_none() {
                 let names: Vec<&str> = cfg.buses.iter().map(|x| x.interface.as_str()).collect();
-                return Err(CliError::Input(format!("{}: no bus `{b}` (buses: {})", config.display(), names.join(", "))));
+                return Err(CliError::Input(format!(
+                    "{}: no bus `{b}` (buses: {})",
+                    config.display(),
+                    names.join(", ")
+                )));
             }
             rmc_can::dbc::generate_for_bus(&cfg, b)
         }
@@ -45,10 +49,14 @@ pub fn generate(config: &Path, bus: Option<&str>) -> Result<String, CliError> {
 pub fn run(args: &DbcArgs) -> Result<(), CliError> {
     let text = generate(&args.config, args.bus.as_deref())?;
     match &args.output {
-        Some(path) => std::fs::write(path, text).map_err(|source| CliError::Write { target: path.display().to_string(), source }),
+        Some(path) => {
+            std::fs::write(path, text).map_err(|source| CliError::Write { target: path.display().to_string(), source })
+        }
         None => {
             let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(|source| CliError::Write { target: "to stdout".into(), source })
+            out.write_all(text.as_bytes())
+                .and_then(|()| out.flush())
+                .map_err(|source| CliError::Write { target: "to stdout".into(), source })
         }
     }
 }

@@ -92,10 +92,10 @@ pub fn run(args: &DriveSimArgs) -> Result<(), CliError> {
 mod imp {
     use super::{build, input, DriveSimArgs};
     use crate::CliError;
-    use rmc_drive_sim::runner::{self, RunOptions};
-    use rmc_drive_sim::DriveView;
     use rmc_can::transport::socketcan::SocketCanTransport;
     use rmc_can::transport::Transport;
+    use rmc_drive_sim::runner::{self, RunOptions};
+    use rmc_drive_sim::DriveView;
     use std::sync::atomic::{AtomicBool, Ordering};
 
     static STOP: AtomicBool = AtomicBool::new(false);
@@ -116,7 +116,10 @@ mod imp {
                 libc::sigaction(sig, &sa, std::ptr::null_mut())
             };
             if rc != 0 {
-                return Err(input(format!("cannot install a handler for signal {sig}: {}", std::io::Error::last_os_error())));
+                return Err(input(format!(
+                    "cannot install a handler for signal {sig}: {}",
+                    std::io::Error::last_os_error()
+                )));
             }
         }
         Ok(())
@@ -127,9 +130,14 @@ mod imp {
         let mut sim: rmc_drive_sim::DriveSim<F> = build(args)?;
         let mut buses = Vec::new();
         for iface in sim.interfaces() {
-            let joints: Vec<String> = sim.drives().filter(|d| d.interface == iface).map(|d| format!("`{}`", d.joint)).collect();
+            let joints: Vec<String> =
+                sim.drives().filter(|d| d.interface == iface).map(|d| format!("`{}`", d.joint)).collect();
             let joints = if joints.is_empty() { "no joint".to_string() } else { joints.join(", ") };
-            let t = SocketCanTransport::open(iface).map_err(|source| rmc_drive_sim::Error::OpenBus { interface: iface.clone(), joints, source })?;
+            let t = SocketCanTransport::open(iface).map_err(|source| rmc_drive_sim::Error::OpenBus {
+                interface: iface.clone(),
+                joints,
+                source,
+            })?;
             buses.push(t);
         }
         install_signal_handlers()?;
@@ -146,7 +154,10 @@ mod imp {
                 DriveView::Cia402 { .. } => "CiA 402",
                 DriveView::Mit { .. } => "MIT",
             };
-            eprintln!("drive-sim:   {} node {} {kind}: joint `{}` at q = {:.4} rad", d.interface, d.node, d.joint, d.sample.q);
+            eprintln!(
+                "drive-sim:   {} node {} {kind}: joint `{}` at q = {:.4} rad",
+                d.interface, d.node, d.joint, d.sample.q
+            );
         }
         let mut log = |e: &rmc_drive_sim::SimEvent| eprintln!("drive-sim: {e}");
         let stats = runner::run(&mut sim, &mut buses, &STOP, RunOptions::default(), &mut log)?;
@@ -192,14 +203,35 @@ mod tests {
     fn parse(extra: &[&str]) -> Result<DriveSimArgs, clap::Error> {
         let config = format!("{}/bridge.toml", rmc_can_fixtures::EXAMPLES_DIR);
         let urdf = root("core/robots/panda.urdf");
-        let mut argv = vec!["drive-sim", "--config", &config, "--urdf", &urdf, "--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"];
+        let mut argv = vec![
+            "drive-sim",
+            "--config",
+            &config,
+            "--urdf",
+            &urdf,
+            "--lock",
+            "panda_finger_joint1=0",
+            "--lock",
+            "panda_finger_joint2=0",
+        ];
         argv.extend_from_slice(extra);
         Cli::try_parse_from(argv).map(|c| c.args)
     }
 
     #[test]
     fn builds_the_panda_drives_with_cli_faults_and_options() {
-        let args = parse(&["--fault", "3:emcy@2.5:0x2310", "--fault", "5:silent@1", "--torque-lag-ms", "1", "--substeps", "2", "--q0=0,-0.3,0,-2,0,1.8,0.8"]).unwrap();
+        let args = parse(&[
+            "--fault",
+            "3:emcy@2.5:0x2310",
+            "--fault",
+            "5:silent@1",
+            "--torque-lag-ms",
+            "1",
+            "--substeps",
+            "2",
+            "--q0=0,-0.3,0,-2,0,1.8,0.8",
+        ])
+        .unwrap();
         let sim: DriveSim<rmc_can::ClassicFrame> = build(&args).unwrap();
         assert_eq!(sim.drives().count(), 7);
         assert_eq!(sim.interfaces(), ["can0", "can1", "can2", "can3"]);

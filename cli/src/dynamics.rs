@@ -3,7 +3,10 @@
 use crate::arm::ArmArgs;
 use crate::CliError;
 use clap::Args;
-use rmc_core::{aba, coriolis, crba, dynamic_params, forward_kinematics, frame_jacobian, gravity, nle, regressor, rnea, FrictionColumns, Workspace};
+use rmc_core::{
+    aba, coriolis, crba, dynamic_params, forward_kinematics, frame_jacobian, gravity, nle, regressor, rnea,
+    FrictionColumns, Workspace,
+};
 use serde::Deserialize;
 use serde_json::{json, Map, Value};
 use std::path::PathBuf;
@@ -57,8 +60,10 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     for j in &mut model.joints {
         j.drive.armature = 0.0;
     }
-    let text = std::fs::read_to_string(&args.samples).map_err(|e| CliError::Input(format!("cannot read {}: {e}", args.samples.display())))?;
-    let samples: Samples = serde_json::from_str(&text).map_err(|e| CliError::Input(format!("{}: {e}", args.samples.display())))?;
+    let text = std::fs::read_to_string(&args.samples)
+        .map_err(|e| CliError::Input(format!("cannot read {}: {e}", args.samples.display())))?;
+    let samples: Samples =
+        serde_json::from_str(&text).map_err(|e| CliError::Input(format!("{}: {e}", args.samples.display())))?;
     let frames: Vec<(String, usize)> = args
         .frames
         .iter()
@@ -83,7 +88,10 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
         o.insert("nle".into(), json!(nle(&model, &mut ws, &s.q, &s.v)?.as_slice()));
         o.insert("g".into(), json!(gravity(&model, &mut ws, &s.q)?.as_slice()));
         o.insert("C".into(), rows(coriolis(&model, &mut ws, &s.q, &s.v)?));
-        o.insert("regressor".into(), rows(&regressor(&model, &mut ws, &s.q, &s.v, &s.v, &s.a, FrictionColumns::None)?.clone_owned()));
+        o.insert(
+            "regressor".into(),
+            rows(&regressor(&model, &mut ws, &s.q, &s.v, &s.v, &s.a, FrictionColumns::None)?.clone_owned()),
+        );
         if let Some(tau) = &s.tau {
             o.insert("aba".into(), json!(aba(&model, &mut ws, &s.q, &s.v, tau)?.as_slice()));
         }

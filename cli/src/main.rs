@@ -66,7 +66,11 @@ fn indented(items: &[impl std::fmt::Display]) -> String {
 }
 
 #[derive(Parser)]
-#[command(name = "rmc", version, about = "Robot motion control: dynamics, controllers, FMUs and CAN drives for serial arms")]
+#[command(
+    name = "rmc",
+    version,
+    about = "Robot motion control: dynamics, controllers, FMUs and CAN drives for serial arms"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -23,12 +23,20 @@ pub fn error_and_torque(dir: &Path, model: &Model, records: &[Record], summary: 
         let lo = records.iter().map(|r| r.error.max(floor)).fold(f64::INFINITY, f64::min);
         let hi = records.iter().map(|r| r.error.max(floor)).fold(0.0, f64::max).max(lo * 10.0);
         let mut chart = ChartBuilder::on(&root)
-            .caption(format!("{}: tracking error (final {:.2e} {unit})", summary.controller, summary.final_error), ("sans-serif", 22))
+            .caption(
+                format!("{}: tracking error (final {:.2e} {unit})", summary.controller, summary.final_error),
+                ("sans-serif", 22),
+            )
             .margin(10)
             .x_label_area_size(40)
             .y_label_area_size(70)
             .build_cartesian_2d(0.0..t_end, (lo..hi).log_scale())?;
-        chart.configure_mesh().x_desc("t [s]").y_desc(format!("error [{unit}]")).y_label_formatter(&|v| format!("{v:.0e}")).draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("t [s]")
+            .y_desc(format!("error [{unit}]"))
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()?;
         chart.draw_series(LineSeries::new(records.iter().map(|r| (r.t, r.error.max(floor))), &BLUE))?;
         root.present()?;
     }
@@ -52,7 +60,12 @@ pub fn error_and_torque(dir: &Path, model: &Model, records: &[Record], summary: 
                 .label(model.joints[i].name.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
         }
-        chart.configure_series_labels().label_font(("sans-serif", 16)).background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", 16))
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
         root.present()?;
     }
     Ok(())

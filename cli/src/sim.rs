@@ -95,7 +95,13 @@ fn trajectory(args: &SimArgs, model: &Model) -> Result<(JointTrajectory, Default
 /// quintic as the null-space posture; see `rmc_core::ik::Clik`). Where the line cannot be followed from
 /// `q_start` (a singular start, a joint limit in the way) the tip leaves it smoothly and a warning says by
 /// how much.
-fn ik_reference(args: &SimArgs, model: &Model, run: &DefaultRun, period: f64, ticks: u64) -> Result<rmc_core::ik::JointTrajectory, CliError> {
+fn ik_reference(
+    args: &SimArgs,
+    model: &Model,
+    run: &DefaultRun,
+    period: f64,
+    ticks: u64,
+) -> Result<rmc_core::ik::JointTrajectory, CliError> {
     use rmc_core::control::{OrientationReference, TaskReference};
     use rmc_core::ik::{PathConfig, Ticks};
     if args.trajectory != "quintic" {
@@ -112,25 +118,57 @@ fn ik_reference(args: &SimArgs, model: &Model, run: &DefaultRun, period: f64, ti
     let (start, goal) = (pose(&run.q_start)?, pose(&run.q_goal)?);
     let path = rmc_core::trajectory::TaskTrajectory::quintic(&start, &goal, DefaultRun::QUINTIC_MOTION)?;
     // any deviation is accepted here and reported below
-    let config = PathConfig { kind: rmc_core::control::task::TaskKind::Pose, max_deviation: f64::INFINITY, max_orientation_deviation: f64::INFINITY, ..PathConfig::default() };
+    let config = PathConfig {
+        kind: rmc_core::control::task::TaskKind::Pose,
+        max_deviation: f64::INFINITY,
+        max_orientation_deviation: f64::INFINITY,
+        ..PathConfig::default()
+    };
     let sample = |t: f64| {
         let s = path.sample(t);
-        TaskReference { x: s.x, xd: s.xd, xdd: s.xdd, orientation: Some(OrientationReference { rotation: s.rot, angular_velocity: s.w, angular_acceleration: s.wd }) }
+        TaskReference {
+            x: s.x,
+            xd: s.xd,
+            xdd: s.xdd,
+            orientation: Some(OrientationReference {
+                rotation: s.rot,
+                angular_velocity: s.w,
+                angular_acceleration: s.wd,
+            }),
+        }
     };
     // the null space follows the joint-space quintic between the same configurations
     let quintic = run.quintic();
     let posture = |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| quintic.sample_into(t, q, qd, qdd);
-    let traj = rmc_core::ik::joint_trajectory_with_posture(model, &config, &run.q_start, Ticks { t0: 0.0, dt: period, count: ticks as usize + 1 }, sample, &posture)?;
+    let traj = rmc_core::ik::joint_trajectory_with_posture(
+        model,
+        &config,
+        &run.q_start,
+        Ticks { t0: 0.0, dt: period, count: ticks as usize + 1 },
+        sample,
+        &posture,
+    )?;
     let d = traj.deviation();
     if d.position > 1e-6 || d.orientation > 1e-5 {
-        let sigma = rmc_core::frame_jacobian(model, &mut rmc_core::Workspace::new(model), &run.q_start, tip)?.singular_values().min();
-        let why = if sigma < 1e-6 { format!("J(q_start) is singular: smallest singular value {sigma:.1e}") } else { "a singularity or a joint limit (5 % margin) is in the way".to_string() };
+        let sigma = rmc_core::frame_jacobian(model, &mut rmc_core::Workspace::new(model), &run.q_start, tip)?
+            .singular_values()
+            .min();
+        let why = if sigma < 1e-6 {
+            format!("J(q_start) is singular: smallest singular value {sigma:.1e}")
+        } else {
+            "a singularity or a joint limit (5 % margin) is in the way".to_string()
+        };
         // where the last sample is
         let (t_end, q_end) = (traj.t()[traj.t().len() - 1], &traj.q()[traj.q().len() - 1]);
         let end = pose(q_end)?;
         let target = path.sample(t_end);
-        let (p_end, o_end) = ((end.translation.vector - target.x).norm(), (target.rot * end.rotation.inverse()).angle());
-        let then = if p_end <= 1e-6 && o_end <= 1e-5 { "then returns to it".to_string() } else { format!("and ends {p_end:.1e} m, {o_end:.1e} rad off it") };
+        let (p_end, o_end) =
+            ((end.translation.vector - target.x).norm(), (target.rot * end.rotation.inverse()).angle());
+        let then = if p_end <= 1e-6 && o_end <= 1e-5 {
+            "then returns to it".to_string()
+        } else {
+            format!("and ends {p_end:.1e} m, {o_end:.1e} rad off it")
+        };
         eprintln!(
             "warning: --ik: the tip cannot follow the straight line from q_start ({why}): it leaves it by up to {:.1} mm (t = {:.3} s) and {:.1e} rad (t = {:.3} s), {then}",
             1e3 * d.position, d.position_t, d.orientation, d.orientation_t
@@ -257,7 +295,10 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
     let keep = args.out.is_some();
     let bar = (std::io::stderr().is_terminal() && ticks >= 20_000).then(|| {
         let b = indicatif::ProgressBar::new(ticks);
-        b.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks ({eta})").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks ({eta})")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
         b
     });
     let summary = cl.run(ticks, |r| {
@@ -291,7 +332,12 @@ fn print_summary(s: &Summary, json: bool, law: LawKind) -> Result<(), CliError> 
     println!("final error     {:.3e} {unit}", s.final_error);
     println!("max |tau|       {:.3} N.m", s.max_torque);
     println!("saturated steps {}", s.saturated_steps);
-    println!("simulated       {:.3} s in {:.3} s wall ({:.0}x real time)", s.sim_time_s, s.wall_time_s, s.sim_time_s / s.wall_time_s.max(1e-9));
+    println!(
+        "simulated       {:.3} s in {:.3} s wall ({:.0}x real time)",
+        s.sim_time_s,
+        s.wall_time_s,
+        s.sim_time_s / s.wall_time_s.max(1e-9)
+    );
     Ok(())
 }
 

@@ -12,7 +12,11 @@ fn robots() -> std::path::PathBuf {
 
 fn rmc(args: &[&str]) -> (bool, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_rmc")).args(args).output().expect("run rmc");
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 fn flat(v: &Value) -> Vec<f64> {
@@ -32,14 +36,27 @@ fn rel(got: &Value, want: &Value) -> f64 {
 
 fn oracle_through_cli(oracle: &str, urdf: &str, extra: &[&str]) {
     let d: Value = serde_json::from_str(oracle).unwrap();
-    let samples: Vec<Value> = d["samples"].as_array().unwrap().iter().map(|s| json!({"q": s["q"], "v": s["v"], "a": s["a"], "tau": s["aba_tau"]})).collect();
+    let samples: Vec<Value> = d["samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| json!({"q": s["q"], "v": s["v"], "a": s["a"], "tau": s["aba_tau"]}))
+        .collect();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("samples.json");
     std::fs::write(&path, json!({ "samples": samples }).to_string()).unwrap();
     let frames: Vec<String> = d["frames"].as_object().unwrap().keys().cloned().collect();
     let urdf_path = robots().join(urdf);
     let frames_arg = frames.join(",");
-    let mut args = vec!["dynamics", "--urdf", urdf_path.to_str().unwrap(), "--frames", &frames_arg, "--samples", path.to_str().unwrap()];
+    let mut args = vec![
+        "dynamics",
+        "--urdf",
+        urdf_path.to_str().unwrap(),
+        "--frames",
+        &frames_arg,
+        "--samples",
+        path.to_str().unwrap(),
+    ];
     args.extend_from_slice(extra);
     let (ok, out, err) = rmc(&args);
     assert!(ok, "rmc failed: {err}");
@@ -64,7 +81,11 @@ fn oracle_through_cli(oracle: &str, urdf: &str, extra: &[&str]) {
 
 #[test]
 fn panda_dynamics_through_the_cli_match_pinocchio() {
-    oracle_through_cli(PANDA_ORACLE, "panda.urdf", &["--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"]);
+    oracle_through_cli(
+        PANDA_ORACLE,
+        "panda.urdf",
+        &["--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"],
+    );
 }
 
 #[test]
@@ -98,7 +119,8 @@ fn bad_input_is_a_clear_error_with_nonzero_exit() {
     assert!(e.contains("EOF") || e.contains("line"), "truncated JSON: {e}");
     let e = error_for(good, &["--frames", "no_such_frame"]);
     assert!(e.contains("no_such_frame"), "{e}");
-    let e = error_for(r#"{"samples": [{"q": [0,0,0,0,0,0], "v": [0,0,0,0,0,0], "a": [0,0,0,0,0,0], "qdd": [1]}]}"#, &[]);
+    let e =
+        error_for(r#"{"samples": [{"q": [0,0,0,0,0,0], "v": [0,0,0,0,0,0], "a": [0,0,0,0,0,0], "qdd": [1]}]}"#, &[]);
     assert!(e.contains("qdd"), "unknown key named: {e}");
     let e = error_for(good, &["--lock", "elbow_joint"]);
     assert!(e.contains("JOINT=VALUE"), "{e}");
@@ -116,7 +138,8 @@ fn bad_input_is_a_clear_error_with_nonzero_exit() {
 #[test]
 fn bench_json_reports_every_algorithm() {
     let urdf = robots().join("ur5.urdf");
-    let (ok, out, err) = rmc(&["bench", "--urdf", urdf.to_str().unwrap(), "--json", "--calls", "200", "--repeats", "3"]);
+    let (ok, out, err) =
+        rmc(&["bench", "--urdf", urdf.to_str().unwrap(), "--json", "--calls", "200", "--repeats", "3"]);
     assert!(ok, "{err}");
     let v: Value = serde_json::from_str(&out).unwrap();
     for k in ["rnea_ns", "crba_ns", "gravity_ns", "nle_ns", "aba_ns", "coriolis_ns", "regressor_ns"] {

@@ -5,16 +5,11 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn data(file: &str) -> PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../tests/data/urdf")
-        .join(file)
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/urdf").join(file)
 }
 
 fn rmc(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rmc"))
-        .args(args)
-        .output()
-        .expect("run rmc");
+    let out = Command::new(env!("CARGO_BIN_EXE_rmc")).args(args).output().expect("run rmc");
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -34,15 +29,11 @@ fn talos_info(extra: &[&str]) -> (bool, String, String) {
 fn a_cad_inertia_loads_with_one_warning_naming_the_link() {
     let (ok, out, err) = talos_info(&[]);
     assert!(ok, "rmc failed: {err}");
-    assert!(
-        out.starts_with("cad_gripper: 2 DOF"),
-        "{out}"
-    );
+    assert!(out.starts_with("cad_gripper: 2 DOF"), "{out}");
     let warnings: Vec<&str> = err.lines().filter(|l| l.starts_with("warning: ")).collect();
     assert_eq!(warnings.len(), 1, "{err}");
     assert!(
-        warnings[0].contains("`gripper_left_motor_single_link`")
-            && warnings[0].contains("triangle inequality"),
+        warnings[0].contains("`gripper_left_motor_single_link`") && warnings[0].contains("triangle inequality"),
         "{}",
         warnings[0]
     );
@@ -57,9 +48,7 @@ fn strict_inertia_refuses_it() {
     let (ok, out, err) = talos_info(&["--strict-inertia"]);
     assert!(!ok, "must fail: {out}");
     assert!(
-        err.contains("error:")
-            && err.contains("gripper_left_motor_single_link")
-            && err.contains("triangle"),
+        err.contains("error:") && err.contains("gripper_left_motor_single_link") && err.contains("triangle"),
         "{err}"
     );
     assert!(!err.contains("warning:"), "{err}");
@@ -74,12 +63,7 @@ fn the_other_bundled_arms_and_the_oracle_arms_load_without_warnings() {
         (data("ur10.urdf"), &[], "ur10: 6 DOF"),
         (
             robots.join("panda.urdf"),
-            &[
-                "--lock",
-                "panda_finger_joint1=0",
-                "--lock",
-                "panda_finger_joint2=0",
-            ],
+            &["--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"],
             "panda: 7 DOF",
         ),
         (robots.join("ur5.urdf"), &[], "ur5: 6 DOF"),

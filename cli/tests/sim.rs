@@ -9,12 +9,19 @@ fn robots() -> std::path::PathBuf {
 
 fn rmc(args: &[&str]) -> (bool, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_rmc")).args(args).output().expect("run rmc");
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 fn panda_args() -> Vec<String> {
     let urdf = robots().join("panda.urdf");
-    ["--urdf", urdf.to_str().unwrap(), "--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"].iter().map(|s| s.to_string()).collect()
+    ["--urdf", urdf.to_str().unwrap(), "--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
 }
 
 fn sim(extra: &[&str]) -> (bool, String, String) {
@@ -29,13 +36,26 @@ fn sim(extra: &[&str]) -> (bool, String, String) {
 fn every_controller_reaches_the_default_goal_through_the_cli() {
     let (ok, list, err) = rmc(&["sim", "--list", "--urdf", "x"]);
     assert!(ok, "{err}");
-    let names: Vec<String> = list.lines().filter(|l| !l.starts_with(' ') && !l.starts_with("common")).map(|l| l.split_whitespace().next().unwrap().to_string()).collect();
+    let names: Vec<String> = list
+        .lines()
+        .filter(|l| !l.starts_with(' ') && !l.starts_with("common"))
+        .map(|l| l.split_whitespace().next().unwrap().to_string())
+        .collect();
     assert!(names.len() >= 2, "{list}");
     for name in &names {
         let (ok, out, err) = sim(&["--controller", name, "--json"]);
         assert!(ok, "{name}: {err}");
         let s: Value = serde_json::from_str(out.trim()).unwrap_or_else(|e| panic!("{name}: {e}: {out}"));
-        for key in ["controller", "rms_error", "max_error", "final_error", "max_torque", "saturated_steps", "sim_time_s", "wall_time_s"] {
+        for key in [
+            "controller",
+            "rms_error",
+            "max_error",
+            "final_error",
+            "max_torque",
+            "saturated_steps",
+            "sim_time_s",
+            "wall_time_s",
+        ] {
             assert!(!s[key].is_null(), "{name}: no {key} in {out}");
         }
         assert_eq!(s["controller"], name.as_str());
@@ -78,7 +98,10 @@ fn bad_arguments_are_clear_errors() {
     let nan = gains("e.toml", "[computed_torque]\nKd = nan\n");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["--controller", "no-such-law"], "unknown controller `no-such-law`"),
-        (vec!["--controller", "computed-torque", "--gains", &unknown_key], "unknown parameter `Kx` in [computed_torque]"),
+        (
+            vec!["--controller", "computed-torque", "--gains", &unknown_key],
+            "unknown parameter `Kx` in [computed_torque]",
+        ),
         (vec!["--controller", "computed-torque", "--gains", &negative], "computed_torque.Kp[3]"),
         (vec!["--controller", "computed-torque", "--gains", &wrong_len], "expected 7 value(s)"),
         (vec!["--controller", "computed-torque", "--gains", &unknown_table], "unknown table [computed_torq]"),

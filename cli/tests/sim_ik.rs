@@ -10,10 +10,7 @@ fn robots() -> std::path::PathBuf {
 }
 
 fn rmc(args: &[String]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rmc"))
-        .args(args)
-        .output()
-        .expect("run rmc");
+    let out = Command::new(env!("CARGO_BIN_EXE_rmc")).args(args).output().expect("run rmc");
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -78,10 +75,7 @@ fn joint_space_laws_track_the_ik_reference() {
 /// and that the tip is back on the line at the end.
 #[test]
 fn a_line_that_cannot_be_followed_is_a_warning() {
-    let (_, err) = summary(
-        "ur5",
-        &["--controller", "computed-torque", "--ik", "--json"],
-    );
+    let (_, err) = summary("ur5", &["--controller", "computed-torque", "--ik", "--json"]);
     assert!(
         err.contains("warning: --ik")
             && err.contains("singular")
@@ -98,21 +92,9 @@ fn ik_with_a_task_space_law_or_another_trajectory_is_a_clear_error() {
     for law in ["task-space-pd", "task-space-id"] {
         let (ok, _, err) = sim("panda", &["--controller", law, "--ik"]);
         assert!(!ok, "{law} with --ik succeeded");
-        assert!(
-            err.contains("--ik") && err.contains("joint-space controller") && err.contains(law),
-            "{law}: {err}"
-        );
+        assert!(err.contains("--ik") && err.contains("joint-space controller") && err.contains(law), "{law}: {err}");
     }
-    let (ok, _, err) = sim(
-        "ur5",
-        &[
-            "--controller",
-            "computed-torque",
-            "--ik",
-            "--trajectory",
-            "sine",
-        ],
-    );
+    let (ok, _, err) = sim("ur5", &["--controller", "computed-torque", "--ik", "--trajectory", "sine"]);
     assert!(!ok);
     assert!(err.contains("--trajectory quintic"), "{err}");
 }

@@ -23,8 +23,8 @@ use std::time::Duration;
 
 use embedded_can::Frame as _;
 use rmc_can::cia402::{
-    sdo, Controlword, Emcy, Heartbeat, Nmt, NmtCommand, NodeState, ObjectAddress, Rpdo1, SdoData,
-    SdoRequest, SdoResponse, Statusword, Sync, Tpdo1, Tpdo2,
+    sdo, Controlword, Emcy, Heartbeat, Nmt, NmtCommand, NodeState, ObjectAddress, Rpdo1, SdoData, SdoRequest,
+    SdoResponse, Statusword, Sync, Tpdo1, Tpdo2,
 };
 use rmc_can::frame::raw_id;
 use rmc_can::mit::{MitCommand, MitRanges, MitReply, MitScaling, MitSpecial};
@@ -50,8 +50,7 @@ const MAX_EMPTY_POLLS: u32 = 100;
 const START_POLLS: u32 = 240;
 
 fn buses() -> (String, String) {
-    let list =
-        std::env::var("RMC_VCAN_IFACES").unwrap_or_else(|_| "vcan0 vcan1 vcan2 vcan3".into());
+    let list = std::env::var("RMC_VCAN_IFACES").unwrap_or_else(|_| "vcan0 vcan1 vcan2 vcan3".into());
     let v: Vec<&str> = list.split_whitespace().collect();
     match v.len() {
         0 => ("vcan2".into(), "vcan3".into()),
@@ -114,11 +113,7 @@ impl DriveSim {
     fn spawn(config: &Path, faults: &[&str]) -> Self {
         let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("../core/robots/planar2.urdf");
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_rmc"));
-        cmd.arg("drive-sim")
-            .arg("--config")
-            .arg(config)
-            .arg("--urdf")
-            .arg(&urdf);
+        cmd.arg("drive-sim").arg("--config").arg(config).arg("--urdf").arg(&urdf);
         // 2 sub-steps of 0.5 ms instead of 4: the debug-built physics costs ~0.5 ms a cycle on
         // the host and ~25 times that in the TCG guest.
         cmd.args(["--substeps", "2"]);
@@ -198,11 +193,7 @@ struct Master {
 
 impl Master {
     fn fail(&self, what: &str) -> ! {
-        panic!(
-            "{what} (after {} SYNC cycles)\n--- rmc drive-sim stderr ---\n{}",
-            self.n,
-            self.sim.log()
-        )
+        panic!("{what} (after {} SYNC cycles)\n--- rmc drive-sim stderr ---\n{}", self.n, self.sim.log())
     }
 
     fn send_cia(&mut self, f: Result<F, rmc_can::CodecError>) {
@@ -236,9 +227,7 @@ impl Master {
     }
 
     fn sdo_read(&mut self, index: u16, sub: u8) -> SdoData {
-        let r = self.sdo(SdoRequest::Read {
-            address: ObjectAddress::new(index, sub),
-        });
+        let r = self.sdo(SdoRequest::Read { address: ObjectAddress::new(index, sub) });
         match r {
             Ok(Some(d)) => d,
             other => self.fail(&format!("SDO read 0x{index:04X}:{sub}: {other:?}")),
@@ -246,57 +235,31 @@ impl Master {
     }
 
     fn sdo_write(&mut self, index: u16, sub: u8, data: SdoData) -> Result<(), String> {
-        self.sdo(SdoRequest::Write {
-            address: ObjectAddress::new(index, sub),
-            data,
-        })
-        .map(|_| ())
+        self.sdo(SdoRequest::Write { address: ObjectAddress::new(index, sub), data }).map(|_| ())
     }
 
     /// RPDO1 + SYNC (and the master heartbeat every HB_CYCLES), then TPDO1 + TPDO2.
     fn cycle(&mut self, cw: u16, torque_pm: i16) -> Cycle {
         if self.heartbeat && self.n % HB_CYCLES == 0 {
-            self.send_cia(
-                Heartbeat {
-                    node_id: MASTER_NODE,
-                    state: NodeState::Operational,
-                }
-                .encode(),
-            );
+            self.send_cia(Heartbeat { node_id: MASTER_NODE, state: NodeState::Operational }.encode());
         }
-        self.send_cia(
-            Rpdo1 {
-                controlword: Controlword(cw),
-                target_torque: torque_pm,
-            }
-            .encode(NODE),
-        );
+        self.send_cia(Rpdo1 { controlword: Controlword(cw), target_torque: torque_pm }.encode(NODE));
         self.send_cia(Sync::default().encode());
         self.n += 1;
-        let mut c = Cycle {
-            n: self.n,
-            ..Cycle::default()
-        };
+        let mut c = Cycle { n: self.n, ..Cycle::default() };
         let (mut t1, mut t2) = (None, None);
         while t1.is_none() || t2.is_none() {
             let f = self.next_cia("TPDO1 and TPDO2");
             let id = raw_id(f.id());
             let node = u32::from(NODE);
             if id == 0x180 + node {
-                t1 = Some(
-                    Tpdo1::decode(NODE, &f).unwrap_or_else(|e| self.fail(&format!("TPDO1: {e}"))),
-                );
+                t1 = Some(Tpdo1::decode(NODE, &f).unwrap_or_else(|e| self.fail(&format!("TPDO1: {e}"))));
             } else if id == 0x280 + node {
-                t2 = Some(
-                    Tpdo2::decode(NODE, &f).unwrap_or_else(|e| self.fail(&format!("TPDO2: {e}"))),
-                );
+                t2 = Some(Tpdo2::decode(NODE, &f).unwrap_or_else(|e| self.fail(&format!("TPDO2: {e}"))));
             } else if id == 0x80 + node {
-                c.emcy.push(
-                    Emcy::decode(NODE, &f).unwrap_or_else(|e| self.fail(&format!("EMCY: {e}"))),
-                );
+                c.emcy.push(Emcy::decode(NODE, &f).unwrap_or_else(|e| self.fail(&format!("EMCY: {e}"))));
             } else if id == 0x700 + node {
-                let h = Heartbeat::decode(NODE, &f)
-                    .unwrap_or_else(|e| self.fail(&format!("heartbeat: {e}")));
+                let h = Heartbeat::decode(NODE, &f).unwrap_or_else(|e| self.fail(&format!("heartbeat: {e}")));
                 c.hb.push(h.state);
                 self.hb_cycles.push(self.n);
             } else {
@@ -351,10 +314,7 @@ impl Master {
     }
 
     fn mit_torque(&mut self, motor_nm: f64) -> MitReply {
-        let c = MitCommand {
-            torque: motor_nm,
-            ..MitCommand::default()
-        };
+        let c = MitCommand { torque: motor_nm, ..MitCommand::default() };
         let r = self.ranges;
         self.mit(c.encode(MOTOR, &r))
     }
@@ -375,9 +335,8 @@ fn state(sw: Statusword) -> &'static str {
 }
 
 fn open(iface: &str, filters: &[Filter]) -> SocketCanTransport {
-    let mut t = SocketCanTransport::open(iface).unwrap_or_else(|e| {
-        panic!("cannot open {iface}: {e} (needs vcan; run by tests/vcan/run-suite.sh)")
-    });
+    let mut t = SocketCanTransport::open(iface)
+        .unwrap_or_else(|e| panic!("cannot open {iface}: {e} (needs vcan; run by tests/vcan/run-suite.sh)"));
     t.set_filters(filters).unwrap();
     t
 }
@@ -387,10 +346,7 @@ fn open(iface: &str, filters: &[Filter]) -> SocketCanTransport {
 fn drive_sim_answers_a_master_like_real_drives() {
     let (bus_a, bus_b) = buses();
     let n = u16::from(NODE);
-    let cia = open(
-        &bus_a,
-        &[0x80 + n, 0x180 + n, 0x280 + n, 0x580 + n, 0x700 + n].map(Filter::exact),
-    );
+    let cia = open(&bus_a, &[0x80 + n, 0x180 + n, 0x280 + n, 0x580 + n, 0x700 + n].map(Filter::exact));
     let mit = open(&bus_b, &[Filter::exact(MIT_MASTER_ID)]);
     let dir = std::env::temp_dir().join(format!("rmc-vcan-drive-sim-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -425,37 +381,19 @@ fn drive_sim_answers_a_master_like_real_drives() {
         }
     }
     let boot = boot.unwrap_or_else(|| m.fail("no boot-up frame"));
-    assert_eq!(
-        (raw_id(boot.id()), boot.data()),
-        (0x700 + u32::from(NODE), &[0u8][..]),
-        "boot-up"
-    );
-    assert_eq!(
-        m.sdo_read(0x6076, 0).to_u32().unwrap(),
-        1000,
-        "rated torque"
-    );
+    assert_eq!((raw_id(boot.id()), boot.data()), (0x700 + u32::from(NODE), &[0u8][..]), "boot-up");
+    assert_eq!(m.sdo_read(0x6076, 0).to_u32().unwrap(), 1000, "rated torque");
     assert_eq!(m.sdo_read(0x1000, 0).to_u32().unwrap(), 0x0002_0192);
-    assert_eq!(
-        state(Statusword(m.sdo_read(0x6041, 0).to_u16().unwrap())),
-        "switch on disabled"
-    );
+    assert_eq!(state(Statusword(m.sdo_read(0x6041, 0).to_u16().unwrap())), "switch on disabled");
     m.sdo_write(0x1017, 0, SdoData::u16(50)).unwrap();
     assert_eq!(m.sdo_read(0x1017, 0).to_u16().unwrap(), 50);
     m.sdo_write(0x6060, 0, SdoData::i8(10)).unwrap();
-    assert_eq!(
-        m.sdo_read(0x6061, 0).to_i8().unwrap(),
-        10,
-        "0x6061 echoes 0x6060"
-    );
+    assert_eq!(m.sdo_read(0x6061, 0).to_i8().unwrap(), 10, "0x6061 echoes 0x6060");
     let e = m.sdo_write(0x6041, 0, SdoData::u16(0)).unwrap_err();
     assert!(e.contains("0x06010002"), "{e}");
     let entry = sdo::heartbeat_consumer_entry(MASTER_NODE, 150);
     m.sdo_write(0x1016, 1, SdoData::u32(entry)).unwrap();
-    let start = Nmt {
-        command: NmtCommand::Start,
-        node_id: NODE,
-    };
+    let start = Nmt { command: NmtCommand::Start, node_id: NODE };
     m.send_cia(start.encode());
 
     // ---- disabled: TPDOs at every SYNC, the brake holds the arm against gravity ----
@@ -466,14 +404,8 @@ fn drive_sim_answers_a_master_like_real_drives() {
         held.push(c.t2.position_actual);
     }
     // The stiff stick spring deflects a little under gravity (< 1 mrad), then holds.
-    assert!(
-        (held[39] - held[0]).abs() <= 32,
-        "braked joint sagged: {held:?}"
-    );
-    assert!(
-        (held[39] - held[25]).abs() <= 2,
-        "braked joint drifts: {held:?}"
-    );
+    assert!((held[39] - held[0]).abs() <= 32, "braked joint sagged: {held:?}");
+    assert!((held[39] - held[25]).abs() <= 2, "braked joint drifts: {held:?}");
 
     // ---- enable, then torque moves the joint both ways ----
     assert!(m.enable() <= 5);
@@ -487,29 +419,11 @@ fn drive_sim_answers_a_master_like_real_drives() {
         p.push(c.t2.position_actual);
         torque_seen.push(c.t1.torque_actual);
     }
-    assert_eq!(
-        torque_seen[0], 0,
-        "torque applied from the next SYNC (one-cycle latency)"
-    );
-    assert!(
-        (i32::from(torque_seen[50]) - 800).abs() <= 2,
-        "{torque_seen:?}"
-    );
-    assert!(
-        (i32::from(torque_seen[150]) + 1600).abs() <= 2,
-        "{torque_seen:?}"
-    );
-    assert!(
-        p[59] - p[10] > 500,
-        "+40 N·m moves the joint one way: {} → {}",
-        p[10],
-        p[59]
-    );
-    assert!(
-        p[199] - p[190] < -200,
-        "−80 N·m moves it back: {:?}",
-        &p[190..]
-    );
+    assert_eq!(torque_seen[0], 0, "torque applied from the next SYNC (one-cycle latency)");
+    assert!((i32::from(torque_seen[50]) - 800).abs() <= 2, "{torque_seen:?}");
+    assert!((i32::from(torque_seen[150]) + 1600).abs() <= 2, "{torque_seen:?}");
+    assert!(p[59] - p[10] > 500, "+40 N·m moves the joint one way: {} → {}", p[10], p[59]);
+    assert!(p[199] - p[190] < -200, "−80 N·m moves it back: {:?}", &p[190..]);
     let q = cia_scaling.counts_to_rad(p[199]);
     assert!(q.abs() < 1.0, "{q}");
 
@@ -523,20 +437,9 @@ fn drive_sim_answers_a_master_like_real_drives() {
     // From −1.7 rad/s the brake slips at its holding torque, sticks, and holds: after the
     // elastic settling of its stick spring under gravity (1 count = 31 µrad; k = 9·10⁴ N·m/rad
     // at 2 sub-steps: ~7 counts), nothing moves.
-    assert!(
-        held[..40].windows(2).all(|w| w[1] <= w[0]),
-        "decelerates one way: {held:?}"
-    );
-    assert!(
-        (held[79] - held[40]).abs() <= 16,
-        "brake holds: {:?}",
-        &held[40..]
-    );
-    assert!(
-        (held[79] - held[69]).abs() <= 1,
-        "brake holds: {:?}",
-        &held[40..]
-    );
+    assert!(held[..40].windows(2).all(|w| w[1] <= w[0]), "decelerates one way: {held:?}");
+    assert!((held[79] - held[40]).abs() <= 16, "brake holds: {:?}", &held[40..]);
+    assert!((held[79] - held[69]).abs() <= 1, "brake holds: {:?}", &held[40..]);
 
     // ---- MIT motor on the other bus: one reply per frame, modes, torque, timeout ----
     let r0 = m.mit_torque(-10.0);
@@ -545,10 +448,7 @@ fn drive_sim_answers_a_master_like_real_drives() {
         m.cycle(0x06, 0);
     }
     let r = m.mit_torque(-10.0);
-    assert!(
-        (m.scaling.feedback(&r).q - q0).abs() < 1e-3,
-        "out of motor mode: ignored, braked"
-    );
+    assert!((m.scaling.feedback(&r).q - q0).abs() < 1e-3, "out of motor mode: ignored, braked");
     m.mit(MitSpecial::EnterMotorMode.encode(MOTOR));
     for _ in 0..30 {
         m.mit_torque(-10.0); // +20 N·m at the joint (gear 2, direction −1)
@@ -562,11 +462,7 @@ fn drive_sim_answers_a_master_like_real_drives() {
         m.cycle(0x06, 0); // no MIT command: timeout after 4 > 3 cycles, then the lag decays
     }
     let r = m.mit(MitSpecial::EnterMotorMode.encode(MOTOR));
-    assert!(
-        r.torque.abs() <= 2.0 * m.ranges.t_reply.step(12),
-        "timeout zeroed the torque: {}",
-        r.torque
-    );
+    assert!(r.torque.abs() <= 2.0 * m.ranges.t_reply.step(12), "timeout zeroed the torque: {}", r.torque);
     m.mit(MitSpecial::ExitMotorMode.encode(MOTOR));
     // The brake catches the falling link; its reaction may make joint 1's brake slip for a
     // while (coupled arm, limited holding torques): let everything come to rest.
@@ -580,17 +476,10 @@ fn drive_sim_answers_a_master_like_real_drives() {
     }
     let r = m.mit_torque(0.0);
     let b = m.scaling.feedback(&r).q;
-    assert!(
-        (a - b).abs() <= m.ranges.p.step(16),
-        "MIT joint braked out of motor mode: {a} {b}"
-    );
+    assert!((a - b).abs() <= m.ranges.p.step(16), "MIT joint braked out of motor mode: {a} {b}");
 
     // ---- the injected EMCY fault at cycle 550, and its reset ----
-    assert!(
-        m.n + 10 < EMCY_CYCLE,
-        "the phases before the fault took {} cycles",
-        m.n
-    );
+    assert!(m.n + 10 < EMCY_CYCLE, "the phases before the fault took {} cycles", m.n);
     assert!(m.enable() <= 5);
     let mut fault_at = None;
     while m.n < EMCY_CYCLE + 5 {
@@ -613,26 +502,16 @@ fn drive_sim_answers_a_master_like_real_drives() {
         assert_eq!(state(c.t1.statusword), "fault", "no reset without bit 7");
         held.push(c.t2.position_actual);
     }
-    assert!(
-        (held[39] - held[29]).abs() <= 1,
-        "braked in fault: {held:?}"
-    );
+    assert!((held[39] - held[29]).abs() <= 1, "braked in fault: {held:?}");
     let c = m.cycle(0x80, 0);
-    assert_eq!(
-        state(c.t1.statusword),
-        "switch on disabled",
-        "reset on the rising edge"
-    );
+    assert_eq!(state(c.t1.statusword), "switch on disabled", "reset on the rising edge");
     assert!(c.emcy.len() == 1 && c.emcy[0].is_reset(), "{:?}", c.emcy);
     assert!(m.enable() <= 5);
 
     // ---- drive heartbeats every 50 SYNC periods ----
     let hb = m.hb_cycles.clone();
     assert!(hb.len() >= 8, "{hb:?}");
-    assert!(
-        hb.windows(2).all(|w| w[1] - w[0] == 50),
-        "heartbeat every 50 cycles: {hb:?}"
-    );
+    assert!(hb.windows(2).all(|w| w[1] - w[0] == 50), "heartbeat every 50 cycles: {hb:?}");
 
     // ---- master heartbeat lost: quick stop + EMCY 0x8130; back: EMCY 0x0000 ----
     while m.n % HB_CYCLES != 0 {
@@ -655,10 +534,7 @@ fn drive_sim_answers_a_master_like_real_drives() {
             stopped_at = Some(c.n); // the joint stopped (brake) and >= 10 ms passed
         }
         if let Some(t) = stopped_at {
-            assert_eq!(
-                s, "switch on disabled",
-                "stays disabled while the heartbeat is lost"
-            );
+            assert_eq!(s, "switch on disabled", "stays disabled while the heartbeat is lost");
             cw = 0x06; // the master tries to re-enable: refused
             if c.n > t + 20 {
                 break;
@@ -666,15 +542,8 @@ fn drive_sim_answers_a_master_like_real_drives() {
         }
     }
     let stopped_at = stopped_at.unwrap_or_else(|| m.fail("the quick stop never ended"));
-    assert_eq!(
-        lost_at,
-        Some(last_hb + 151),
-        "lost after > 150 ms simulated"
-    );
-    assert!(
-        stopped_at >= last_hb + 151 + 10,
-        "quick stop lasts >= 10 ms"
-    );
+    assert_eq!(lost_at, Some(last_hb + 151), "lost after > 150 ms simulated");
+    assert!(stopped_at >= last_hb + 151 + 10, "quick stop lasts >= 10 ms");
     m.heartbeat = true; // sent again at the next multiple of 50 cycles
     let mut back = None;
     for _ in 0..HB_CYCLES {
@@ -685,11 +554,7 @@ fn drive_sim_answers_a_master_like_real_drives() {
             break;
         }
     }
-    assert_eq!(
-        back.map(|n| (n - 1) % HB_CYCLES),
-        Some(0),
-        "EMCY 0x0000 when the heartbeat returns"
-    );
+    assert_eq!(back.map(|n| (n - 1) % HB_CYCLES), Some(0), "EMCY 0x0000 when the heartbeat returns");
     assert!(m.enable() <= 5, "enabled again");
 
     // ---- SIGTERM: clean exit 0 ----

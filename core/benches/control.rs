@@ -9,7 +9,11 @@ use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::*;
 
 fn panda() -> Model {
-    Model::from_urdf_str(robots::PANDA_URDF, &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0)).expect("panda")
+    Model::from_urdf_str(
+        robots::PANDA_URDF,
+        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
+    )
+    .expect("panda")
 }
 
 /// The inputs of a real closed-loop run: computed torque on the default sine (10 s at 1 kHz) of the Panda,
@@ -19,10 +23,12 @@ fn recorded_inputs(model: &Model) -> Vec<[Vec<f64>; 5]> {
     let run = rmc_core::trajectory::DefaultRun::from_model(model).expect("default run");
     let traj = run.sine();
     let mut plant = Plant::new(model, PlantConfig::default(), &run.q_start).expect("plant");
-    let mut ctrl = Controller::configure(model, &ControllerConfig::new(LawKind::ComputedTorque, n, 1000.0)).expect("ct");
+    let mut ctrl =
+        Controller::configure(model, &ControllerConfig::new(LawKind::ComputedTorque, n, 1000.0)).expect("ct");
     let mut out = Vec::new();
     for k in 0..10_000 {
-        let (mut q, mut qd, mut qr, mut qdr, mut qddr) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut q, mut qd, mut qr, mut qdr, mut qddr) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         plant.measure_into(&mut q, &mut qd).expect("measure");
         traj.sample_into(k as f64 * 1e-3, &mut qr, &mut qdr, &mut qddr);
         let input = Input { q: &q, qd: &qd, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
@@ -43,8 +49,10 @@ fn bench(c: &mut Criterion) {
     let mut ws = Workspace::new(&model);
     let mut tasks = Vec::with_capacity(inputs.len());
     for [_, _, qr, qdr, qddr] in &inputs {
-        let mut t = TaskReference { x: Default::default(), xd: Default::default(), xdd: Default::default(), orientation: None };
-        rmc_core::control::task::task_reference_from_joints(&model, &mut ws, model.tip_frame(), qr, qdr, qddr, &mut t).expect("task");
+        let mut t =
+            TaskReference { x: Default::default(), xd: Default::default(), xdd: Default::default(), orientation: None };
+        rmc_core::control::task::task_reference_from_joints(&model, &mut ws, model.tip_frame(), qr, qdr, qddr, &mut t)
+            .expect("task");
         tasks.push(t);
     }
     let mut g = c.benchmark_group("control_step_panda");
@@ -75,14 +83,18 @@ fn bench(c: &mut Criterion) {
     let q0 = inputs[0][0].clone();
     let zeros = vec![0.0; n];
     // one simulated millisecond of `rmc sim`: control step + RK4 plant step
-    let mut ctrl = Controller::configure(&model, &ControllerConfig::new(LawKind::ComputedTorque, n, 1000.0)).expect("configure");
+    let mut ctrl =
+        Controller::configure(&model, &ControllerConfig::new(LawKind::ComputedTorque, n, 1000.0)).expect("configure");
     let mut plant = Plant::new(&model, PlantConfig::default(), &q0).expect("plant");
     let (mut qm, mut qdm) = (vec![0.0; n], vec![0.0; n]);
-    ctrl.activate(&Input { q: &q0, qd: &zeros, q_ref: &q0, qd_ref: &zeros, qdd_ref: &zeros, task: None }).expect("activate");
+    ctrl.activate(&Input { q: &q0, qd: &zeros, q_ref: &q0, qd_ref: &zeros, qdd_ref: &zeros, task: None })
+        .expect("activate");
     c.bench_function("closed_loop_tick_panda_computed_torque_rk4", |b| {
         b.iter(|| {
             plant.measure_into(&mut qm, &mut qdm).expect("measure");
-            let out = ctrl.step(&Input { q: &qm, qd: &qdm, q_ref: &q0, qd_ref: &zeros, qdd_ref: &zeros, task: None }).expect("step");
+            let out = ctrl
+                .step(&Input { q: &qm, qd: &qdm, q_ref: &q0, qd_ref: &zeros, qdd_ref: &zeros, task: None })
+                .expect("step");
             plant.step(out.tau.as_slice(), 1e-3).expect("plant");
         })
     });

@@ -269,7 +269,9 @@ pub enum Error {
         upper: f64,
     },
     /// A trajectory whose first point is farther from a given (measured) position than allowed.
-    #[error("trajectory starts at q = {start} for joint {joint}, {measured} was measured: farther apart than {tolerance}")]
+    #[error(
+        "trajectory starts at q = {start} for joint {joint}, {measured} was measured: farther apart than {tolerance}"
+    )]
     TrajectoryStartFar {
         /// 0-based joint index (the first one too far).
         joint: usize,
@@ -303,11 +305,7 @@ pub fn check_len(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
     if x.len() == expected {
         Ok(())
     } else {
-        Err(Error::SizeMismatch {
-            what,
-            expected,
-            actual: x.len(),
-        })
+        Err(Error::SizeMismatch { what, expected, actual: x.len() })
     }
 }
 
@@ -316,10 +314,6 @@ pub fn check_len(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
 pub fn check_finite(what: &'static str, x: &[f64]) -> Result<()> {
     match x.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(index) => Err(Error::NotFinite {
-            what,
-            index,
-            value: x[index],
-        }),
+        Some(index) => Err(Error::NotFinite { what, index, value: x[index] }),
     }
 }

@@ -95,7 +95,12 @@ mod tests {
     fn friction_is_dissipative_and_odd() {
         let models = [
             Friction { viscous: 0.3, coulomb: 1.0, stribeck: None, sign: SignModel::Exact },
-            Friction { viscous: 0.1, coulomb: 0.8, stribeck: Some(Stribeck { static_torque: 1.5, velocity: 0.05 }), sign: SignModel::Smooth { velocity: 0.01 } },
+            Friction {
+                viscous: 0.1,
+                coulomb: 0.8,
+                stribeck: Some(Stribeck { static_torque: 1.5, velocity: 0.05 }),
+                sign: SignModel::Smooth { velocity: 0.01 },
+            },
         ];
         for f in models {
             for i in -200..=200 {
@@ -108,7 +113,12 @@ mod tests {
 
     #[test]
     fn stribeck_peaks_near_rest_and_decays_to_coulomb() {
-        let f = Friction { viscous: 0.0, coulomb: 1.0, stribeck: Some(Stribeck { static_torque: 2.0, velocity: 0.1 }), sign: SignModel::Exact };
+        let f = Friction {
+            viscous: 0.0,
+            coulomb: 1.0,
+            stribeck: Some(Stribeck { static_torque: 2.0, velocity: 0.1 }),
+            sign: SignModel::Exact,
+        };
         assert!((f.torque(1e-9) - 2.0).abs() < 1e-6);
         assert!((f.torque(5.0) - 1.0).abs() < 1e-9);
         assert_eq!(f.torque(0.0), 0.0);

@@ -22,8 +22,8 @@
 mod trajectory;
 
 pub use trajectory::{
-    joint_trajectory, joint_trajectory_with_posture, Clik, JointTrajectory, PathConfig,
-    PathDeviation, Ticks, SINGULAR_FRACTION,
+    joint_trajectory, joint_trajectory_with_posture, Clik, JointTrajectory, PathConfig, PathDeviation, Ticks,
+    SINGULAR_FRACTION,
 };
 
 use crate::control::task::{orientation_error, Damping, Dls, TaskKind};
@@ -36,10 +36,7 @@ use crate::{frame_jacobian, frame_placement};
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3, Vector6};
 
 /// The iterations damp with their own `λ²` ([`Dls::factor_with`]), never with the manipulability rule.
-const NO_RULE: Damping = Damping {
-    lambda_max: 0.0,
-    w0: 0.0,
-};
+const NO_RULE: Damping = Damping { lambda_max: 0.0, w0: 0.0 };
 
 /// Settings of the IK iteration.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -138,12 +135,10 @@ impl IkSolver {
         hold: &UnitQuaternion<f64>,
         q: &[f64],
     ) -> Result<(Vector6<f64>, f64, f64)> {
-        self.dls
-            .load(frame_jacobian(&self.model, &mut self.ws, q, self.frame)?);
+        self.dls.load(frame_jacobian(&self.model, &mut self.ws, q, self.frame)?);
         let x = frame_placement(&self.model, &self.ws, self.frame);
         let mut e = Vector6::zeros();
-        e.fixed_rows_mut::<3>(0)
-            .copy_from(&(target.x - x.translation));
+        e.fixed_rows_mut::<3>(0).copy_from(&(target.x - x.translation));
         let mut eo = 0.0;
         if self.config.kind == TaskKind::Pose {
             let rd = target.orientation.map_or(*hold, |o| o.rotation);
@@ -165,28 +160,18 @@ impl IkSolver {
         check_finite("x_d", target.x.as_slice())?;
         clamp(&self.model, q);
         crate::forward_kinematics(&self.model, &mut self.ws, q)?;
-        let hold =
-            crate::control::task::rotation_to_quaternion(&self.ws.o_m_f[self.frame].rotation);
+        let hold = crate::control::task::rotation_to_quaternion(&self.ws.o_m_f[self.frame].rotation);
         let mut iterations = 0;
         loop {
             let (e, ep, eo) = self.error(target, &hold, q)?;
             let converged = ep <= self.config.tolerance && eo <= self.config.orientation_tolerance;
             if converged || iterations == self.config.max_iterations {
-                return Ok(IkReport {
-                    converged,
-                    iterations,
-                    position: ep,
-                    orientation: eo,
-                });
+                return Ok(IkReport { converged, iterations, position: ep, orientation: eo });
             }
             let lambda2 = ep * ep + eo * eo + self.config.lambda_floor * self.config.lambda_floor;
             self.projected_step(&e, q, lambda2)?;
             let big = self.dq.amax();
-            let s = if big > self.config.max_step {
-                self.config.max_step / big
-            } else {
-                1.0
-            };
+            let s = if big > self.config.max_step { self.config.max_step / big } else { 1.0 };
             for (qi, dqi) in q.iter_mut().zip(self.dq.iter()) {
                 *qi += s * dqi;
             }
@@ -203,8 +188,7 @@ impl IkSolver {
             self.dls.solve(e, &mut self.dq);
             let mut more = false;
             for (i, j) in self.model.joints.iter().enumerate() {
-                let out = (q[i] >= j.limits.upper && self.dq[i] > 0.0)
-                    || (q[i] <= j.limits.lower && self.dq[i] < 0.0);
+                let out = (q[i] >= j.limits.upper && self.dq[i] > 0.0) || (q[i] <= j.limits.lower && self.dq[i] < 0.0);
                 if out && !self.blocked[i] {
                     self.blocked[i] = true;
                     self.dls.zero_column(i);

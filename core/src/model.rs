@@ -114,7 +114,9 @@ impl Joint {
     pub fn local_placement(&self, q: f64) -> Se3 {
         let p = &self.placement;
         match self.kind {
-            JointKind::Prismatic => Se3 { rotation: p.rotation, translation: p.translation + p.rotation * (self.axis * q) },
+            JointKind::Prismatic => {
+                Se3 { rotation: p.rotation, translation: p.translation + p.rotation * (self.axis * q) }
+            }
             JointKind::Revolute => {
                 let (s, c) = sin_cos(q);
                 let r = &p.rotation;
@@ -307,7 +309,14 @@ impl ModelBuilder {
     }
 
     /// Appends a joint with its body (inertia in the joint frame).
-    pub fn joint(mut self, name: &str, kind: JointKind, axis: Vector3<f64>, placement: Se3, body: Inertia) -> Result<Self> {
+    pub fn joint(
+        mut self,
+        name: &str,
+        kind: JointKind,
+        axis: Vector3<f64>,
+        placement: Se3,
+        body: Inertia,
+    ) -> Result<Self> {
         let norm = axis.norm();
         if !(norm > 1e-12) || !norm.is_finite() {
             return Err(Error::ZeroAxis { joint: name.to_string() });
@@ -321,7 +330,12 @@ impl ModelBuilder {
             axis,
             alignment: alignment_of(&axis),
             placement,
-            limits: JointLimits { lower: -std::f64::consts::PI, upper: std::f64::consts::PI, velocity: 10.0, effort: 1000.0 },
+            limits: JointLimits {
+                lower: -std::f64::consts::PI,
+                upper: std::f64::consts::PI,
+                velocity: 10.0,
+                effort: 1000.0,
+            },
             continuous: false,
             urdf_damping: 0.0,
             urdf_friction: 0.0,

@@ -103,7 +103,8 @@ impl RobotFile {
 
     /// Reads and parses a file.
     pub fn from_file(path: &std::path::Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
         Self::from_toml(&text).map_err(|e| match e {
             Error::RobotFile { message } => Error::RobotFile { message: format!("{}: {message}", path.display()) },
             other => other,
@@ -122,17 +123,21 @@ impl RobotFile {
             let field = |key: &str| format!("joints.{name}.{key}");
             let nonneg = |key: &str, v: Option<f64>| -> Result<Option<f64>> {
                 match v {
-                    Some(x) if !(x >= 0.0 && x.is_finite()) => {
-                        Err(Error::InvalidParameter { name: field(key), value: x, reason: "must be finite and ≥ 0".into() })
-                    }
+                    Some(x) if !(x >= 0.0 && x.is_finite()) => Err(Error::InvalidParameter {
+                        name: field(key),
+                        value: x,
+                        reason: "must be finite and ≥ 0".into(),
+                    }),
                     other => Ok(other),
                 }
             };
             let pos = |key: &str, v: Option<f64>| -> Result<Option<f64>> {
                 match v {
-                    Some(x) if !(x > 0.0 && x.is_finite()) => {
-                        Err(Error::InvalidParameter { name: field(key), value: x, reason: "must be finite and > 0".into() })
-                    }
+                    Some(x) if !(x > 0.0 && x.is_finite()) => Err(Error::InvalidParameter {
+                        name: field(key),
+                        value: x,
+                        reason: "must be finite and > 0".into(),
+                    }),
                     other => Ok(other),
                 }
             };
@@ -157,7 +162,9 @@ impl RobotFile {
                 return Err(Error::InvalidParameter {
                     name: field("armature"),
                     value: armature,
-                    reason: "an elastic joint (joint_stiffness given) needs a rotor: give rotor_inertia > 0 or armature > 0".into(),
+                    reason:
+                        "an elastic joint (joint_stiffness given) needs a rotor: give rotor_inertia > 0 or armature > 0"
+                            .into(),
                 });
             }
             joint.drive = Drive {
@@ -171,7 +178,10 @@ impl RobotFile {
             };
             let viscous = nonneg("viscous", spec.viscous)?.unwrap_or(joint.friction.viscous);
             let coulomb = nonneg("coulomb", spec.coulomb)?.unwrap_or(joint.friction.coulomb);
-            let stribeck = match (nonneg("stribeck_torque", spec.stribeck_torque)?, pos("stribeck_velocity", spec.stribeck_velocity)?) {
+            let stribeck = match (
+                nonneg("stribeck_torque", spec.stribeck_torque)?,
+                pos("stribeck_velocity", spec.stribeck_velocity)?,
+            ) {
                 (Some(static_torque), Some(velocity)) => Some(Stribeck { static_torque, velocity }),
                 (None, None) => None,
                 (Some(v), None) | (None, Some(v)) => {
@@ -185,11 +195,17 @@ impl RobotFile {
             let sign = match spec.sign.unwrap_or_default() {
                 SignSpec::Exact => {
                     if let Some(v) = spec.smooth_velocity {
-                        return Err(Error::InvalidParameter { name: field("smooth_velocity"), value: v, reason: "only with sign = \"smooth\"".into() });
+                        return Err(Error::InvalidParameter {
+                            name: field("smooth_velocity"),
+                            value: v,
+                            reason: "only with sign = \"smooth\"".into(),
+                        });
                     }
                     SignModel::Exact
                 }
-                SignSpec::Smooth => SignModel::Smooth { velocity: pos("smooth_velocity", spec.smooth_velocity)?.unwrap_or(1e-3) },
+                SignSpec::Smooth => {
+                    SignModel::Smooth { velocity: pos("smooth_velocity", spec.smooth_velocity)?.unwrap_or(1e-3) }
+                }
             };
             joint.friction = Friction { viscous, coulomb, stribeck, sign };
         }

@@ -9,10 +9,10 @@
 use crate::control::task::task_reference_from_joints;
 use crate::control::{Controller, Input, Space, TaskReference};
 use crate::error::{Error, Result};
+use crate::forward_kinematics;
 use crate::model::Model;
 use crate::plant::Plant;
 use crate::workspace::Workspace;
-use crate::forward_kinematics;
 use nalgebra::{DVector, Vector3};
 
 /// A joint reference sampled at time `t`: writes `q_d`, `q̇_d`, `q̈_d`.
@@ -95,7 +95,12 @@ pub struct ClosedLoop<'r> {
 impl<'r> ClosedLoop<'r> {
     /// A loop with `delay_cycles` of torque delay. `kinematics` is the (true) model used to turn the joint
     /// reference into a task reference and to measure task-space errors; its tip frame is used.
-    pub fn new(plant: Plant, controller: Controller, reference: &'r dyn ReferenceSource, delay_cycles: usize) -> Result<Self> {
+    pub fn new(
+        plant: Plant,
+        controller: Controller,
+        reference: &'r dyn ReferenceSource,
+        delay_cycles: usize,
+    ) -> Result<Self> {
         let kin_model = controller.model().clone();
         let n = kin_model.nv();
         if plant.model().nv() != n {
@@ -104,7 +109,8 @@ impl<'r> ClosedLoop<'r> {
         let kin_ws = Workspace::new(&kin_model);
         let tip = kin_model.tip_frame();
         let z = || vec![0.0; n];
-        let task = TaskReference { x: Vector3::zeros(), xd: Vector3::zeros(), xdd: Vector3::zeros(), orientation: None };
+        let task =
+            TaskReference { x: Vector3::zeros(), xd: Vector3::zeros(), xdd: Vector3::zeros(), orientation: None };
         Ok(Self {
             plant,
             controller,
@@ -122,7 +128,16 @@ impl<'r> ClosedLoop<'r> {
             tau: z(),
             task,
             started: false,
-            record: Record { t: 0.0, q: z(), q_ref: z(), tau: z(), e_norm: 0.0, error: 0.0, lyapunov: f64::NAN, saturated: 0 },
+            record: Record {
+                t: 0.0,
+                q: z(),
+                q_ref: z(),
+                tau: z(),
+                e_norm: 0.0,
+                error: 0.0,
+                lyapunov: f64::NAN,
+                saturated: 0,
+            },
         })
     }
 
@@ -132,7 +147,15 @@ impl<'r> ClosedLoop<'r> {
     }
 
     fn task_reference(&mut self) -> Result<()> {
-        task_reference_from_joints(&self.kin_model, &mut self.kin_ws, self.tip, &self.q_ref, &self.qd_ref, &self.qdd_ref, &mut self.task)
+        task_reference_from_joints(
+            &self.kin_model,
+            &mut self.kin_ws,
+            self.tip,
+            &self.q_ref,
+            &self.qd_ref,
+            &self.qdd_ref,
+            &mut self.task,
+        )
     }
 
     /// Runs one control tick; returns what happened (overwritten by the next tick).

@@ -300,10 +300,7 @@ impl Inertia {
     /// Momentum `I m = [m v − h × ω; I_o ω + h × v]`.
     #[inline(always)]
     pub fn apply(&self, m: &Motion) -> Force {
-        Force {
-            lin: m.lin * self.mass - self.h.cross(&m.ang),
-            ang: self.i_o * m.ang + self.h.cross(&m.lin),
-        }
+        Force { lin: m.lin * self.mass - self.h.cross(&m.ang), ang: self.i_o * m.ang + self.h.cross(&m.lin) }
     }
 
     /// The same body's inertia expressed in frame `a`, given `aMb` (`self` is expressed in `b`):
@@ -464,9 +461,14 @@ mod tests {
 
     #[test]
     fn dynamic_params_round_trip() {
-        let i = Inertia::from_com(1.2, Vector3::new(0.1, 0.2, 0.3), Matrix3::from_diagonal(&Vector3::new(0.1, 0.2, 0.25)));
+        let i =
+            Inertia::from_com(1.2, Vector3::new(0.1, 0.2, 0.3), Matrix3::from_diagonal(&Vector3::new(0.1, 0.2, 0.25)));
         let back = Inertia::from_dynamic_params(&i.to_dynamic_params());
         assert_relative_eq!(back.matrix(), i.matrix(), epsilon = 1e-15);
-        assert_relative_eq!(i.inertia_about_com(), Matrix3::from_diagonal(&Vector3::new(0.1, 0.2, 0.25)), epsilon = 1e-14);
+        assert_relative_eq!(
+            i.inertia_about_com(),
+            Matrix3::from_diagonal(&Vector3::new(0.1, 0.2, 0.25)),
+            epsilon = 1e-14
+        );
     }
 }

@@ -74,9 +74,7 @@ enum Kind {
 
 fn kind_of(t: &urdf_rs::JointType) -> Kind {
     match t {
-        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-            Kind::Movable(JointKind::Revolute)
-        }
+        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => Kind::Movable(JointKind::Revolute),
         urdf_rs::JointType::Prismatic => Kind::Movable(JointKind::Prismatic),
         urdf_rs::JointType::Fixed => Kind::Fixed,
         urdf_rs::JointType::Floating => Kind::Other("floating"),
@@ -125,17 +123,9 @@ fn raw_inertial(link: &urdf_rs::Link) -> Result<(f64, Matrix3<f64>)> {
     let i = &inertial.inertia;
     let vals = [m, i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
     if let Some(bad) = vals.iter().find(|v| !v.is_finite()) {
-        return Err(Error::InvalidInertia {
-            link: link.name.clone(),
-            reason: format!("non-finite value {bad}"),
-        });
+        return Err(Error::InvalidInertia { link: link.name.clone(), reason: format!("non-finite value {bad}") });
     }
-    Ok((
-        m,
-        Matrix3::new(
-            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
-        ),
-    ))
+    Ok((m, Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz)))
 }
 
 /// Validates the `<inertial>` of a moving link; `None` when it has none (all zero).
@@ -143,26 +133,15 @@ fn raw_inertial(link: &urdf_rs::Link) -> Result<(f64, Matrix3<f64>)> {
 /// Refused: a negative mass, a principal moment below `-tol`, and (under `strict`) a triangle-inequality
 /// violation beyond `tol`, with `tol = 1e-9 Σ|I_k|` (rounding of the printed values). Accepted: zero mass
 /// with a rotational inertia; a triangle violation without `strict` adds a warning.
-fn moving_link_inertia(
-    link: &urdf_rs::Link,
-    strict: bool,
-    warnings: &mut Vec<LoadWarning>,
-) -> Result<Option<Inertia>> {
+fn moving_link_inertia(link: &urdf_rs::Link, strict: bool, warnings: &mut Vec<LoadWarning>) -> Result<Option<Inertia>> {
     let (m, i_c) = raw_inertial(link)?;
     if m == 0.0 && i_c.iter().all(|v| *v == 0.0) {
         return Ok(None);
     }
     if m < 0.0 {
-        return Err(Error::NonPositiveMass {
-            link: link.name.clone(),
-            mass: m,
-        });
+        return Err(Error::NonPositiveMass { link: link.name.clone(), mass: m });
     }
-    let mut eig: Vec<f64> = SymmetricEigen::new(i_c)
-        .eigenvalues
-        .iter()
-        .copied()
-        .collect();
+    let mut eig: Vec<f64> = SymmetricEigen::new(i_c).eigenvalues.iter().copied().collect();
     eig.sort_by(f64::total_cmp);
     let tol = 1e-9 * eig.iter().map(|v| v.abs()).sum::<f64>().max(1e-300);
     let (a, b, c) = (eig[0], eig[1], eig[2]);
@@ -179,19 +158,12 @@ fn moving_link_inertia(
                 reason: format!("principal moments ({a:.6e}, {b:.6e}, {c:.6e}) violate the triangle inequality (refused under --strict-inertia)"),
             });
         }
-        warnings.push(LoadWarning::TriangleInequality {
-            link: link.name.clone(),
-            moments: [a, b, c],
-        });
+        warnings.push(LoadWarning::TriangleInequality { link: link.name.clone(), moments: [a, b, c] });
     }
     let com_frame = pose(&link.inertial.origin);
     // Inertia given about the COM in the inertial frame: rotate into the link frame.
     let r = com_frame.rotation;
-    Ok(Some(Inertia::from_com(
-        m,
-        com_frame.translation,
-        r * i_c * r.transpose(),
-    )))
+    Ok(Some(Inertia::from_com(m, com_frame.translation, r * i_c * r.transpose())))
 }
 
 /// Number of pseudo-random configurations, besides `q = 0`, at which [`check_mass_matrix`] factors M.
@@ -223,11 +195,7 @@ fn check_mass_matrix(model: &Model, end_link: &str) -> Result<()> {
             } else {
                 (-std::f64::consts::PI, std::f64::consts::PI)
             };
-            *qi = if sample == 0 {
-                0.0f64.clamp(lo, hi)
-            } else {
-                lo + (hi - lo) * rng.gen::<f64>()
-            };
+            *qi = if sample == 0 { 0.0f64.clamp(lo, hi) } else { lo + (hi - lo) * rng.gen::<f64>() };
         }
         let mut a = crate::algorithms::crba::crba(model, &mut ws, &q)?.clone();
         for (k, j) in model.joints.iter().enumerate() {
@@ -236,13 +204,9 @@ fn check_mass_matrix(model: &Model, end_link: &str) -> Result<()> {
         if let Some(k) = first_vanishing_pivot(&mut a) {
             let body = &model.bodies[k];
             if k + 1 == n && body.mass <= 0.0 && body.i_o.iter().all(|v| *v == 0.0) {
-                return Err(Error::MissingInertial {
-                    link: end_link.to_string(),
-                });
+                return Err(Error::MissingInertial { link: end_link.to_string() });
             }
-            return Err(Error::SingularMassMatrix {
-                joint: model.joints[k].name.clone(),
-            });
+            return Err(Error::SingularMassMatrix { joint: model.joints[k].name.clone() });
         }
     }
     Ok(())
@@ -289,13 +253,8 @@ impl Model {
     }
 
     /// Loads a model from URDF text, with what was accepted but questionable.
-    pub fn from_urdf_str_with_warnings(
-        text: &str,
-        opts: &LoadOptions,
-    ) -> Result<(Model, Vec<LoadWarning>)> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| Error::Urdf {
-            message: e.to_string(),
-        })?;
+    pub fn from_urdf_str_with_warnings(text: &str, opts: &LoadOptions) -> Result<(Model, Vec<LoadWarning>)> {
+        let robot = urdf_rs::read_from_string(text).map_err(|e| Error::Urdf { message: e.to_string() })?;
         Self::from_urdf_with_warnings(&robot, opts)
     }
 
@@ -304,47 +263,33 @@ impl Model {
         path: &std::path::Path,
         opts: &LoadOptions,
     ) -> Result<(Model, Vec<LoadWarning>)> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
         Self::from_urdf_str_with_warnings(&text, opts).map_err(|e| match e {
-            Error::Urdf { message } => Error::Urdf {
-                message: format!("{}: {message}", path.display()),
-            },
+            Error::Urdf { message } => Error::Urdf { message: format!("{}: {message}", path.display()) },
             other => other,
         })
     }
 
     /// Builds a model from a parsed URDF, with what was accepted but questionable.
-    pub fn from_urdf_with_warnings(
-        robot: &urdf_rs::Robot,
-        opts: &LoadOptions,
-    ) -> Result<(Model, Vec<LoadWarning>)> {
+    pub fn from_urdf_with_warnings(robot: &urdf_rs::Robot, opts: &LoadOptions) -> Result<(Model, Vec<LoadWarning>)> {
         let mut warnings = Vec::new();
         // ---- names and tree structure
         let mut link_idx: HashMap<&str, usize> = HashMap::new();
         for (i, l) in robot.links.iter().enumerate() {
             if link_idx.insert(l.name.as_str(), i).is_some() {
-                return Err(Error::DuplicateName {
-                    kind: "link",
-                    name: l.name.clone(),
-                });
+                return Err(Error::DuplicateName { kind: "link", name: l.name.clone() });
             }
         }
         let mut joint_idx: HashMap<&str, usize> = HashMap::new();
         for (i, j) in robot.joints.iter().enumerate() {
             if joint_idx.insert(j.name.as_str(), i).is_some() {
-                return Err(Error::DuplicateName {
-                    kind: "joint",
-                    name: j.name.clone(),
-                });
+                return Err(Error::DuplicateName { kind: "joint", name: j.name.clone() });
             }
         }
         let nl = robot.links.len();
         // Frame names: a joint frame is skipped when a link has the same name (links win).
-        let link_names: std::collections::HashSet<&str> =
-            robot.links.iter().map(|l| l.name.as_str()).collect();
+        let link_names: std::collections::HashSet<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
         if let Some(bad) = opts.gravity.iter().find(|g| !g.is_finite()) {
             return Err(Error::InvalidParameter {
                 name: "gravity".into(),
@@ -357,14 +302,10 @@ impl Model {
         for (ji, j) in robot.joints.iter().enumerate() {
             let p = *link_idx
                 .get(j.parent.link.as_str())
-                .ok_or_else(|| Error::UnknownLink {
-                    link: j.parent.link.clone(),
-                })?;
+                .ok_or_else(|| Error::UnknownLink { link: j.parent.link.clone() })?;
             let c = *link_idx
                 .get(j.child.link.as_str())
-                .ok_or_else(|| Error::UnknownLink {
-                    link: j.child.link.clone(),
-                })?;
+                .ok_or_else(|| Error::UnknownLink { link: j.child.link.clone() })?;
             if let Some(other) = parent_joint[c] {
                 return Err(Error::Structure {
                     message: format!(
@@ -378,10 +319,7 @@ impl Model {
         }
         let roots: Vec<usize> = (0..nl).filter(|&l| parent_joint[l].is_none()).collect();
         if roots.len() != 1 {
-            let names: Vec<&str> = roots
-                .iter()
-                .map(|&l| robot.links[l].name.as_str())
-                .collect();
+            let names: Vec<&str> = roots.iter().map(|&l| robot.links[l].name.as_str()).collect();
             return Err(Error::Structure {
                 message: format!("expected one root link, found {}: {:?}", names.len(), names),
             });
@@ -391,10 +329,7 @@ impl Model {
         for (name, value) in &opts.locks {
             let ji = *joint_idx
                 .get(name.as_str())
-                .ok_or_else(|| Error::UnknownJoint {
-                    joint: name.clone(),
-                    hint: " (--lock)".into(),
-                })?;
+                .ok_or_else(|| Error::UnknownJoint { joint: name.clone(), hint: " (--lock)".into() })?;
             let j = &robot.joints[ji];
             if !matches!(kind_of(&j.joint_type), Kind::Movable(_)) {
                 return Err(Error::BadLock {
@@ -403,10 +338,7 @@ impl Model {
                 });
             }
             if !value.is_finite() {
-                return Err(Error::BadLock {
-                    joint: name.clone(),
-                    reason: format!("value {value} is not finite"),
-                });
+                return Err(Error::BadLock { joint: name.clone(), reason: format!("value {value} is not finite") });
             }
             let (lo, hi) = (j.limit.lower, j.limit.upper);
             let continuous = matches!(j.joint_type, urdf_rs::JointType::Continuous);
@@ -417,17 +349,12 @@ impl Model {
                 });
             }
             if locked.insert(ji, *value).is_some() {
-                return Err(Error::BadLock {
-                    joint: name.clone(),
-                    reason: "locked twice".into(),
-                });
+                return Err(Error::BadLock { joint: name.clone(), reason: "locked twice".into() });
             }
         }
         // ---- base, subtree, chain
         let base = match &opts.base {
-            Some(b) => *link_idx
-                .get(b.as_str())
-                .ok_or_else(|| Error::UnknownLink { link: b.clone() })?,
+            Some(b) => *link_idx.get(b.as_str()).ok_or_else(|| Error::UnknownLink { link: b.clone() })?,
             None => roots[0],
         };
         let base_name = robot.links[base].name.clone();
@@ -452,10 +379,7 @@ impl Model {
             match kind_of(&j.joint_type) {
                 Kind::Movable(_) => Ok(!locked.contains_key(&ji)),
                 Kind::Fixed => Ok(false),
-                Kind::Other(k) => Err(Error::UnsupportedJointType {
-                    joint: j.name.clone(),
-                    kind: k.to_string(),
-                }),
+                Kind::Other(k) => Err(Error::UnsupportedJointType { joint: j.name.clone(), kind: k.to_string() }),
             }
         };
         // path of joints from base down to a link
@@ -480,14 +404,9 @@ impl Model {
         }
         let tip = match &opts.tip {
             Some(t) => {
-                let tl = *link_idx
-                    .get(t.as_str())
-                    .ok_or_else(|| Error::UnknownLink { link: t.clone() })?;
+                let tl = *link_idx.get(t.as_str()).ok_or_else(|| Error::UnknownLink { link: t.clone() })?;
                 if !in_subtree[tl] {
-                    return Err(Error::TipNotBelowBase {
-                        tip: t.clone(),
-                        base: base_name,
-                    });
+                    return Err(Error::TipNotBelowBase { tip: t.clone(), base: base_name });
                 }
                 tl
             }
@@ -496,21 +415,14 @@ impl Model {
                 let deepest = movable_in_subtree
                     .iter()
                     .copied()
-                    .max_by_key(|&ji| {
-                        path_to(link_idx[robot.joints[ji].child.link.as_str()])
-                            .map_or(0, |p| p.len())
-                    })
-                    .ok_or_else(|| Error::NoMovableJoint {
-                        base: base_name.clone(),
-                    })?;
+                    .max_by_key(|&ji| path_to(link_idx[robot.joints[ji].child.link.as_str()]).map_or(0, |p| p.len()))
+                    .ok_or_else(|| Error::NoMovableJoint { base: base_name.clone() })?;
                 link_idx[robot.joints[deepest].child.link.as_str()]
             }
         };
         let tip_name = robot.links[tip].name.clone();
-        let path = path_to(tip).ok_or_else(|| Error::TipNotBelowBase {
-            tip: tip_name.clone(),
-            base: base_name.clone(),
-        })?;
+        let path =
+            path_to(tip).ok_or_else(|| Error::TipNotBelowBase { tip: tip_name.clone(), base: base_name.clone() })?;
         let mut chain = Vec::new();
         for &ji in &path {
             if is_movable(ji)? {
@@ -531,13 +443,10 @@ impl Model {
         }
         for &ji in &chain {
             if robot.joints[ji].mimic.is_some() {
-                return Err(Error::MimicJoint {
-                    joint: robot.joints[ji].name.clone(),
-                });
+                return Err(Error::MimicJoint { joint: robot.joints[ji].name.clone() });
             }
         }
-        let body_of_joint: HashMap<usize, usize> =
-            chain.iter().enumerate().map(|(b, &ji)| (ji, b)).collect();
+        let body_of_joint: HashMap<usize, usize> = chain.iter().enumerate().map(|(b, &ji)| (ji, b)).collect();
 
         // ---- walk the subtree: each link's body and placement in that body's frame
         let n = chain.len();
@@ -547,18 +456,12 @@ impl Model {
         let mut frames = Vec::new();
         let mut bodies = vec![Inertia::zero(); n];
         let mut body_links: Vec<Vec<String>> = vec![Vec::new(); n];
-        frames.push(Frame {
-            name: base_name.clone(),
-            parent: None,
-            placement: Se3::identity(),
-        });
+        frames.push(Frame { name: base_name.clone(), parent: None, placement: Se3::identity() });
         for &l in &order {
             let link = &robot.links[l];
             match link_body[l] {
                 Some(b) => {
-                    if let Some(inertia) =
-                        moving_link_inertia(link, opts.strict_inertia, &mut warnings)?
-                    {
+                    if let Some(inertia) = moving_link_inertia(link, opts.strict_inertia, &mut warnings)? {
                         bodies[b] += inertia.transformed(&link_place[l]);
                     }
                     body_links[b].push(link.name.clone());
@@ -580,27 +483,19 @@ impl Model {
                     let axis = Vector3::from(j.axis.xyz.0);
                     let norm = axis.norm();
                     if !(norm > 1e-12 && norm.is_finite()) {
-                        return Err(Error::ZeroAxis {
-                            joint: j.name.clone(),
-                        });
+                        return Err(Error::ZeroAxis { joint: j.name.clone() });
                     }
                     let axis = axis / norm;
                     let continuous = matches!(j.joint_type, urdf_rs::JointType::Continuous);
                     let lim = &j.limit;
-                    let (lower, upper) = if continuous
-                        || lim.lower.is_nan()
-                        || lim.upper.is_nan()
-                        || lim.lower >= lim.upper
-                    {
-                        (f64::NEG_INFINITY, f64::INFINITY)
-                    } else {
-                        (lim.lower, lim.upper)
-                    };
+                    let (lower, upper) =
+                        if continuous || lim.lower.is_nan() || lim.upper.is_nan() || lim.lower >= lim.upper {
+                            (f64::NEG_INFINITY, f64::INFINITY)
+                        } else {
+                            (lim.lower, lim.upper)
+                        };
                     let positive_or_inf = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
-                    let (damping, friction) = j
-                        .dynamics
-                        .as_ref()
-                        .map_or((0.0, 0.0), |d| (d.damping, d.friction));
+                    let (damping, friction) = j.dynamics.as_ref().map_or((0.0, 0.0), |d| (d.damping, d.friction));
                     joints[b] = Some(Joint {
                         name: j.name.clone(),
                         kind,
@@ -627,11 +522,7 @@ impl Model {
                     link_body[c] = Some(b);
                     link_place[c] = Se3::identity();
                     if !link_names.contains(j.name.as_str()) {
-                        frames.push(Frame {
-                            name: j.name.clone(),
-                            parent: Some(b),
-                            placement: Se3::identity(),
-                        });
+                        frames.push(Frame { name: j.name.clone(), parent: Some(b), placement: Se3::identity() });
                     }
                 } else {
                     // fixed, or locked at a value: merge into the parent body
@@ -640,22 +531,16 @@ impl Model {
                             let axis = Vector3::from(j.axis.xyz.0);
                             let norm = axis.norm();
                             if !(norm > 1e-12 && norm.is_finite()) {
-                                return Err(Error::ZeroAxis {
-                                    joint: j.name.clone(),
-                                });
+                                return Err(Error::ZeroAxis { joint: j.name.clone() });
                             }
                             let axis = axis / norm;
                             match kind {
                                 JointKind::Revolute => {
-                                    let r = nalgebra::Rotation3::from_axis_angle(
-                                        &nalgebra::Unit::new_unchecked(axis),
-                                        v,
-                                    );
+                                    let r =
+                                        nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), v);
                                     origin.compose(&Se3::new(*r.matrix(), Vector3::zeros()))
                                 }
-                                JointKind::Prismatic => {
-                                    origin.compose(&Se3::new(Matrix3::identity(), axis * v))
-                                }
+                                JointKind::Prismatic => origin.compose(&Se3::new(Matrix3::identity(), axis * v)),
                             }
                         }
                         _ => origin,
@@ -663,11 +548,7 @@ impl Model {
                     link_body[c] = link_body[l];
                     link_place[c] = place;
                     if !link_names.contains(j.name.as_str()) {
-                        frames.push(Frame {
-                            name: j.name.clone(),
-                            parent: link_body[l],
-                            placement: place,
-                        });
+                        frames.push(Frame { name: j.name.clone(), parent: link_body[l], placement: place });
                     }
                 }
                 frames.push(Frame {
@@ -677,10 +558,7 @@ impl Model {
                 });
             }
         }
-        let joints: Vec<Joint> = joints
-            .into_iter()
-            .map(|j| j.expect("every chain joint visited"))
-            .collect();
+        let joints: Vec<Joint> = joints.into_iter().map(|j| j.expect("every chain joint visited")).collect();
         let mut model = Model {
             name: robot.name.clone(),
             base_link: base_name,

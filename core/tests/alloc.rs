@@ -44,7 +44,12 @@ fn hot_paths_do_not_allocate() {
     let v: Vec<f64> = (0..n).map(|i| 0.5 - 0.1 * i as f64).collect();
     let a: Vec<f64> = (0..n).map(|i| 0.2 * i as f64).collect();
     let tcp = model.frame_index("panda_hand_tcp").unwrap();
-    let mut plant = Plant::new(&model, PlantConfig { counts_per_rad: Some(1e5), position_noise: 1e-4, substeps: 4, ..Default::default() }, &q).unwrap();
+    let mut plant = Plant::new(
+        &model,
+        PlantConfig { counts_per_rad: Some(1e5), position_noise: 1e-4, substeps: 4, ..Default::default() },
+        &q,
+    )
+    .unwrap();
     let (mut mq, mut mv) = (vec![0.0; n], vec![0.0; n]);
     let checks: Vec<(&str, usize)> = vec![
         ("rnea", allocations(|| rnea(&model, &mut ws, &q, &v, &a).map(|_| ()))),
@@ -52,7 +57,10 @@ fn hot_paths_do_not_allocate() {
         ("gravity", allocations(|| gravity(&model, &mut ws, &q).map(|_| ()))),
         ("crba", allocations(|| crba(&model, &mut ws, &q).map(|_| ()))),
         ("coriolis", allocations(|| coriolis(&model, &mut ws, &q, &v).map(|_| ()))),
-        ("regressor", allocations(|| regressor(&model, &mut ws, &q, &v, &v, &a, FrictionColumns::ViscousCoulomb).map(|_| ()))),
+        (
+            "regressor",
+            allocations(|| regressor(&model, &mut ws, &q, &v, &v, &a, FrictionColumns::ViscousCoulomb).map(|_| ())),
+        ),
         ("aba", allocations(|| aba(&model, &mut ws, &q, &v, &a).map(|_| ()))),
         ("forward_dynamics", allocations(|| forward_dynamics(&model, &mut ws, &q, &v, &a).map(|_| ()))),
         ("forward_kinematics", allocations(|| forward_kinematics(&model, &mut ws, &q))),

@@ -1,9 +1,7 @@
 //! Slotine–Li adaptive control: evidence that the estimate does what the theory says.
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4};
 use rmc_core::control::adaptive::{project, Adaptive, ParamLayout, RegressorInput};
-use rmc_core::control::{
-    ControlLaw, Controller, ControllerConfig, ControllerState, Input, LawKind, LawState, Setup,
-};
+use rmc_core::control::{ControlLaw, Controller, ControllerConfig, ControllerState, Input, LawKind, LawState, Setup};
 use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::simulation::{ClosedLoop, ReferenceSource};
 use rmc_core::*;
@@ -42,42 +40,28 @@ fn allocations<R>(f: impl FnOnce() -> R) -> usize {
 fn panda() -> Model {
     Model::from_urdf_str(
         robots::PANDA_URDF,
-        &LoadOptions::default()
-            .lock("panda_finger_joint1", 0.0)
-            .lock("panda_finger_joint2", 0.0),
+        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
     )
     .unwrap()
 }
 
 fn band(model: &Model, i: usize) -> (f64, f64) {
     let l = &model.joints[i].limits;
-    let (lo, hi) = if l.lower.is_finite() {
-        (l.lower, l.upper)
-    } else {
-        (-std::f64::consts::PI, std::f64::consts::PI)
-    };
+    let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
     let r = hi - lo;
     (lo + 0.05 * r, hi - 0.05 * r)
 }
 
 /// The start of the default runs: 0 clamped into the joint band.
 fn q_start(model: &Model) -> Vec<f64> {
-    (0..model.nv())
-        .map(|i| 0.0f64.clamp(band(model, i).0, band(model, i).1))
-        .collect()
+    (0..model.nv()).map(|i| 0.0f64.clamp(band(model, i).0, band(model, i).1)).collect()
 }
 
 /// `q_i(t) = q_start_i + σ_i A (1 − cos(2π f t))`, `σ_i` toward the larger side of the band.
 fn sine(model: &Model, a: f64, f: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
     let q0 = q_start(model);
     let sign: Vec<f64> = (0..model.nv())
-        .map(|i| {
-            if band(model, i).1 - q0[i] >= q0[i] - band(model, i).0 {
-                1.0
-            } else {
-                -1.0
-            }
-        })
+        .map(|i| if band(model, i).1 - q0[i] >= q0[i] - band(model, i).0 { 1.0 } else { -1.0 })
         .collect();
     let w = 2.0 * std::f64::consts::PI * f;
     move |t, q, qd, qdd| {
@@ -92,11 +76,7 @@ fn sine(model: &Model, a: f64, f: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &
 /// The payload of the evidence runs: a 1.5 kg point mass at the tip frame's origin, in the tip body's frame.
 fn payload(model: &Model) -> Inertia {
     let f = &model.frames[model.tip_frame()];
-    assert_eq!(
-        f.parent,
-        Some(model.nv() - 1),
-        "the tip frame sits on the last body"
-    );
+    assert_eq!(f.parent, Some(model.nv() - 1), "the tip frame sits on the last body");
     Inertia::from_com(1.5, f.placement.translation, nalgebra::Matrix3::zeros())
 }
 
@@ -115,8 +95,7 @@ fn run(
     ticks: u64,
 ) -> simulation::Summary {
     let plant = Plant::new(model, cfg, &q_start(model)).unwrap();
-    let ctrl =
-        Controller::configure(ctrl_model, &ControllerConfig::new(law, model.nv(), 1000.0)).unwrap();
+    let ctrl = Controller::configure(ctrl_model, &ControllerConfig::new(law, model.nv(), 1000.0)).unwrap();
     let mut cl = ClosedLoop::new(plant, ctrl, reference, 0).unwrap();
     cl.run(ticks, |_| {}).unwrap()
 }
@@ -160,37 +139,17 @@ fn lyapunov_run(rate_hz: f64) -> (f64, f64, f64, f64) {
     c.common.set("soft_stop_margin", &[0.0]).unwrap();
     let mut params = c.params.clone();
     let law = Adaptive::configure(
-        &Setup {
-            model: &ctrl_model,
-            period: 1.0 / rate_hz,
-            trajectory: None,
-            gain_scheduling: false,
-        },
+        &Setup { model: &ctrl_model, period: 1.0 / rate_hz, trajectory: None, gain_scheduling: false },
         &mut params,
     )
     .unwrap();
-    assert!(
-        law.layout.friction && law.layout.armature,
-        "friction and armature are estimated"
-    );
-    let plant = Plant::new(
-        &model,
-        PlantConfig {
-            payload: Some(payload(&model)),
-            ..Default::default()
-        },
-        &q_start(&model),
-    )
-    .unwrap();
+    assert!(law.layout.friction && law.layout.armature, "friction and armature are estimated");
+    let plant =
+        Plant::new(&model, PlantConfig { payload: Some(payload(&model)), ..Default::default() }, &q_start(&model))
+            .unwrap();
     let truth = plant.model().clone();
     let pi_true = law.layout.params_of(&truth);
-    let mut cl = ClosedLoop::new(
-        plant,
-        Controller::configure(&ctrl_model, &c).unwrap(),
-        &reference,
-        0,
-    )
-    .unwrap();
+    let mut cl = ClosedLoop::new(plant, Controller::configure(&ctrl_model, &c).unwrap(), &reference, 0).unwrap();
     let mut ws = Workspace::new(&truth);
     let mut pi_k = law.pi_0.clone();
     let (mut prev, mut v0, mut up, mut worst) = (f64::NAN, f64::NAN, 0.0, 0.0f64);
@@ -206,9 +165,7 @@ fn lyapunov_run(rate_hz: f64) -> (f64, f64, f64, f64) {
                 v += 0.5 * s[i] * m[(i, j)] * s[j];
             }
         }
-        v += (0..pi_true.len())
-            .map(|j| 0.5 * (pi_k[j] - pi_true[j]).powi(2) / law.gamma[j])
-            .sum::<f64>();
+        v += (0..pi_true.len()).map(|j| 0.5 * (pi_k[j] - pi_true[j]).powi(2) / law.gamma[j]).sum::<f64>();
         if k == 0 {
             v0 = v;
         } else if v > prev {
@@ -227,7 +184,9 @@ fn lyapunov_run(rate_hz: f64) -> (f64, f64, f64, f64) {
 fn lyapunov_function_is_non_increasing_up_to_discretization() {
     let (v0, v_end, up, worst) = lyapunov_run(1000.0);
     let (_, _, up_fast, _) = lyapunov_run(2000.0);
-    eprintln!("V: {v0:.4e} → {v_end:.4e}; increases sum {up:.2e} (1 kHz), {up_fast:.2e} (2 kHz); largest {worst:.2e} V");
+    eprintln!(
+        "V: {v0:.4e} → {v_end:.4e}; increases sum {up:.2e} (1 kHz), {up_fast:.2e} (2 kHz); largest {worst:.2e} V"
+    );
     assert!(v_end < v0, "V decreased overall");
     // the increases are discretization: ≤ 1e-3 of the decrease (≈ 1.3e-4 seen), none above 1e-4 V
     // (≈ 6e-6 seen), and they shrink with the sample time
@@ -241,15 +200,8 @@ fn lyapunov_function_is_non_increasing_up_to_discretization() {
 fn multisine(model: &Model) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
     let q0 = q_start(model);
     let n = model.nv();
-    let sign: Vec<f64> = (0..n)
-        .map(|i| {
-            if band(model, i).1 - q0[i] >= q0[i] - band(model, i).0 {
-                1.0
-            } else {
-                -1.0
-            }
-        })
-        .collect();
+    let sign: Vec<f64> =
+        (0..n).map(|i| if band(model, i).1 - q0[i] >= q0[i] - band(model, i).0 { 1.0 } else { -1.0 }).collect();
     let comps: Vec<[(f64, f64); 3]> = (0..n)
         .map(|i| {
             let s = 1.0 + 0.13 * i as f64;
@@ -290,17 +242,7 @@ fn regressor_stack(
     for k in 0..count {
         reference.sample(t0 + dt * k as f64, &mut q, &mut qd, &mut qdd);
         layout
-            .regressor_into(
-                model,
-                &mut ws,
-                &RegressorInput {
-                    q: &q,
-                    qd: &qd,
-                    qd_r: &qd,
-                    qdd_r: &qdd,
-                },
-                &mut y,
-            )
+            .regressor_into(model, &mut ws, &RegressorInput { q: &q, qd: &qd, qd_r: &qd, qdd_r: &qdd }, &mut y)
             .unwrap();
         stack.rows_mut(k * n, n).copy_from(&y);
     }
@@ -322,31 +264,12 @@ fn base_parameters_converge_on_an_exciting_trajectory() {
     let n = model.nv();
     let ctrl_model = wrong_model(&model, 0.2);
     let reference = multisine(&model);
-    let plant = Plant::new(
-        &model,
-        PlantConfig {
-            payload: Some(payload(&model)),
-            ..Default::default()
-        },
-        &q_start(&model),
-    )
-    .unwrap();
-    let pi = ParamLayout {
-        n,
-        friction: true,
-        armature: true,
-    }
-    .params_of(plant.model());
-    let ctrl = Controller::configure(
-        &ctrl_model,
-        &ControllerConfig::new(LawKind::Adaptive, n, 1000.0),
-    )
-    .unwrap();
-    let layout = ParamLayout {
-        n,
-        friction: true,
-        armature: true,
-    };
+    let plant =
+        Plant::new(&model, PlantConfig { payload: Some(payload(&model)), ..Default::default() }, &q_start(&model))
+            .unwrap();
+    let pi = ParamLayout { n, friction: true, armature: true }.params_of(plant.model());
+    let ctrl = Controller::configure(&ctrl_model, &ControllerConfig::new(LawKind::Adaptive, n, 1000.0)).unwrap();
+    let layout = ParamLayout { n, friction: true, armature: true };
     // 400 samples 0.25 s apart: 100 s of the trajectory, longer than its slowest period (9 s)
     let stack = regressor_stack(&model, &layout, &reference, 400, 0.0, 0.25);
     let r0 = torque_prediction_error(&stack, &layout.params_of(&ctrl_model), &pi);
@@ -354,11 +277,7 @@ fn base_parameters_converge_on_an_exciting_trajectory() {
     let mut r = Vec::new();
     for _ in 0..4 {
         cl.run(10_000, |_| {}).unwrap();
-        r.push(torque_prediction_error(
-            &stack,
-            &pi_hat(&cl.controller),
-            &pi,
-        ));
+        r.push(torque_prediction_error(&stack, &pi_hat(&cl.controller), &pi));
     }
     eprintln!("relative torque prediction error: {r0:.3e} at start, {r:?} at 10, 20, 30, 40 s");
     // 6.5 % → 0.34 % seen; bounds with 2× margin
@@ -374,29 +293,15 @@ fn tracking_converges_with_model_error_and_payload() {
     let n = model.nv();
     let ctrl_model = wrong_model(&model, 0.2);
     let reference = sine(&model, 0.3, 0.5);
-    let plant = Plant::new(
-        &model,
-        PlantConfig {
-            payload: Some(payload(&model)),
-            ..Default::default()
-        },
-        &q_start(&model),
-    )
-    .unwrap();
-    let layout = ParamLayout {
-        n,
-        friction: true,
-        armature: true,
-    };
+    let plant =
+        Plant::new(&model, PlantConfig { payload: Some(payload(&model)), ..Default::default() }, &q_start(&model))
+            .unwrap();
+    let layout = ParamLayout { n, friction: true, armature: true };
     let pi = layout.params_of(plant.model());
     // one period (2 s) of the trajectory, 100 samples
     let stack = regressor_stack(&model, &layout, &reference, 100, 0.0, 0.02);
     let r0 = torque_prediction_error(&stack, &layout.params_of(&ctrl_model), &pi);
-    let ctrl = Controller::configure(
-        &ctrl_model,
-        &ControllerConfig::new(LawKind::Adaptive, n, 1000.0),
-    )
-    .unwrap();
+    let ctrl = Controller::configure(&ctrl_model, &ControllerConfig::new(LawKind::Adaptive, n, 1000.0)).unwrap();
     let mut cl = ClosedLoop::new(plant, ctrl, &reference, 0).unwrap();
     let mut window_max = vec![0.0f64; 15];
     cl.run(30_000, |rec| {
@@ -423,36 +328,13 @@ fn tracking_converges_with_model_error_and_payload() {
 fn beats_computed_torque_with_the_same_wrong_model() {
     let model = panda();
     let ctrl_model = wrong_model(&model, 0.2);
-    let cfg = PlantConfig {
-        payload: Some(payload(&model)),
-        ..Default::default()
-    };
+    let cfg = PlantConfig { payload: Some(payload(&model)), ..Default::default() };
     let reference = sine(&model, 0.3, 0.5);
-    let ct = run(
-        &model,
-        &ctrl_model,
-        LawKind::ComputedTorque,
-        cfg.clone(),
-        &reference,
-        10_000,
-    );
-    let ad = run(
-        &model,
-        &ctrl_model,
-        LawKind::Adaptive,
-        cfg,
-        &reference,
-        10_000,
-    );
-    eprintln!(
-        "rms error: computed torque {:.3e}, adaptive {:.3e}",
-        ct.rms_error, ad.rms_error
-    );
+    let ct = run(&model, &ctrl_model, LawKind::ComputedTorque, cfg.clone(), &reference, 10_000);
+    let ad = run(&model, &ctrl_model, LawKind::Adaptive, cfg, &reference, 10_000);
+    eprintln!("rms error: computed torque {:.3e}, adaptive {:.3e}", ct.rms_error, ad.rms_error);
     // lower, with margin: half (≈ 0.2× seen)
-    assert!(
-        ad.rms_error < 0.5 * ct.rms_error,
-        "adaptive {ad:?} vs computed torque {ct:?}"
-    );
+    assert!(ad.rms_error < 0.5 * ct.rms_error, "adaptive {ad:?} vs computed torque {ct:?}");
     assert_eq!(ad.saturated_steps, 0);
 }
 
@@ -474,11 +356,7 @@ fn pseudo_inertia(p: &[f64]) -> Matrix4<f64> {
 fn projection_makes_every_body_physically_consistent() {
     let model = panda();
     let n = model.nv();
-    let layout = ParamLayout {
-        n,
-        friction: true,
-        armature: true,
-    };
+    let layout = ParamLayout { n, friction: true, armature: true };
     let pi0 = layout.params_of(&model);
     // consistent parameters are left exactly as they are
     let mut same = pi0.clone();
@@ -518,10 +396,7 @@ fn projection_makes_every_body_physically_consistent() {
             assert!(lmin >= -1e-12 * j.norm(), "body {b}: λ_min(J) = {lmin:e}");
             assert!(projected[10 * b] >= -1e-12, "mass ≥ 0");
         }
-        assert!(
-            projected[10 * n..].iter().all(|v| *v >= 0.0),
-            "friction and armature ≥ 0"
-        );
+        assert!(projected[10 * n..].iter().all(|v| *v >= 0.0), "friction and armature ≥ 0");
         // a projection: applying it again changes nothing beyond rounding (1e-9 of the body's scale)
         let mut twice = projected.clone();
         project(&layout, &mut twice);
@@ -548,24 +423,15 @@ fn inputs(model: &Model, k: usize) -> [Vec<f64>; 5] {
 }
 
 fn input(x: &[Vec<f64>; 5]) -> Input<'_> {
-    Input {
-        q: &x[0],
-        qd: &x[1],
-        q_ref: &x[2],
-        qd_ref: &x[3],
-        qdd_ref: &x[4],
-        task: None,
-    }
+    Input { q: &x[0], qd: &x[1], q_ref: &x[2], qd_ref: &x[3], qdd_ref: &x[4], task: None }
 }
 
 #[test]
 fn output_and_commit_do_not_allocate() {
     let model = panda();
-    let mut ctrl = Controller::configure(
-        &wrong_model(&model, 0.2),
-        &ControllerConfig::new(LawKind::Adaptive, model.nv(), 1000.0),
-    )
-    .unwrap();
+    let mut ctrl =
+        Controller::configure(&wrong_model(&model, 0.2), &ControllerConfig::new(LawKind::Adaptive, model.nv(), 1000.0))
+            .unwrap();
     let xs: Vec<[Vec<f64>; 5]> = (0..200).map(|k| inputs(&model, k)).collect();
     ctrl.activate(&input(&xs[0])).unwrap();
     let count = allocations(|| {
@@ -584,10 +450,7 @@ fn output_and_commit_do_not_allocate() {
     ctrl.restore(state).unwrap();
     let count = allocations(|| ctrl.step(&input(&xs[0])).map(|_| ()));
     assert_eq!(count, 0, "adaptive step with projection allocated");
-    assert!(
-        pi_hat(&ctrl)[10 * (model.nv() - 1)] >= 0.0,
-        "the projection repaired the mass"
-    );
+    assert!(pi_hat(&ctrl)[10 * (model.nv() - 1)] >= 0.0, "the projection repaired the mass");
 }
 
 #[test]
@@ -601,12 +464,7 @@ fn estimate_round_trips_and_survives_reactivation() {
     let pi_0 = pi_hat(&a);
     assert_eq!(
         pi_0,
-        ParamLayout {
-            n: model.nv(),
-            friction: true,
-            armature: true
-        }
-        .params_of(&ctrl_model),
+        ParamLayout { n: model.nv(), friction: true, armature: true }.params_of(&ctrl_model),
         "π̂ starts at the model's parameters"
     );
     for x in &xs[..100] {
@@ -628,12 +486,7 @@ fn estimate_round_trips_and_survives_reactivation() {
     for x in &xs[100..] {
         let ta = a.step(&input(x)).unwrap().tau.clone();
         let tb = b.step(&input(x)).unwrap().tau.clone();
-        assert!(
-            ta.iter()
-                .zip(tb.iter())
-                .all(|(p, q)| p.to_bits() == q.to_bits()),
-            "{ta} vs {tb}"
-        );
+        assert!(ta.iter().zip(tb.iter()).all(|(p, q)| p.to_bits() == q.to_bits()), "{ta} vs {tb}");
     }
     assert_eq!(a.state(), b.state());
     // a fresh controller starts from the model again

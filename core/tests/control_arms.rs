@@ -54,15 +54,11 @@ fn arm(name: &str) -> Model {
     match name {
         "panda" => Model::from_urdf_str(
             robots::PANDA_URDF,
-            &opts
-                .lock("panda_finger_joint1", 0.0)
-                .lock("panda_finger_joint2", 0.0),
+            &opts.lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
         ),
         "ur5" => Model::from_urdf_str(robots::UR5_URDF, &opts),
         file => Model::from_urdf_file(
-            &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("../tests/data/urdf")
-                .join(format!("{file}.urdf")),
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/urdf").join(format!("{file}.urdf")),
             &opts,
         ),
     }
@@ -77,12 +73,7 @@ const CANDLE: [f64; 6] = [0.0, PI, PI, 0.0, PI, 0.0];
 /// `rmc sim --urdf FILE --controller LAW` with `[common]` settings `common` and law parameters `params`:
 /// the default quintic (`q_start → q_goal` in 2 s, hold 1 s), known in advance as the CLI gives it,
 /// `PlantConfig::default()`, no delay, 3000 ticks at 1 kHz.
-fn default_run(
-    model: &Model,
-    law: LawKind,
-    common: &[(&str, &[f64])],
-    params: &[(&str, &[f64])],
-) -> Summary {
+fn default_run(model: &Model, law: LawKind, common: &[(&str, &[f64])], params: &[(&str, &[f64])]) -> Summary {
     let n = model.nv();
     let run = DefaultRun::from_model(model).unwrap();
     let trajectory = run.quintic();
@@ -105,21 +96,13 @@ fn default_run(
     }
     let controller = Controller::configure(model, &config).unwrap();
     let plant = Plant::new(model, PlantConfig::default(), &run.q_start).unwrap();
-    let sampler = |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| {
-        trajectory.sample_into(t, q, qd, qdd)
-    };
+    let sampler = |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| trajectory.sample_into(t, q, qd, qdd);
     let mut cl = ClosedLoop::new(plant, controller, &sampler, 0).unwrap();
-    cl.run(ticks, |_| {})
-        .unwrap_or_else(|e| panic!("{} {}: {e}", model.name, law.name()))
+    cl.run(ticks, |_| {}).unwrap_or_else(|e| panic!("{} {}: {e}", model.name, law.name()))
 }
 
 fn resolved(c: &Controller, key: &str) -> Vec<f64> {
-    c.params()
-        .resolved()
-        .find(|(s, _)| s.key == key)
-        .and_then(|(_, v)| v)
-        .unwrap()
-        .to_vec()
+    c.params().resolved().find(|(s, _)| s.key == key).and_then(|(_, v)| v).unwrap().to_vec()
 }
 
 /// The requirement of issue 6, for every bundled arm and every law, with the defaults only.
@@ -151,12 +134,7 @@ fn every_law_brings_every_bundled_arm_to_the_goal() {
 fn the_iiwa_needs_the_friction_feedforward() {
     let model = arm("kuka_iiwa");
     assert!(model.joints.iter().all(|j| j.friction.viscous == 0.5));
-    let off = default_run(
-        &model,
-        LawKind::ComputedTorque,
-        &[("friction_compensation", &[0.0])],
-        &[],
-    );
+    let off = default_run(&model, LawKind::ComputedTorque, &[("friction_compensation", &[0.0])], &[]);
     let on = default_run(&model, LawKind::ComputedTorque, &[], &[]);
     eprintln!(
         "iiwa computed torque: final error {:.2e} rad without the friction feedforward, {:.2e} with",
@@ -165,8 +143,7 @@ fn the_iiwa_needs_the_friction_feedforward() {
     assert!(off.final_error > GOAL_TOLERANCE, "{off:?}");
     assert!(on.final_error < GOAL_TOLERANCE, "{on:?}");
     for &law in LawKind::ALL {
-        let c =
-            Controller::configure(&model, &ControllerConfig::new(law, model.nv(), RATE)).unwrap();
+        let c = Controller::configure(&model, &ControllerConfig::new(law, model.nv(), RATE)).unwrap();
         let on = c.common().friction.is_some();
         let expected = !matches!(law, LawKind::Adaptive | LawKind::PidCascade);
         assert_eq!(on, expected, "{}", law.name());
@@ -198,8 +175,7 @@ fn the_jaco_needs_scheduled_gains_in_its_candle_pose() {
     let missed = default_run(&model, LawKind::PdGravity, &unscheduled, &[]);
     assert!(missed.final_error > GOAL_TOLERANCE, "{missed:?}");
 
-    let scheduled =
-        Controller::configure(&model, &ControllerConfig::new(LawKind::PdGravity, n, RATE)).unwrap();
+    let scheduled = Controller::configure(&model, &ControllerConfig::new(LawKind::PdGravity, n, RATE)).unwrap();
     let omega_s = resolved(&scheduled, "omega_n");
     eprintln!("Jaco scheduled default ω: {omega_s:.2?}");
     assert!(omega_s.iter().all(|w| *w >= 10.0), "{omega_s:?}");
@@ -226,10 +202,7 @@ fn the_jaco_needs_scheduled_gains_in_its_candle_pose() {
     constant.common.set("gain_scheduling", &[0.0]).unwrap();
     constant.params.set("omega_n", &fast).unwrap();
     let unstable = hold_run(&constant);
-    eprintln!(
-        "Jaco candle, constant ω = 5 on joints 1 and 4: max error {:.2e} rad",
-        unstable.max_error
-    );
+    eprintln!("Jaco candle, constant ω = 5 on joints 1 and 4: max error {:.2e} rad", unstable.max_error);
     assert!(unstable.max_error > 10.0 * offset, "{unstable:?}");
     for law in [
         LawKind::PdGravity,
@@ -245,11 +218,7 @@ fn the_jaco_needs_scheduled_gains_in_its_candle_pose() {
             s.max_error,
             s.final_error
         );
-        assert!(
-            s.max_error <= offset * (1.0 + 1e-9),
-            "{}: {s:?}",
-            law.name()
-        );
+        assert!(s.max_error <= offset * (1.0 + 1e-9), "{}: {s:?}", law.name());
         assert!(s.final_error < 0.5 * offset, "{}: {s:?}", law.name());
     }
 }
@@ -266,14 +235,7 @@ fn scheduled_output_and_commit_do_not_allocate() {
     let zero = vec![0.0; n];
     for &law in LawKind::ALL {
         let mut c = Controller::configure(&model, &ControllerConfig::new(law, n, RATE)).unwrap();
-        let input = Input {
-            q: &q,
-            qd: &qd,
-            q_ref: &q_ref,
-            qd_ref: &zero,
-            qdd_ref: &zero,
-            task: None,
-        };
+        let input = Input { q: &q, qd: &qd, q_ref: &q_ref, qd_ref: &zero, qdd_ref: &zero, task: None };
         c.activate(&input).unwrap();
         c.output(&input).unwrap();
         if c.common().gain_scheduling {
@@ -284,10 +246,7 @@ fn scheduled_output_and_commit_do_not_allocate() {
         assert_eq!(
             c.common().gain_scheduling,
             law.space() == Space::Joint
-                && !matches!(
-                    law,
-                    LawKind::ComputedTorque | LawKind::SlidingMode | LawKind::Adaptive
-                ),
+                && !matches!(law, LawKind::ComputedTorque | LawKind::SlidingMode | LawKind::Adaptive),
             "{}",
             law.name()
         );

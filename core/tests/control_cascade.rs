@@ -4,9 +4,7 @@
 use nalgebra::{Matrix3, Vector3};
 use rmc_core::control::defaults::mean_inertia_diagonal;
 use rmc_core::control::pid_cascade::{default_gains, PidCascade, Structure};
-use rmc_core::control::{
-    ControlLaw, Controller, ControllerConfig, ControllerState, Input, LawKind, Setup,
-};
+use rmc_core::control::{ControlLaw, Controller, ControllerConfig, ControllerState, Input, LawKind, Setup};
 use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::simulation::ReferenceSource;
 use rmc_core::*;
@@ -50,27 +48,12 @@ fn ur5() -> Model {
 
 /// One joint about the vertical axis (gravity plays no part), rotor `i_m` behind gear `kr`.
 fn one_joint(link_inertia: f64, effort: f64, kr: f64, i_m: f64) -> Model {
-    let body = Inertia::from_com(
-        1.0,
-        Vector3::zeros(),
-        Matrix3::from_diagonal(&Vector3::repeat(link_inertia)),
-    );
+    let body = Inertia::from_com(1.0, Vector3::zeros(), Matrix3::from_diagonal(&Vector3::repeat(link_inertia)));
     ModelBuilder::new("one")
         .gravity(Vector3::zeros())
-        .joint(
-            "j",
-            JointKind::Revolute,
-            Vector3::z(),
-            Se3::identity(),
-            body,
-        )
+        .joint("j", JointKind::Revolute, Vector3::z(), Se3::identity(), body)
         .unwrap()
-        .limits(JointLimits {
-            lower: -10.0,
-            upper: 10.0,
-            velocity: 100.0,
-            effort,
-        })
+        .limits(JointLimits { lower: -10.0, upper: 10.0, velocity: 100.0, effort })
         .drive(Drive {
             gear_ratio: kr,
             rotor_inertia: i_m,
@@ -82,11 +65,7 @@ fn one_joint(link_inertia: f64, effort: f64, kr: f64, i_m: f64) -> Model {
         .unwrap()
 }
 
-fn quintic(
-    q0: Vec<f64>,
-    q1: Vec<f64>,
-    tf: f64,
-) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
+fn quintic(q0: Vec<f64>, q1: Vec<f64>, tf: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
     move |t, q, qd, qdd| {
         let s = (t / tf).clamp(0.0, 1.0);
         let (p, v, a) = (
@@ -130,32 +109,14 @@ fn simulate(
 ) -> Trace {
     let n = model.nv();
     let mut plant = Plant::new(model, PlantConfig::default(), q0).unwrap();
-    let (mut q, mut qd, mut qr, mut qdr, mut qddr, mut d) = (
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-    );
-    let mut trace = Trace {
-        q: vec![],
-        error: vec![],
-        tau: vec![],
-        saturated: 0,
-    };
+    let (mut q, mut qd, mut qr, mut qdr, mut qddr, mut d) =
+        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut trace = Trace { q: vec![], error: vec![], tau: vec![], saturated: 0 };
     for k in 0..ticks {
         let t = k as f64 * ctrl.period();
         plant.measure_into(&mut q, &mut qd).unwrap();
         reference.sample(t, &mut qr, &mut qdr, &mut qddr);
-        let input = Input {
-            q: &q,
-            qd: &qd,
-            q_ref: &qr,
-            qd_ref: &qdr,
-            qdd_ref: &qddr,
-            task: None,
-        };
+        let input = Input { q: &q, qd: &qd, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
         if k == 0 {
             ctrl.activate(&input).unwrap();
         }
@@ -163,13 +124,7 @@ fn simulate(
         trace.saturated += (out.saturated_count > 0) as usize;
         disturbance(t, &mut d);
         let tau: Vec<f64> = (0..n).map(|i| out.tau[i] + d[i]).collect();
-        trace.error.push(
-            q.iter()
-                .zip(&qr)
-                .map(|(a, b)| (a - b) * (a - b))
-                .sum::<f64>()
-                .sqrt(),
-        );
+        trace.error.push(q.iter().zip(&qr).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt());
         trace.q.push(q.clone());
         trace.tau.push(out.tau.as_slice().to_vec());
         plant.step(&tau, ctrl.period()).unwrap();
@@ -188,16 +143,9 @@ fn hold(q: Vec<f64>) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
 fn x_r(model: &Model, set: &[(&str, &[f64])]) -> f64 {
     let cfg = config(LawKind::PidCascade, model.nv(), set);
     let mut params = cfg.params.clone();
-    let law = PidCascade::configure(
-        &Setup {
-            model,
-            period: 1e-3,
-            trajectory: None,
-            gain_scheduling: false,
-        },
-        &mut params,
-    )
-    .unwrap();
+    let law =
+        PidCascade::configure(&Setup { model, period: 1e-3, trajectory: None, gain_scheduling: false }, &mut params)
+            .unwrap();
     law.disturbance_rejection()[0]
 }
 
@@ -216,17 +164,10 @@ fn ramp_disturbance_leaves_the_error_the_rejection_factor_predicts() {
         for (k, name) in STRUCTURES.iter().enumerate() {
             let set: &[(&str, &[f64])] = &[("structure", &[k as f64]), ("gravity", &[0.0])];
             let xr = x_r(&model, set);
-            let mut ctrl =
-                Controller::configure(&model, &config(LawKind::PidCascade, 1, set)).unwrap();
+            let mut ctrl = Controller::configure(&model, &config(LawKind::PidCascade, 1, set)).unwrap();
             let rate = 2.0;
             let cubic = *name == "pi-pi-pi";
-            let d = move |t: f64, d: &mut [f64]| {
-                d[0] = if cubic {
-                    rate * t * t * t / 6.0
-                } else {
-                    rate * t
-                }
-            };
+            let d = move |t: f64, d: &mut [f64]| d[0] = if cubic { rate * t * t * t / 6.0 } else { rate * t };
             let trace = simulate(&model, &mut ctrl, &[0.0], &hold(vec![0.0]), 8000, &d);
             let theta = trace.q.last().unwrap()[0];
             let expected = rate / (kr * kr * xr);
@@ -252,11 +193,8 @@ fn tracking_error_shrinks_as_the_gear_ratio_grows() {
     let n = base.nv();
     let (i_m, tau_m_max, kr_min) = (1e-4, 5.0, 25.0);
     let mbar = mean_inertia_diagonal(&base).unwrap();
-    let gains: Vec<_> = (0..n)
-        .map(|i| {
-            default_gains(Structure::PPi, i_m + mbar[i] / (kr_min * kr_min), 10.0, 1.0).unwrap()
-        })
-        .collect();
+    let gains: Vec<_> =
+        (0..n).map(|i| default_gains(Structure::PPi, i_m + mbar[i] / (kr_min * kr_min), 10.0, 1.0).unwrap()).collect();
     let (kp, kv, tv): (Vec<f64>, Vec<f64>, Vec<f64>) = (
         gains.iter().map(|g| g.kp).collect(),
         gains.iter().map(|g| g.kv).collect(),
@@ -278,13 +216,8 @@ fn tracking_error_shrinks_as_the_gear_ratio_grows() {
             };
             j.limits.effort = kr * tau_m_max;
         }
-        let set: &[(&str, &[f64])] = &[
-            ("structure", &[1.0]),
-            ("gravity", &[0.0]),
-            ("Kp", &kp),
-            ("Kv", &kv),
-            ("Tv", &tv),
-        ];
+        let set: &[(&str, &[f64])] =
+            &[("structure", &[1.0]), ("gravity", &[0.0]), ("Kp", &kp), ("Kv", &kv), ("Tv", &tv)];
         let mut ctrl = Controller::configure(&model, &config(LawKind::PidCascade, n, set)).unwrap();
         let trace = simulate(&model, &mut ctrl, &q0, &reference, 1000, &|_, _| {});
         let r = (trace.error.iter().map(|e| e * e).sum::<f64>() / trace.error.len() as f64).sqrt();
@@ -293,10 +226,7 @@ fn tracking_error_shrinks_as_the_gear_ratio_grows() {
             trace.error.iter().copied().fold(0.0, f64::max),
             trace.saturated
         );
-        assert_eq!(
-            trace.saturated, 0,
-            "the motor torque limit must not be what differs"
-        );
+        assert_eq!(trace.saturated, 0, "the motor torque limit must not be what differs");
         rms.push(r);
     }
     // each doubling of k_r at least halves the rms error (the reflected disturbance alone falls as 1/k_r²)
@@ -308,20 +238,10 @@ fn tracking_error_shrinks_as_the_gear_ratio_grows() {
 /// A step of 1 rad on one joint (0.2 kg·m²) with a motor torque limit of 2 N·m: the loops saturate.
 fn step_overshoot(structure: usize, anti_windup: usize) -> (f64, f64) {
     let model = one_joint(0.2, 2.0, 1.0, 0.0);
-    let set: &[(&str, &[f64])] = &[
-        ("structure", &[structure as f64]),
-        ("anti_windup", &[anti_windup as f64]),
-        ("gravity", &[0.0]),
-    ];
+    let set: &[(&str, &[f64])] =
+        &[("structure", &[structure as f64]), ("anti_windup", &[anti_windup as f64]), ("gravity", &[0.0])];
     let mut ctrl = Controller::configure(&model, &config(LawKind::PidCascade, 1, set)).unwrap();
-    let trace = simulate(
-        &model,
-        &mut ctrl,
-        &[0.0],
-        &hold(vec![1.0]),
-        4000,
-        &|_, _| {},
-    );
+    let trace = simulate(&model, &mut ctrl, &[0.0], &hold(vec![1.0]), 4000, &|_, _| {});
     let overshoot = trace.q.iter().map(|q| q[0] - 1.0).fold(0.0, f64::max);
     (overshoot, trace.saturated as f64)
 }
@@ -340,10 +260,7 @@ fn anti_windup_cuts_the_overshoot_after_saturation() {
                 "{name}: overshoot {o:.4} rad with {}, {none:.4} rad without",
                 ["back-calculation", "clamping", "conditional"][aw]
             );
-            assert!(
-                o < 0.5 * none,
-                "{name}, anti_windup {aw}: {o} vs {none} without"
-            );
+            assert!(o < 0.5 * none, "{name}, anti_windup {aw}: {o} vs {none} without");
         }
     }
 }
@@ -361,33 +278,20 @@ fn multi_rate_runs_are_deterministic_across_save_and_restore() {
         let cfg = config(LawKind::PidCascade, n, set);
         let mut whole = Controller::configure(&model, &cfg).unwrap();
         let mut plant = Plant::new(&model, PlantConfig::default(), &q0).unwrap();
-        let (mut q, mut qd, mut qr, mut qdr, mut qddr) = (
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
-        );
+        let (mut q, mut qd, mut qr, mut qdr, mut qddr) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut saved: Option<(Vec<u8>, rmc_core::plant::PlantState)> = None;
         let mut taus = vec![];
         for tick in 0..1200 {
             plant.measure_into(&mut q, &mut qd).unwrap();
             reference(tick as f64 * 1e-3, &mut qr, &mut qdr, &mut qddr);
-            let input = Input {
-                q: &q,
-                qd: &qd,
-                q_ref: &qr,
-                qd_ref: &qdr,
-                qdd_ref: &qddr,
-                task: None,
-            };
+            let input = Input { q: &q, qd: &qd, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
             if tick == 0 {
                 whole.activate(&input).unwrap();
             }
             if tick == 701 {
                 saved = Some((
-                    bincode::serde::encode_to_vec(whole.state(), bincode::config::standard())
-                        .unwrap(),
+                    bincode::serde::encode_to_vec(whole.state(), bincode::config::standard()).unwrap(),
                     plant.state().clone(),
                 ));
             }
@@ -404,14 +308,7 @@ fn multi_rate_runs_are_deterministic_across_save_and_restore() {
         for (tick, expected) in taus.iter().enumerate().skip(701) {
             plant.measure_into(&mut q, &mut qd).unwrap();
             reference(tick as f64 * 1e-3, &mut qr, &mut qdr, &mut qddr);
-            let input = Input {
-                q: &q,
-                qd: &qd,
-                q_ref: &qr,
-                qd_ref: &qdr,
-                qdd_ref: &qddr,
-                task: None,
-            };
+            let input = Input { q: &q, qd: &qd, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
             let tau = resumed.step(&input).unwrap().tau.as_slice().to_vec();
             assert_eq!(&tau, expected, "structure {}, tick {tick}", STRUCTURES[k]);
             plant.step(&tau, 1e-3).unwrap();
@@ -426,19 +323,11 @@ fn the_position_loop_output_is_held_between_outer_ticks() {
     let n = model.nv();
     let q0 = vec![0.0, -1.0, 1.0, -1.0, 0.5, 0.0];
     let reference = quintic(q0.clone(), q0.iter().map(|q| q + 0.3).collect(), 1.0);
-    let mut ctrl = Controller::configure(
-        &model,
-        &config(LawKind::PidCascade, n, &[("outer_divider", &[3.0])]),
-    )
-    .unwrap();
+    let mut ctrl =
+        Controller::configure(&model, &config(LawKind::PidCascade, n, &[("outer_divider", &[3.0])])).unwrap();
     let mut plant = Plant::new(&model, PlantConfig::default(), &q0).unwrap();
-    let (mut q, mut qd, mut qr, mut qdr, mut qddr) = (
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-    );
+    let (mut q, mut qd, mut qr, mut qdr, mut qddr) =
+        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let held = |c: &Controller| match &c.state().law {
         Some(rmc_core::control::LawState::PidCascade(s)) => s.held.clone(),
         other => panic!("{other:?}"),
@@ -447,14 +336,7 @@ fn the_position_loop_output_is_held_between_outer_ticks() {
     for tick in 0..300u64 {
         plant.measure_into(&mut q, &mut qd).unwrap();
         reference(tick as f64 * 1e-3, &mut qr, &mut qdr, &mut qddr);
-        let input = Input {
-            q: &q,
-            qd: &qd,
-            q_ref: &qr,
-            qd_ref: &qdr,
-            qdd_ref: &qddr,
-            task: None,
-        };
+        let input = Input { q: &q, qd: &qd, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
         if tick == 0 {
             ctrl.activate(&input).unwrap();
             before = held(&ctrl);
@@ -464,10 +346,7 @@ fn the_position_loop_output_is_held_between_outer_ticks() {
         if tick % 3 != 0 {
             assert_eq!(after, before, "tick {tick}");
         } else if tick > 0 {
-            assert_ne!(
-                after, before,
-                "tick {tick}: the reference moves, so the position loop output must"
-            );
+            assert_ne!(after, before, "tick {tick}: the reference moves, so the position loop output must");
         }
         before = after;
         plant.step(&tau, 1e-3).unwrap();
@@ -481,36 +360,17 @@ fn output_and_commit_do_not_allocate() {
     let q: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 - 0.3).collect();
     let qd: Vec<f64> = (0..n).map(|i| 0.2 - 0.05 * i as f64).collect();
     let qr: Vec<f64> = q.iter().map(|x| x + 0.05).collect();
-    let input = Input {
-        q: &q,
-        qd: &qd,
-        q_ref: &qr,
-        qd_ref: &qd,
-        qdd_ref: &qd,
-        task: None,
-    };
+    let input = Input { q: &q, qd: &qd, q_ref: &qr, qd_ref: &qd, qdd_ref: &qd, task: None };
     for (k, name) in STRUCTURES.iter().enumerate() {
         for gravity in [0.0, 1.0] {
-            let set: &[(&str, &[f64])] = &[
-                ("structure", &[k as f64]),
-                ("outer_divider", &[2.0]),
-                ("gravity", &[gravity]),
-            ];
-            let mut ctrl =
-                Controller::configure(&model, &config(LawKind::PidCascade, n, set)).unwrap();
+            let set: &[(&str, &[f64])] =
+                &[("structure", &[k as f64]), ("outer_divider", &[2.0]), ("gravity", &[gravity])];
+            let mut ctrl = Controller::configure(&model, &config(LawKind::PidCascade, n, set)).unwrap();
             ctrl.activate(&input).unwrap();
             for _ in 0..3 {
-                assert_eq!(
-                    allocations(|| ctrl.output(&input).map(|_| ())),
-                    0,
-                    "{name}: output"
-                );
+                assert_eq!(allocations(|| ctrl.output(&input).map(|_| ())), 0, "{name}: output");
                 assert_eq!(allocations(|| ctrl.commit(&input)), 0, "{name}: commit");
-                assert_eq!(
-                    allocations(|| ctrl.step(&input).map(|_| ())),
-                    0,
-                    "{name}: step"
-                );
+                assert_eq!(allocations(|| ctrl.step(&input).map(|_| ())), 0, "{name}: step");
             }
         }
     }

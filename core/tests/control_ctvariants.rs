@@ -5,8 +5,8 @@
 use rmc_core::control::defaults::{mean_inertia_diagonal, sampled_rate_with, SAMPLED_BOUND};
 use rmc_core::control::feedforward_computed_torque::FeedforwardComputedTorque;
 use rmc_core::control::{
-    ControlLaw, Controller, ControllerConfig, ControllerState, Ctx, Input, KnownTrajectory,
-    LawKind, LawState, Output, Setup,
+    ControlLaw, Controller, ControllerConfig, ControllerState, Ctx, Input, KnownTrajectory, LawKind, LawState, Output,
+    Setup,
 };
 use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::simulation::{ClosedLoop, ReferenceSource};
@@ -46,9 +46,7 @@ fn allocations<R>(f: impl FnOnce() -> R) -> usize {
 fn panda() -> Model {
     Model::from_urdf_str(
         robots::PANDA_URDF,
-        &LoadOptions::default()
-            .lock("panda_finger_joint1", 0.0)
-            .lock("panda_finger_joint2", 0.0),
+        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
     )
     .unwrap()
 }
@@ -57,11 +55,7 @@ fn ur5() -> Model {
     Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap()
 }
 
-fn quintic(
-    q0: Vec<f64>,
-    q1: Vec<f64>,
-    tf: f64,
-) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
+fn quintic(q0: Vec<f64>, q1: Vec<f64>, tf: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
     move |t, q, qd, qdd| {
         let s = (t / tf).clamp(0.0, 1.0);
         let (p, v, a) = (
@@ -108,12 +102,7 @@ fn known(reference: &dyn ReferenceSource, n: usize, period: f64, ticks: usize) -
 }
 
 fn resolved(c: &Controller, key: &str) -> Vec<f64> {
-    c.params()
-        .resolved()
-        .find(|(s, _)| s.key == key)
-        .and_then(|(_, v)| v)
-        .unwrap()
-        .to_vec()
+    c.params().resolved().find(|(s, _)| s.key == key).and_then(|(_, v)| v).unwrap().to_vec()
 }
 
 #[test]
@@ -124,39 +113,17 @@ fn partial_ct_defaults_are_pd_type_and_meet_the_sampled_bound() {
     // pd_omega stops at the bound with a 1e-9 margin).
     for model in [panda(), ur5()] {
         let n = model.nv();
-        let c = Controller::configure(
-            &model,
-            &ControllerConfig::new(LawKind::PartialComputedTorque, n, 1000.0),
-        )
-        .unwrap();
-        let (kp, kd, w, z) = (
-            resolved(&c, "Kp"),
-            resolved(&c, "Kd"),
-            resolved(&c, "omega_n"),
-            resolved(&c, "zeta"),
-        );
+        let c =
+            Controller::configure(&model, &ControllerConfig::new(LawKind::PartialComputedTorque, n, 1000.0)).unwrap();
+        let (kp, kd, w, z) = (resolved(&c, "Kp"), resolved(&c, "Kd"), resolved(&c, "omega_n"), resolved(&c, "zeta"));
         let mbar = mean_inertia_diagonal(&model).unwrap();
         for i in 0..n {
-            assert!(
-                (kp[i] / mbar[i] - w[i] * w[i]).abs() <= 1e-12 * w[i] * w[i],
-                "{} joint {}",
-                model.name,
-                i + 1
-            );
-            assert!(
-                (kd[i] / mbar[i] - 2.0 * z[i] * w[i]).abs() <= 1e-12 * w[i],
-                "{} joint {}",
-                model.name,
-                i + 1
-            );
+            assert!((kp[i] / mbar[i] - w[i] * w[i]).abs() <= 1e-12 * w[i] * w[i], "{} joint {}", model.name, i + 1);
+            assert!((kd[i] / mbar[i] - 2.0 * z[i] * w[i]).abs() <= 1e-12 * w[i], "{} joint {}", model.name, i + 1);
         }
         assert!(c.common().gain_scheduling);
         let (rate, _, _) = sampled_rate_with(&model, 1e-3, &kd, Some(&mbar)).unwrap();
-        assert!(
-            rate <= SAMPLED_BOUND * (1.0 + 1e-6),
-            "{}: {rate}",
-            model.name
-        );
+        assert!(rate <= SAMPLED_BOUND * (1.0 + 1e-6), "{}: {rate}", model.name);
     }
 }
 
@@ -189,31 +156,14 @@ fn partial_and_feedforward_ct_reach_the_goal() {
     for model in [panda(), ur5()] {
         let (q0, q1) = bent_move(&model);
         let reference = quintic(q0.clone(), q1, 1.5);
-        let (partial, _) = run(
-            &model,
-            LawKind::PartialComputedTorque,
-            &reference,
-            &q0,
-            None,
-            5000,
-        );
-        let (ff, _) = run(
-            &model,
-            LawKind::FeedforwardComputedTorque,
-            &reference,
-            &q0,
-            None,
-            5000,
-        );
+        let (partial, _) = run(&model, LawKind::PartialComputedTorque, &reference, &q0, None, 5000);
+        let (ff, _) = run(&model, LawKind::FeedforwardComputedTorque, &reference, &q0, None, 5000);
         let (pd, _) = run(&model, LawKind::PdGravity, &reference, &q0, None, 5000);
         eprintln!(
             "{}: PD + gravity max {:.3e}; partial CT max {:.3e} final {:.3e}; FF CT max {:.3e} final {:.3e}",
             model.name, pd.max_error, partial.max_error, partial.final_error, ff.max_error, ff.final_error
         );
-        assert!(
-            partial.final_error < 1e-2 && ff.final_error < 1e-2,
-            "{partial:?} {ff:?}"
-        );
+        assert!(partial.final_error < 1e-2 && ff.final_error < 1e-2, "{partial:?} {ff:?}");
         assert!(partial.max_error < 0.8 * pd.max_error, "{partial:?} {pd:?}");
         assert!(ff.max_error < 0.1 * partial.max_error, "{ff:?} {partial:?}");
     }
@@ -229,22 +179,8 @@ fn feedforward_table_equals_online_bit_for_bit() {
     let (q0, q1) = bent_move(&model);
     let reference = quintic(q0.clone(), q1, 2.0);
     let table = known(&reference, n, 1e-3, 2000);
-    let (_, online) = run(
-        &model,
-        LawKind::FeedforwardComputedTorque,
-        &reference,
-        &q0,
-        None,
-        3000,
-    );
-    let (_, tabled) = run(
-        &model,
-        LawKind::FeedforwardComputedTorque,
-        &reference,
-        &q0,
-        Some(table),
-        3000,
-    );
+    let (_, online) = run(&model, LawKind::FeedforwardComputedTorque, &reference, &q0, None, 3000);
+    let (_, tabled) = run(&model, LawKind::FeedforwardComputedTorque, &reference, &q0, Some(table), 3000);
     for (k, (a, b)) in online.iter().zip(&tabled).enumerate() {
         let same = a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
         assert!(same, "tick {k}: {a:?} vs {b:?}");
@@ -264,12 +200,7 @@ fn feedforward_uses_the_table_only_for_its_own_reference() {
     let cfg = ControllerConfig::new(LawKind::FeedforwardComputedTorque, n, 1000.0);
     let mut params = cfg.params.clone();
     let mut law = FeedforwardComputedTorque::configure(
-        &Setup {
-            model: &model,
-            period: 1e-3,
-            trajectory: Some(&table),
-            gain_scheduling: false,
-        },
+        &Setup { model: &model, period: 1e-3, trajectory: Some(&table), gain_scheduling: false },
         &mut params,
     )
     .unwrap();
@@ -278,59 +209,22 @@ fn feedforward_uses_the_table_only_for_its_own_reference() {
     let qd = vec![0.0; n];
     let mut out = Output::new(n);
     let state = {
-        let mut ctx = Ctx {
-            model: &model,
-            ws: &mut ws,
-            period: 1e-3,
-            tick: 0,
-            schedule: None,
-        };
+        let mut ctx = Ctx { model: &model, ws: &mut ws, period: 1e-3, tick: 0, schedule: None };
         reference(0.0, &mut qr, &mut qdr, &mut qddr);
-        let input = Input {
-            q: &q0,
-            qd: &qd,
-            q_ref: &qr,
-            qd_ref: &qdr,
-            qdd_ref: &qddr,
-            task: None,
-        };
-        law.activate(&mut ctx, &input, &nalgebra::DVector::zeros(n))
-            .unwrap()
+        let input = Input { q: &q0, qd: &qd, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
+        law.activate(&mut ctx, &input, &nalgebra::DVector::zeros(n)).unwrap()
     };
     for tick in [0u64, 1, 500, 999, 1000, 1500, 5000] {
         reference(tick as f64 * 1e-3, &mut qr, &mut qdr, &mut qddr);
-        let mut ctx = Ctx {
-            model: &model,
-            ws: &mut ws,
-            period: 1e-3,
-            tick,
-            schedule: None,
-        };
-        let input = Input {
-            q: &q0,
-            qd: &qd,
-            q_ref: &qr,
-            qd_ref: &qdr,
-            qdd_ref: &qddr,
-            task: None,
-        };
+        let mut ctx = Ctx { model: &model, ws: &mut ws, period: 1e-3, tick, schedule: None };
+        let input = Input { q: &q0, qd: &qd, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
         law.output(&mut ctx, &state, &input, &mut out).unwrap();
         assert!(law.used_table(), "tick {tick}");
         let from_table = out.tau_law.clone();
         qr[0] += 1e-6;
-        let shifted = Input {
-            q: &q0,
-            qd: &qd,
-            q_ref: &qr,
-            qd_ref: &qdr,
-            qdd_ref: &qddr,
-            task: None,
-        };
+        let shifted = Input { q: &q0, qd: &qd, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
         law.output(&mut ctx, &state, &shifted, &mut out).unwrap();
-        assert!(
-            !law.used_table(),
-            "tick {tick}: a shifted reference must be computed online"
-        );
+        assert!(!law.used_table(), "tick {tick}: a shifted reference must be computed online");
         // the shift changes the command (K_P 1e-6 and the model term): the online path did run
         assert_ne!(out.tau_law, from_table);
     }
@@ -345,25 +239,13 @@ fn step_range(
     to: usize,
 ) -> Vec<Vec<f64>> {
     let n = plant.model().nv();
-    let (mut q, mut qd, mut qr, mut qdr, mut qddr) = (
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-    );
+    let (mut q, mut qd, mut qr, mut qdr, mut qddr) =
+        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     (from..to)
         .map(|k| {
             plant.measure_into(&mut q, &mut qd).unwrap();
             reference.sample(k as f64 * 1e-3, &mut qr, &mut qdr, &mut qddr);
-            let input = Input {
-                q: &q,
-                qd: &qd,
-                q_ref: &qr,
-                qd_ref: &qdr,
-                qdd_ref: &qddr,
-                task: None,
-            };
+            let input = Input { q: &q, qd: &qd, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
             if k == 0 {
                 ctrl.activate(&input).unwrap();
             }
@@ -421,23 +303,11 @@ fn feedforward_table_survives_a_serde_round_trip() {
     a.restore(state).unwrap();
     b.restore(edited).unwrap();
     plant.set_state(plant_state).unwrap();
-    let (mut q, mut qd, mut qr, mut qdr, mut qddr) = (
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-    );
+    let (mut q, mut qd, mut qr, mut qdr, mut qddr) =
+        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     plant.measure_into(&mut q, &mut qd).unwrap();
     reference(1.0, &mut qr, &mut qdr, &mut qddr);
-    let input = Input {
-        q: &q,
-        qd: &qd,
-        q_ref: &qr,
-        qd_ref: &qdr,
-        qdd_ref: &qddr,
-        task: None,
-    };
+    let input = Input { q: &q, qd: &qd, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
     let ta = a.output(&input).unwrap().tau_law[0];
     let tb = b.output(&input).unwrap().tau_law[0];
     // (1e-12: the PD terms added to both entries round differently by an ulp of ~30 N·m)
@@ -462,14 +332,7 @@ fn output_and_commit_do_not_allocate() {
         let mut cfg = ControllerConfig::new(law, n, 1000.0);
         cfg.trajectory = trajectory;
         let mut c = Controller::configure(&model, &cfg).unwrap();
-        let input = Input {
-            q: &q0,
-            qd: &qd,
-            q_ref: &qr,
-            qd_ref: &qdr,
-            qdd_ref: &qddr,
-            task: None,
-        };
+        let input = Input { q: &q0, qd: &qd, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
         c.activate(&input).unwrap();
         // ticks 0..3 do not match the sampled reference at t = 0.3 (online path); restoring the tick to
         // 300 makes the table path run
@@ -478,17 +341,9 @@ fn output_and_commit_do_not_allocate() {
             s.tick = tick;
             c.restore(s).unwrap();
             for _ in 0..3 {
-                assert_eq!(
-                    allocations(|| c.output(&input).map(|_| ())),
-                    0,
-                    "{law:?} output"
-                );
+                assert_eq!(allocations(|| c.output(&input).map(|_| ())), 0, "{law:?} output");
                 assert_eq!(allocations(|| c.commit(&input)), 0, "{law:?} commit");
-                assert_eq!(
-                    allocations(|| c.step(&input).map(|_| ())),
-                    0,
-                    "{law:?} step"
-                );
+                assert_eq!(allocations(|| c.step(&input).map(|_| ())), 0, "{law:?} step");
             }
         }
     }

@@ -70,10 +70,7 @@ fn ur5(elastic: Option<(f64, &[f64])>) -> Model {
         }
     }
     let robot_file = RobotFile::from_toml(&text).unwrap();
-    let opts = LoadOptions {
-        robot_file: Some(robot_file),
-        ..Default::default()
-    };
+    let opts = LoadOptions { robot_file: Some(robot_file), ..Default::default() };
     Model::from_urdf_str(robots::UR5_URDF, &opts).unwrap()
 }
 
@@ -86,16 +83,9 @@ fn computed_torque(rigid: &Model) -> Controller {
 /// The controller's bandwidth `ω_n` (rad/s) and damping ratio `ζ` (the defaults, equal on every joint).
 fn bandwidth(ctrl: &Controller) -> (f64, f64) {
     let value = |key: &str| -> f64 {
-        let (_, v) = ctrl
-            .params()
-            .resolved()
-            .find(|(s, _)| s.key == key)
-            .unwrap();
+        let (_, v) = ctrl.params().resolved().find(|(s, _)| s.key == key).unwrap();
         let v = v.unwrap();
-        assert!(
-            v.iter().all(|x| *x == v[0]),
-            "{key} differs between joints: {v:?}"
-        );
+        assert!(v.iter().all(|x| *x == v[0]), "{key} differs between joints: {v:?}");
         v[0]
     };
     (value("omega_n"), value("zeta"))
@@ -103,8 +93,7 @@ fn bandwidth(ctrl: &Controller) -> (f64, f64) {
 
 /// The closed loop over the default quintic.
 fn run(plant: Plant, rigid: &Model, traj: &JointTrajectory) -> Summary {
-    let reference =
-        |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| traj.sample_into(t, q, qd, qdd);
+    let reference = |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| traj.sample_into(t, q, qd, qdd);
     let mut cl = ClosedLoop::new(plant, computed_torque(rigid), &reference, 0).unwrap();
     cl.run(TICKS, |_| {}).unwrap()
 }
@@ -152,43 +141,21 @@ fn sweep(stiffness: &[f64], zeta_j: f64) -> (f64, f64, f64, Vec<Row>) {
     let start = DefaultRun::from_model(&rigid).unwrap();
     let traj = start.quintic();
     let q0 = &start.q_start;
-    let base = run(
-        Plant::new(&rigid, PlantConfig::default(), q0).unwrap(),
-        &rigid,
-        &traj,
-    );
+    let base = run(Plant::new(&rigid, PlantConfig::default(), q0).unwrap(), &rigid, &traj);
     let mut rows = Vec::new();
     for &k in stiffness {
-        let undamped =
-            Plant::new(&ur5(Some((k, &vec![0.0; n]))), PlantConfig::default(), q0).unwrap();
-        let omega: Vec<f64> = (0..n)
-            .map(|i| undamped.natural_frequency(i).unwrap())
-            .collect();
+        let undamped = Plant::new(&ur5(Some((k, &vec![0.0; n]))), PlantConfig::default(), q0).unwrap();
+        let omega: Vec<f64> = (0..n).map(|i| undamped.natural_frequency(i).unwrap()).collect();
         let damping: Vec<f64> = omega.iter().map(|w| 2.0 * zeta_j * k / w).collect();
         let model = ur5(Some((k, &damping)));
         let probe = Plant::new(&model, PlantConfig::default(), q0).unwrap();
         let (_, lambda) = probe.fastest_mode().unwrap();
         let substeps = ((lambda / RATE / H_LAMBDA).ceil() as u32).max(1);
-        let plant = Plant::new(
-            &model,
-            PlantConfig {
-                substeps,
-                ..Default::default()
-            },
-            q0,
-        )
-        .unwrap();
+        let plant = Plant::new(&model, PlantConfig { substeps, ..Default::default() }, q0).unwrap();
         let s = run(plant, &rigid, &traj);
         let omega_min = omega.iter().copied().fold(f64::INFINITY, f64::min);
         let ratio = s.rms_error / base.rms_error;
-        rows.push(Row {
-            k,
-            omega_min,
-            nu: omega_min / omega_n,
-            substeps,
-            s,
-            ratio,
-        });
+        rows.push(Row { k, omega_min, nu: omega_min / omega_n, substeps, s, ratio });
     }
     eprintln!(
         "\nUR5, computed torque (rigid model, ω_n = {omega_n} rad/s, ζ = {zeta}), default quintic; elastic joints with ζ_J = {zeta_j}, Hurwitz bound ν* = {:.3}",
@@ -262,11 +229,7 @@ fn largest_real_part(nu: f64, zeta: f64, zeta_j: f64) -> f64 {
         0.0, 0.0, 0.0, 1.0,
         -a0, -a1, -a2, -a3,
     );
-    companion
-        .complex_eigenvalues()
-        .iter()
-        .map(|l| l.re)
-        .fold(f64::NEG_INFINITY, f64::max)
+    companion.complex_eigenvalues().iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max)
 }
 
 #[test]
@@ -277,14 +240,8 @@ fn hurwitz_bound_matches_the_roots_of_the_one_joint_loop() {
     // root has Re ≥ 0 at every ν (a Hurwitz polynomial has all coefficients positive).
     for zeta_j in [0.05, 0.1, 0.3, 0.5, 0.8, 1.0, 2.0] {
         let nu = hurwitz_bound(1.0, zeta_j);
-        assert!(
-            largest_real_part(1.01 * nu, 1.0, zeta_j) < 0.0,
-            "ζ_J = {zeta_j}, ν* = {nu}"
-        );
-        assert!(
-            largest_real_part(0.99 * nu, 1.0, zeta_j) > 0.0,
-            "ζ_J = {zeta_j}, ν* = {nu}"
-        );
+        assert!(largest_real_part(1.01 * nu, 1.0, zeta_j) < 0.0, "ζ_J = {zeta_j}, ν* = {nu}");
+        assert!(largest_real_part(0.99 * nu, 1.0, zeta_j) > 0.0, "ζ_J = {zeta_j}, ν* = {nu}");
         // small ζ_J: ν* → ζ/ζ_J (within 10 % for ζ_J ≤ 0.1)
         if zeta_j <= 0.1 {
             assert!((nu * zeta_j - 1.0).abs() < 0.1, "ζ_J = {zeta_j}: ν* = {nu}");
@@ -292,10 +249,7 @@ fn hurwitz_bound_matches_the_roots_of_the_one_joint_loop() {
     }
     assert!((hurwitz_bound(1.0, 1.0) - 0.325).abs() < 1e-3);
     for nu in [0.1, 1.0, 10.0, 100.0, 1000.0] {
-        assert!(
-            largest_real_part(nu, 1.0, 0.0) >= -1e-9,
-            "ζ_J = 0, ν = {nu}"
-        );
+        assert!(largest_real_part(nu, 1.0, 0.0) >= -1e-9, "ζ_J = 0, ν = {nu}");
     }
 }
 
@@ -306,15 +260,9 @@ fn computed_torque_error_grows_as_the_joints_soften() {
     let zeta_j = 1.0;
     let stiffness = [1e6, 1e5, 1e4, 3e3, 1e3, 300.0, 100.0, 50.0];
     let (rigid, omega_n, zeta, rows) = sweep(&stiffness, zeta_j);
-    assert_eq!(
-        omega_n, 25.0,
-        "default bandwidth at 1 kHz (capped at OMEGA_MAX)"
-    );
+    assert_eq!(omega_n, 25.0, "default bandwidth at 1 kHz (capped at OMEGA_MAX)");
     assert!(rows.iter().all(|r| r.nu > hurwitz_bound(zeta, zeta_j)));
-    assert!(
-        rigid < 1e-5,
-        "the rigid plant with the exact model tracks to the sample-and-hold error: {rigid}"
-    );
+    assert!(rigid < 1e-5, "the rigid plant with the exact model tracks to the sample-and-hold error: {rigid}");
     // (1) The trend. Monotonic: every softer K tracks worse (the smallest step, 1e6 → 1e5, is +0.4 %, over 100×
     // the integration error, < 3e-5 relative).
     for w in rows.windows(2) {
@@ -332,61 +280,29 @@ fn computed_torque_error_grows_as_the_joints_soften() {
     // +0.54 % at K = 1e6, +0.12 % at 1e7).
     let stiffest = &rows[0];
     assert!(stiffest.nu > 50.0, "{}", stiffest.nu);
-    assert!(
-        (stiffest.ratio - 1.0).abs() < 0.02,
-        "K = {:.0e}: {} × rigid",
-        stiffest.k,
-        stiffest.ratio
-    );
+    assert!((stiffest.ratio - 1.0).abs() < 0.02, "K = {:.0e}: {} × rigid", stiffest.k, stiffest.ratio);
     // The softest (ω_min ≈ ω_n/2) is clearly degraded: ≥ 10× the rigid error (measured 54×), yet bounded:
     // no torque saturates and the arm still settles on the goal (the damped transmission keeps it stable).
     let softest = rows.last().unwrap();
     assert!(softest.nu < 1.0);
-    assert!(
-        softest.ratio >= 10.0,
-        "K = {:.0e}: {} × rigid",
-        softest.k,
-        softest.ratio
-    );
-    assert!(rows
-        .iter()
-        .all(|r| r.s.saturated_steps == 0 && r.s.final_error < 1e-3));
+    assert!(softest.ratio >= 10.0, "K = {:.0e}: {} × rigid", softest.k, softest.ratio);
+    assert!(rows.iter().all(|r| r.s.saturated_steps == 0 && r.s.final_error < 1e-3));
     // (2) Where it sets in: indistinguishable from the rigid loop (< 1.5×, measured ≤ 1.25×) while
     // ω_min ≥ 4 ω_n; ≥ 5× (measured 6.9×, 21×, 54×) once ω_min ≤ 1.5 ω_n; ≥ 10× once ω_min ≤ ω_n.
     for r in &rows {
         if r.nu >= 4.0 {
-            assert!(
-                r.ratio < 1.5,
-                "ω_min/ω_n = {:.2}: {} × rigid",
-                r.nu,
-                r.ratio
-            );
+            assert!(r.ratio < 1.5, "ω_min/ω_n = {:.2}: {} × rigid", r.nu, r.ratio);
         }
         if r.nu <= 1.5 {
-            assert!(
-                r.ratio >= 5.0,
-                "ω_min/ω_n = {:.2}: {} × rigid",
-                r.nu,
-                r.ratio
-            );
+            assert!(r.ratio >= 5.0, "ω_min/ω_n = {:.2}: {} × rigid", r.nu, r.ratio);
         }
         if r.nu <= 1.0 {
-            assert!(
-                r.ratio >= 10.0,
-                "ω_min/ω_n = {:.2}: {} × rigid",
-                r.nu,
-                r.ratio
-            );
+            assert!(r.ratio >= 10.0, "ω_min/ω_n = {:.2}: {} × rigid", r.nu, r.ratio);
         }
     }
     // the onset (error doubled) lies between ω_n and 4 ω_n
     let onset = rows.iter().find(|r| r.ratio >= 2.0).unwrap();
-    assert!(
-        onset.nu > 1.0 && onset.nu < 4.0,
-        "onset at ω_min/ω_n = {:.2} (K = {:.0e})",
-        onset.nu,
-        onset.k
-    );
+    assert!(onset.nu > 1.0 && onset.nu < 4.0, "onset at ω_min/ω_n = {:.2} (K = {:.0e})", onset.nu, onset.k);
 }
 
 #[test]
@@ -401,30 +317,14 @@ fn lightly_damped_joints_go_unstable_near_the_hurwitz_bound() {
     let bound = hurwitz_bound(zeta, zeta_j);
     assert!(bound > 9.0 && bound < 10.0, "ν* = {bound}");
     for w in rows.windows(2) {
-        assert!(
-            w[1].s.rms_error > w[0].s.rms_error,
-            "K {:.0e} → {:.0e}",
-            w[0].k,
-            w[1].k
-        );
+        assert!(w[1].s.rms_error > w[0].s.rms_error, "K {:.0e} → {:.0e}", w[0].k, w[1].k);
     }
     for r in &rows {
         if r.nu >= 1.25 * bound {
-            assert!(
-                r.ratio < 1.1 && !r.unstable(),
-                "ω_min/ω_n = {:.2}: {} × rigid",
-                r.nu,
-                r.ratio
-            );
+            assert!(r.ratio < 1.1 && !r.unstable(), "ω_min/ω_n = {:.2}: {} × rigid", r.nu, r.ratio);
         }
         if r.nu <= 0.8 * bound {
-            assert!(
-                r.unstable() && r.ratio >= 1e3,
-                "ω_min/ω_n = {:.2}: {} × rigid, {:?}",
-                r.nu,
-                r.ratio,
-                r.s
-            );
+            assert!(r.unstable() && r.ratio >= 1e3, "ω_min/ω_n = {:.2}: {} × rigid, {:?}", r.nu, r.ratio, r.s);
         }
     }
     assert!(rows.iter().any(|r| r.nu >= 1.25 * bound) && rows.iter().any(|r| r.nu <= 0.8 * bound));
@@ -432,9 +332,5 @@ fn lightly_damped_joints_go_unstable_near_the_hurwitz_bound() {
     assert!(bound * omega_n > 200.0);
     // ζ_J = 0: never stable in theory; in the arm at ω_min = 24 ω_n it diverges too.
     let (_, _, _, undamped) = sweep(&[1e5], 0.0);
-    assert!(
-        undamped[0].nu > 20.0 && undamped[0].unstable(),
-        "{:?}",
-        undamped[0].s
-    );
+    assert!(undamped[0].nu > 20.0 && undamped[0].unstable(), "{:?}", undamped[0].s);
 }

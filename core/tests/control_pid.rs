@@ -47,25 +47,13 @@ fn ur5() -> Model {
 /// One joint about `axis`, a 1 kg point-like link 0.5 m out along x, under `gravity`, with viscous
 /// friction `viscous` (N·m·s/rad).
 fn one_joint(axis: Vector3<f64>, gravity: Vector3<f64>, effort: f64, viscous: f64) -> Model {
-    let body = Inertia::from_com(
-        1.0,
-        Vector3::new(0.5, 0.0, 0.0),
-        Matrix3::from_diagonal(&Vector3::repeat(1e-3)),
-    );
+    let body = Inertia::from_com(1.0, Vector3::new(0.5, 0.0, 0.0), Matrix3::from_diagonal(&Vector3::repeat(1e-3)));
     ModelBuilder::new("one")
         .gravity(gravity)
         .joint("j", JointKind::Revolute, axis, Se3::identity(), body)
         .unwrap()
-        .limits(JointLimits {
-            lower: -10.0,
-            upper: 10.0,
-            velocity: 100.0,
-            effort,
-        })
-        .friction(Friction {
-            viscous,
-            ..Default::default()
-        })
+        .limits(JointLimits { lower: -10.0, upper: 10.0, velocity: 100.0, effort })
+        .friction(Friction { viscous, ..Default::default() })
         .build()
         .unwrap()
 }
@@ -100,14 +88,7 @@ fn regulate(
     let (mut qs, mut integrals) = (vec![], vec![]);
     for k in 0..ticks {
         plant.measure_into(&mut q, &mut qd).unwrap();
-        let input = Input {
-            q: &q,
-            qd: &qd,
-            q_ref,
-            qd_ref: &z,
-            qdd_ref: &z,
-            task: None,
-        };
+        let input = Input { q: &q, qd: &qd, q_ref, qd_ref: &z, qdd_ref: &z, task: None };
         if k == 0 {
             ctrl.activate(&input).unwrap();
         }
@@ -134,37 +115,22 @@ fn model_free_pid_removes_an_unknown_gravity_error() {
     let mut pid = Controller::configure(&blind, &config(n, &[("gravity", &[0.0])])).unwrap();
     let (qs, _) = regulate(&plant_model, &mut pid, &q_d, &q_d, 6000);
     let last = qs.last().unwrap();
-    let sag = qs
-        .iter()
-        .map(|q| (0..n).map(|i| (q[i] - q_d[i]).abs()).fold(0.0, f64::max))
-        .fold(0.0, f64::max);
+    let sag = qs.iter().map(|q| (0..n).map(|i| (q[i] - q_d[i]).abs()).fold(0.0, f64::max)).fold(0.0, f64::max);
     let err = (0..n).map(|i| (last[i] - q_d[i]).abs()).fold(0.0, f64::max);
     eprintln!("PID, gravity unknown: largest sag {sag:.3e} rad, final error {err:.3e} rad");
     assert!(sag > 1e-2, "gravity must pull the arm away first ({sag})");
     assert!(err < 1e-6, "{err}");
 
-    let mut pd =
-        Controller::configure(&blind, &config(n, &[("gravity", &[0.0]), ("Ki", &[0.0])])).unwrap();
+    let mut pd = Controller::configure(&blind, &config(n, &[("gravity", &[0.0]), ("Ki", &[0.0])])).unwrap();
     let (qs, _) = regulate(&plant_model, &mut pd, &q_d, &q_d, 6000);
     let last = qs.last().unwrap();
-    let kp: Vec<f64> = pd
-        .params()
-        .resolved()
-        .find(|(s, _)| s.key == "Kp")
-        .and_then(|(_, v)| v)
-        .unwrap()
-        .to_vec();
+    let kp: Vec<f64> = pd.params().resolved().find(|(s, _)| s.key == "Kp").and_then(|(_, v)| v).unwrap().to_vec();
     let mut ws = Workspace::new(&plant_model);
     let g = gravity(&plant_model, &mut ws, last).unwrap();
     let pd_err = (0..n).map(|i| (last[i] - q_d[i]).abs()).fold(0.0, f64::max);
     for i in 0..n {
         let balance = kp[i] * (q_d[i] - last[i]);
-        assert!(
-            (balance - g[i]).abs() <= 1e-6 * g.amax().max(1.0),
-            "joint {}: K_P q̃ = {balance}, g = {}",
-            i + 1,
-            g[i]
-        );
+        assert!((balance - g[i]).abs() <= 1e-6 * g.amax().max(1.0), "joint {}: K_P q̃ = {balance}, g = {}", i + 1, g[i]);
     }
     eprintln!("PD, gravity unknown: static error {pd_err:.3e} rad");
     assert!(pd_err > 1e3 * err);
@@ -182,14 +148,7 @@ fn activation_is_bumpless() {
     let g = gravity(&model, &mut ws, &q).unwrap().clone();
     for gravity in [0.0, 1.0] {
         let mut c = Controller::configure(&model, &config(n, &[("gravity", &[gravity])])).unwrap();
-        let input = Input {
-            q: &q,
-            qd: &z,
-            q_ref: &q,
-            qd_ref: &z,
-            qdd_ref: &z,
-            task: None,
-        };
+        let input = Input { q: &q, qd: &z, q_ref: &q, qd_ref: &z, qdd_ref: &z, task: None };
         c.activate(&input).unwrap();
         assert_eq!(c.output(&input).unwrap().tau_law, g, "gravity = {gravity}");
     }
@@ -207,33 +166,20 @@ fn each_anti_windup_scheme_bounds_the_integral_under_saturation() {
     let model = one_joint(Vector3::y(), Vector3::new(0.0, 0.0, -9.81), 2.0, 1.0);
     let (q0, q_d) = ([std::f64::consts::FRAC_PI_2], [0.0]);
     for (k, name) in SCHEMES.iter().enumerate() {
-        let mut c = Controller::configure(
-            &model,
-            &config(1, &[("gravity", &[0.0]), ("anti_windup", &[k as f64])]),
-        )
-        .unwrap();
+        let mut c =
+            Controller::configure(&model, &config(1, &[("gravity", &[0.0]), ("anti_windup", &[k as f64])])).unwrap();
         let (qs, integrals) = regulate(&model, &mut c, &q0, &q_d, 12001);
         let (mid, end) = (integrals[8000][0], integrals[12000][0]);
         let e = q_d[0] - qs[12000][0];
         eprintln!("{name}: integral {mid:.6} N·m at 8 s, {end:.6} N·m at 12 s, error {e:.4} rad");
         assert!(e.abs() > 0.5, "{name}: the pendulum must stay stuck");
-        let param = |key: &str| {
-            c.params()
-                .resolved()
-                .find(|(s, _)| s.key == key)
-                .and_then(|(_, v)| v)
-                .unwrap()[0]
-        };
+        let param = |key: &str| c.params().resolved().find(|(s, _)| s.key == key).and_then(|(_, v)| v).unwrap()[0];
         let (kp, ki, tt) = (param("Kp"), param("Ki"), param("Tt"));
         match *name {
             "none" => {
                 // grows at K_I q̃ per second (to 1e-6 relative: q̃ is constant at rest)
                 let rate = (end - mid) / 4.0;
-                assert!(
-                    (rate - ki * e).abs() < 1e-6 * (ki * e).abs(),
-                    "rate {rate} vs K_I q̃ = {}",
-                    ki * e
-                );
+                assert!((rate - ki * e).abs() < 1e-6 * (ki * e).abs(), "rate {rate} vs K_I q̃ = {}", ki * e);
             }
             "back-calculation" => {
                 // u = K_P q̃ + s + (h/2) K_I q̃ saturated at −2 N·m: x + Δ/T_t = 0 at s*
@@ -243,11 +189,7 @@ fn each_anti_windup_scheme_bounds_the_integral_under_saturation() {
             }
             _ => {
                 // saturated from the first tick on: the preload ĝ(q0) is never changed
-                assert!(
-                    integrals.iter().all(|s| s[0] == integrals[0][0]),
-                    "{name}: {} → {end}",
-                    integrals[0][0]
-                );
+                assert!(integrals.iter().all(|s| s[0] == integrals[0][0]), "{name}: {} → {end}", integrals[0][0]);
             }
         }
     }
@@ -260,11 +202,8 @@ fn anti_windup_cuts_the_overshoot_after_saturation() {
     // the target. Each scheme must at least halve the overshoot (measured margins are larger, printed).
     let model = one_joint(Vector3::z(), Vector3::new(0.0, 0.0, -9.81), 2.0, 0.0);
     let overshoot = |k: usize| {
-        let mut c = Controller::configure(
-            &model,
-            &config(1, &[("gravity", &[0.0]), ("anti_windup", &[k as f64])]),
-        )
-        .unwrap();
+        let mut c =
+            Controller::configure(&model, &config(1, &[("gravity", &[0.0]), ("anti_windup", &[k as f64])])).unwrap();
         let (qs, _) = regulate(&model, &mut c, &[0.0], &[1.0], 4000);
         qs.iter().map(|q| q[0] - 1.0).fold(0.0, f64::max)
     };
@@ -284,21 +223,12 @@ fn output_and_commit_do_not_allocate() {
     let q: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 - 0.3).collect();
     let qd: Vec<f64> = (0..n).map(|i| 0.2 - 0.05 * i as f64).collect();
     let qr: Vec<f64> = q.iter().map(|x| x + 0.05).collect();
-    let input = Input {
-        q: &q,
-        qd: &qd,
-        q_ref: &qr,
-        qd_ref: &qd,
-        qdd_ref: &qd,
-        task: None,
-    };
+    let input = Input { q: &q, qd: &qd, q_ref: &qr, qd_ref: &qd, qdd_ref: &qd, task: None };
     for gravity in [0.0, 1.0] {
         for k in 0..SCHEMES.len() {
-            let mut c = Controller::configure(
-                &model,
-                &config(n, &[("gravity", &[gravity]), ("anti_windup", &[k as f64])]),
-            )
-            .unwrap();
+            let mut c =
+                Controller::configure(&model, &config(n, &[("gravity", &[gravity]), ("anti_windup", &[k as f64])]))
+                    .unwrap();
             c.activate(&input).unwrap();
             for _ in 0..3 {
                 assert_eq!(allocations(|| c.output(&input).map(|_| ())), 0, "output");

@@ -56,9 +56,7 @@ const T: f64 = 1.0 / RATE;
 const COUNTS_PER_RAD: f64 = 131072.0 / (2.0 * PI);
 
 fn panda() -> Model {
-    let opts = LoadOptions::default()
-        .lock("panda_finger_joint1", 0.0)
-        .lock("panda_finger_joint2", 0.0);
+    let opts = LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);
     Model::from_urdf_str(robots::PANDA_URDF, &opts).unwrap()
 }
 
@@ -67,11 +65,7 @@ fn ur5() -> Model {
 }
 
 /// Quintic point-to-point from `q0` to `q1` in `tf` seconds, then holding `q1`.
-fn quintic(
-    q0: Vec<f64>,
-    q1: Vec<f64>,
-    tf: f64,
-) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
+fn quintic(q0: Vec<f64>, q1: Vec<f64>, tf: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
     move |t, q, qd, qdd| {
         let s = (t / tf).clamp(0.0, 1.0);
         let p = 10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5);
@@ -92,26 +86,18 @@ fn default_move(model: &Model) -> (Vec<f64>, Vec<f64>) {
     let n = model.nv();
     let band = |i: usize| {
         let l = &model.joints[i].limits;
-        let (lo, hi) = if l.lower.is_finite() {
-            (l.lower, l.upper)
-        } else {
-            (-PI, PI)
-        };
+        let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-PI, PI) };
         let r = hi - lo;
         (lo + 0.05 * r, hi - 0.05 * r)
     };
     let q0: Vec<f64> = (0..n).map(|i| 0.0f64.clamp(band(i).0, band(i).1)).collect();
-    let q1: Vec<f64> = (0..n)
-        .map(|i| (q0[i] + 0.5).clamp(band(i).0, band(i).1))
-        .collect();
+    let q1: Vec<f64> = (0..n).map(|i| (q0[i] + 0.5).clamp(band(i).0, band(i).1)).collect();
     (q0, q1)
 }
 
 fn config(model: &Model, law: LawKind, common: &str) -> ControllerConfig {
     let gains = GainsFile::from_toml(&format!("[common]\n{common}")).unwrap();
-    ControllerConfig::new(law, model.nv(), RATE)
-        .with_gains(&gains)
-        .unwrap()
+    ControllerConfig::new(law, model.nv(), RATE).with_gains(&gains).unwrap()
 }
 
 /// What one tick of [`run`] shows the observer closure.
@@ -128,13 +114,7 @@ struct Tick<'a> {
 /// A joint reference `(t, q_d, q̇_d, q̈_d)`.
 type Reference<'a> = &'a dyn Fn(f64, &mut [f64], &mut [f64], &mut [f64]);
 
-fn run(
-    plant: &mut Plant,
-    ctrl: &mut Controller,
-    reference: Reference,
-    ticks: usize,
-    mut each: impl FnMut(&Tick),
-) {
+fn run(plant: &mut Plant, ctrl: &mut Controller, reference: Reference, ticks: usize, mut each: impl FnMut(&Tick)) {
     let n = plant.model().nv();
     let z = || vec![0.0; n];
     let (mut qm, mut qdm, mut qr, mut qdr, mut qddr) = (z(), z(), z(), z(), z());
@@ -142,26 +122,12 @@ fn run(
         let (q_true, qd_true) = (plant.state().q.clone(), plant.state().qd.clone());
         plant.measure_into(&mut qm, &mut qdm).unwrap();
         reference(k as f64 * T, &mut qr, &mut qdr, &mut qddr);
-        let input = Input {
-            q: &qm,
-            qd: &qdm,
-            q_ref: &qr,
-            qd_ref: &qdr,
-            qdd_ref: &qddr,
-            task: None,
-        };
+        let input = Input { q: &qm, qd: &qdm, q_ref: &qr, qd_ref: &qdr, qdd_ref: &qddr, task: None };
         if k == 0 {
             ctrl.activate(&input).unwrap();
         }
         let out = ctrl.step(&input).unwrap().clone();
-        each(&Tick {
-            k,
-            q_meas: &qm,
-            q_true: &q_true,
-            qd_true: &qd_true,
-            q_ref: &qr,
-            out: &out,
-        });
+        each(&Tick { k, q_meas: &qm, q_true: &q_true, qd_true: &qd_true, q_ref: &qr, out: &out });
         plant.step(out.tau.as_slice(), T).unwrap();
     }
 }
@@ -190,26 +156,14 @@ fn estimators_beat_the_backward_difference_on_a_quantized_encoder() {
     let (q0, q1) = default_move(&model);
     let reference = quintic(q0.clone(), q1.clone(), 2.0);
     let cases = [
-        (
-            "differentiator, order 1",
-            "velocity_estimator = \"differentiator\"",
-            3.5,
-        ),
-        (
-            "differentiator, order 2",
-            "velocity_estimator = \"differentiator\"\ndifferentiator_order = 2",
-            1.8,
-        ),
+        ("differentiator, order 1", "velocity_estimator = \"differentiator\"", 3.5),
+        ("differentiator, order 2", "velocity_estimator = \"differentiator\"\ndifferentiator_order = 2", 1.8),
         ("observer", "velocity_estimator = \"observer\"", 4.0),
     ];
     for (name, common, factor) in cases {
-        let cfg = PlantConfig {
-            counts_per_rad: Some(COUNTS_PER_RAD),
-            ..Default::default()
-        };
+        let cfg = PlantConfig { counts_per_rad: Some(COUNTS_PER_RAD), ..Default::default() };
         let mut plant = Plant::new(&model, cfg, &q0).unwrap();
-        let mut ctrl =
-            Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
+        let mut ctrl = Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
         let (mut est2, mut raw2, mut count) = (0.0, 0.0, 0);
         let mut prev = q0.clone();
         let mut final_error = 0.0;
@@ -223,21 +177,12 @@ fn estimators_beat_the_backward_difference_on_a_quantized_encoder() {
                 }
             }
             prev.copy_from_slice(t.q_meas);
-            final_error = t
-                .q_true
-                .iter()
-                .zip(t.q_ref)
-                .map(|(a, b)| (a - b).powi(2))
-                .sum::<f64>()
-                .sqrt();
+            final_error = t.q_true.iter().zip(t.q_ref).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
         });
         let (est, raw) = (rms(est2, count), rms(raw2, count));
         eprintln!("{name}: RMS velocity error {est:.3e} rad/s vs backward difference {raw:.3e} rad/s; final error {final_error:.2e} rad");
         assert!(est < raw / factor, "{name}: {est} vs {raw}");
-        assert!(
-            final_error < 1e-2,
-            "{name}: PD + gravity with the estimate reaches the goal: {final_error}"
-        );
+        assert!(final_error < 1e-2, "{name}: PD + gravity with the estimate reaches the goal: {final_error}");
     }
 }
 
@@ -252,13 +197,7 @@ fn observer_lags_an_unmodelled_acceleration_by_two_over_its_bandwidth() {
     let body = Inertia::from_com(2.0, Vector3::new(0.2, 0.0, 0.0), Matrix3::identity() * 0.01);
     let model = ModelBuilder::new("turntable")
         .gravity(Vector3::zeros())
-        .joint(
-            "j",
-            JointKind::Revolute,
-            Vector3::z(),
-            Se3::identity(),
-            body,
-        )
+        .joint("j", JointKind::Revolute, Vector3::z(), Se3::identity(), body)
         .unwrap()
         .build()
         .unwrap();
@@ -273,8 +212,7 @@ fn observer_lags_an_unmodelled_acceleration_by_two_over_its_bandwidth() {
         for k in 0..ticks {
             let t = k as f64 * T;
             let q = ((0.5 * a * t * t) * COUNTS_PER_RAD).round() / COUNTS_PER_RAD;
-            est.output(&model, &mut ws, &state, &[q], &[0.0], &mut qd)
-                .unwrap();
+            est.output(&model, &mut ws, &state, &[q], &[0.0], &mut qd).unwrap();
             est.commit(&mut state, &[q], &[0.0]).unwrap();
             if k >= ticks / 2 {
                 sum += a * t - qd[0];
@@ -282,20 +220,15 @@ fn observer_lags_an_unmodelled_acceleration_by_two_over_its_bandwidth() {
             }
         }
         let lag = sum / count as f64;
-        let VelocityEstimator::Observer(o) = &est else {
-            unreachable!()
-        };
+        let VelocityEstimator::Observer(o) = &est else { unreachable!() };
         let expected = o.steady_lag(a);
-        eprintln!("ω_o = {bandwidth} rad/s: velocity lag {lag:.5} rad/s, discrete theory {expected:.5}, 2a/ω_o = {:.5}", 2.0 * a / bandwidth);
-        assert!(
-            (lag - expected).abs() < 0.01 * expected,
-            "ω_o = {bandwidth}: {lag} vs {expected}"
+        eprintln!(
+            "ω_o = {bandwidth} rad/s: velocity lag {lag:.5} rad/s, discrete theory {expected:.5}, 2a/ω_o = {:.5}",
+            2.0 * a / bandwidth
         );
+        assert!((lag - expected).abs() < 0.01 * expected, "ω_o = {bandwidth}: {lag} vs {expected}");
         let continuous = a * (2.0 / bandwidth - T / 2.0);
-        assert!(
-            (lag - continuous).abs() < 0.05 * continuous,
-            "ω_o = {bandwidth}: {lag} vs {continuous}"
-        );
+        assert!((lag - continuous).abs() < 0.05 * continuous, "ω_o = {bandwidth}: {lag} vs {continuous}");
     }
 }
 
@@ -308,33 +241,16 @@ fn estimators_start_bumpless() {
     let n = model.nv();
     let q0: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 + 0.2).collect();
     let v: Vec<f64> = (0..n).map(|i| 0.3 - 0.07 * i as f64).collect();
-    for common in [
-        "velocity_estimator = \"differentiator\"",
-        "velocity_estimator = \"observer\"",
-        "",
-    ] {
-        let mut ctrl =
-            Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
+    for common in ["velocity_estimator = \"differentiator\"", "velocity_estimator = \"observer\"", ""] {
+        let mut ctrl = Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
         for k in 0..5 {
             let q: Vec<f64> = (0..n).map(|i| q0[i] + v[i] * k as f64 * T).collect();
-            let input = Input {
-                q: &q,
-                qd: &v,
-                q_ref: &q,
-                qd_ref: &v,
-                qdd_ref: &vec![0.0; n],
-                task: None,
-            };
+            let input = Input { q: &q, qd: &v, q_ref: &q, qd_ref: &v, qdd_ref: &vec![0.0; n], task: None };
             if k == 0 {
                 ctrl.activate(&input).unwrap();
             }
             let out = ctrl.step(&input).unwrap();
-            let err = out
-                .qd
-                .iter()
-                .zip(&v)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
+            let err = out.qd.iter().zip(&v).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             if k == 0 || !common.contains("observer") {
                 assert!(err < 1e-12, "{common:?} tick {k}: {err}");
             }
@@ -365,17 +281,11 @@ fn friction_feedforward_lowers_the_tracking_error() {
         "friction_compensation = true\nfriction_velocity = \"measured\"",
     ] {
         let mut plant = Plant::new(&model, PlantConfig::default(), &q0).unwrap();
-        let mut ctrl =
-            Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
+        let mut ctrl = Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
         let (mut e2, mut count) = (0.0, 0);
         let mut friction_seen = 0.0f64;
         run(&mut plant, &mut ctrl, &reference, 2000, |t| {
-            e2 += t
-                .q_true
-                .iter()
-                .zip(t.q_ref)
-                .map(|(a, b)| (a - b).powi(2))
-                .sum::<f64>();
+            e2 += t.q_true.iter().zip(t.q_ref).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
             count += 1;
             friction_seen = friction_seen.max(t.out.tau_friction.amax());
         });
@@ -384,16 +294,8 @@ fn friction_feedforward_lowers_the_tracking_error() {
         results.push((e, friction_seen));
     }
     assert_eq!(results[0].1, 0.0, "no feedforward when off");
-    assert!(
-        results[1].0 < 0.5 * results[0].0,
-        "reference velocity: {:?}",
-        results
-    );
-    assert!(
-        results[2].0 < 0.5 * results[0].0,
-        "measured velocity: {:?}",
-        results
-    );
+    assert!(results[1].0 < 0.5 * results[0].0, "reference velocity: {:?}", results);
+    assert!(results[2].0 < 0.5 * results[0].0, "measured velocity: {:?}", results);
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -413,8 +315,7 @@ fn soft_stops_keep_joints_inside_their_limits() {
     let reference = quintic(q0.clone(), q1, 2.0);
     for (common, expect_inside) in [("", true), ("soft_stop_margin = 0", false)] {
         let mut plant = Plant::new(&model, PlantConfig::default(), &q0).unwrap();
-        let mut ctrl =
-            Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
+        let mut ctrl = Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
         let (mut q1_max, mut q6_min, mut soft_max) = (f64::MIN, f64::MAX, 0.0f64);
         run(&mut plant, &mut ctrl, &reference, 4000, |t| {
             q1_max = q1_max.max(t.q_true[0]);
@@ -423,15 +324,9 @@ fn soft_stops_keep_joints_inside_their_limits() {
         });
         eprintln!("{common:?}: max q1 = {q1_max:.4} (limit {up}), min q6 = {q6_min:.4} (limit {low}), max soft torque {soft_max:.1} N·m");
         if expect_inside {
-            assert!(
-                q1_max < up && q6_min > low,
-                "soft stops: q1 max {q1_max}, q6 min {q6_min}"
-            );
+            assert!(q1_max < up && q6_min > low, "soft stops: q1 max {q1_max}, q6 min {q6_min}");
         } else {
-            assert!(
-                q1_max > up && q6_min < low,
-                "without soft stops the reference takes the joints past the limits"
-            );
+            assert!(q1_max > up && q6_min < low, "without soft stops the reference takes the joints past the limits");
         }
     }
 }
@@ -444,21 +339,13 @@ fn torque_limit_is_respected_and_flagged() {
     let model = panda();
     let n = model.nv();
     let (q0, _) = default_move(&model);
-    let q1: Vec<f64> = q0
-        .iter()
-        .enumerate()
-        .map(|(i, q)| if i == 3 || i == 5 { *q } else { q + 0.8 })
-        .collect();
+    let q1: Vec<f64> = q0.iter().enumerate().map(|(i, q)| if i == 3 || i == 5 { *q } else { q + 0.8 }).collect();
     let reference = quintic(q0.clone(), q1, 0.4);
     let limit = [30.0, 30.0, 30.0, 30.0, 4.0, 4.0, 4.0];
     let mut plant = Plant::new(&model, PlantConfig::default(), &q0).unwrap();
     let mut ctrl = Controller::configure(
         &model,
-        &config(
-            &model,
-            LawKind::ComputedTorque,
-            "torque_limit = [30, 30, 30, 30, 4, 4, 4]",
-        ),
+        &config(&model, LawKind::ComputedTorque, "torque_limit = [30, 30, 30, 30, 4, 4, 4]"),
     )
     .unwrap();
     let mut saturated_ticks = 0;
@@ -503,28 +390,13 @@ fn acceleration_limit_bounds_the_model_acceleration_of_the_command() {
     let q_ref: Vec<f64> = q0.iter().map(|q| q + 0.3).collect();
     let z = vec![0.0; n];
     let common = "acceleration_limit = 1.0\nsoft_stop_margin = 0\ntorque_limit = 1e6";
-    let mut ctrl =
-        Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
-    let input = Input {
-        q: &q0,
-        qd: &z,
-        q_ref: &q_ref,
-        qd_ref: &z,
-        qdd_ref: &z,
-        task: None,
-    };
+    let mut ctrl = Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
+    let input = Input { q: &q0, qd: &z, q_ref: &q_ref, qd_ref: &z, qdd_ref: &z, task: None };
     ctrl.activate(&input).unwrap();
     let out = ctrl.output(&input).unwrap().clone();
-    let law_only = forward_dynamics(&model, &mut ws, &q0, &z, out.tau_law.as_slice())
-        .unwrap()
-        .amax();
-    let qdd = forward_dynamics(&model, &mut ws, &q0, &z, out.tau.as_slice())
-        .unwrap()
-        .clone();
-    eprintln!(
-        "max |q̈| of the law's command {law_only:.2} rad/s², after the limit {:.6}",
-        qdd.amax()
-    );
+    let law_only = forward_dynamics(&model, &mut ws, &q0, &z, out.tau_law.as_slice()).unwrap().amax();
+    let qdd = forward_dynamics(&model, &mut ws, &q0, &z, out.tau.as_slice()).unwrap().clone();
+    eprintln!("max |q̈| of the law's command {law_only:.2} rad/s², after the limit {:.6}", qdd.amax());
     assert!(law_only > 5.0);
     assert!(qdd.amax() <= 1.0 + 1e-9, "{qdd}");
 }
@@ -543,17 +415,11 @@ fn velocity_limit_holds_the_velocity() {
     q1[1] += 1.0;
     let reference = quintic(q0.clone(), q1, 1.5);
     let mut peaks = Vec::new();
-    for common in [
-        "velocity_limit = 1e3",
-        "velocity_limit = [0.5, 0.5, 2.175, 2.175, 2.61, 2.61, 2.61]",
-    ] {
+    for common in ["velocity_limit = 1e3", "velocity_limit = [0.5, 0.5, 2.175, 2.175, 2.61, 2.61, 2.61]"] {
         let mut plant = Plant::new(&model, PlantConfig::default(), &q0).unwrap();
-        let mut ctrl =
-            Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
+        let mut ctrl = Controller::configure(&model, &config(&model, LawKind::PdGravity, common)).unwrap();
         let mut peak = 0.0f64;
-        run(&mut plant, &mut ctrl, &reference, 2500, |t| {
-            peak = peak.max(t.qd_true[0].abs()).max(t.qd_true[1].abs())
-        });
+        run(&mut plant, &mut ctrl, &reference, 2500, |t| peak = peak.max(t.qd_true[0].abs()).max(t.qd_true[1].abs()));
         eprintln!("{common:?}: peak |q̇| of joints 1, 2: {peak:.4} rad/s");
         peaks.push(peak);
     }
@@ -569,12 +435,7 @@ fn generalized_eigenvalues(m: &DMatrix<f64>, k: &DVector<f64>) -> Vec<f64> {
     let l = m.clone().cholesky().unwrap().l();
     let li = l.try_inverse().unwrap();
     let a = &li * DMatrix::from_diagonal(k) * li.transpose();
-    let mut ev: Vec<f64> = ((&a + a.transpose()) * 0.5)
-        .symmetric_eigen()
-        .eigenvalues
-        .iter()
-        .copied()
-        .collect();
+    let mut ev: Vec<f64> = ((&a + a.transpose()) * 0.5).symmetric_eigen().eigenvalues.iter().copied().collect();
     ev.sort_by(|a, b| a.partial_cmp(b).unwrap());
     ev
 }
@@ -592,15 +453,7 @@ fn gain_scheduling_narrows_the_spread_of_natural_frequencies() {
     for model in [panda(), ur5()] {
         let n = model.nv();
         let plain = Controller::configure(&model, &config(&model, LawKind::PdGravity, "")).unwrap();
-        let kp = DVector::from_column_slice(
-            plain
-                .params()
-                .resolved()
-                .find(|(s, _)| s.key == "Kp")
-                .unwrap()
-                .1
-                .unwrap(),
-        );
+        let kp = DVector::from_column_slice(plain.params().resolved().find(|(s, _)| s.key == "Kp").unwrap().1.unwrap());
         let mbar = plain.common().mbar.clone();
         let mut ws = Workspace::new(&model);
         let mut m = DMatrix::zeros(n, n);
@@ -621,12 +474,7 @@ fn gain_scheduling_narrows_the_spread_of_natural_frequencies() {
             .unwrap();
             active |= s.iter().any(|s| *s < 1.0);
             for (c, k) in [kp.clone(), kp.component_mul(&s)].iter().enumerate() {
-                logs[c].push(
-                    generalized_eigenvalues(&m, k)
-                        .iter()
-                        .map(|l| l.ln())
-                        .collect(),
-                );
+                logs[c].push(generalized_eigenvalues(&m, k).iter().map(|l| l.ln()).collect());
             }
         }
         let stats = |c: usize| -> (f64, f64) {
@@ -634,11 +482,8 @@ fn gain_scheduling_narrows_the_spread_of_natural_frequencies() {
             let (mut std_sum, mut worst) = (0.0, 0.0f64);
             for j in 0..n {
                 let mean = logs[c].iter().map(|l| l[j]).sum::<f64>() / count;
-                std_sum +=
-                    (logs[c].iter().map(|l| (l[j] - mean).powi(2)).sum::<f64>() / count).sqrt();
-                let (lo, hi) = logs[c].iter().fold((f64::MAX, f64::MIN), |(lo, hi), l| {
-                    (lo.min(l[j]), hi.max(l[j]))
-                });
+                std_sum += (logs[c].iter().map(|l| (l[j] - mean).powi(2)).sum::<f64>() / count).sqrt();
+                let (lo, hi) = logs[c].iter().fold((f64::MAX, f64::MIN), |(lo, hi), l| (lo.min(l[j]), hi.max(l[j])));
                 worst = worst.max((hi - lo).exp());
             }
             (std_sum / n as f64, worst)
@@ -648,24 +493,11 @@ fn gain_scheduling_narrows_the_spread_of_natural_frequencies() {
             "{}: mean over modes of std_q ln λ_j: without {:.3}, with {:.3}; worst mode max/min λ: without {:.1}, with {:.1}",
             model.name, without.0, with.0, without.1, with.1
         );
-        assert_eq!(
-            active,
-            model.name == "panda",
-            "{}: schedule active",
-            model.name
-        );
+        assert_eq!(active, model.name == "panda", "{}: schedule active", model.name);
         if active {
-            assert!(
-                with.0 < without.0,
-                "{}: {with:?} vs {without:?}",
-                model.name
-            );
+            assert!(with.0 < without.0, "{}: {with:?} vs {without:?}", model.name);
         } else {
-            assert!(
-                (with.0 - without.0).abs() <= 1e-12 * without.0,
-                "{}: {with:?} vs {without:?}",
-                model.name
-            );
+            assert!((with.0 - without.0).abs() <= 1e-12 * without.0, "{}: {with:?} vs {without:?}", model.name);
         }
     }
 }
@@ -680,33 +512,16 @@ fn scheduled_pd_gravity_scales_its_gains_and_reaches_the_goal() {
     for model in [panda(), ur5()] {
         let n = model.nv();
         let (q0, q1) = default_move(&model);
-        let mut ctrl = Controller::configure(
-            &model,
-            &config(&model, LawKind::PdGravity, "gain_scheduling = true"),
-        )
-        .unwrap();
+        let mut ctrl =
+            Controller::configure(&model, &config(&model, LawKind::PdGravity, "gain_scheduling = true")).unwrap();
         let resolved = |key: &str| {
-            DVector::from_column_slice(
-                ctrl.params()
-                    .resolved()
-                    .find(|(s, _)| s.key == key)
-                    .unwrap()
-                    .1
-                    .unwrap(),
-            )
+            DVector::from_column_slice(ctrl.params().resolved().find(|(s, _)| s.key == key).unwrap().1.unwrap())
         };
         let (kp, kd) = (resolved("Kp"), resolved("Kd"));
         let mbar = ctrl.common().mbar.clone();
         let qd: Vec<f64> = (0..n).map(|i| 0.05 * i as f64).collect();
         let zero = vec![0.0; n];
-        let input = Input {
-            q: &q0,
-            qd: &qd,
-            q_ref: &q1,
-            qd_ref: &zero,
-            qdd_ref: &zero,
-            task: None,
-        };
+        let input = Input { q: &q0, qd: &qd, q_ref: &q1, qd_ref: &zero, qdd_ref: &zero, task: None };
         ctrl.activate(&input).unwrap();
         let out = ctrl.output(&input).unwrap().clone();
         let mut ws = Workspace::new(&model);
@@ -725,29 +540,17 @@ fn scheduled_pd_gravity_scales_its_gains_and_reaches_the_goal() {
         }
         let reference = quintic(q0.clone(), q1, 2.0);
         let mut plant = Plant::new(&model, PlantConfig::default(), &q0).unwrap();
-        let mut ctrl = Controller::configure(
-            &model,
-            &config(&model, LawKind::PdGravity, "gain_scheduling = true"),
-        )
-        .unwrap();
+        let mut ctrl =
+            Controller::configure(&model, &config(&model, LawKind::PdGravity, "gain_scheduling = true")).unwrap();
         let mut final_error = 0.0;
         let mut at_3s = 0.0;
         run(&mut plant, &mut ctrl, &reference, 5000, |t| {
-            final_error = t
-                .q_true
-                .iter()
-                .zip(t.q_ref)
-                .map(|(a, b)| (a - b).powi(2))
-                .sum::<f64>()
-                .sqrt();
+            final_error = t.q_true.iter().zip(t.q_ref).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
             if t.k == 2999 {
                 at_3s = final_error;
             }
         });
-        eprintln!(
-            "{}: scheduled PD + gravity error {at_3s:.2e} rad at 3 s, {final_error:.2e} rad at 5 s",
-            model.name
-        );
+        eprintln!("{}: scheduled PD + gravity error {at_3s:.2e} rad at 3 s, {final_error:.2e} rad at 5 s", model.name);
         assert!(at_3s < 1e-2, "{} at 3 s: {at_3s}", model.name);
         assert!(final_error < 1e-2, "{}: {final_error}", model.name);
     }
@@ -756,11 +559,7 @@ fn scheduled_pd_gravity_scales_its_gains_and_reaches_the_goal() {
 // ---------------------------------------------------------------------------------------------------
 // every estimator with every law; lifecycle; allocation; serde
 
-const ESTIMATORS: [&str; 3] = [
-    "",
-    "velocity_estimator = \"differentiator\"",
-    "velocity_estimator = \"observer\"",
-];
+const ESTIMATORS: [&str; 3] = ["", "velocity_estimator = \"differentiator\"", "velocity_estimator = \"observer\""];
 
 /// Every option on: the given estimator, friction feedforward at the estimated velocity, an acceleration
 /// limit, tight torque and velocity limits, gain scheduling (soft stops are on by default).
@@ -777,22 +576,13 @@ fn every_estimator_works_with_every_law() {
         let reference = quintic(q0.clone(), q1, 2.0);
         for &law in LawKind::ALL {
             for common in ESTIMATORS {
-                let cfg = PlantConfig {
-                    counts_per_rad: Some(COUNTS_PER_RAD),
-                    ..Default::default()
-                };
+                let cfg = PlantConfig { counts_per_rad: Some(COUNTS_PER_RAD), ..Default::default() };
                 let mut plant = Plant::new(&model, cfg, &q0).unwrap();
                 let mut ctrl = Controller::configure(&model, &config(&model, law, common)).unwrap();
                 let mut final_error = 0.0;
                 let (mut q_end, mut q_ref_end) = (vec![], vec![]);
                 run(&mut plant, &mut ctrl, &reference, 3000, |t| {
-                    final_error = t
-                        .q_true
-                        .iter()
-                        .zip(t.q_ref)
-                        .map(|(a, b)| (a - b).powi(2))
-                        .sum::<f64>()
-                        .sqrt();
+                    final_error = t.q_true.iter().zip(t.q_ref).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
                     q_end = t.q_true.to_vec();
                     q_ref_end = t.q_ref.to_vec();
                 });
@@ -806,11 +596,7 @@ fn every_estimator_works_with_every_law() {
                     forward_kinematics(&model, &mut ws, &q_ref_end).unwrap();
                     final_error = (x - ws.o_m_f[tip].translation).norm();
                 }
-                assert!(
-                    final_error < 1e-2,
-                    "{} {law:?} {common:?}: {final_error}",
-                    model.name
-                );
+                assert!(final_error < 1e-2, "{} {law:?} {common:?}: {final_error}", model.name);
             }
         }
     }
@@ -822,15 +608,10 @@ fn inputs(model: &Model, k: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let n = model.nv();
     let t = k as f64 * T;
     let up = model.joints[0].limits.upper;
-    let mut q: Vec<f64> = (0..n)
-        .map(|i| 0.3 * (i as f64 + 1.0).sin() + 0.4 * (3.0 * t).sin())
-        .collect();
+    let mut q: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64 + 1.0).sin() + 0.4 * (3.0 * t).sin()).collect();
     q[0] = up - 0.05 + 0.02 * (5.0 * t).sin();
     q[5] = 1.0 + 0.2 * t;
-    let q = q
-        .iter()
-        .map(|x| (x * COUNTS_PER_RAD).round() / COUNTS_PER_RAD)
-        .collect();
+    let q = q.iter().map(|x| (x * COUNTS_PER_RAD).round() / COUNTS_PER_RAD).collect();
     let qd: Vec<f64> = (0..n).map(|i| 1.2 * (3.0 * t + i as f64).cos()).collect();
     let q_ref: Vec<f64> = (0..n).map(|i| 0.5 * (2.0 * t + i as f64).sin()).collect();
     (q, qd, q_ref)
@@ -845,20 +626,11 @@ fn output_is_pure_and_step_is_output_then_commit() {
     let qdd = vec![0.1; n];
     for est in ESTIMATORS {
         let cfg = config(&model, LawKind::PdGravity, &everything(est));
-        let (mut a, mut b) = (
-            Controller::configure(&model, &cfg).unwrap(),
-            Controller::configure(&model, &cfg).unwrap(),
-        );
+        let (mut a, mut b) =
+            (Controller::configure(&model, &cfg).unwrap(), Controller::configure(&model, &cfg).unwrap());
         for k in 0..40 {
             let (q, qd, q_ref) = inputs(&model, k);
-            let input = Input {
-                q: &q,
-                qd: &qd,
-                q_ref: &q_ref,
-                qd_ref: &qd,
-                qdd_ref: &qdd,
-                task: None,
-            };
+            let input = Input { q: &q, qd: &qd, q_ref: &q_ref, qd_ref: &qd, qdd_ref: &qdd, task: None };
             if k == 0 {
                 a.activate(&input).unwrap();
                 b.activate(&input).unwrap();
@@ -890,20 +662,12 @@ fn common_layer_does_not_allocate() {
     let qdd = vec![0.1; n];
     for est in ESTIMATORS {
         for law in LawKind::ALL {
-            let mut ctrl =
-                Controller::configure(&model, &config(&model, *law, &everything(est))).unwrap();
+            let mut ctrl = Controller::configure(&model, &config(&model, *law, &everything(est))).unwrap();
             let mut counts = Vec::new();
             let mut active = (0usize, 0.0f64, 0.0f64);
             for k in 0..30 {
                 let (q, qd, q_ref) = inputs(&model, k);
-                let input = Input {
-                    q: &q,
-                    qd: &qd,
-                    q_ref: &q_ref,
-                    qd_ref: &qd,
-                    qdd_ref: &qdd,
-                    task: None,
-                };
+                let input = Input { q: &q, qd: &qd, q_ref: &q_ref, qd_ref: &qd, qdd_ref: &qdd, task: None };
                 if k == 0 {
                     ctrl.activate(&input).unwrap();
                     ctrl.step(&input).unwrap();
@@ -919,10 +683,7 @@ fn common_layer_does_not_allocate() {
                     active.2.max(o.tau_friction.amax()),
                 );
             }
-            assert!(
-                counts.iter().all(|c| *c == 0),
-                "{est:?} {law:?}: {counts:?}"
-            );
+            assert!(counts.iter().all(|c| *c == 0), "{est:?} {law:?}: {counts:?}");
             assert!(
                 active.0 > 0 && active.1 > 0.0 && active.2 > 0.0,
                 "{est:?} {law:?}: every option acted: {active:?}"
@@ -946,20 +707,12 @@ fn state_round_trips_and_continues_bit_for_bit() {
         let input_at = |k: usize| inputs(&model, k);
         for k in 0..50 {
             let (q, qd, q_ref) = input_at(k);
-            let input = Input {
-                q: &q,
-                qd: &qd,
-                q_ref: &q_ref,
-                qd_ref: &qd,
-                qdd_ref: &qdd,
-                task: None,
-            };
+            let input = Input { q: &q, qd: &qd, q_ref: &q_ref, qd_ref: &qd, qdd_ref: &qdd, task: None };
             if k == 0 {
                 a.activate(&input).unwrap();
             }
             if k == 25 {
-                let bytes =
-                    bincode::serde::encode_to_vec(a.state(), bincode::config::standard()).unwrap();
+                let bytes = bincode::serde::encode_to_vec(a.state(), bincode::config::standard()).unwrap();
                 let (state, _): (ControllerState, usize) =
                     bincode::serde::decode_from_slice(&bytes, bincode::config::standard()).unwrap();
                 assert_eq!(&state, a.state());
@@ -974,33 +727,14 @@ fn state_round_trips_and_continues_bit_for_bit() {
         assert_eq!(a.state(), b.state());
     }
     // a state of another estimator is refused
-    let mut obs = Controller::configure(
-        &model,
-        &config(
-            &model,
-            LawKind::PdGravity,
-            "velocity_estimator = \"observer\"",
-        ),
-    )
-    .unwrap();
-    let mut diff = Controller::configure(
-        &model,
-        &config(
-            &model,
-            LawKind::PdGravity,
-            "velocity_estimator = \"differentiator\"",
-        ),
-    )
-    .unwrap();
+    let mut obs =
+        Controller::configure(&model, &config(&model, LawKind::PdGravity, "velocity_estimator = \"observer\""))
+            .unwrap();
+    let mut diff =
+        Controller::configure(&model, &config(&model, LawKind::PdGravity, "velocity_estimator = \"differentiator\""))
+            .unwrap();
     let (q, qd, q_ref) = inputs(&model, 0);
-    let input = Input {
-        q: &q,
-        qd: &qd,
-        q_ref: &q_ref,
-        qd_ref: &qd,
-        qdd_ref: &qdd,
-        task: None,
-    };
+    let input = Input { q: &q, qd: &qd, q_ref: &q_ref, qd_ref: &qd, qdd_ref: &qdd, task: None };
     obs.activate(&input).unwrap();
     assert!(diff.restore(obs.state().clone()).is_err());
 }
@@ -1014,15 +748,9 @@ fn common_table_is_validated_and_reports_its_defaults() {
     assert!(
         matches!(config_result(&model, "velocity_estimater = \"observer\""), Err(Error::UnknownParameter { ref key, .. }) if key == "velocity_estimater")
     );
-    assert!(matches!(
-        config_result(&model, "velocity_estimator = \"kalman\""),
-        Err(Error::GainsFile { .. })
-    ));
-    let at_nyquist = config_result(
-        &model,
-        "velocity_estimator = \"differentiator\"\nvelocity_cutoff_hz = 500",
-    )
-    .unwrap();
+    assert!(matches!(config_result(&model, "velocity_estimator = \"kalman\""), Err(Error::GainsFile { .. })));
+    let at_nyquist =
+        config_result(&model, "velocity_estimator = \"differentiator\"\nvelocity_cutoff_hz = 500").unwrap();
     assert!(
         matches!(Controller::configure(&model, &at_nyquist), Err(Error::InvalidParameter { ref name, .. }) if name == "common.velocity_cutoff_hz")
     );
@@ -1030,29 +758,10 @@ fn common_table_is_validated_and_reports_its_defaults() {
     assert!(
         matches!(Controller::configure(&model, &wide), Err(Error::InvalidParameter { ref name, .. }) if name == "common.soft_stop_margin[1]")
     );
-    let ctrl = Controller::configure(
-        &model,
-        &ControllerConfig::new(LawKind::PdGravity, model.nv(), RATE),
-    )
-    .unwrap();
-    let used = |key: &str| {
-        ctrl.common_params()
-            .resolved()
-            .find(|(s, _)| s.key == key)
-            .unwrap()
-            .1
-            .unwrap()
-            .to_vec()
-    };
+    let ctrl = Controller::configure(&model, &ControllerConfig::new(LawKind::PdGravity, model.nv(), RATE)).unwrap();
+    let used = |key: &str| ctrl.common_params().resolved().find(|(s, _)| s.key == key).unwrap().1.unwrap().to_vec();
     assert_eq!(used("velocity_cutoff_hz"), vec![50.0]);
-    assert_eq!(
-        used("torque_limit"),
-        model
-            .joints
-            .iter()
-            .map(|j| j.limits.effort)
-            .collect::<Vec<_>>()
-    );
+    assert_eq!(used("torque_limit"), model.joints.iter().map(|j| j.limits.effort).collect::<Vec<_>>());
     let margin = used("soft_stop_margin");
     for (m, j) in margin.iter().zip(&model.joints) {
         assert!((m - 0.05 * (j.limits.upper - j.limits.lower)).abs() < 1e-12);

@@ -2,8 +2,7 @@
 //! ultimate error bound and chattering, real-time properties and state round trips.
 use nalgebra::{DMatrix, Matrix2};
 use rmc_core::control::lyapunov::{
-    assemble_blocks, error_dynamics, lyapunov_residual, solve_lyapunov, solve_lyapunov_2x2,
-    solve_lyapunov_decoupled,
+    assemble_blocks, error_dynamics, lyapunov_residual, solve_lyapunov, solve_lyapunov_2x2, solve_lyapunov_decoupled,
 };
 use rmc_core::control::params::ParamSet;
 use rmc_core::control::sliding_mode::SlidingMode;
@@ -46,41 +45,27 @@ fn allocations<R>(f: impl FnOnce() -> R) -> usize {
 fn panda() -> Model {
     Model::from_urdf_str(
         robots::PANDA_URDF,
-        &LoadOptions::default()
-            .lock("panda_finger_joint1", 0.0)
-            .lock("panda_finger_joint2", 0.0),
+        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
     )
     .unwrap()
 }
 
 fn band(model: &Model, i: usize) -> (f64, f64) {
     let l = &model.joints[i].limits;
-    let (lo, hi) = if l.lower.is_finite() {
-        (l.lower, l.upper)
-    } else {
-        (-std::f64::consts::PI, std::f64::consts::PI)
-    };
+    let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
     let r = hi - lo;
     (lo + 0.05 * r, hi - 0.05 * r)
 }
 
 fn q_start(model: &Model) -> Vec<f64> {
-    (0..model.nv())
-        .map(|i| 0.0f64.clamp(band(model, i).0, band(model, i).1))
-        .collect()
+    (0..model.nv()).map(|i| 0.0f64.clamp(band(model, i).0, band(model, i).1)).collect()
 }
 
 /// `q_i(t) = q_start_i + σ_i A (1 − cos(2π f t))`, `σ_i` toward the larger side of the band.
 fn sine(model: &Model, a: f64, f: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
     let q0 = q_start(model);
     let sign: Vec<f64> = (0..model.nv())
-        .map(|i| {
-            if band(model, i).1 - q0[i] >= q0[i] - band(model, i).0 {
-                1.0
-            } else {
-                -1.0
-            }
-        })
+        .map(|i| if band(model, i).1 - q0[i] >= q0[i] - band(model, i).0 { 1.0 } else { -1.0 })
         .collect();
     let w = 2.0 * std::f64::consts::PI * f;
     move |t, q, qd, qdd| {
@@ -99,16 +84,7 @@ fn wrong_model(model: &Model, err: f64) -> Model {
 }
 
 fn configured(model: &Model, params: &mut ParamSet) -> SlidingMode {
-    SlidingMode::configure(
-        &Setup {
-            model,
-            period: 1e-3,
-            trajectory: None,
-            gain_scheduling: false,
-        },
-        params,
-    )
-    .unwrap()
+    SlidingMode::configure(&Setup { model, period: 1e-3, trajectory: None, gain_scheduling: false }, params).unwrap()
 }
 
 #[test]
@@ -123,10 +99,7 @@ fn q_solves_the_lyapunov_equation_and_is_positive_definite() {
         // closed-form 2×2 blocks: the residual is rounding of O(k_p) products, bound 1e-12 relative to ‖P‖
         // (0 seen for the default gains: every product is exact or cancels exactly)
         let res = lyapunov_residual(&h, &p, &q).norm() / p.norm();
-        assert!(
-            res <= 1e-12,
-            "P choice {p_choice}: relative residual {res:e}"
-        );
+        assert!(res <= 1e-12, "P choice {p_choice}: relative residual {res:e}");
         assert_eq!(q, q.transpose(), "Q is symmetric by construction");
         assert!(q.clone().cholesky().is_some(), "Q ≻ 0");
         // the dense solver agrees: two different algorithms, both backward stable; 1e-10 relative leaves
@@ -135,7 +108,9 @@ fn q_solves_the_lyapunov_equation_and_is_positive_definite() {
         let diff = (&dense - &q).norm() / q.norm();
         assert!(diff <= 1e-10, "dense vs decoupled: {diff:e}");
         let res_dense = lyapunov_residual(&h, &p, &dense).norm() / p.norm();
-        eprintln!("P choice {p_choice}: residual {res:e} (decoupled), {res_dense:e} (dense), dense vs decoupled {diff:e}");
+        eprintln!(
+            "P choice {p_choice}: residual {res:e} (decoupled), {res_dense:e} (dense), dense vs decoupled {diff:e}"
+        );
         assert!(res_dense <= 1e-12, "dense relative residual {res_dense:e}");
     }
 }
@@ -153,8 +128,7 @@ fn dense_solver_on_random_hurwitz_matrices() {
     for size in [1usize, 2, 3, 5, 8, 14] {
         for _ in 0..4 {
             let s = DMatrix::from_fn(size, size, |_, _| 3.0 * rnd());
-            let shift =
-                (&s + s.transpose()).symmetric_eigenvalues().max() * 0.5 + 0.1 + rnd().abs();
+            let shift = (&s + s.transpose()).symmetric_eigenvalues().max() * 0.5 + 0.1 + rnd().abs();
             let a = &s - DMatrix::identity(size, size) * shift;
             let b = DMatrix::from_fn(size, size, |_, _| rnd());
             let p = &b * b.transpose() + DMatrix::identity(size, size);
@@ -180,20 +154,12 @@ fn decoupled_blocks_match_the_2x2_solver_and_the_dense_solver() {
         let q = solve_lyapunov_2x2(&a, &Matrix2::new(pq[i], 0.0, 0.0, pv[i])).unwrap();
         assert_eq!(q, blocks[i]);
     }
-    let p = assemble_blocks(
-        &(0..3)
-            .map(|i| Matrix2::new(pq[i], 0.0, 0.0, pv[i]))
-            .collect::<Vec<_>>(),
-    );
+    let p = assemble_blocks(&(0..3).map(|i| Matrix2::new(pq[i], 0.0, 0.0, pv[i])).collect::<Vec<_>>());
     let dense = solve_lyapunov(&error_dynamics(&kp, &kd), &p).unwrap();
     let q = assemble_blocks(&blocks);
     eprintln!("dense vs decoupled {:e}", (&dense - &q).norm() / q.norm());
     // 1e-11 relative: both are backward stable, the dense one through a 36 × 36 LU (exact agreement seen)
-    assert!(
-        (&dense - &q).norm() <= 1e-11 * q.norm(),
-        "{:e}",
-        (&dense - &q).norm() / q.norm()
-    );
+    assert!((&dense - &q).norm() <= 1e-11 * q.norm(), "{:e}", (&dense - &q).norm() / q.norm());
     // non-Hurwitz and indefinite inputs are errors, not garbage
     assert!(solve_lyapunov_decoupled(&[-1.0], &[1.0], &[1.0], &[1.0]).is_err());
     assert!(
@@ -201,23 +167,14 @@ fn decoupled_blocks_match_the_2x2_solver_and_the_dense_solver() {
         "K_D = 0 is not Hurwitz"
     );
     assert!(
-        solve_lyapunov(
-            &error_dynamics(&[1.0], &[1.0]),
-            &(-DMatrix::<f64>::identity(2, 2))
-        )
-        .is_err(),
+        solve_lyapunov(&error_dynamics(&[1.0], &[1.0]), &(-DMatrix::<f64>::identity(2, 2))).is_err(),
         "P must be ≻ 0"
     );
 }
 
 /// Steady tracking error (max over the last second) and torque total variation `Σ_k ‖τ_{k+1} − τ_k‖₁`
 /// of a run with boundary layer `epsilon`.
-fn sweep_point(
-    model: &Model,
-    ctrl_model: &Model,
-    epsilon: Option<f64>,
-    rate: f64,
-) -> (f64, f64, f64) {
+fn sweep_point(model: &Model, ctrl_model: &Model, epsilon: Option<f64>, rate: f64) -> (f64, f64, f64) {
     let n = model.nv();
     let reference = sine(model, 0.2, 0.5);
     let plant = Plant::new(model, PlantConfig::default(), &q_start(model)).unwrap();
@@ -226,12 +183,7 @@ fn sweep_point(
         cfg.params.set("epsilon", &[e]).unwrap();
     }
     let ctrl = Controller::configure(ctrl_model, &cfg).unwrap();
-    let eps = ctrl
-        .params()
-        .resolved()
-        .find(|(s, _)| s.key == "epsilon")
-        .and_then(|(_, v)| v)
-        .unwrap()[0];
+    let eps = ctrl.params().resolved().find(|(s, _)| s.key == "epsilon").and_then(|(_, v)| v).unwrap()[0];
     let mut cl = ClosedLoop::new(plant, ctrl, &reference, 0).unwrap();
     let ticks = (4.0 * rate) as u64;
     let (mut steady, mut tv) = (0.0f64, 0.0);
@@ -263,9 +215,7 @@ fn boundary_layer_trades_error_against_chattering() {
     for rate in [1000.0, 2000.0] {
         let (eps0, _, _) = sweep_point(&model, &ctrl_model, None, rate);
         let run = |fs: &[f64]| -> Vec<(f64, f64, f64)> {
-            fs.iter()
-                .map(|f| sweep_point(&model, &ctrl_model, Some(eps0 * f), rate))
-                .collect()
+            fs.iter().map(|f| sweep_point(&model, &ctrl_model, Some(eps0 * f), rate)).collect()
         };
         let (a, b) = (run(&smooth), run(&chattering));
         for (e, err, tv) in a.iter().chain(&b) {
@@ -274,46 +224,26 @@ fn boundary_layer_trades_error_against_chattering() {
         let tv_smooth = a[0].2;
         for w in a.windows(2) {
             // strictly smaller steady error for every smaller ε while the layer is smooth
-            assert!(
-                w[1].1 < w[0].1,
-                "{rate} Hz: error must shrink with ε: {:?} → {:?}",
-                w[0],
-                w[1]
-            );
+            assert!(w[1].1 < w[0].1, "{rate} Hz: error must shrink with ε: {:?} → {:?}", w[0], w[1]);
         }
         // two decades of ε inside the smooth range buy at least 10× (≈ 30× seen)
         assert!(a[a.len() - 1].1 < 0.1 * a[0].1, "{rate} Hz: {a:?}");
         for p in &a {
             // no chattering: the torque's variation is the trajectory's own (within 2 %; ≤ 1.7 % seen)
-            assert!(
-                p.2 <= 1.02 * tv_smooth,
-                "{rate} Hz: chattering at ε = {:e}: {p:?}",
-                p.0
-            );
+            assert!(p.2 <= 1.02 * tv_smooth, "{rate} Hz: chattering at ε = {:e}: {p:?}", p.0);
         }
         let floor = b.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
         for p in &b {
             // discrete chattering: ≥ 100× the smooth variation (≈ 200–1000× seen) …
-            assert!(
-                p.2 >= 100.0 * tv_smooth,
-                "{rate} Hz: expected chattering at ε = {:e}: {p:?}",
-                p.0
-            );
+            assert!(p.2 >= 100.0 * tv_smooth, "{rate} Hz: expected chattering at ε = {:e}: {p:?}", p.0);
             // … and the error stops shrinking: two more decades of ε buy less than 2×
-            assert!(
-                p.1 >= 0.5 * b[0].1,
-                "{rate} Hz: below the floor? {p:?} vs {:?}",
-                b[0]
-            );
+            assert!(p.1 >= 0.5 * b[0].1, "{rate} Hz: below the floor? {p:?} vs {:?}", b[0]);
         }
         floors.push(floor);
     }
     // the floor is set by the sample time: ∝ T (halving T halves it; 0.496 seen)
     let ratio = floors[1] / floors[0];
-    assert!(
-        (0.35..=0.65).contains(&ratio),
-        "floor at 2 kHz / floor at 1 kHz = {ratio}"
-    );
+    assert!((0.35..=0.65).contains(&ratio), "floor at 2 kHz / floor at 1 kHz = {ratio}");
 }
 
 /// Deterministic inputs for the real-time and round-trip checks: a moving reference near `q0`, measured
@@ -333,14 +263,7 @@ fn inputs(model: &Model, k: usize) -> [Vec<f64>; 5] {
 }
 
 fn input(x: &[Vec<f64>; 5]) -> Input<'_> {
-    Input {
-        q: &x[0],
-        qd: &x[1],
-        q_ref: &x[2],
-        qd_ref: &x[3],
-        qdd_ref: &x[4],
-        task: None,
-    }
+    Input { q: &x[0], qd: &x[1], q_ref: &x[2], qd_ref: &x[3], qdd_ref: &x[4], task: None }
 }
 
 #[test]
@@ -382,12 +305,7 @@ fn state_round_trip_continues_bit_for_bit() {
     for x in &xs[50..] {
         let ta = a.step(&input(x)).unwrap().tau.clone();
         let tb = b.step(&input(x)).unwrap().tau.clone();
-        assert!(
-            ta.iter()
-                .zip(tb.iter())
-                .all(|(p, q)| p.to_bits() == q.to_bits()),
-            "{ta} vs {tb}"
-        );
+        assert!(ta.iter().zip(tb.iter()).all(|(p, q)| p.to_bits() == q.to_bits()), "{ta} vs {tb}");
     }
     assert_eq!(a.state(), b.state());
 }

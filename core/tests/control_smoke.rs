@@ -7,7 +7,11 @@ use rmc_core::*;
 fn quintic(q0: Vec<f64>, q1: Vec<f64>, tf: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
     move |t, q, qd, qdd| {
         let s = (t / tf).clamp(0.0, 1.0);
-        let (p, v, a) = (10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5), (30.0 * s.powi(2) - 60.0 * s.powi(3) + 30.0 * s.powi(4)) / tf, (60.0 * s - 180.0 * s.powi(2) + 120.0 * s.powi(3)) / (tf * tf));
+        let (p, v, a) = (
+            10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5),
+            (30.0 * s.powi(2) - 60.0 * s.powi(3) + 30.0 * s.powi(4)) / tf,
+            (60.0 * s - 180.0 * s.powi(2) + 120.0 * s.powi(3)) / (tf * tf),
+        );
         for i in 0..q.len() {
             let d = q1[i] - q0[i];
             q[i] = q0[i] + d * p;
@@ -21,7 +25,8 @@ fn run(model: &Model, law: LawKind) -> rmc_core::simulation::Summary {
     let n = model.nv();
     let band = |i: usize| {
         let l = &model.joints[i].limits;
-        let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
+        let (lo, hi) =
+            if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
         let r = hi - lo;
         (lo + 0.05 * r, hi - 0.05 * r)
     };
@@ -38,7 +43,11 @@ fn run(model: &Model, law: LawKind) -> rmc_core::simulation::Summary {
 
 #[test]
 fn default_run_reaches_goal() {
-    let panda = Model::from_urdf_str(robots::PANDA_URDF, &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0)).unwrap();
+    let panda = Model::from_urdf_str(
+        robots::PANDA_URDF,
+        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
+    )
+    .unwrap();
     let ur5 = Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap();
     for model in [&panda, &ur5] {
         for &law in LawKind::ALL {
@@ -48,13 +57,13 @@ fn default_run_reaches_goal() {
     }
 }
 
-
 /// The default move of `run` with explicit parameters and, optionally, the trajectory known in advance.
 fn run_with(model: &Model, law: LawKind, set: &[(&str, f64)], known: bool) -> rmc_core::simulation::Summary {
     let n = model.nv();
     let band = |i: usize| {
         let l = &model.joints[i].limits;
-        let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
+        let (lo, hi) =
+            if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
         let r = hi - lo;
         (lo + 0.05 * r, hi - 0.05 * r)
     };
@@ -91,7 +100,11 @@ fn variants_of_the_pid_laws_reach_goal() {
     // held to ω ≈ 2.6–2.9 rad/s by the sampled bound) the model-free pid (0.15 rad), the purely
     // decentralized cascade (0.04–0.14 rad), and the p-p-pi (9.6e-3 rad, too close to call) and pi-pi-pi
     // (3.9e-2 rad) cascades.
-    let panda = Model::from_urdf_str(robots::PANDA_URDF, &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0)).unwrap();
+    let panda = Model::from_urdf_str(
+        robots::PANDA_URDF,
+        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
+    )
+    .unwrap();
     let ur5 = Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap();
     struct Case<'m> {
         model: &'m Model,
@@ -107,7 +120,12 @@ fn variants_of_the_pid_laws_reach_goal() {
     }
     for structure in 0..4 {
         for gravity in [0.0, 1.0] {
-            cases.push(Case { model: &ur5, law: LawKind::PidCascade, set: vec![("structure", structure as f64), ("gravity", gravity)], known: false });
+            cases.push(Case {
+                model: &ur5,
+                law: LawKind::PidCascade,
+                set: vec![("structure", structure as f64), ("gravity", gravity)],
+                known: false,
+            });
         }
     }
     cases.push(Case { model: &ur5, law: LawKind::Pid, set: vec![("gravity", 0.0)], known: false });
@@ -122,14 +140,22 @@ fn variants_of_the_pid_laws_reach_goal() {
 /// laws).
 #[test]
 fn task_laws_with_orientation_reach_goal() {
-    let panda = Model::from_urdf_str(robots::PANDA_URDF, &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0)).unwrap();
+    let panda = Model::from_urdf_str(
+        robots::PANDA_URDF,
+        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
+    )
+    .unwrap();
     let ur5 = Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap();
     for model in [&panda, &ur5] {
         for law in [LawKind::TaskSpacePd, LawKind::TaskSpaceId] {
             let n = model.nv();
             let band = |i: usize| {
                 let l = &model.joints[i].limits;
-                let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
+                let (lo, hi) = if l.lower.is_finite() {
+                    (l.lower, l.upper)
+                } else {
+                    (-std::f64::consts::PI, std::f64::consts::PI)
+                };
                 let r = hi - lo;
                 (lo + 0.05 * r, hi - 0.05 * r)
             };
@@ -154,9 +180,7 @@ fn task_laws_with_orientation_reach_goal() {
 fn robust_laws_reach_goal_with_model_error_and_payload() {
     let panda = Model::from_urdf_str(
         robots::PANDA_URDF,
-        &LoadOptions::default()
-            .lock("panda_finger_joint1", 0.0)
-            .lock("panda_finger_joint2", 0.0),
+        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
     )
     .unwrap();
     let ur5 = Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap();
@@ -169,37 +193,20 @@ fn robust_laws_reach_goal_with_model_error_and_payload() {
         let payload = Inertia::from_com(1.5, tip.placement.translation, nalgebra::Matrix3::zeros());
         let band = |i: usize| {
             let l = &model.joints[i].limits;
-            let (lo, hi) = if l.lower.is_finite() {
-                (l.lower, l.upper)
-            } else {
-                (-std::f64::consts::PI, std::f64::consts::PI)
-            };
+            let (lo, hi) =
+                if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
             let r = hi - lo;
             (lo + 0.05 * r, hi - 0.05 * r)
         };
         let q0: Vec<f64> = (0..n).map(|i| 0.0f64.clamp(band(i).0, band(i).1)).collect();
-        let q1: Vec<f64> = (0..n)
-            .map(|i| (q0[i] + 0.5).clamp(band(i).0, band(i).1))
-            .collect();
+        let q1: Vec<f64> = (0..n).map(|i| (q0[i] + 0.5).clamp(band(i).0, band(i).1)).collect();
         let reference = quintic(q0.clone(), q1, 2.0);
         for law in [LawKind::SlidingMode, LawKind::Adaptive] {
-            let plant = Plant::new(
-                model,
-                PlantConfig {
-                    payload: Some(payload),
-                    ..Default::default()
-                },
-                &q0,
-            )
-            .unwrap();
-            let ctrl =
-                Controller::configure(&ctrl_model, &ControllerConfig::new(law, n, 1000.0)).unwrap();
+            let plant = Plant::new(model, PlantConfig { payload: Some(payload), ..Default::default() }, &q0).unwrap();
+            let ctrl = Controller::configure(&ctrl_model, &ControllerConfig::new(law, n, 1000.0)).unwrap();
             let mut cl = ClosedLoop::new(plant, ctrl, &reference, 0).unwrap();
             let s = cl.run(3000, |_| {}).unwrap();
-            eprintln!(
-                "{:?} {law:?} with model error and payload: {s:?}",
-                model.name
-            );
+            eprintln!("{:?} {law:?} with model error and payload: {s:?}", model.name);
             assert!(s.final_error < 1e-2, "{law:?} on {}: {s:?}", model.name);
         }
     }

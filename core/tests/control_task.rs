@@ -4,9 +4,7 @@
 //! allocation in output/commit.
 
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3, Vector6};
-use rmc_core::control::task::{
-    orientation_error, task_reference_from_joints, Damping, Dls, TaskKind,
-};
+use rmc_core::control::task::{orientation_error, task_reference_from_joints, Damping, Dls, TaskKind};
 use rmc_core::control::{Controller, ControllerConfig, Input, LawKind, Output, TaskReference};
 use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::simulation::ClosedLoop;
@@ -48,9 +46,7 @@ const TASK_LAWS: [LawKind; 2] = [LawKind::TaskSpacePd, LawKind::TaskSpaceId];
 fn panda() -> Model {
     Model::from_urdf_str(
         robots::PANDA_URDF,
-        &LoadOptions::default()
-            .lock("panda_finger_joint1", 0.0)
-            .lock("panda_finger_joint2", 0.0),
+        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
     )
     .unwrap()
 }
@@ -61,14 +57,7 @@ fn ur5() -> Model {
 
 /// The planar arm with its tool frame as the tip: a 3 × 2 position task.
 fn planar() -> Model {
-    Model::from_urdf_str(
-        robots::PLANAR2_URDF,
-        &LoadOptions {
-            tip: Some("tool".into()),
-            ..Default::default()
-        },
-    )
-    .unwrap()
+    Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions { tip: Some("tool".into()), ..Default::default() }).unwrap()
 }
 
 const PANDA_Q0: [f64; 7] = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
@@ -76,12 +65,7 @@ const UR5_Q0: [f64; 6] = [0.3, -1.2, 1.4, -0.6, 0.9, 0.2];
 
 fn reference_of(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> TaskReference {
     let mut ws = Workspace::new(model);
-    let mut r = TaskReference {
-        x: Vector3::zeros(),
-        xd: Vector3::zeros(),
-        xdd: Vector3::zeros(),
-        orientation: None,
-    };
+    let mut r = TaskReference { x: Vector3::zeros(), xd: Vector3::zeros(), xdd: Vector3::zeros(), orientation: None };
     task_reference_from_joints(model, &mut ws, model.tip_frame(), q, qd, qdd, &mut r).unwrap();
     r
 }
@@ -96,9 +80,7 @@ fn tip_error(model: &Model, q: &[f64], target: &TaskReference) -> (f64, f64) {
     let mut ws = Workspace::new(model);
     forward_kinematics(model, &mut ws, q).unwrap();
     let x = ws.o_m_f[model.tip_frame()];
-    let eo = target.orientation.map_or(0.0, |o| {
-        orientation_error(&x.rotation, &o.rotation).0.norm()
-    });
+    let eo = target.orientation.map_or(0.0, |o| orientation_error(&x.rotation, &o.rotation).0.norm());
     ((x.translation - target.x).norm(), eo)
 }
 
@@ -128,14 +110,7 @@ fn run_task(
     let z = vec![0.0; n];
     for k in 0..ticks {
         plant.measure_into(&mut q, &mut qd).unwrap();
-        let input = Input {
-            q: &q,
-            qd: &qd,
-            q_ref: &q,
-            qd_ref: &z,
-            qdd_ref: &z,
-            task: Some(target),
-        };
+        let input = Input { q: &q, qd: &qd, q_ref: &q, qd_ref: &z, qdd_ref: &z, task: Some(target) };
         if k == 0 {
             ctrl.activate(&input).unwrap();
         }
@@ -151,18 +126,13 @@ fn run_task(
 #[test]
 fn orientation_error_is_the_quaternion_error_vector() {
     let r_e = UnitQuaternion::from_euler_angles(0.3, -0.7, 1.1);
-    for (axis, theta) in [
-        (Vector3::new(1.0, 2.0, -0.5), 0.7),
-        (Vector3::new(0.0, 0.0, 1.0), 3.0),
-        (Vector3::new(-1.0, 0.2, 0.1), 1e-4),
-    ] {
+    for (axis, theta) in
+        [(Vector3::new(1.0, 2.0, -0.5), 0.7), (Vector3::new(0.0, 0.0, 1.0), 3.0), (Vector3::new(-1.0, 0.2, 0.1), 1e-4)]
+    {
         let r = nalgebra::Unit::new_normalize(axis);
         let r_d = UnitQuaternion::from_axis_angle(&r, theta) * r_e;
         let (e, eta) = orientation_error(r_e.to_rotation_matrix().matrix(), &r_d);
-        assert!(
-            (e - r.into_inner() * 2.0 * (theta / 2.0).sin()).norm() < 1e-12,
-            "{e:?}"
-        );
+        assert!((e - r.into_inner() * 2.0 * (theta / 2.0).sin()).norm() < 1e-12, "{e:?}");
         assert!((eta - (theta / 2.0).cos()).abs() < 1e-12);
         // the other sign of the same rotation
         let neg = UnitQuaternion::new_unchecked(-r_d.into_inner());
@@ -172,11 +142,7 @@ fn orientation_error_is_the_quaternion_error_vector() {
     let r = nalgebra::Unit::new_normalize(Vector3::new(0.0, 1.0, 0.0));
     let r_d = UnitQuaternion::from_axis_angle(&r, 4.0) * r_e;
     let (e, _) = orientation_error(r_e.to_rotation_matrix().matrix(), &r_d);
-    assert!(
-        (e + r.into_inner() * 2.0 * ((2.0 * std::f64::consts::PI - 4.0) / 2.0).sin()).norm()
-            < 1e-12,
-        "{e:?}"
-    );
+    assert!((e + r.into_inner() * 2.0 * ((2.0 * std::f64::consts::PI - 4.0) / 2.0).sin()).norm() < 1e-12, "{e:?}");
 }
 
 /// Undamped DLS is the Moore–Penrose pseudo-inverse (`J J^# = I` for `m ≤ n`, `J^# J = I` for `m > n`,
@@ -194,17 +160,8 @@ fn dls_is_the_pseudo_inverse_and_n_projects_on_the_null_space() {
     for (model, kind, q) in cases {
         let (n, m) = (model.nv(), kind.rows());
         let mut ws = Workspace::new(&model);
-        let mut dls = Dls::new(
-            m,
-            n,
-            Damping {
-                lambda_max: 0.1,
-                w0: 0.0,
-            },
-        );
-        let jac = frame_jacobian(&model, &mut ws, &q, model.tip_frame())
-            .unwrap()
-            .clone();
+        let mut dls = Dls::new(m, n, Damping { lambda_max: 0.1, w0: 0.0 });
+        let jac = frame_jacobian(&model, &mut ws, &q, model.tip_frame()).unwrap().clone();
         dls.load(&jac);
         dls.factor().unwrap();
         assert_eq!(dls.lambda2, 0.0);
@@ -218,11 +175,7 @@ fn dls_is_the_pseudo_inverse_and_n_projects_on_the_null_space() {
             dls.solve(&e, &mut col);
             jsharp.set_column(r, &col);
         }
-        assert!(
-            (&jsharp - &pinv).amax() < 1e-9,
-            "{} {kind:?}: J^# ≠ J⁺",
-            model.name
-        );
+        assert!((&jsharp - &pinv).amax() < 1e-9, "{} {kind:?}: J^# ≠ J⁺", model.name);
         let mut nm = DMatrix::zeros(n, n);
         for i in 0..n {
             let mut e = DVector::zeros(n);
@@ -230,25 +183,12 @@ fn dls_is_the_pseudo_inverse_and_n_projects_on_the_null_space() {
             dls.project_null(&e, &mut ncol);
             nm.set_column(i, &ncol);
         }
-        assert!(
-            (&nm - nm.transpose()).amax() < 1e-9,
-            "{}: N not symmetric",
-            model.name
-        );
-        assert!(
-            (&nm * &nm - &nm).amax() < 1e-9,
-            "{}: N not idempotent",
-            model.name
-        );
+        assert!((&nm - nm.transpose()).amax() < 1e-9, "{}: N not symmetric", model.name);
+        assert!((&nm * &nm - &nm).amax() < 1e-9, "{}: N not idempotent", model.name);
         // rows of J that the arm cannot move along (the planar arm's y) are zero: J N = 0 regardless
         assert!((&j * &nm).amax() < 1e-9, "{}: J N ≠ 0", model.name);
         let rank = n.saturating_sub(m);
-        assert!(
-            (nm.trace() - rank as f64).abs() < 1e-9,
-            "{} {kind:?}: tr N = {}",
-            model.name,
-            nm.trace()
-        );
+        assert!((nm.trace() - rank as f64).abs() < 1e-9, "{} {kind:?}: tr N = {}", model.name, nm.trace());
     }
 }
 
@@ -280,17 +220,11 @@ fn damping_grows_near_a_singularity() {
         assert!(dls.lambda2 >= last_lambda2);
         if dls.lambda2 > 0.0 {
             // ‖J^# e‖ ≤ max σ/(σ² + λ²) ≤ 1/(2λ)
-            assert!(
-                norm <= 1.0 / (2.0 * dls.lambda2.sqrt()) * (1.0 + 1e-9),
-                "{norm}"
-            );
+            assert!(norm <= 1.0 / (2.0 * dls.lambda2.sqrt()) * (1.0 + 1e-9), "{norm}");
         }
         last_lambda2 = dls.lambda2;
     }
-    assert!(
-        last_lambda2 > 0.5 * d.lambda_max * d.lambda_max,
-        "at the singularity the damping is near λ_max"
-    );
+    assert!(last_lambda2 > 0.5 * d.lambda_max * d.lambda_max, "at the singularity the damping is near λ_max");
 }
 
 /// Both laws bring the tip to a constant reachable target given as `Input.task` (a 10-15 cm step), position
@@ -302,50 +236,32 @@ fn damping_grows_near_a_singularity() {
 fn reaches_a_constant_target() {
     for (model, q0) in [(panda(), PANDA_Q0.to_vec()), (ur5(), UR5_Q0.to_vec())] {
         let n = model.nv();
-        let qb: Vec<f64> = q0
-            .iter()
-            .enumerate()
-            .map(|(i, v)| v + if i % 2 == 0 { 0.15 } else { -0.15 })
-            .collect();
+        let qb: Vec<f64> = q0.iter().enumerate().map(|(i, v)| v + if i % 2 == 0 { 0.15 } else { -0.15 }).collect();
         for law in TASK_LAWS {
             for orientation in [false, true] {
                 let mut target = still(&model, &qb);
                 if !orientation {
                     target.orientation = None;
                 }
-                let mut ctrl =
-                    controller(&model, law, &[("orientation", orientation as u8 as f64)]);
+                let mut ctrl = controller(&model, law, &[("orientation", orientation as u8 as f64)]);
                 let start = tip_error(&model, &q0, &target);
                 let mut last = (0.0, 0.0);
                 let mut max_tau: f64 = 0.0;
-                run_task(
-                    &model,
-                    &mut ctrl,
-                    &q0,
-                    &vec![0.0; n],
-                    &target,
-                    3000,
-                    |_, out, q| {
-                        last = tip_error(&model, q, &target);
-                        max_tau = max_tau.max(out.tau.amax());
-                    },
+                run_task(&model, &mut ctrl, &q0, &vec![0.0; n], &target, 3000, |_, out, q| {
+                    last = tip_error(&model, q, &target);
+                    max_tau = max_tau.max(out.tau.amax());
+                });
+                eprintln!(
+                    "{} {law:?} orientation={orientation}: from {start:.3?} to ({:.2e}, {:.2e}), max |τ| {max_tau:.1}",
+                    model.name, last.0, last.1
                 );
-                eprintln!("{} {law:?} orientation={orientation}: from {start:.3?} to ({:.2e}, {:.2e}), max |τ| {max_tau:.1}", model.name, last.0, last.1);
-                assert!(
-                    last.0 < 1e-5 && last.1 < 1e-4,
-                    "{} {law:?} orientation={orientation}: {last:?}",
-                    model.name
-                );
+                assert!(last.0 < 1e-5 && last.1 < 1e-4, "{} {law:?} orientation={orientation}: {last:?}", model.name);
             }
         }
     }
 }
 
-fn quintic(
-    q0: Vec<f64>,
-    q1: Vec<f64>,
-    tf: f64,
-) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
+fn quintic(q0: Vec<f64>, q1: Vec<f64>, tf: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
     move |t, q, qd, qdd| {
         let s = (t / tf).clamp(0.0, 1.0);
         let (p, v, a) = (
@@ -406,11 +322,7 @@ fn passing_through_singularities_stays_bounded() {
             let ctrl = controller(&model, law, &[("orientation", orientation as u8 as f64)]);
             let (tau_ratio, max_e, last) = run_reference(&model, ctrl, &q0, &reference, 3000);
             eprintln!("UR5 {law:?} orientation={orientation} through singularities: max |τ_law|/effort {tau_ratio:.3}, max error {max_e:.2e} m, final {last:.2e} m");
-            let settled = if law == LawKind::TaskSpacePd && orientation {
-                2e-3
-            } else {
-                1e-4
-            };
+            let settled = if law == LawKind::TaskSpacePd && orientation { 2e-3 } else { 1e-4 };
             assert!(
                 tau_ratio < 1.0 && max_e < 1e-2 && last < settled,
                 "{law:?} orientation={orientation}: {tau_ratio} {max_e} {last}"
@@ -419,11 +331,7 @@ fn passing_through_singularities_stays_bounded() {
     }
     // the path does pass the singularity: without damping (λ = 0, the plain inverse J⁻¹) the inverse
     // dynamics law commands 1e4 × the effort limits there (the PD law uses only Jᵀ: no inverse, no blow-up)
-    let ctrl = controller(
-        &model,
-        LawKind::TaskSpaceId,
-        &[("orientation", 1.0), ("lambda_max", 0.0), ("w_0", 0.0)],
-    );
+    let ctrl = controller(&model, LawKind::TaskSpaceId, &[("orientation", 1.0), ("lambda_max", 0.0), ("w_0", 0.0)]);
     let (tau_ratio, _, _) = run_reference(&model, ctrl, &q0, &reference, 3000);
     eprintln!("UR5 TaskSpaceId undamped: max |τ_law|/effort {tau_ratio:.0}");
     assert!(tau_ratio > 100.0, "{tau_ratio}");
@@ -432,14 +340,7 @@ fn passing_through_singularities_stays_bounded() {
 /// `N(q) v` for the task rows of `kind`, undamped.
 fn null_projection(model: &Model, kind: TaskKind, q: &[f64], v: &DVector<f64>) -> DVector<f64> {
     let mut ws = Workspace::new(model);
-    let mut dls = Dls::new(
-        kind.rows(),
-        model.nv(),
-        Damping {
-            lambda_max: 0.0,
-            w0: 0.0,
-        },
-    );
+    let mut dls = Dls::new(kind.rows(), model.nv(), Damping { lambda_max: 0.0, w0: 0.0 });
     dls.load(frame_jacobian(model, &mut ws, q, model.tip_frame()).unwrap());
     dls.factor().unwrap();
     let mut out = DVector::zeros(model.nv());
@@ -468,41 +369,20 @@ fn null_space_posture_holds_the_elbow() {
         }
         for law in TASK_LAWS {
             for posture in [true, false] {
-                let params = [
-                    ("orientation", (kind == TaskKind::Pose) as u8 as f64),
-                    ("posture", posture as u8 as f64),
-                ];
+                let params =
+                    [("orientation", (kind == TaskKind::Pose) as u8 as f64), ("posture", posture as u8 as f64)];
                 let mut ctrl = controller(&model, law, &params);
                 let (mut max_dev, mut last_dev, mut max_tip): (f64, f64, f64) = (0.0, 0.0, 0.0);
-                run_task(
-                    &model,
-                    &mut ctrl,
-                    &q0,
-                    kick.as_slice(),
-                    &target,
-                    10_000,
-                    |_, _, q| {
-                        last_dev = q
-                            .iter()
-                            .zip(&q0)
-                            .map(|(a, b)| (a - b) * (a - b))
-                            .sum::<f64>()
-                            .sqrt();
-                        max_dev = max_dev.max(last_dev);
-                        max_tip = max_tip.max(tip_error(&model, q, &target).0);
-                    },
-                );
+                run_task(&model, &mut ctrl, &q0, kick.as_slice(), &target, 10_000, |_, _, q| {
+                    last_dev = q.iter().zip(&q0).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+                    max_dev = max_dev.max(last_dev);
+                    max_tip = max_tip.max(tip_error(&model, q, &target).0);
+                });
                 eprintln!("Panda {law:?} {kind:?} posture={posture}: ‖q − q0‖ max {max_dev:.3e} final {last_dev:.3e}, tip error max {max_tip:.2e} m");
                 if posture {
-                    assert!(
-                        last_dev < 1e-5 && max_dev < 1e-2,
-                        "{law:?} {kind:?}: {max_dev} {last_dev}"
-                    );
+                    assert!(last_dev < 1e-5 && max_dev < 1e-2, "{law:?} {kind:?}: {max_dev} {last_dev}");
                 } else {
-                    assert!(
-                        last_dev > 0.05,
-                        "{law:?} {kind:?}: without posture the elbow should drift: {last_dev}"
-                    );
+                    assert!(last_dev > 0.05, "{law:?} {kind:?}: without posture the elbow should drift: {last_dev}");
                 }
             }
         }
@@ -530,23 +410,12 @@ fn planar_arm_three_by_two_task() {
             let mut ctrl = controller(&model, law, &[]);
             let mut last = 0.0;
             let mut max_tau: f64 = 0.0;
-            run_task(
-                &model,
-                &mut ctrl,
-                &q0,
-                &[0.0, 0.0],
-                &target,
-                3000,
-                |_, out, q| {
-                    last = tip_error(&model, q, &target).0;
-                    max_tau = max_tau.max(out.tau_law.amax());
-                },
-            );
+            run_task(&model, &mut ctrl, &q0, &[0.0, 0.0], &target, 3000, |_, out, q| {
+                last = tip_error(&model, q, &target).0;
+                max_tau = max_tau.max(out.tau_law.amax());
+            });
             eprintln!("planar {law:?} offset {offset}: final error {last:.3e} m, max |τ_law| {max_tau:.1}");
-            assert!(
-                (last - offset).abs() < 1e-6,
-                "{law:?} offset {offset}: {last}"
-            );
+            assert!((last - offset).abs() < 1e-6, "{law:?} offset {offset}: {last}");
             assert!(max_tau.is_finite() && max_tau < 1e3);
         }
     }
@@ -566,28 +435,13 @@ fn pd_lyapunov_function_decreases() {
     let mut ctrl = controller(&model, LawKind::TaskSpacePd, &[("posture", 0.0)]);
     let mut v: Vec<f64> = Vec::new();
     let mut sat = 0;
-    run_task(
-        &model,
-        &mut ctrl,
-        &q0,
-        &[0.0; 6],
-        &target,
-        3000,
-        |_, out, _| {
-            v.push(out.lyapunov);
-            sat += out.saturated_count;
-        },
-    );
+    run_task(&model, &mut ctrl, &q0, &[0.0; 6], &target, 3000, |_, out, _| {
+        v.push(out.lyapunov);
+        sat += out.saturated_count;
+    });
     assert_eq!(sat, 0);
-    let worst_rise = v
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .fold(f64::NEG_INFINITY, f64::max);
-    eprintln!(
-        "V(0) = {:.3e}, V(end) = {:.3e}, worst rise per tick {worst_rise:.3e}",
-        v[0],
-        v[v.len() - 1]
-    );
+    let worst_rise = v.windows(2).map(|w| w[1] - w[0]).fold(f64::NEG_INFINITY, f64::max);
+    eprintln!("V(0) = {:.3e}, V(end) = {:.3e}, worst rise per tick {worst_rise:.3e}", v[0], v[v.len() - 1]);
     assert!(worst_rise <= 1e-5 * v[0], "{worst_rise}");
     assert!(v[v.len() - 1] < 1e-6 * v[0]);
 }
@@ -608,31 +462,16 @@ fn task_reference_sources_agree() {
         for law in TASK_LAWS {
             for orientation in [0.0, 1.0] {
                 let mut ctrl = controller(&model, law, &[("orientation", orientation)]);
-                let mut input = Input {
-                    q: &q,
-                    qd: &qd,
-                    q_ref: &q_ref,
-                    qd_ref: &qd_ref,
-                    qdd_ref: &qdd_ref,
-                    task: None,
-                };
+                let mut input = Input { q: &q, qd: &qd, q_ref: &q_ref, qd_ref: &qd_ref, qdd_ref: &qdd_ref, task: None };
                 ctrl.activate(&input).unwrap();
                 let from_joints = ctrl.output(&input).unwrap().clone();
                 input.task = Some(&task);
                 let given = ctrl.output(&input).unwrap().clone();
                 assert_eq!(from_joints.tau_law, given.tau_law, "{} {law:?}", model.name);
                 let (ep, _) = tip_error(&model, &q, &task);
-                assert!(
-                    (given.e_norm - ep).abs() < 1e-12,
-                    "{} {law:?}: e_norm {} vs {ep}",
-                    model.name,
-                    given.e_norm
-                );
+                assert!((given.e_norm - ep).abs() < 1e-12, "{} {law:?}: e_norm {} vs {ep}", model.name, given.e_norm);
                 // no orientation in the reference: the activation orientation is held
-                let held = TaskReference {
-                    orientation: None,
-                    ..task
-                };
+                let held = TaskReference { orientation: None, ..task };
                 input.task = Some(&held);
                 let hold = ctrl.output(&input).unwrap().clone();
                 let mut ws = Workspace::new(&model);
@@ -648,11 +487,7 @@ fn task_reference_sources_agree() {
                 };
                 input.task = Some(&explicit);
                 let expl = ctrl.output(&input).unwrap().clone();
-                assert!(
-                    (&hold.tau_law - &expl.tau_law).amax() < 1e-9,
-                    "{} {law:?}",
-                    model.name
-                );
+                assert!((&hold.tau_law - &expl.tau_law).amax() < 1e-9, "{} {law:?}", model.name);
             }
         }
     }
@@ -662,11 +497,7 @@ fn task_reference_sources_agree() {
 /// reference given or computed from the joint reference.
 #[test]
 fn task_laws_do_not_allocate() {
-    for (model, q) in [
-        (panda(), PANDA_Q0.to_vec()),
-        (ur5(), UR5_Q0.to_vec()),
-        (planar(), vec![0.4, 0.9]),
-    ] {
+    for (model, q) in [(panda(), PANDA_Q0.to_vec()), (ur5(), UR5_Q0.to_vec()), (planar(), vec![0.4, 0.9])] {
         let n = model.nv();
         let q_ref: Vec<f64> = q.iter().map(|v| v + 0.1).collect();
         let qd = vec![0.1; n];
@@ -676,14 +507,7 @@ fn task_laws_do_not_allocate() {
             for orientation in [0.0, 1.0] {
                 let mut ctrl = controller(&model, law, &[("orientation", orientation)]);
                 for t in [None, Some(&task)] {
-                    let input = Input {
-                        q: &q,
-                        qd: &qd,
-                        q_ref: &q_ref,
-                        qd_ref: &z,
-                        qdd_ref: &z,
-                        task: t,
-                    };
+                    let input = Input { q: &q, qd: &qd, q_ref: &q_ref, qd_ref: &z, qdd_ref: &z, task: t };
                     ctrl.activate(&input).unwrap();
                     let counts = [
                         allocations(|| ctrl.output(&input).map(|_| ())),

@@ -7,13 +7,11 @@
 use nalgebra::{Isometry3, Translation3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
-use rmc_core::control::task::{
-    orientation_error, rotation_to_quaternion, task_reference_from_joints, TaskKind,
-};
+use rmc_core::control::task::{orientation_error, rotation_to_quaternion, task_reference_from_joints, TaskKind};
 use rmc_core::control::{OrientationReference, TaskReference};
 use rmc_core::ik::{
-    frame_jacobian_dot, joint_trajectory, joint_trajectory_with_posture, Clik, IkConfig, IkSolver,
-    JointTrajectory, PathConfig, Ticks,
+    frame_jacobian_dot, joint_trajectory, joint_trajectory_with_posture, Clik, IkConfig, IkSolver, JointTrajectory,
+    PathConfig, Ticks,
 };
 use rmc_core::simulation::ReferenceSource;
 use rmc_core::trajectory::{DefaultRun, TaskTrajectory};
@@ -53,9 +51,7 @@ fn allocations<R>(f: impl FnOnce() -> R) -> usize {
 fn panda() -> Model {
     Model::from_urdf_str(
         robots::PANDA_URDF,
-        &LoadOptions::default()
-            .lock("panda_finger_joint1", 0.0)
-            .lock("panda_finger_joint2", 0.0),
+        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
     )
     .unwrap()
 }
@@ -65,23 +61,13 @@ fn ur5() -> Model {
 }
 
 fn kinova() -> Model {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../tests/data/urdf/kinova_j2s6s200.urdf"
-    );
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/urdf/kinova_j2s6s200.urdf");
     Model::from_urdf_file(std::path::Path::new(path), &LoadOptions::default()).unwrap()
 }
 
 /// The planar arm with its tool frame as the tip: a 3 × 2 position task.
 fn planar() -> Model {
-    Model::from_urdf_str(
-        robots::PLANAR2_URDF,
-        &LoadOptions {
-            tip: Some("tool".into()),
-            ..Default::default()
-        },
-    )
-    .unwrap()
+    Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions { tip: Some("tool".into()), ..Default::default() }).unwrap()
 }
 
 /// A random configuration inside the limits (continuous joints: [−π, π]), `margin` of each range away
@@ -98,12 +84,7 @@ fn random_q(model: &Model, rng: &mut impl Rng, margin: f64) -> Vec<f64> {
 
 fn reference_of(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> TaskReference {
     let mut ws = Workspace::new(model);
-    let mut r = TaskReference {
-        x: Vector3::zeros(),
-        xd: Vector3::zeros(),
-        xdd: Vector3::zeros(),
-        orientation: None,
-    };
+    let mut r = TaskReference { x: Vector3::zeros(), xd: Vector3::zeros(), xdd: Vector3::zeros(), orientation: None };
     task_reference_from_joints(model, &mut ws, model.tip_frame(), q, qd, qdd, &mut r).unwrap();
     r
 }
@@ -113,16 +94,12 @@ fn residual(model: &Model, q: &[f64], target: &TaskReference) -> (f64, f64) {
     let mut ws = Workspace::new(model);
     forward_kinematics(model, &mut ws, q).unwrap();
     let x = ws.o_m_f[model.tip_frame()];
-    let eo = target.orientation.map_or(0.0, |o| {
-        orientation_error(&x.rotation, &o.rotation).0.norm()
-    });
+    let eo = target.orientation.map_or(0.0, |o| orientation_error(&x.rotation, &o.rotation).0.norm());
     ((x.translation - target.x).norm(), eo)
 }
 
 fn within_limits(model: &Model, q: &[f64]) -> bool {
-    q.iter()
-        .zip(&model.joints)
-        .all(|(v, j)| *v >= j.limits.lower && *v <= j.limits.upper)
+    q.iter().zip(&model.joints).all(|(v, j)| *v >= j.limits.lower && *v <= j.limits.upper)
 }
 
 /// `J̇` against central differences of `J` along `q̇` (h = 1e-6: truncation O(h²) ≈ 1e-12, rounding
@@ -150,11 +127,7 @@ fn jacobian_dot_matches_finite_differences() {
             assert!(err < 1e-7, "{}: |J̇ − FD| = {err}", model.name);
             let jdqd = &jd * nalgebra::DVector::from_column_slice(&qd);
             let reference = *frame_jacobian_dot_qd(&model, &mut ws, &q, &qd, f).unwrap();
-            assert!(
-                (jdqd - reference).amax() < 1e-12 * (1.0 + reference.amax()),
-                "{}",
-                model.name
-            );
+            assert!((jdqd - reference).amax() < 1e-12 * (1.0 + reference.amax()), "{}", model.name);
         }
     }
 }
@@ -173,19 +146,11 @@ fn fk_of_ik_recovers_random_targets() {
         (ur5(), TaskKind::Pose),
         (planar(), TaskKind::Position),
     ] {
-        let mut solver = IkSolver::new(
-            &model,
-            IkConfig {
-                kind,
-                ..Default::default()
-            },
-        )
-        .unwrap();
+        let mut solver = IkSolver::new(&model, IkConfig { kind, ..Default::default() }).unwrap();
         let mut iterations = 0;
         for k in 0..40 {
             let qt = random_q(&model, &mut rng, 0.05);
-            let mut target =
-                reference_of(&model, &qt, &vec![0.0; model.nv()], &vec![0.0; model.nv()]);
+            let mut target = reference_of(&model, &qt, &vec![0.0; model.nv()], &vec![0.0; model.nv()]);
             if kind == TaskKind::Position {
                 target.orientation = None;
             }
@@ -193,23 +158,11 @@ fn fk_of_ik_recovers_random_targets() {
             let r = solver.solve(&target, &mut q).unwrap();
             assert!(r.converged, "{} {kind:?} target {k}: {r:?}", model.name);
             let (ep, eo) = residual(&model, &q, &target);
-            assert!(
-                ep <= 1e-6 && eo <= 1e-6,
-                "{} {kind:?} target {k}: {ep} m {eo} rad",
-                model.name
-            );
-            assert!(
-                within_limits(&model, &q),
-                "{} {kind:?} target {k}: {q:?}",
-                model.name
-            );
+            assert!(ep <= 1e-6 && eo <= 1e-6, "{} {kind:?} target {k}: {ep} m {eo} rad", model.name);
+            assert!(within_limits(&model, &q), "{} {kind:?} target {k}: {q:?}", model.name);
             iterations += r.iterations;
         }
-        eprintln!(
-            "{} {kind:?}: mean iterations {:.1}",
-            model.name,
-            iterations as f64 / 40.0
-        );
+        eprintln!("{} {kind:?}: mean iterations {:.1}", model.name, iterations as f64 / 40.0);
     }
 }
 
@@ -221,9 +174,7 @@ fn joint_limits_are_respected() {
     let n = model.nv();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
     let mut solver = IkSolver::new(&model, IkConfig::default()).unwrap();
-    let mid: Vec<f64> = (0..n)
-        .map(|i| 0.5 * (model.joints[i].limits.lower + model.joints[i].limits.upper))
-        .collect();
+    let mid: Vec<f64> = (0..n).map(|i| 0.5 * (model.joints[i].limits.lower + model.joints[i].limits.upper)).collect();
     let mut at_limit = 0;
     for _ in 0..20 {
         // about a third of the joints at a limit
@@ -234,19 +185,12 @@ fn joint_limits_are_respected() {
                 *qi = if rng.gen_bool(0.5) { l.lower } else { l.upper };
             }
         }
-        let target = TaskReference {
-            orientation: None,
-            ..reference_of(&model, &qt, &vec![0.0; n], &vec![0.0; n])
-        };
+        let target = TaskReference { orientation: None, ..reference_of(&model, &qt, &vec![0.0; n], &vec![0.0; n]) };
         let mut q = mid.clone();
         let r = solver.solve(&target, &mut q).unwrap();
         assert!(within_limits(&model, &q), "{q:?}");
         assert!(r.converged, "{r:?}");
-        at_limit += q
-            .iter()
-            .zip(&model.joints)
-            .filter(|(v, j)| **v == j.limits.lower || **v == j.limits.upper)
-            .count();
+        at_limit += q.iter().zip(&model.joints).filter(|(v, j)| **v == j.limits.lower || **v == j.limits.upper).count();
     }
     // the projection was exercised: some solutions end with a joint held at its limit
     eprintln!("joints ending at a limit: {at_limit}");
@@ -293,11 +237,7 @@ fn newton_converges_quadratically() {
             for w in residuals.windows(2) {
                 if w[0] > 1e-7 {
                     worst = worst.max(w[1] / (w[0] * w[0]));
-                    assert!(
-                        w[1] <= 10.0 * w[0] * w[0],
-                        "{}: residuals {residuals:?}",
-                        model.name
-                    );
+                    assert!(w[1] <= 10.0 * w[0] * w[0], "{}: residuals {residuals:?}", model.name);
                 }
             }
             assert!(residuals[5] < 1e-10, "{}: {residuals:?}", model.name);
@@ -311,10 +251,7 @@ fn pose(model: &Model, q: &[f64]) -> Isometry3<f64> {
     let mut ws = Workspace::new(model);
     forward_kinematics(model, &mut ws, q).unwrap();
     let x = ws.o_m_f[model.tip_frame()];
-    Isometry3::from_parts(
-        Translation3::from(x.translation),
-        rotation_to_quaternion(&x.rotation),
-    )
+    Isometry3::from_parts(Translation3::from(x.translation), rotation_to_quaternion(&x.rotation))
 }
 
 /// The straight-line quintic (slerp orientation) from the tip pose at `qa` to that at `qb` in 2 s.
@@ -366,50 +303,24 @@ fn consistency(traj: &JointTrajectory) -> (f64, f64, f64, f64) {
 #[test]
 fn straight_line_is_followed_at_every_tick() {
     let cases = [
-        (
-            ur5(),
-            vec![0.3, -1.2, 1.4, -0.6, 0.9, 0.2],
-            vec![0.3, 0.2, -0.3, 0.2, 0.2, 0.3],
-        ),
-        (
-            panda(),
-            vec![0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8],
-            vec![0.2, 0.2, -0.2, 0.3, 0.2, -0.2, 0.2],
-        ),
-        (
-            kinova(),
-            vec![0.0, 2.0, 1.5, 0.0, 2.0, 0.0],
-            vec![0.3, 0.3, 0.3, 0.3, 0.3, 0.3],
-        ),
+        (ur5(), vec![0.3, -1.2, 1.4, -0.6, 0.9, 0.2], vec![0.3, 0.2, -0.3, 0.2, 0.2, 0.3]),
+        (panda(), vec![0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8], vec![0.2, 0.2, -0.2, 0.3, 0.2, -0.2, 0.2]),
+        (kinova(), vec![0.0, 2.0, 1.5, 0.0, 2.0, 0.0], vec![0.3, 0.3, 0.3, 0.3, 0.3, 0.3]),
     ];
     for (model, qa, step) in cases {
         let n = model.nv();
         let qb: Vec<f64> = qa.iter().zip(&step).map(|(a, s)| a + s).collect();
         let path = line(&model, &qa, &qb);
-        let cfg = PathConfig {
-            kind: TaskKind::Pose,
-            ..Default::default()
-        };
-        let ticks = Ticks {
-            t0: 0.0,
-            dt: 1e-3,
-            count: 2001,
-        };
+        let cfg = PathConfig { kind: TaskKind::Pose, ..Default::default() };
+        let ticks = Ticks { t0: 0.0, dt: 1e-3, count: 2001 };
         let traj = joint_trajectory(&model, &cfg, &qa, ticks, &path).unwrap();
         assert_eq!(traj.t().len(), 2001);
-        let (a, b) = (
-            pose(&model, &qa).translation.vector,
-            pose(&model, &qb).translation.vector,
-        );
+        let (a, b) = (pose(&model, &qa).translation.vector, pose(&model, &qb).translation.vector);
         let (mut worst_line, mut worst_v): (f64, f64) = (0.0, 0.0);
         for k in 0..traj.t().len() {
             let target = path(traj.t()[k]);
             let (ep, eo) = residual(&model, &traj.q()[k], &target);
-            assert!(
-                ep <= 1e-6 && eo <= 1e-5,
-                "{} sample {k}: {ep} m {eo} rad",
-                model.name
-            );
+            assert!(ep <= 1e-6 && eo <= 1e-5, "{} sample {k}: {ep} m {eo} rad", model.name);
             let p = pose(&model, &traj.q()[k]).translation.vector;
             let s = ((p - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
             worst_line = worst_line.max((p - (a + s * (b - a))).norm());
@@ -418,16 +329,8 @@ fn straight_line_is_followed_at_every_tick() {
             let v_err = (back.xd - target.xd).norm() + (w(&back) - w(&target)).norm();
             worst_v = worst_v.max(v_err / (target.xd.norm() + w(&target).norm()).max(1e-3));
         }
-        assert!(
-            worst_line <= 1e-6,
-            "{}: {worst_line} m off the line",
-            model.name
-        );
-        assert!(
-            worst_v <= 1e-6,
-            "{}: J q̇ − ẋ relative {worst_v}",
-            model.name
-        );
+        assert!(worst_line <= 1e-6, "{}: {worst_line} m off the line", model.name);
+        assert!(worst_v <= 1e-6, "{}: J q̇ − ẋ relative {worst_v}", model.name);
         let (fd1, b1, fd2, b2) = consistency(&traj);
         eprintln!(
             "{}: off the line {worst_line:.1e} m, |J q̇ − ẋ| {worst_v:.1e}, |Δq/Δt − q̇| {fd1:.1e} (bound {b1:.1e}), |Δq̇/Δt − q̈| {fd2:.1e} (bound {b2:.1e}), deviation {:?}",
@@ -440,15 +343,8 @@ fn straight_line_is_followed_at_every_tick() {
         let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         traj.sample(traj.t()[500], &mut q, &mut qd, &mut qdd);
         assert_eq!((&q, &qd), (&traj.q()[500], &traj.qd()[500]));
-        traj.sample(
-            0.5 * (traj.t()[500] + traj.t()[501]),
-            &mut q,
-            &mut qd,
-            &mut qdd,
-        );
-        let gap = (0..n)
-            .map(|i| (q[i] - 0.5 * (traj.q()[500][i] + traj.q()[501][i])).abs())
-            .fold(0.0, f64::max);
+        traj.sample(0.5 * (traj.t()[500] + traj.t()[501]), &mut q, &mut qd, &mut qdd);
+        let gap = (0..n).map(|i| (q[i] - 0.5 * (traj.q()[500][i] + traj.q()[501][i])).abs()).fold(0.0, f64::max);
         assert!(gap < 1e-6, "midpoint off the chord by {gap}");
     }
 }
@@ -465,11 +361,7 @@ fn circle_on_the_redundant_arm_is_periodic() {
     let n = model.nv();
     let q_start = vec![0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
     let start = reference_of(&model, &q_start, &vec![0.0; n], &vec![0.0; n]);
-    let (c, r, w) = (
-        start.x - Vector3::new(0.1, 0.0, 0.0),
-        0.1,
-        std::f64::consts::PI,
-    );
+    let (c, r, w) = (start.x - Vector3::new(0.1, 0.0, 0.0), 0.1, std::f64::consts::PI);
     let circle = |t: f64| {
         let (s, co) = (w * t).sin_cos();
         TaskReference {
@@ -483,37 +375,24 @@ fn circle_on_the_redundant_arm_is_periodic() {
             }),
         }
     };
-    let ticks = Ticks {
-        t0: 0.0,
-        dt: 1e-3,
-        count: 6001,
-    };
+    let ticks = Ticks { t0: 0.0, dt: 1e-3, count: 6001 };
     let lap_drift = |traj: &JointTrajectory| {
         let (a, b) = (&traj.q()[4000], &traj.q()[6000]);
         (0..n).map(|i| (a[i] - b[i]).abs()).fold(0.0, f64::max)
     };
-    let cfg = PathConfig {
-        kind: TaskKind::Pose,
-        ..Default::default()
-    };
+    let cfg = PathConfig { kind: TaskKind::Pose, ..Default::default() };
     let traj = joint_trajectory(&model, &cfg, &q_start, ticks, circle).unwrap();
     let d = traj.deviation();
     assert!(d.position <= 1e-6 && d.orientation <= 1e-5, "{d:?}");
     let (fd1, b1, fd2, b2) = consistency(&traj);
-    let minimum_norm = PathConfig {
-        posture_omega: 0.0,
-        ..cfg
-    };
+    let minimum_norm = PathConfig { posture_omega: 0.0, ..cfg };
     let free = joint_trajectory(&model, &minimum_norm, &q_start, ticks, circle).unwrap();
     let (drift, free_drift) = (lap_drift(&traj), lap_drift(&free));
     eprintln!(
         "circle: {d:?}; |Δq/Δt − q̇| {fd1:.1e} (bound {b1:.1e}), |Δq̇/Δt − q̈| {fd2:.1e} (bound {b2:.1e}); drift per lap {drift:.1e} rad (ω_p = 0: {free_drift:.1e})"
     );
     assert!(fd1 <= b1 && fd2 <= b2, "{fd1} {b1} {fd2} {b2}");
-    assert!(
-        drift < 1e-4 && free_drift > 10.0 * drift,
-        "{drift} {free_drift}"
-    );
+    assert!(drift < 1e-4 && free_drift > 10.0 * drift, "{drift} {free_drift}");
 }
 
 /// The UR5's default run starts at `q = 0`: wrist joints 4 and 6 aligned, `J` singular (smallest singular
@@ -531,84 +410,46 @@ fn singular_start_leaves_the_line_smoothly_and_returns() {
     let run = DefaultRun::from_model(&model).unwrap();
     let path = line(&model, &run.q_start, &run.q_goal);
     let mut ws = Workspace::new(&model);
-    let jac = frame_jacobian(&model, &mut ws, &run.q_start, model.tip_frame())
-        .unwrap()
-        .clone();
+    let jac = frame_jacobian(&model, &mut ws, &run.q_start, model.tip_frame()).unwrap().clone();
     let svd = jac.svd(true, false);
     let (k_min, s_min) =
-        svd.singular_values
-            .iter()
-            .enumerate()
-            .fold(
-                (0, f64::INFINITY),
-                |b, (k, s)| if *s < b.1 { (k, *s) } else { b },
-            );
+        svd.singular_values.iter().enumerate().fold((0, f64::INFINITY), |b, (k, s)| if *s < b.1 { (k, *s) } else { b });
     assert!(s_min < 1e-12, "{s_min}");
     let mid = path(1.0);
     let twist = nalgebra::DVector::from_iterator(
         6,
-        mid.xd
-            .iter()
-            .chain(mid.orientation.unwrap().angular_velocity.iter())
-            .copied(),
+        mid.xd.iter().chain(mid.orientation.unwrap().angular_velocity.iter()).copied(),
     );
     let lost = svd.u.unwrap().column(k_min).dot(&twist).abs() / twist.norm();
     assert!(lost > 0.3, "component along the lost direction {lost}");
     // Newton stalls at the singularity
-    let mut solver = IkSolver::new(
-        &model,
-        IkConfig {
-            kind: TaskKind::Pose,
-            max_iterations: 400,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let mut solver =
+        IkSolver::new(&model, IkConfig { kind: TaskKind::Pose, max_iterations: 400, ..Default::default() }).unwrap();
     let mut q = run.q_start.clone();
     let r = solver.solve(&path(0.011), &mut q).unwrap();
     assert!(!r.converged && r.orientation > 1e-6, "{r:?}");
     // strict: an error at an early sample
-    let ticks = Ticks {
-        t0: 0.0,
-        dt: 1e-3,
-        count: 3001,
-    };
-    let strict = PathConfig {
-        kind: TaskKind::Pose,
-        ..Default::default()
-    };
+    let ticks = Ticks { t0: 0.0, dt: 1e-3, count: 3001 };
+    let strict = PathConfig { kind: TaskKind::Pose, ..Default::default() };
     match joint_trajectory(&model, &strict, &run.q_start, ticks, &path) {
         Err(Error::IkUnreachable { sample, t, .. }) => {
             assert!(sample > 0 && t < 0.2, "{sample} {t}")
         }
         other => panic!("expected IkUnreachable, got {other:?}"),
     }
-    let lenient = PathConfig {
-        max_deviation: f64::INFINITY,
-        max_orientation_deviation: f64::INFINITY,
-        ..strict
-    };
+    let lenient = PathConfig { max_deviation: f64::INFINITY, max_orientation_deviation: f64::INFINITY, ..strict };
     let quintic = run.quintic();
-    let posture =
-        |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| quintic.sample_into(t, q, qd, qdd);
-    let traj =
-        joint_trajectory_with_posture(&model, &lenient, &run.q_start, ticks, &path, &posture)
-            .unwrap();
+    let posture = |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| quintic.sample_into(t, q, qd, qdd);
+    let traj = joint_trajectory_with_posture(&model, &lenient, &run.q_start, ticks, &path, &posture).unwrap();
     let d = *traj.deviation();
     eprintln!("UR5 default run: {d:?}");
     assert!(d.position > 1e-3 && d.limit == 0.0, "{d:?}");
-    let amax = traj
-        .qdd()
-        .iter()
-        .flatten()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let amax = traj.qdd().iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
     assert!(amax < 50.0, "max |q̈| {amax}");
     let (ep, eo) = residual(&model, traj.q().last().unwrap(), &path(3.0));
     assert!(ep < 1e-6 && eo < 1e-5, "end: {ep} m {eo} rad");
     let (fd1, b1, fd2, b2) = consistency(&traj);
-    eprintln!(
-        "UR5: |Δq/Δt − q̇| {fd1:.1e} (bound {b1:.1e}), |Δq̇/Δt − q̈| {fd2:.1e} (bound {b2:.1e})"
-    );
+    eprintln!("UR5: |Δq/Δt − q̇| {fd1:.1e} (bound {b1:.1e}), |Δq̇/Δt − q̈| {fd2:.1e} (bound {b2:.1e})");
     assert!(fd1 <= b1 && fd2 <= b2, "{fd1} {b1} {fd2} {b2}");
     assert_eq!(traj.q()[0], run.q_start);
     assert!(traj.qd()[0].iter().all(|v| *v == 0.0) && n == 6);
@@ -634,16 +475,10 @@ fn joint_limits_bound_the_trajectory_of_a_redundant_arm() {
         max_orientation_deviation: f64::INFINITY,
         ..Default::default()
     };
-    let ticks = Ticks {
-        t0: 0.0,
-        dt: 1e-3,
-        count: 3001,
-    };
+    let ticks = Ticks { t0: 0.0, dt: 1e-3, count: 3001 };
     let quintic = run.quintic();
-    let posture =
-        |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| quintic.sample_into(t, q, qd, qdd);
-    let traj =
-        joint_trajectory_with_posture(&model, &cfg, &run.q_start, ticks, &path, &posture).unwrap();
+    let posture = |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| quintic.sample_into(t, q, qd, qdd);
+    let traj = joint_trajectory_with_posture(&model, &cfg, &run.q_start, ticks, &path, &posture).unwrap();
     let mut at_band = 0;
     for q in traj.q() {
         for (i, v) in q.iter().enumerate() {
@@ -658,15 +493,8 @@ fn joint_limits_bound_the_trajectory_of_a_redundant_arm() {
             }
         }
     }
-    assert!(
-        at_band > 100,
-        "the bound was exercised: {at_band} samples at the band edge"
-    );
-    let step = traj
-        .q()
-        .windows(2)
-        .flat_map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).abs()))
-        .fold(0.0, f64::max);
+    assert!(at_band > 100, "the bound was exercised: {at_band} samples at the band edge");
+    let step = traj.q().windows(2).flat_map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
     assert!(step < 5e-3, "largest step per tick {step} rad");
     let (fd1, b1, fd2, b2) = consistency(&traj);
     eprintln!(
@@ -692,34 +520,19 @@ fn unreachable_target_names_the_sample() {
         xdd: Vector3::zeros(),
         orientation: None,
     };
-    let ticks = Ticks {
-        t0: 0.0,
-        dt: 1e-3,
-        count: 2001,
-    };
+    let ticks = Ticks { t0: 0.0, dt: 1e-3, count: 2001 };
     let err = joint_trajectory(&model, &PathConfig::default(), &q0, ticks, push).unwrap_err();
     match err {
-        Error::IkUnreachable {
-            sample,
-            t,
-            position,
-            ..
-        } => {
+        Error::IkUnreachable { sample, t, position, .. } => {
             // the Panda reaches about 0.86 m from its shoulder: the tip leaves the workspace within 1 m
             assert!(sample > 0 && sample < 2001, "{sample}");
             assert_eq!(t, sample as f64 * 1e-3);
             assert!(position > 1e-6);
-            let before = Ticks {
-                count: sample,
-                ..ticks
-            };
+            let before = Ticks { count: sample, ..ticks };
             let ok = joint_trajectory(&model, &PathConfig::default(), &q0, before, push);
             assert!(ok.is_ok(), "{ok:?}");
             let msg = err.to_string();
-            assert!(
-                msg.contains(&format!("target {sample}")) && msg.contains(&format!("t = {t}")),
-                "{msg}"
-            );
+            assert!(msg.contains(&format!("target {sample}")) && msg.contains(&format!("t = {t}")), "{msg}");
         }
         other => panic!("expected IkUnreachable, got {other:?}"),
     }
@@ -731,44 +544,12 @@ fn bad_settings_are_named() {
     let model = ur5();
     let q = vec![0.1; 6];
     let hold = |_: f64| reference_of(&model, &q, &[0.0; 6], &[0.0; 6]);
-    let ticks = Ticks {
-        t0: 0.0,
-        dt: 1e-3,
-        count: 3,
-    };
+    let ticks = Ticks { t0: 0.0, dt: 1e-3, count: 3 };
     for (cfg, ticks, name) in [
-        (
-            PathConfig {
-                omega: 0.0,
-                ..Default::default()
-            },
-            ticks,
-            "ik.omega",
-        ),
-        (
-            PathConfig {
-                limit_margin: 0.5,
-                ..Default::default()
-            },
-            ticks,
-            "ik.limit_margin",
-        ),
-        (
-            PathConfig {
-                lambda_max: Some(f64::NAN),
-                ..Default::default()
-            },
-            ticks,
-            "ik.lambda_max",
-        ),
-        (
-            PathConfig {
-                max_deviation: 0.0,
-                ..Default::default()
-            },
-            ticks,
-            "ik.max_deviation",
-        ),
+        (PathConfig { omega: 0.0, ..Default::default() }, ticks, "ik.omega"),
+        (PathConfig { limit_margin: 0.5, ..Default::default() }, ticks, "ik.limit_margin"),
+        (PathConfig { lambda_max: Some(f64::NAN), ..Default::default() }, ticks, "ik.lambda_max"),
+        (PathConfig { max_deviation: 0.0, ..Default::default() }, ticks, "ik.max_deviation"),
         (PathConfig::default(), Ticks { dt: 0.0, ..ticks }, "ik.dt"),
     ] {
         match joint_trajectory(&model, &cfg, &q, ticks, hold) {
@@ -783,26 +564,12 @@ fn bad_settings_are_named() {
 fn solve_and_clik_do_not_allocate() {
     let model = ur5();
     let n = model.nv();
-    let mut solver = IkSolver::new(
-        &model,
-        IkConfig {
-            kind: TaskKind::Pose,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let mut solver = IkSolver::new(&model, IkConfig { kind: TaskKind::Pose, ..Default::default() }).unwrap();
     let qt = vec![0.3, -1.2, 1.4, -0.6, 0.9, 0.2];
     let target = reference_of(&model, &qt, &[0.1; 6], &[0.2; 6]);
     let mut q: Vec<f64> = qt.iter().map(|v| v + 0.3).collect();
-    let a = allocations(|| {
-        solver
-            .solve(&target, &mut q)
-            .map(|r| assert!(r.converged, "{r:?}"))
-    });
-    let cfg = PathConfig {
-        kind: TaskKind::Pose,
-        ..Default::default()
-    };
+    let a = allocations(|| solver.solve(&target, &mut q).map(|r| assert!(r.converged, "{r:?}")));
+    let cfg = PathConfig { kind: TaskKind::Pose, ..Default::default() };
     let mut clik = Clik::new(&model, &cfg, &qt).unwrap();
     let (qd, mut qdd) = (vec![0.1; n], vec![0.0; n]);
     // at a limit too: the saturation pass

@@ -28,7 +28,8 @@ fn check(field: &str, arm: &str, k: usize, got: &[f64], want: &[f64], worst: &mu
 fn run(arm: &str, urdf: &str, data: &str, opts: LoadOptions) {
     let d: Value = serde_json::from_str(data).unwrap();
     let model = Model::from_urdf_str(urdf, &opts).unwrap();
-    let names: Vec<String> = d["joint_names"].as_array().unwrap().iter().map(|s| s.as_str().unwrap().to_string()).collect();
+    let names: Vec<String> =
+        d["joint_names"].as_array().unwrap().iter().map(|s| s.as_str().unwrap().to_string()).collect();
     assert_eq!(model.joint_names(), names);
     assert_eq!(model.lower_limits(), vecf(&d["lower"]));
     assert_eq!(model.upper_limits(), vecf(&d["upper"]));
@@ -53,7 +54,14 @@ fn run(arm: &str, urdf: &str, data: &str, opts: LoadOptions) {
         let m = crba(&model, &mut ws, &q).unwrap();
         let m_got: Vec<f64> = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| m[(i, j)]).collect();
         check("M", arm, k, &m_got, &m_want, &mut worst);
-        check("aba", arm, k, aba(&model, &mut ws, &q, &v, &vecf(&s["aba_tau"])).unwrap().as_slice(), &vecf(&s["aba"]), &mut worst);
+        check(
+            "aba",
+            arm,
+            k,
+            aba(&model, &mut ws, &q, &v, &vecf(&s["aba_tau"])).unwrap().as_slice(),
+            &vecf(&s["aba"]),
+            &mut worst,
+        );
         let y_want = mat(&s["regressor"]).concat();
         let y = regressor(&model, &mut ws, &q, &v, &v, &a, FrictionColumns::None).unwrap();
         assert_eq!((y.nrows(), y.ncols()), (n, 10 * n));
@@ -68,10 +76,24 @@ fn run(arm: &str, urdf: &str, data: &str, opts: LoadOptions) {
         for name in &frame_names {
             let fid = model.frame_index(name).unwrap();
             let pl = ws.o_m_f[fid].to_homogeneous_rows().concat();
-            check(&format!("frame {name} placement"), arm, k, &pl, &mat(&s["frames"][name]["placement"]).concat(), &mut worst);
+            check(
+                &format!("frame {name} placement"),
+                arm,
+                k,
+                &pl,
+                &mat(&s["frames"][name]["placement"]).concat(),
+                &mut worst,
+            );
             let j = frame_jacobian(&model, &mut ws, &q, fid).unwrap();
             let j_got: Vec<f64> = (0..6).flat_map(|r| (0..n).map(move |c| (r, c))).map(|(r, c)| j[(r, c)]).collect();
-            check(&format!("frame {name} jacobian"), arm, k, &j_got, &mat(&s["frames"][name]["jacobian_lwa"]).concat(), &mut worst);
+            check(
+                &format!("frame {name} jacobian"),
+                arm,
+                k,
+                &j_got,
+                &mat(&s["frames"][name]["jacobian_lwa"]).concat(),
+                &mut worst,
+            );
         }
     }
     eprintln!("{arm}: worst relative error over all fields {worst:e}");

@@ -88,12 +88,16 @@ fn semi_implicit_euler_converges_at_first_order() {
 fn friction_dissipates_energy() {
     let mut m = frictionless_panda();
     for j in &mut m.joints {
-        j.friction = Friction { viscous: 0.5, coulomb: 0.1, stribeck: None, sign: SignModel::Smooth { velocity: 0.01 } };
+        j.friction =
+            Friction { viscous: 0.5, coulomb: 0.1, stribeck: None, sign: SignModel::Smooth { velocity: 0.01 } };
     }
     let q0 = [0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0];
     let mut p = Plant::new(&m, PlantConfig::default(), &q0).unwrap();
     p.set_joint_state(&q0, &[1.0; 7]).unwrap();
-    let mut last = { let (t, u) = p.energy().unwrap(); t + u };
+    let mut last = {
+        let (t, u) = p.energy().unwrap();
+        t + u
+    };
     // hold gravity so only friction acts
     let mut ws = Workspace::new(&m);
     for _ in 0..500 {
@@ -138,7 +142,9 @@ fn substeps_sample_and_hold_and_converge() {
 fn encoder_quantization_and_seeded_noise() {
     let m = Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions::default()).unwrap();
     let counts = 4096.0 / (2.0 * std::f64::consts::PI);
-    let mut p = Plant::new(&m, PlantConfig { counts_per_rad: Some(counts), ..Default::default() }, &[0.123456, -0.654321]).unwrap();
+    let mut p =
+        Plant::new(&m, PlantConfig { counts_per_rad: Some(counts), ..Default::default() }, &[0.123456, -0.654321])
+            .unwrap();
     let meas = p.measure();
     for (mq, q) in meas.q.iter().zip(&p.state().q) {
         assert!((mq * counts - (mq * counts).round()).abs() < 1e-9, "a whole number of counts");
@@ -188,7 +194,8 @@ fn state_snapshot_round_trips_through_bincode() {
         out
     };
     let first = run(&mut p);
-    let (state, _): (PlantState, usize) = bincode::serde::decode_from_slice(&bytes, bincode::config::standard()).unwrap();
+    let (state, _): (PlantState, usize) =
+        bincode::serde::decode_from_slice(&bytes, bincode::config::standard()).unwrap();
     copy.set_state(state).unwrap();
     assert_eq!(run(&mut copy), first, "restored plant continues identically");
     let mut bad = p.state().clone();
@@ -218,7 +225,8 @@ fn one_joint_arm(link_inertia: f64, b: f64, k: f64, d: f64, delta: f64) -> Model
         nalgebra::Vector3::zeros(),
         nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(0.1, 0.1, link_inertia)),
     );
-    let limits = JointLimits { lower: f64::NEG_INFINITY, upper: f64::INFINITY, velocity: f64::INFINITY, effort: f64::INFINITY };
+    let limits =
+        JointLimits { lower: f64::NEG_INFINITY, upper: f64::INFINITY, velocity: f64::INFINITY, effort: f64::INFINITY };
     let mut m = ModelBuilder::new("one")
         .gravity(nalgebra::Vector3::zeros())
         .joint("j1", JointKind::Revolute, nalgebra::Vector3::z(), Se3::identity(), body)
@@ -238,13 +246,16 @@ fn elastic_plant_converges_to_the_rigid_plant_with_armature_as_stiffness_grows()
     let mut rigid = frictionless_panda();
     for j in &mut rigid.joints {
         j.drive.armature = 0.1;
-        j.friction = Friction { viscous: 0.2, coulomb: 0.3, stribeck: None, sign: SignModel::Smooth { velocity: 0.05 } };
+        j.friction =
+            Friction { viscous: 0.2, coulomb: 0.3, stribeck: None, sign: SignModel::Smooth { velocity: 0.05 } };
     }
     let q0 = [0.3, -0.5, 0.2, -1.8, 0.4, 1.2, -0.3];
     let mut ws = Workspace::new(&rigid);
     let g0 = gravity(&rigid, &mut ws, &q0).unwrap().clone();
     let tau = |k: usize| -> Vec<f64> {
-        (0..7).map(|i| g0[i] + 2.0 * (2.0 * std::f64::consts::PI * (1.0 + 0.3 * i as f64) * k as f64 * 1e-3).sin()).collect()
+        (0..7)
+            .map(|i| g0[i] + 2.0 * (2.0 * std::f64::consts::PI * (1.0 + 0.3 * i as f64) * k as f64 * 1e-3).sin())
+            .collect()
     };
     let stiffest = {
         let mut m = rigid.clone();
@@ -267,7 +278,11 @@ fn elastic_plant_converges_to_the_rigid_plant_with_armature_as_stiffness_grows()
         let mut m = rigid.clone();
         make_elastic(&mut m, 0.1, k, 0.0, 0.0);
         let traj = run(&m);
-        let err = traj.iter().zip(&reference).flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs())).fold(0.0, f64::max);
+        let err = traj
+            .iter()
+            .zip(&reference)
+            .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+            .fold(0.0, f64::max);
         errors.push(err);
     }
     eprintln!(
@@ -432,7 +447,8 @@ fn elastic_state_snapshot_continues_bit_for_bit() {
     m.joints[0].drive.joint_stiffness = Some(500.0);
     m.joints[0].drive.joint_damping = 1.0;
     m.joints[0].drive.backlash = 2e-3;
-    let cfg = PlantConfig { position_noise: 1e-3, substeps: 3, seed: 42, measure_motor_side: true, ..Default::default() };
+    let cfg =
+        PlantConfig { position_noise: 1e-3, substeps: 3, seed: 42, measure_motor_side: true, ..Default::default() };
     let mut p = Plant::new(&m, cfg, &[0.3, 0.1]).unwrap();
     for _ in 0..10 {
         p.step(&[1.0, -0.5], 1e-3).unwrap();
@@ -447,12 +463,15 @@ fn elastic_state_snapshot_continues_bit_for_bit() {
         for _ in 0..50 {
             pl.step(&[0.5, 0.2], 1e-3).unwrap();
             let meas = pl.measure();
-            out.extend(meas.q.iter().chain(&meas.qd).chain(&pl.state().theta).chain(&pl.state().thetad).map(|x| x.to_bits()));
+            out.extend(
+                meas.q.iter().chain(&meas.qd).chain(&pl.state().theta).chain(&pl.state().thetad).map(|x| x.to_bits()),
+            );
         }
         out
     };
     let first = run(&mut p);
-    let (state, _): (PlantState, usize) = bincode::serde::decode_from_slice(&bytes, bincode::config::standard()).unwrap();
+    let (state, _): (PlantState, usize) =
+        bincode::serde::decode_from_slice(&bytes, bincode::config::standard()).unwrap();
     copy.set_state(state).unwrap();
     assert_eq!(run(&mut copy), first, "restored elastic plant continues bit for bit");
     let mut bad = p.state().clone();
@@ -485,7 +504,11 @@ fn a_step_too_long_for_the_stiffest_joint_is_refused_with_the_substeps_needed() 
         // E(0) = ½ K x² = 0.5 J. RK4 damps the mode at hω = 1.73 (|R| < 1); semi-implicit Euler
         // conserves the shadow energy ½ (v² + ω² x² − h ω² x v), so E ≤ E(0) / (1 − hω/2) = 3.7 J
         let h_omega = 0.5e-3 * p.fastest_mode().unwrap().1;
-        let bound = if integrator == Integrator::Rk4 { 0.5 * (1.0 + 1e-12) } else { 0.5 / (1.0 - 0.5 * h_omega) * (1.0 + 1e-9) };
+        let bound = if integrator == Integrator::Rk4 {
+            0.5 * (1.0 + 1e-12)
+        } else {
+            0.5 / (1.0 - 0.5 * h_omega) * (1.0 + 1e-9)
+        };
         let mut worst: f64 = 0.0;
         for _ in 0..1000 {
             p.step(&[0.0], 1e-3).unwrap();
@@ -499,8 +522,9 @@ fn a_step_too_long_for_the_stiffest_joint_is_refused_with_the_substeps_needed() 
 #[test]
 fn robot_file_elastic_keys_and_their_errors() {
     let load = |toml: &str| {
-        RobotFile::from_toml(toml)
-            .and_then(|rf| Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions { robot_file: Some(rf), ..Default::default() }))
+        RobotFile::from_toml(toml).and_then(|rf| {
+            Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions { robot_file: Some(rf), ..Default::default() })
+        })
     };
     let m = load(
         "[joints.joint1]\ngear_ratio = 50.0\nrotor_inertia = 4.0e-5\njoint_stiffness = 2.0e4\njoint_damping = 3.0\nbacklash = 1.0e-3\n",
@@ -519,8 +543,14 @@ fn robot_file_elastic_keys_and_their_errors() {
     // elastic without a rotor
     assert_eq!(name_of(load("[joints.joint1]\njoint_stiffness = 100.0\n").unwrap_err()), "joints.joint1.armature");
     // negative or zero stiffness
-    assert_eq!(name_of(load("[joints.joint2]\narmature = 0.1\njoint_stiffness = -5.0\n").unwrap_err()), "joints.joint2.joint_stiffness");
-    assert_eq!(name_of(load("[joints.joint2]\narmature = 0.1\njoint_stiffness = 0.0\n").unwrap_err()), "joints.joint2.joint_stiffness");
+    assert_eq!(
+        name_of(load("[joints.joint2]\narmature = 0.1\njoint_stiffness = -5.0\n").unwrap_err()),
+        "joints.joint2.joint_stiffness"
+    );
+    assert_eq!(
+        name_of(load("[joints.joint2]\narmature = 0.1\njoint_stiffness = 0.0\n").unwrap_err()),
+        "joints.joint2.joint_stiffness"
+    );
     assert_eq!(
         name_of(load("[joints.joint2]\narmature = 0.1\njoint_stiffness = 1.0\nbacklash = -1e-3\n").unwrap_err()),
         "joints.joint2.backlash"

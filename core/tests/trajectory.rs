@@ -72,20 +72,9 @@ fn assert_derivatives(traj: &JointTrajectory, t: f64, time_scale: f64) {
     for j in 0..traj.n() {
         let fd_v = (qp[j] - qm[j]) / (2.0 * h);
         let fd_a = (qdp[j] - qdm[j]) / (2.0 * h);
-        let (tol_v, tol_a) = (
-            1e-6 * scale / time_scale,
-            1e-6 * scale / (time_scale * time_scale),
-        );
-        assert!(
-            (fd_v - qd[j]).abs() <= tol_v,
-            "t = {t}, joint {j}: q̇ = {}, finite difference {fd_v}",
-            qd[j]
-        );
-        assert!(
-            (fd_a - qdd[j]).abs() <= tol_a,
-            "t = {t}, joint {j}: q̈ = {}, finite difference {fd_a}",
-            qdd[j]
-        );
+        let (tol_v, tol_a) = (1e-6 * scale / time_scale, 1e-6 * scale / (time_scale * time_scale));
+        assert!((fd_v - qd[j]).abs() <= tol_v, "t = {t}, joint {j}: q̇ = {}, finite difference {fd_v}", qd[j]);
+        assert!((fd_a - qdd[j]).abs() <= tol_a, "t = {t}, joint {j}: q̈ = {}, finite difference {fd_a}", qdd[j]);
     }
 }
 
@@ -100,14 +89,8 @@ fn assert_continuous(traj: &JointTrajectory, t: f64, time_scale: f64, c2: bool) 
     let scale = 1.0 + max_abs(&q0);
     let tol_q = 4.0 * d * max_abs(&qd0).max(max_abs(&qd1)) + 1e-12 * scale;
     let tol_qd = 4.0 * d * max_abs(&qdd0).max(max_abs(&qdd1)) + 1e-12 * scale / time_scale;
-    assert!(
-        max_diff(&q0, &q1) <= tol_q,
-        "q jumps at t = {t}: {q0:?} → {q1:?}"
-    );
-    assert!(
-        max_diff(&qd0, &qd1) <= tol_qd,
-        "q̇ jumps at t = {t}: {qd0:?} → {qd1:?}"
-    );
+    assert!(max_diff(&q0, &q1) <= tol_q, "q jumps at t = {t}: {q0:?} → {q1:?}");
+    assert!(max_diff(&qd0, &qd1) <= tol_qd, "q̇ jumps at t = {t}: {qd0:?} → {qd1:?}");
     if c2 {
         assert!(
             max_diff(&qdd0, &qdd1) <= 1e-6 * scale / (time_scale * time_scale),
@@ -117,9 +100,7 @@ fn assert_continuous(traj: &JointTrajectory, t: f64, time_scale: f64, c2: bool) 
 }
 
 fn panda() -> Model {
-    let opts = LoadOptions::default()
-        .lock("panda_finger_joint1", 0.0)
-        .lock("panda_finger_joint2", 0.0);
+    let opts = LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);
     Model::from_urdf_str(robots::PANDA_URDF, &opts).unwrap()
 }
 
@@ -135,10 +116,7 @@ fn quintic_endpoints_exact_and_peaks_as_stated() {
     let traj: JointTrajectory = Quintic::new(&q0, &q1, big_t).unwrap().into();
     assert_eq!(traj.duration(), big_t);
     assert_eq!(sample(&traj, 0.0), (q0.clone(), vec![0.0; 3], vec![0.0; 3]));
-    assert_eq!(
-        sample(&traj, big_t),
-        (q1.clone(), vec![0.0; 3], vec![0.0; 3])
-    );
+    assert_eq!(sample(&traj, big_t), (q1.clone(), vec![0.0; 3], vec![0.0; 3]));
     // peak velocity 15/8 h/T at T/2, peak acceleration 10/√3 h/T² at τ = 1/2 − √3/6 (module doc); 1e-12
     // relative covers the rounding of a few polynomial operations
     let (_, qd, _) = sample(&traj, big_t / 2.0);
@@ -146,10 +124,7 @@ fn quintic_endpoints_exact_and_peaks_as_stated() {
     for j in 0..3 {
         let h = q1[j] - q0[j];
         assert!((qd[j] - 15.0 / 8.0 * h / big_t).abs() <= 1e-12 * h.abs() / big_t);
-        assert!(
-            (qdd[j] - 10.0 / 3f64.sqrt() * h / (big_t * big_t)).abs()
-                <= 1e-12 * h.abs() / (big_t * big_t)
-        );
+        assert!((qdd[j] - 10.0 / 3f64.sqrt() * h / (big_t * big_t)).abs() <= 1e-12 * h.abs() / (big_t * big_t));
     }
 }
 
@@ -163,9 +138,7 @@ fn quintic_scaling_is_symmetric_and_rest_to_rest() {
         let [s_m, ds_m, dds_m] = quintic_scaling(1.0 - tau);
         // s(τ) + s(1 − τ) = 1, s' even and s'' odd about 1/2; 1e-14: rounding of the polynomials
         assert!(
-            (s + s_m - 1.0).abs() <= 1e-14
-                && (ds - ds_m).abs() <= 1e-13
-                && (dds + dds_m).abs() <= 1e-13,
+            (s + s_m - 1.0).abs() <= 1e-14 && (ds - ds_m).abs() <= 1e-13 && (dds + dds_m).abs() <= 1e-13,
             "τ = {tau}"
         );
         assert!((0.0..=1.0).contains(&s) && ds >= 0.0);
@@ -175,22 +148,14 @@ fn quintic_scaling_is_symmetric_and_rest_to_rest() {
 #[test]
 fn outside_the_time_range_the_trajectory_holds_at_rest() {
     // a sine has q̇, q̈ ≠ 0 inside, so the zeroing outside is visible
-    let traj: JointTrajectory = Sine::new(&[0.2, -0.1], &[0.3, -0.2], 0.3, 4.0)
-        .unwrap()
-        .into();
+    let traj: JointTrajectory = Sine::new(&[0.2, -0.1], &[0.3, -0.2], 0.3, 4.0).unwrap().into();
     let (q_end, qd_end, _) = sample(&traj, 4.0);
     assert!(max_abs(&qd_end) > 0.1, "the test needs motion at the end");
     assert_eq!(sample(&traj, 4.5), (q_end, vec![0.0; 2], vec![0.0; 2]));
-    assert_eq!(
-        sample(&traj, -1.0),
-        (vec![0.2, -0.1], vec![0.0; 2], vec![0.0; 2])
-    );
+    assert_eq!(sample(&traj, -1.0), (vec![0.2, -0.1], vec![0.0; 2], vec![0.0; 2]));
     assert_eq!(sample(&traj, f64::NAN), sample(&traj, -1.0));
     let (_, _, qdd0) = sample(&traj, 0.0);
-    assert!(
-        max_abs(&qdd0) > 0.1,
-        "at t = 0 exactly the trajectory's own q̈ (a ω² ≠ 0)"
-    );
+    assert!(max_abs(&qdd0) > 0.1, "at t = 0 exactly the trajectory's own q̈ (a ω² ≠ 0)");
 }
 
 proptest! {
@@ -223,13 +188,8 @@ proptest! {
 // ---------------------------------------------------------------- trapezoidal
 
 fn trapezoid(q0: &[f64], q1: &[f64], v_max: &[f64], a_max: &[f64]) -> Trapezoidal {
-    Trapezoidal::new(TrapezoidalSpec {
-        q0: q0.to_vec(),
-        q1: q1.to_vec(),
-        v_max: v_max.to_vec(),
-        a_max: a_max.to_vec(),
-    })
-    .unwrap()
+    Trapezoidal::new(TrapezoidalSpec { q0: q0.to_vec(), q1: q1.to_vec(), v_max: v_max.to_vec(), a_max: a_max.to_vec() })
+        .unwrap()
 }
 
 /// Checks limits (sampled at T/2000), exact endpoints, continuity of q and q̇, derivatives between the
@@ -239,36 +199,20 @@ fn check_trapezoid(x: &Trapezoidal) -> Vec<f64> {
     let traj: JointTrajectory = x.clone().into();
     let (n, big_t) = (traj.n(), traj.duration());
     assert_eq!(sample(&traj, 0.0).0, spec.q0);
-    assert_eq!(
-        sample(&traj, big_t),
-        (spec.q1.clone(), vec![0.0; n], sample(&traj, big_t).2)
-    );
+    assert_eq!(sample(&traj, big_t), (spec.q1.clone(), vec![0.0; n], sample(&traj, big_t).2));
     let mut peak = vec![0.0f64; n];
     for k in 0..=2000 {
         let (_, qd, qdd) = sample(&traj, big_t * k as f64 / 2000.0);
         for j in 0..n {
             // limits hold up to rounding (1e-12 relative)
-            assert!(
-                qd[j].abs() <= spec.v_max[j] * (1.0 + 1e-12),
-                "joint {j}: |q̇| = {} > v_max",
-                qd[j].abs()
-            );
-            assert!(
-                qdd[j].abs() <= spec.a_max[j] * (1.0 + 1e-12),
-                "joint {j}: |q̈| = {} > a_max",
-                qdd[j].abs()
-            );
+            assert!(qd[j].abs() <= spec.v_max[j] * (1.0 + 1e-12), "joint {j}: |q̇| = {} > v_max", qd[j].abs());
+            assert!(qdd[j].abs() <= spec.a_max[j] * (1.0 + 1e-12), "joint {j}: |q̈| = {} > a_max", qdd[j].abs());
             peak[j] = peak[j].max(qd[j].abs());
         }
     }
     let switches: Vec<f64> = (0..n)
         .filter(|&j| x.cruise_velocity()[j] > 0.0)
-        .flat_map(|j| {
-            [
-                x.cruise_velocity()[j] / spec.a_max[j],
-                big_t - x.cruise_velocity()[j] / spec.a_max[j],
-            ]
-        })
+        .flat_map(|j| [x.cruise_velocity()[j] / spec.a_max[j], big_t - x.cruise_velocity()[j] / spec.a_max[j]])
         .collect();
     for &t in &switches {
         assert_continuous(&traj, t, big_t, false);
@@ -285,12 +229,7 @@ fn check_trapezoid(x: &Trapezoidal) -> Vec<f64> {
 #[test]
 fn trapezoid_respects_limits_and_synchronizes() {
     // joint 0: long move, reaches v_max (trapezoid); joint 1: short move (triangle alone); joint 2: still
-    let (q0, q1, v_max, a_max) = (
-        [0.0, 1.0, 0.5],
-        [3.0, 0.9, 0.5],
-        [1.0, 2.0, 1.0],
-        [2.0, 1.0, 1.0],
-    );
+    let (q0, q1, v_max, a_max) = ([0.0, 1.0, 0.5], [3.0, 0.9, 0.5], [1.0, 2.0, 1.0], [2.0, 1.0, 1.0]);
     let x = trapezoid(&q0, &q1, &v_max, &a_max);
     // alone: T_0 = h/v + v/a = 3 + 0.5 = 3.5 s; T_1 = 2√(0.1/1) = 0.632 s; all take the slowest
     assert!((x.duration() - 3.5).abs() <= 1e-12, "T = {}", x.duration());
@@ -299,11 +238,7 @@ fn trapezoid_respects_limits_and_synchronizes() {
     // peak is read off samples of a flat cruise, exact up to rounding)
     assert!((peak[0] - 1.0).abs() <= 1e-9);
     let v1 = (3.5 - (3.5f64 * 3.5 - 4.0 * 0.1).sqrt()) / 2.0;
-    assert!(
-        (peak[1] - v1).abs() <= 1e-9,
-        "joint 1 cruises at {} ≠ {v1}",
-        peak[1]
-    );
+    assert!((peak[1] - v1).abs() <= 1e-9, "joint 1 cruises at {} ≠ {v1}", peak[1]);
     assert_eq!(peak[2], 0.0);
 }
 
@@ -316,11 +251,7 @@ fn trapezoid_triangle_when_the_distance_is_short() {
     assert!((peak[0] - 1.0).abs() <= 1e-9 && peak[0] < 4.0);
     // infinite v_max is allowed (a triangle)
     let x = trapezoid(&[0.0, 0.0], &[1.0, 2.0], &[f64::INFINITY, 1.0], &[1.0, 1.0]);
-    assert!(
-        (x.duration() - 3.0).abs() <= 1e-12,
-        "joint 1 alone: 2/1 + 1/1 = 3 s, got {}",
-        x.duration()
-    );
+    assert!((x.duration() - 3.0).abs() <= 1e-12, "joint 1 alone: 2/1 + 1/1 = 3 s, got {}", x.duration());
     check_trapezoid(&x);
 }
 
@@ -350,24 +281,14 @@ proptest! {
 #[test]
 fn via_points_pass_through_points_c2_at_rest_at_the_ends() {
     let times = [1.0, 2.0, 2.5, 4.0, 5.0];
-    let points = vec![
-        vec![0.0, 1.0],
-        vec![1.0, 0.5],
-        vec![1.5, 0.8],
-        vec![0.5, 0.8],
-        vec![0.4, -0.2],
-    ];
+    let points = vec![vec![0.0, 1.0], vec![1.0, 0.5], vec![1.5, 0.8], vec![0.5, 0.8], vec![0.4, -0.2]];
     let via = ViaPoints::new(&times, &points).unwrap();
     let traj: JointTrajectory = via.clone().into();
     assert_eq!(traj.duration(), 4.0);
     for (k, p) in points.iter().enumerate() {
         let (q, _, qdd) = sample(&traj, times[k] - times[0]);
         assert_eq!(&q, p, "knot {k}");
-        assert_eq!(
-            qdd,
-            vec![0.0; 2],
-            "zero accelerations at the via points (exact: the basis vanishes)"
-        );
+        assert_eq!(qdd, vec![0.0; 2], "zero accelerations at the via points (exact: the basis vanishes)");
     }
     assert_eq!(sample(&traj, 0.0).1, vec![0.0; 2]);
     assert_eq!(sample(&traj, 4.0).1, vec![0.0; 2]);
@@ -418,18 +339,12 @@ proptest! {
 
 // ---------------------------------------------------------------- spline and CSV
 
-const CSV: &str =
-    "t,q_1,q_2\n0.0, 0.0, 1.0\n0.5, 0.3, 1.2\n# a comment\n\n1.25, 0.1, 0.9\n2.0, -0.4, 1.1\n";
+const CSV: &str = "t,q_1,q_2\n0.0, 0.0, 1.0\n0.5, 0.3, 1.2\n# a comment\n\n1.25, 0.1, 0.9\n2.0, -0.4, 1.1\n";
 
 #[test]
 fn spline_passes_through_the_csv_points_c2_at_rest_at_the_ends() {
     let spline = Spline::from_csv_str(CSV, Some(2)).unwrap();
-    let rows = [
-        [0.0, 0.0, 1.0],
-        [0.5, 0.3, 1.2],
-        [1.25, 0.1, 0.9],
-        [2.0, -0.4, 1.1],
-    ];
+    let rows = [[0.0, 0.0, 1.0], [0.5, 0.3, 1.2], [1.25, 0.1, 0.9], [2.0, -0.4, 1.1]];
     let traj: JointTrajectory = spline.clone().into();
     assert_eq!((traj.n(), traj.duration()), (2, 2.0));
     for (k, row) in rows.iter().enumerate() {
@@ -477,16 +392,8 @@ fn csv_times_are_taken_from_the_first_row() {
 fn csv_error(text: &str, n: Option<usize>) -> (usize, String) {
     match Spline::from_csv_str(text, n) {
         Err(e @ Error::TrajectoryCsv { .. }) => {
-            let Error::TrajectoryCsv {
-                line, ref reason, ..
-            } = e
-            else {
-                unreachable!()
-            };
-            assert!(
-                e.to_string().contains(&format!("line {line}")),
-                "message names the line: {e}"
-            );
+            let Error::TrajectoryCsv { line, ref reason, .. } = e else { unreachable!() };
+            assert!(e.to_string().contains(&format!("line {line}")), "message names the line: {e}");
             (line, reason.clone())
         }
         other => panic!("expected a CSV error for {text:?}, got {other:?}"),
@@ -502,19 +409,13 @@ fn csv_errors_name_the_line() {
     assert_eq!(line, 4, "decreasing t: {reason}");
     let (line, reason) = csv_error("0,0,0\n1,1\n", None);
     assert_eq!(line, 2);
-    assert!(
-        reason.contains("2 columns") && reason.contains("first row (line 1) has 3"),
-        "{reason}"
-    );
+    assert!(reason.contains("2 columns") && reason.contains("first row (line 1) has 3"), "{reason}");
     let (line, reason) = csv_error("t,a,b\n0,0\n", None);
     assert_eq!(line, 2);
     assert!(reason.contains("header (line 1)"), "{reason}");
     let (line, reason) = csv_error("0,0\n1,NaN\n", None);
     assert_eq!(line, 2);
-    assert!(
-        reason.contains("q_1") && reason.contains("not finite"),
-        "{reason}"
-    );
+    assert!(reason.contains("q_1") && reason.contains("not finite"), "{reason}");
     let (line, reason) = csv_error("0,0\n1,abc\n", None);
     assert_eq!(line, 2);
     assert!(reason.contains("`abc` is not a number"), "{reason}");
@@ -539,44 +440,21 @@ fn csv_file_reading() {
     let path = std::env::temp_dir().join(format!("rmc_trajectory_test_{}.csv", std::process::id()));
     std::fs::write(&path, "t,q1\n0,0\n1,1\n1,2\n").unwrap();
     let e = Spline::from_csv_file(&path, None).unwrap_err();
-    assert!(
-        matches!(&e, Error::TrajectoryCsv { file, line: 4, .. } if file == &path.display().to_string()),
-        "{e}"
-    );
+    assert!(matches!(&e, Error::TrajectoryCsv { file, line: 4, .. } if file == &path.display().to_string()), "{e}");
     std::fs::write(&path, CSV).unwrap();
-    assert_eq!(
-        Spline::from_csv_file(&path, Some(2)).unwrap(),
-        Spline::from_csv_str(CSV, Some(2)).unwrap()
-    );
+    assert_eq!(Spline::from_csv_file(&path, Some(2)).unwrap(), Spline::from_csv_str(CSV, Some(2)).unwrap());
     std::fs::remove_file(&path).unwrap();
-    assert!(matches!(
-        Spline::from_csv_file(&path, None),
-        Err(Error::Io { .. })
-    ));
+    assert!(matches!(Spline::from_csv_file(&path, None), Err(Error::Io { .. })));
 }
 
 // ---------------------------------------------------------------- sines, sequence, hold
 
 #[test]
 fn sines_match_finite_differences_and_their_bounds() {
-    let sine: JointTrajectory = Sine::new(&[0.1, -0.3], &[0.2, -0.4], 0.7, 5.0)
-        .unwrap()
-        .into();
+    let sine: JointTrajectory = Sine::new(&[0.1, -0.3], &[0.2, -0.4], 0.7, 5.0).unwrap().into();
     let terms = vec![
-        vec![
-            SineTerm {
-                amplitude: 0.1,
-                frequency: 0.3,
-            },
-            SineTerm {
-                amplitude: -0.05,
-                frequency: 1.1,
-            },
-        ],
-        vec![SineTerm {
-            amplitude: 0.2,
-            frequency: 0.45,
-        }],
+        vec![SineTerm { amplitude: 0.1, frequency: 0.3 }, SineTerm { amplitude: -0.05, frequency: 1.1 }],
+        vec![SineTerm { amplitude: 0.2, frequency: 0.45 }],
     ];
     let multi = MultiSine::new(&[0.0, 1.0], terms, 1.5, 6.0).unwrap();
     let traj: JointTrajectory = multi.clone().into();
@@ -590,10 +468,7 @@ fn sines_match_finite_differences_and_their_bounds() {
     assert_continuous(&traj, 1.5, 1.0, true);
     assert_continuous(&traj, 4.5, 1.0, true);
     // starts and ends at rest at q0 (taper), q̈ = 0 at both ends (1e-15: w(1.0 − 1.0) is exact, 0·S)
-    assert_eq!(
-        sample(&traj, 0.0),
-        (vec![0.0, 1.0], vec![0.0; 2], vec![0.0; 2])
-    );
+    assert_eq!(sample(&traj, 0.0), (vec![0.0, 1.0], vec![0.0; 2], vec![0.0; 2]));
     let (q, qd, qdd) = sample(&traj, 6.0);
     assert!(max_diff(&q, &[0.0, 1.0]) <= 1e-15 && max_abs(&qd) <= 1e-15 && max_abs(&qdd) <= 1e-15);
     // the amplitude-sum bound holds at every sample
@@ -621,10 +496,7 @@ fn sequence_joins_parts_and_checks_the_junctions() {
         assert_continuous(&seq, t, 1.0, true);
     }
     let far: JointTrajectory = Hold::new(&[0.5], 1.0).unwrap().into();
-    assert!(matches!(
-        Sequence::new(vec![b.clone(), far]),
-        Err(Error::InvalidParameter { .. })
-    ));
+    assert!(matches!(Sequence::new(vec![b.clone(), far]), Err(Error::InvalidParameter { .. })));
     let two: JointTrajectory = Hold::new(&[1.0, 1.0], 1.0).unwrap().into();
     assert!(Sequence::new(vec![b, two]).is_err());
     assert!(Sequence::new(vec![]).is_err());
@@ -634,60 +506,23 @@ fn sequence_joins_parts_and_checks_the_junctions() {
 fn constructors_reject_bad_input() {
     assert!(matches!(
         Quintic::new(&[0.0, 1.0], &[1.0], 1.0),
-        Err(Error::SizeMismatch {
-            what: "q1",
-            expected: 2,
-            actual: 1
-        })
+        Err(Error::SizeMismatch { what: "q1", expected: 2, actual: 1 })
     ));
-    assert!(matches!(
-        Quintic::new(&[f64::NAN], &[1.0], 1.0),
-        Err(Error::NotFinite {
-            what: "q0",
-            index: 0,
-            ..
-        })
-    ));
+    assert!(matches!(Quintic::new(&[f64::NAN], &[1.0], 1.0), Err(Error::NotFinite { what: "q0", index: 0, .. })));
     for bad in [0.0, -1.0, f64::INFINITY, f64::NAN] {
         assert!(Quintic::new(&[0.0], &[1.0], bad).is_err(), "duration {bad}");
-        assert!(
-            Sine::new(&[0.0], &[1.0], bad, 1.0).is_err(),
-            "frequency {bad}"
-        );
+        assert!(Sine::new(&[0.0], &[1.0], bad, 1.0).is_err(), "frequency {bad}");
     }
-    let spec = TrapezoidalSpec {
-        q0: vec![0.0],
-        q1: vec![1.0],
-        v_max: vec![1.0],
-        a_max: vec![0.0],
-    };
+    let spec = TrapezoidalSpec { q0: vec![0.0], q1: vec![1.0], v_max: vec![1.0], a_max: vec![0.0] };
     assert!(Trapezoidal::new(spec.clone()).is_err());
-    assert!(Trapezoidal::new(TrapezoidalSpec {
-        a_max: vec![f64::INFINITY],
-        ..spec.clone()
-    })
-    .is_err());
-    assert!(Trapezoidal::new(TrapezoidalSpec {
-        v_max: vec![-1.0],
-        a_max: vec![1.0],
-        ..spec
-    })
-    .is_err());
+    assert!(Trapezoidal::new(TrapezoidalSpec { a_max: vec![f64::INFINITY], ..spec.clone() }).is_err());
+    assert!(Trapezoidal::new(TrapezoidalSpec { v_max: vec![-1.0], a_max: vec![1.0], ..spec }).is_err());
     assert!(ViaPoints::new(&[0.0, 1.0, 1.0], &[vec![0.0], vec![1.0], vec![2.0]]).is_err());
     assert!(ViaPoints::new(&[0.0], &[vec![0.0]]).is_err());
     assert!(Spline::new(&[0.0, 1.0], &[vec![0.0], vec![1.0, 2.0]]).is_err());
     assert!(Spline::new(&[0.0, 1.0], &[vec![0.0]]).is_err());
     assert!(
-        MultiSine::new(
-            &[0.0],
-            vec![vec![SineTerm {
-                amplitude: 1.0,
-                frequency: 1.0
-            }]],
-            0.6,
-            1.0
-        )
-        .is_err(),
+        MultiSine::new(&[0.0], vec![vec![SineTerm { amplitude: 1.0, frequency: 1.0 }]], 0.6, 1.0).is_err(),
         "taper > T/2"
     );
     assert!(Hold::new(&[0.0], -1.0).is_err());
@@ -706,9 +541,7 @@ fn limit_and_start_checks() {
     goal[3] = limits[3].upper + 0.1;
     let traj: JointTrajectory = Quintic::new(&run.q_start, &goal, 2.0).unwrap().into();
     match check_within_limits(&traj, &limits, 1e-3) {
-        Err(Error::TrajectoryOutsideLimits {
-            joint: 3, q, upper, ..
-        }) => assert!(q > upper),
+        Err(Error::TrajectoryOutsideLimits { joint: 3, q, upper, .. }) => assert!(q > upper),
         other => panic!("expected joint 3 outside its limits, got {other:?}"),
     }
     assert!(check_within_limits(&traj, &limits[..3], 1e-3).is_err());
@@ -735,32 +568,14 @@ fn check_default_runs(model: &Model) {
     for i in 0..n {
         let (lo, hi) = (limits[i].lower, limits[i].upper);
         let r = hi - lo;
-        assert_eq!(
-            (run.band_lo[i], run.band_hi[i]),
-            (lo + 0.05 * r, hi - 0.05 * r),
-            "joint {i}"
-        );
-        assert_eq!(
-            run.q_start[i],
-            0.0f64.max(run.band_lo[i]).min(run.band_hi[i])
-        );
-        assert_eq!(
-            run.q_goal[i],
-            (run.q_start[i] + 0.5)
-                .max(run.band_lo[i])
-                .min(run.band_hi[i])
-        );
+        assert_eq!((run.band_lo[i], run.band_hi[i]), (lo + 0.05 * r, hi - 0.05 * r), "joint {i}");
+        assert_eq!(run.q_start[i], 0.0f64.max(run.band_lo[i]).min(run.band_hi[i]));
+        assert_eq!(run.q_goal[i], (run.q_start[i] + 0.5).max(run.band_lo[i]).min(run.band_hi[i]));
     }
     let (quintic, sine, excite) = (run.quintic(), run.sine(), run.excite());
-    assert_eq!(
-        (quintic.duration(), sine.duration(), excite.duration()),
-        (3.0, 10.0, 10.0)
-    );
+    assert_eq!((quintic.duration(), sine.duration(), excite.duration()), (3.0, 10.0, 10.0));
     assert_eq!(sample(&quintic, 2.0).0, run.q_goal);
-    assert_eq!(
-        sample(&quintic, 3.0),
-        (run.q_goal.clone(), vec![0.0; n], vec![0.0; n])
-    );
+    assert_eq!(sample(&quintic, 3.0), (run.q_goal.clone(), vec![0.0; n], vec![0.0; n]));
     for traj in [&quintic, &sine, &excite] {
         // starts at rest at q_start
         let (q, qd, _) = sample(traj, 0.0);
@@ -789,18 +604,13 @@ fn check_default_runs(model: &Model) {
     for i in 0..n {
         let (sigma, room) = run.direction(i);
         let a = run.amplitude(i);
-        assert!(
-            a <= 0.3 && 2.0 * a <= room + 1e-15 && a > 0.0,
-            "joint {i}: A = {a}, room {room}"
-        );
+        assert!(a <= 0.3 && 2.0 * a <= room + 1e-15 && a > 0.0, "joint {i}: A = {a}, room {room}");
         let (q, _, _) = sample(&sine, 1.0); // 1 − cos(π) = 2: the far end of the swing
         assert!((q[i] - (run.q_start[i] + sigma * 2.0 * a)).abs() <= 1e-12);
     }
     // excitation: the amplitude-sum bound (exact) lies in the band, frequencies pairwise distinct, in
     // [0.15, 0.75) Hz; the motion is rich: every joint moves by more than half its swing
-    let JointTrajectory::MultiSine(multi) = &excite else {
-        panic!("excite is a multi-sine")
-    };
+    let JointTrajectory::MultiSine(multi) = &excite else { panic!("excite is a multi-sine") };
     let mut all: Vec<f64> = Vec::new();
     for i in 0..n {
         let (lo, hi) = multi.bounds(i);
@@ -811,21 +621,13 @@ fn check_default_runs(model: &Model) {
     assert!(all.iter().all(|f| (0.15..0.75).contains(f)));
     for (a, fa) in all.iter().enumerate() {
         for fb in &all[a + 1..] {
-            assert!(
-                (fa - fb).abs() > 1e-3,
-                "frequencies {fa} and {fb} too close"
-            );
+            assert!((fa - fb).abs() > 1e-3, "frequencies {fa} and {fb} too close");
         }
     }
     for i in 0..n {
-        let swing = (0..10000)
-            .map(|k| (sample(&excite, k as f64 * 1e-3).0[i] - run.q_start[i]).abs())
-            .fold(0.0, f64::max);
-        assert!(
-            swing > run.amplitude(i),
-            "joint {i} moves {swing}, less than A = {}",
-            run.amplitude(i)
-        );
+        let swing =
+            (0..10000).map(|k| (sample(&excite, k as f64 * 1e-3).0[i] - run.q_start[i]).abs()).fold(0.0, f64::max);
+        assert!(swing > run.amplitude(i), "joint {i} moves {swing}, less than A = {}", run.amplitude(i));
     }
 }
 
@@ -841,23 +643,10 @@ fn default_runs_stay_in_the_band_on_ur5() {
 
 #[test]
 fn default_run_of_continuous_and_degenerate_joints() {
-    let l = |lower, upper| JointLimits {
-        lower,
-        upper,
-        velocity: 1.0,
-        effort: 1.0,
-    };
-    let run = DefaultRun::new(&[
-        l(f64::NEG_INFINITY, f64::INFINITY),
-        l(1.0, 2.0),
-        l(0.5, 0.5),
-        l(-2.0, -1.0),
-    ])
-    .unwrap();
+    let l = |lower, upper| JointLimits { lower, upper, velocity: 1.0, effort: 1.0 };
+    let run = DefaultRun::new(&[l(f64::NEG_INFINITY, f64::INFINITY), l(1.0, 2.0), l(0.5, 0.5), l(-2.0, -1.0)]).unwrap();
     // continuous: [−π, π], band ±0.9π, start 0, goal 0.5
-    assert!(
-        (run.band_hi[0] - 0.9 * PI).abs() <= 1e-15 && run.q_start[0] == 0.0 && run.q_goal[0] == 0.5
-    );
+    assert!((run.band_hi[0] - 0.9 * PI).abs() <= 1e-15 && run.q_start[0] == 0.0 && run.q_goal[0] == 0.5);
     // range [1, 2]: band [1.05, 1.95], 0 clamps to 1.05, room 0.9 upward
     let (sigma, room) = run.direction(1);
     assert!((run.q_start[1] - 1.05).abs() <= 1e-15 && sigma == 1.0 && (room - 0.9).abs() <= 1e-15);
@@ -875,15 +664,10 @@ fn default_run_of_continuous_and_degenerate_joints() {
 // ---------------------------------------------------------------- task space
 
 fn poses() -> (Isometry3<f64>, Isometry3<f64>) {
-    let start = Isometry3::from_parts(
-        Translation3::new(0.3, -0.1, 0.5),
-        UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0),
-    );
+    let start =
+        Isometry3::from_parts(Translation3::new(0.3, -0.1, 0.5), UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0));
     // 2.9 rad about a tilted axis, composed so that the quaternion product has w < 0 (the long way)
-    let rel = UnitQuaternion::from_axis_angle(
-        &nalgebra::Unit::new_normalize(Vector3::new(1.0, 2.0, -0.5)),
-        2.9,
-    );
+    let rel = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(Vector3::new(1.0, 2.0, -0.5)), 2.9);
     let goal = Isometry3::from_parts(Translation3::new(-0.2, 0.4, 0.8), start.rotation * rel);
     (start, goal)
 }
@@ -897,23 +681,12 @@ fn task_endpoints_exact_and_rest_to_rest() {
     assert_eq!((s0.x, s0.rot), (start.translation.vector, start.rotation));
     assert_eq!((s1.x, s1.rot), (goal.translation.vector, goal.rotation));
     for s in [s0, s1, traj.sample(-1.0), traj.sample(3.0)] {
-        assert_eq!(
-            (s.xd, s.xdd, s.w, s.wd),
-            (
-                Vector3::zeros(),
-                Vector3::zeros(),
-                Vector3::zeros(),
-                Vector3::zeros()
-            )
-        );
+        assert_eq!((s.xd, s.xdd, s.w, s.wd), (Vector3::zeros(), Vector3::zeros(), Vector3::zeros(), Vector3::zeros()));
     }
     assert_eq!(traj.sample(5.0).rot, goal.rotation);
     // the rotation goes the short way: total angle 2.9 rad (the relative rotation's angle, ≤ π)
     let total: f64 = (0..1000)
-        .map(|k| {
-            (traj.sample((k + 1) as f64 * 2e-3).rot * traj.sample(k as f64 * 2e-3).rot.inverse())
-                .angle()
-        })
+        .map(|k| (traj.sample((k + 1) as f64 * 2e-3).rot * traj.sample(k as f64 * 2e-3).rot.inverse()).angle())
         .sum();
     assert!((total - 2.9).abs() <= 1e-9, "rotated {total} rad");
 }
@@ -930,32 +703,17 @@ fn task_angular_velocity_is_the_quaternion_finite_difference() {
         // R(t+h) R(t−h)ᵀ = exp(2h ω^) + O(h³): the rotation vector over 2h is ω; tolerance as in the file doc
         let w_fd = (sp.rot * sm.rot.inverse()).scaled_axis() / (2.0 * h);
         let tol = 1e-6 / big_t;
-        assert!(
-            (w_fd - s.w).norm() <= tol,
-            "t = {t}: ω = {:?}, finite difference {:?}",
-            s.w,
-            w_fd
-        );
+        assert!((w_fd - s.w).norm() <= tol, "t = {t}: ω = {:?}, finite difference {:?}", s.w, w_fd);
         assert!(((sp.w - sm.w) / (2.0 * h) - s.wd).norm() <= tol / big_t);
         assert!(((sp.x - sm.x) / (2.0 * h) - s.xd).norm() <= tol);
         assert!(((sp.xd - sm.xd) / (2.0 * h) - s.xdd).norm() <= tol / big_t);
         // continuity where the evaluation switches from the start to the goal side (τ = 1/2)
-        let (a, b) = (
-            traj.sample(big_t / 2.0 - 1e-12),
-            traj.sample(big_t / 2.0 + 1e-12),
-        );
+        let (a, b) = (traj.sample(big_t / 2.0 - 1e-12), traj.sample(big_t / 2.0 + 1e-12));
         assert!(a.rot.angle_to(&b.rot) <= 1e-9 && (a.x - b.x).norm() <= 1e-9);
     }
     assert!(TaskTrajectory::quintic(&start, &goal, 0.0).is_err());
     let bad = Isometry3::from_parts(Translation3::new(f64::NAN, 0.0, 0.0), start.rotation);
-    assert!(matches!(
-        TaskTrajectory::quintic(&bad, &goal, 1.0),
-        Err(Error::NotFinite {
-            what: "start",
-            index: 0,
-            ..
-        })
-    ));
+    assert!(matches!(TaskTrajectory::quintic(&bad, &goal, 1.0), Err(Error::NotFinite { what: "start", index: 0, .. })));
     // a hold: φ is the rotation vector of R R⁻¹, zero up to rounding (1e-15)
     let still = TaskTrajectory::hold(&goal, 1.0).unwrap().sample(0.4);
     assert!(still.x == goal.translation.vector && still.w.norm() <= 1e-15);
@@ -968,18 +726,9 @@ fn every_kind() -> Vec<JointTrajectory> {
     vec![
         Quintic::new(&[0.0, 1.0], &[1.0, -1.0], 2.0).unwrap().into(),
         trapezoid(&[0.0, 1.0], &[2.0, 0.0], &[1.0, 1.0], &[2.0, 2.0]).into(),
-        ViaPoints::new(
-            &[0.0, 1.0, 3.0],
-            &[vec![0.0, 0.0], vec![1.0, 0.5], vec![0.0, 1.0]],
-        )
-        .unwrap()
-        .into(),
-        Sine::new(&[0.0, 1.0], &[0.1, 0.2], 0.5, 4.0)
-            .unwrap()
-            .into(),
-        Spline::from_csv_str("0,0,0\n1,1,0.5\n2,0,1\n", Some(2))
-            .unwrap()
-            .into(),
+        ViaPoints::new(&[0.0, 1.0, 3.0], &[vec![0.0, 0.0], vec![1.0, 0.5], vec![0.0, 1.0]]).unwrap().into(),
+        Sine::new(&[0.0, 1.0], &[0.1, 0.2], 0.5, 4.0).unwrap().into(),
+        Spline::from_csv_str("0,0,0\n1,1,0.5\n2,0,1\n", Some(2)).unwrap().into(),
         Hold::new(&[0.3, 0.4], 1.0).unwrap().into(),
         run.quintic(),
         run.excite(),
@@ -993,25 +742,18 @@ fn serde_round_trip_keeps_the_trajectory_and_validates() {
     for traj in every_kind() {
         let json = serde_json::to_string(&traj).unwrap();
         let back: JointTrajectory = serde_json::from_str(&json).unwrap();
-        assert_eq!(
-            (back.n(), back.duration()),
-            (traj.n(), traj.duration()),
-            "{json}"
-        );
+        assert_eq!((back.n(), back.duration()), (traj.n(), traj.duration()), "{json}");
         for k in 0..=20 {
             let t = traj.duration() * k as f64 / 20.0;
             let (a, b) = (sample(&traj, t), sample(&back, t));
             assert!(
-                max_diff(&a.0, &b.0) <= 1e-14
-                    && max_diff(&a.1, &b.1) <= 1e-14
-                    && max_diff(&a.2, &b.2) <= 1e-14,
+                max_diff(&a.0, &b.0) <= 1e-14 && max_diff(&a.1, &b.1) <= 1e-14 && max_diff(&a.2, &b.2) <= 1e-14,
                 "{json}"
             );
         }
     }
     let task = TaskTrajectory::quintic(&poses().0, &poses().1, 1.0).unwrap();
-    let back: TaskTrajectory =
-        serde_json::from_str(&serde_json::to_string(&task).unwrap()).unwrap();
+    let back: TaskTrajectory = serde_json::from_str(&serde_json::to_string(&task).unwrap()).unwrap();
     assert!(
         (back.sample(0.3).x - task.sample(0.3).x).norm() <= 1e-14
             && back.sample(0.3).rot.angle_to(&task.sample(0.3).rot) <= 1e-14
@@ -1022,18 +764,15 @@ fn serde_round_trip_keeps_the_trajectory_and_validates() {
         serde_json::from_str::<JointTrajectory>(json).unwrap(),
         Quintic::new(&[0.0], &[1.0], 2.0).unwrap().into()
     );
-    assert!(serde_json::from_str::<JointTrajectory>(
-        r#"{"kind":"quintic","q0":[0.0],"q1":[1.0],"duration":-2.0}"#
-    )
-    .is_err());
+    assert!(
+        serde_json::from_str::<JointTrajectory>(r#"{"kind":"quintic","q0":[0.0],"q1":[1.0],"duration":-2.0}"#).is_err()
+    );
     assert!(serde_json::from_str::<JointTrajectory>(
         r#"{"kind":"quintic","q0":[0.0],"q1":[1.0],"duration":2.0,"extra":1}"#
     )
     .is_err());
-    assert!(serde_json::from_str::<JointTrajectory>(
-        r#"{"kind":"spline","times":[0.0,0.0],"points":[[0.0],[1.0]]}"#
-    )
-    .is_err());
+    assert!(serde_json::from_str::<JointTrajectory>(r#"{"kind":"spline","times":[0.0,0.0],"points":[[0.0],[1.0]]}"#)
+        .is_err());
 }
 
 #[test]

@@ -28,7 +28,8 @@ fn demo() -> Result<bool, String> {
         return Ok(false);
     }
     let rmc = rmc_bin();
-    let panda = ["--urdf", "core/robots/panda.urdf", "--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"];
+    let panda =
+        ["--urdf", "core/robots/panda.urdf", "--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"];
     println!("== The bundled Franka Panda, fingers locked ==");
     if !run(Command::new(&rmc).arg("info").args(panda))? {
         return Ok(false);
@@ -56,10 +57,14 @@ fn demo() -> Result<bool, String> {
         eprintln!("{}", String::from_utf8_lossy(&out.stderr));
         return Ok(false);
     }
-    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).map_err(|e| format!("rmc dynamics printed bad JSON: {e}"))?;
-    let names: Vec<&str> = doc["joint_names"].as_array().map(|a| a.iter().filter_map(|v| v.as_str()).collect()).unwrap_or_default();
+    let doc: serde_json::Value =
+        serde_json::from_slice(&out.stdout).map_err(|e| format!("rmc dynamics printed bad JSON: {e}"))?;
+    let names: Vec<&str> =
+        doc["joint_names"].as_array().map(|a| a.iter().filter_map(|v| v.as_str()).collect()).unwrap_or_default();
     let fmt = |v: &serde_json::Value| -> String {
-        v.as_array().map(|a| a.iter().map(|x| format!("{:8.3}", x.as_f64().unwrap_or(f64::NAN))).collect::<Vec<_>>().join(" ")).unwrap_or_default()
+        v.as_array()
+            .map(|a| a.iter().map(|x| format!("{:8.3}", x.as_f64().unwrap_or(f64::NAN))).collect::<Vec<_>>().join(" "))
+            .unwrap_or_default()
     };
     println!("joints: {}", names.join(", "));
     for (k, s) in doc["samples"].as_array().into_iter().flatten().enumerate() {
@@ -74,7 +79,12 @@ fn demo() -> Result<bool, String> {
             println!("  q̈ = ABA(τ) [rad/s²] {}", fmt(&s["aba"]));
         }
         let p = &s["frames"]["panda_hand_tcp"]["placement"];
-        println!("  TCP position    [m] {:8.4} {:8.4} {:8.4}", p[0][3].as_f64().unwrap_or(f64::NAN), p[1][3].as_f64().unwrap_or(f64::NAN), p[2][3].as_f64().unwrap_or(f64::NAN));
+        println!(
+            "  TCP position    [m] {:8.4} {:8.4} {:8.4}",
+            p[0][3].as_f64().unwrap_or(f64::NAN),
+            p[1][3].as_f64().unwrap_or(f64::NAN),
+            p[2][3].as_f64().unwrap_or(f64::NAN)
+        );
     }
     println!("\n== What each algorithm costs per call (rmc bench, short run) ==");
     if !run(Command::new(&rmc).arg("bench").args(panda).args(["--calls", "20000", "--repeats", "5"]))? {
@@ -88,20 +98,36 @@ fn demo() -> Result<bool, String> {
 fn sim_table(rmc: &Path, panda: &[&str]) -> Result<bool, String> {
     let list = Command::new(rmc).args(["sim", "--list", "--urdf", "-"]).output().map_err(|e| e.to_string())?;
     let text = String::from_utf8_lossy(&list.stdout).into_owned();
-    let names: Vec<&str> = text.lines().filter(|l| !l.starts_with(' ') && !l.starts_with("common")).filter_map(|l| l.split_whitespace().next()).collect();
+    let names: Vec<&str> = text
+        .lines()
+        .filter(|l| !l.starts_with(' ') && !l.starts_with("common"))
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
     for (title, extra) in [
         ("default quintic (q_start → q_goal in 2 s, hold 1 s), exact model", &[][..]),
-        ("sine (10 s), controller model 20 % heavier, unknown 1.5 kg payload", &["--trajectory", "sine", "--model-error", "0.2", "--payload", "1.5"][..]),
+        (
+            "sine (10 s), controller model 20 % heavier, unknown 1.5 kg payload",
+            &["--trajectory", "sine", "--model-error", "0.2", "--payload", "1.5"][..],
+        ),
     ] {
         println!("\n== rmc sim, every controller on the Panda at 1 kHz: {title} ==");
-        println!("{:<30} {:>12} {:>12} {:>12} {:>10} {:>9}", "controller", "rms error", "max error", "final error", "max |tau|", "x realtime");
+        println!(
+            "{:<30} {:>12} {:>12} {:>12} {:>10} {:>9}",
+            "controller", "rms error", "max error", "final error", "max |tau|", "x realtime"
+        );
         for name in &names {
-            let v = json_of(Command::new(rmc).arg("sim").args(panda).args(["--controller", name, "--json"]).args(extra))?;
+            let v =
+                json_of(Command::new(rmc).arg("sim").args(panda).args(["--controller", name, "--json"]).args(extra))?;
             let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
             let unit = if name.starts_with("task-space") { "m" } else { "rad" };
             println!(
                 "{:<30} {:>8.2e} {unit:<3} {:>8.2e} {unit:<3} {:>8.2e} {unit:<3} {:>7.1} Nm {:>8.0}x",
-                name, f("rms_error"), f("max_error"), f("final_error"), f("max_torque"), f("sim_time_s") / f("wall_time_s").max(1e-9)
+                name,
+                f("rms_error"),
+                f("max_error"),
+                f("final_error"),
+                f("max_torque"),
+                f("sim_time_s") / f("wall_time_s").max(1e-9)
             );
         }
     }
@@ -132,6 +158,16 @@ fn python() -> Result<Option<PathBuf>, String> {
 
 fn test() -> Result<bool, String> {
     let mut failed = Vec::new();
+    // 0. the gates, first because they are fast: formatting, lints, docs
+    if !run(Command::new(cargo()).args(["fmt", "--all", "--check"]))? {
+        failed.push("cargo fmt --check (run `cargo fmt --all`)");
+    }
+    if !run(Command::new(cargo()).args(["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"]))? {
+        failed.push("clippy");
+    }
+    if !run(Command::new(cargo()).args(["doc", "--workspace", "--no-deps"]).env("RUSTDOCFLAGS", "-D warnings"))? {
+        failed.push("cargo doc");
+    }
     // 1. every Rust test of the workspace
     if !run(Command::new(cargo()).args(["test", "--workspace", "--all-targets"]))? {
         failed.push("cargo tests");
@@ -192,7 +228,11 @@ fn bench() -> Result<bool, String> {
     }
     let rounds: usize = std::env::var("RMC_BENCH_ROUNDS").ok().and_then(|v| v.parse().ok()).unwrap_or(3);
     let arms: [(&str, &str, &[&str]); 2] = [
-        ("Panda (7 DOF)", "core/robots/panda.urdf", &["--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"]),
+        (
+            "Panda (7 DOF)",
+            "core/robots/panda.urdf",
+            &["--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"],
+        ),
         ("UR5 (6 DOF)", "core/robots/ur5.urdf", &[]),
     ];
     let pin = root().join("tests/bench/pinocchio/run.sh");
@@ -207,7 +247,16 @@ fn bench() -> Result<bool, String> {
                     }
                 }
             };
-            take("rmc", json_of(Command::new(rmc_bin()).arg("bench").args(["--urdf", urdf]).args(locks).args(["--json", "--calls", "200000"]))?);
+            take(
+                "rmc",
+                json_of(
+                    Command::new(rmc_bin())
+                        .arg("bench")
+                        .args(["--urdf", urdf])
+                        .args(locks)
+                        .args(["--json", "--calls", "200000"]),
+                )?,
+            );
             take("pin-lib", json_of(Command::new("bash").arg(&pin).arg(urdf))?);
             take("pin-header", json_of(Command::new("bash").arg(&pin).arg(urdf).env("RMC_PIN_HEADER_ONLY", "1"))?);
         }

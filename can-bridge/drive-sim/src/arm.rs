@@ -70,14 +70,9 @@ impl Actuation {
     pub fn torque(&self, q: f64, qd: f64) -> f64 {
         match *self {
             Self::Torque(t) => t,
-            Self::Impedance {
-                q_ref,
-                qd_ref,
-                kp,
-                kd,
-                tau_ff,
-                limit,
-            } => (kp * (q_ref - q) + kd * (qd_ref - qd) + tau_ff).clamp(-limit, limit),
+            Self::Impedance { q_ref, qd_ref, kp, kd, tau_ff, limit } => {
+                (kp * (q_ref - q) + kd * (qd_ref - qd) + tau_ff).clamp(-limit, limit)
+            }
         }
     }
 }
@@ -133,32 +128,16 @@ impl Arm {
     ) -> Result<Self, Error> {
         let n = model.nv();
         if q0.len() != n {
-            return Err(Error::InitialPositions {
-                expected: n,
-                actual: q0.len(),
-            });
+            return Err(Error::InitialPositions { expected: n, actual: q0.len() });
         }
         if hold_nm.len() != n {
-            return Err(Error::InitialPositions {
-                expected: n,
-                actual: hold_nm.len(),
-            });
+            return Err(Error::InitialPositions { expected: n, actual: hold_nm.len() });
         }
-        let cfg = PlantConfig {
-            integrator,
-            substeps: 1,
-            saturate: true,
-            counts_per_rad: None,
-            ..PlantConfig::default()
-        };
+        let cfg =
+            PlantConfig { integrator, substeps: 1, saturate: true, counts_per_rad: None, ..PlantConfig::default() };
         let plant = Plant::new(model, cfg, q0)?;
         let ws = Workspace::new(plant.model());
-        let armature = plant
-            .model()
-            .joints
-            .iter()
-            .map(|j| j.drive.armature)
-            .collect();
+        let armature = plant.model().joints.iter().map(|j| j.drive.armature).collect();
         Ok(Self {
             plant,
             ws,
@@ -235,10 +214,7 @@ impl Arm {
     pub fn advance(&mut self, dt: f64, act: &[Actuation], engaged: &[bool]) -> Result<(), Error> {
         let n = self.nv();
         if act.len() != n || engaged.len() != n {
-            return Err(Error::InitialPositions {
-                expected: n,
-                actual: act.len().min(engaged.len()),
-            });
+            return Err(Error::InitialPositions { expected: n, actual: act.len().min(engaged.len()) });
         }
         let h = dt / f64::from(self.substeps);
         let omega = BRAKE_OMEGA_STEP / h;
@@ -256,11 +232,7 @@ impl Arm {
                 b.torque = 0.0;
             }
         }
-        let alpha = if self.lag_s > 0.0 {
-            1.0 - (-h / self.lag_s).exp()
-        } else {
-            1.0
-        };
+        let alpha = if self.lag_s > 0.0 { 1.0 - (-h / self.lag_s).exp() } else { 1.0 };
         for _ in 0..self.substeps {
             if braking {
                 self.brake_torques(omega);
@@ -287,22 +259,12 @@ impl Arm {
         }
         let diag: Vec<f64> = (0..n).map(|i| m[(i, i)]).collect();
         self.minv = m.try_inverse().unwrap_or_else(|| {
-            DMatrix::from_fn(n, n, |i, j| {
-                if i == j && diag[i] > 0.0 {
-                    1.0 / diag[i]
-                } else {
-                    0.0
-                }
-            })
+            DMatrix::from_fn(n, n, |i, j| if i == j && diag[i] > 0.0 { 1.0 / diag[i] } else { 0.0 })
         });
         self.stick_set.clear(); // Λ_S is recomputed with the new M⁻¹
         self.lambda = DMatrix::zeros(0, 0);
         for (i, b) in self.brakes.iter_mut().enumerate() {
-            b.v_stick = if diag[i].is_finite() && diag[i] > 0.0 {
-                b.hold_nm * h / diag[i]
-            } else {
-                0.0
-            };
+            b.v_stick = if diag[i].is_finite() && diag[i] > 0.0 { b.hold_nm * h / diag[i] } else { 0.0 };
         }
         Ok(())
     }
@@ -316,9 +278,7 @@ impl Arm {
                 b.anchor = self.q[i];
             }
         }
-        let mut set: Vec<usize> = (0..n)
-            .filter(|&i| self.brakes[i].engaged && !self.brakes[i].slipping)
-            .collect();
+        let mut set: Vec<usize> = (0..n).filter(|&i| self.brakes[i].engaged && !self.brakes[i].slipping).collect();
         // The sticking joints' torques; a joint beyond its holding torque slips and leaves S.
         loop {
             if set.is_empty() {
@@ -337,9 +297,7 @@ impl Arm {
             }
             let mut worst: Option<(usize, f64)> = None;
             for (a, &j) in set.iter().enumerate() {
-                let t: f64 = -(0..set.len())
-                    .map(|b| self.lambda[(a, b)] * self.u[b])
-                    .sum::<f64>();
+                let t: f64 = -(0..set.len()).map(|b| self.lambda[(a, b)] * self.u[b]).sum::<f64>();
                 self.brakes[j].torque = t;
                 let over = t.abs() / self.brakes[j].hold_nm.max(f64::MIN_POSITIVE);
                 if over > 1.0 && worst.is_none_or(|(_, w)| over > w) {

@@ -39,9 +39,9 @@ use crate::event::EventKind;
 use crate::node::{JointSample, NodeOut};
 use rmc_can::cia402::drive_dictionary::{Access, DataType};
 use rmc_can::cia402::{
-    objects as obj, sdo, Cia402Scaling, Controlword, DriveEvents, DriveState, DriveStateMachine,
-    Emcy, Heartbeat, ModeOfOperation, NmtCommand, NodeState, ObjectDictionary, QuickStopOption,
-    Rpdo1, SdoRequest, SdoResponse, Statusword,
+    objects as obj, sdo, Cia402Scaling, Controlword, DriveEvents, DriveState, DriveStateMachine, Emcy, Heartbeat,
+    ModeOfOperation, NmtCommand, NodeState, ObjectDictionary, QuickStopOption, Rpdo1, SdoRequest, SdoResponse,
+    Statusword,
 };
 use rmc_can::CodecError;
 
@@ -74,14 +74,7 @@ pub fn error_register_bits(code: u16) -> u8 {
 
 fn dictionary(node_id: u8, scaling: &Cia402Scaling) -> ObjectDictionary {
     let mut od = ObjectDictionary::cia402_drive(node_id, scaling);
-    od.add(
-        obj::ERROR_CODE,
-        0,
-        "error code",
-        DataType::U16,
-        Access::ReadOnly,
-        0,
-    );
+    od.add(obj::ERROR_CODE, 0, "error code", DataType::U16, Access::ReadOnly, 0);
     od
 }
 
@@ -128,10 +121,7 @@ impl Cia402Node {
 
     fn init_state_machine(&mut self) {
         self.sm = DriveStateMachine::default();
-        let init = DriveEvents {
-            initialised: true,
-            ..DriveEvents::default()
-        };
+        let init = DriveEvents { initialised: true, ..DriveEvents::default() };
         self.sm.step(Controlword(0), init);
         self.od.set_statusword(Statusword::typical(self.sm.state));
     }
@@ -195,10 +185,7 @@ impl Cia402Node {
 
     fn consumer(&self) -> (u8, u16) {
         let v = self.od.get(obj::CONSUMER_HEARTBEAT, 1).unwrap_or(0);
-        u32::try_from(v)
-            .ok()
-            .and_then(|v| sdo::parse_heartbeat_consumer_entry(v).ok())
-            .unwrap_or((0, 0))
+        u32::try_from(v).ok().and_then(|v| sdo::parse_heartbeat_consumer_entry(v).ok()).unwrap_or((0, 0))
     }
 
     fn echo_mode(&mut self) {
@@ -210,13 +197,7 @@ impl Cia402Node {
         match self.nmt {
             NodeState::PreOperational | NodeState::Operational => {
                 o.send(
-                    Emcy {
-                        node_id: self.node_id,
-                        error_code: code,
-                        error_register: register,
-                        vendor: [0; 5],
-                    }
-                    .encode(),
+                    Emcy { node_id: self.node_id, error_code: code, error_register: register, vendor: [0; 5] }.encode(),
                 );
                 o.ev.push(EventKind::EmcySent { code, register });
             }
@@ -227,13 +208,7 @@ impl Cia402Node {
 
     /// Sends the boot-up frame and enters pre-operational.
     pub(crate) fn boot<F: Frame>(&mut self, o: &mut NodeOut<F>) {
-        o.send(
-            Heartbeat {
-                node_id: self.node_id,
-                state: NodeState::BootUp,
-            }
-            .encode(),
-        );
+        o.send(Heartbeat { node_id: self.node_id, state: NodeState::BootUp }.encode());
         self.nmt = NodeState::BootUp.after_boot();
         self.hb_elapsed_ns = 0;
         o.ev.push(EventKind::BootUp);
@@ -279,22 +254,15 @@ impl Cia402Node {
 
     fn log_state<F: Frame>(&self, before: DriveState, o: &mut NodeOut<F>) {
         if before != self.sm.state {
-            o.ev.push(EventKind::DriveState {
-                from: before,
-                to: self.sm.state,
-            });
+            o.ev.push(EventKind::DriveState { from: before, to: self.sm.state });
         }
     }
 
     /// Application reset (NMT reset node, reboot): a fresh dictionary (the feedback values
     /// kept: the encoder does not forget), state machine, errors, timers; NMT boot-up.
     fn reset_application(&mut self) {
-        let keep = [
-            obj::POSITION_ACTUAL,
-            obj::VELOCITY_ACTUAL,
-            obj::TORQUE_ACTUAL,
-        ]
-        .map(|i| (i, self.od.get(i, 0).unwrap_or(0)));
+        let keep = [obj::POSITION_ACTUAL, obj::VELOCITY_ACTUAL, obj::TORQUE_ACTUAL]
+            .map(|i| (i, self.od.get(i, 0).unwrap_or(0)));
         self.od = dictionary(self.node_id, &self.base);
         for (i, v) in keep {
             self.od.set(i, 0, v);
@@ -317,11 +285,7 @@ impl Cia402Node {
         if self.comm_lost {
             self.comm_lost = false;
             let reg = self.error_register() & !REG_COMMUNICATION;
-            let reg = if reg & !REG_GENERIC == 0 && self.sm.state != DriveState::Fault {
-                0
-            } else {
-                reg
-            };
+            let reg = if reg & !REG_GENERIC == 0 && self.sm.state != DriveState::Fault { 0 } else { reg };
             self.od.set(obj::ERROR_REGISTER, 0, i64::from(reg));
         }
         self.hb_elapsed_ns = 0;
@@ -368,8 +332,7 @@ impl Cia402Node {
         let events = DriveEvents {
             fault: self.fault_cause.is_some(),
             initialised: true,
-            fault_reaction_done: before == DriveState::FaultReactionActive
-                && clock.cycle > self.entered.cycle,
+            fault_reaction_done: before == DriveState::FaultReactionActive && clock.cycle > self.entered.cycle,
             quick_stop_done: before == DriveState::QuickStopActive
                 && clock.now_ns >= self.entered.now_ns.saturating_add(QUICK_STOP_MIN_NS)
                 && self.qd.abs() < STOPPED_VELOCITY,
@@ -380,13 +343,7 @@ impl Cia402Node {
         }
     }
 
-    fn after_transition<F: Frame>(
-        &mut self,
-        before: DriveState,
-        after: DriveState,
-        clock: Clock,
-        o: &mut NodeOut<F>,
-    ) {
+    fn after_transition<F: Frame>(&mut self, before: DriveState, after: DriveState, clock: Clock, o: &mut NodeOut<F>) {
         self.entered = clock;
         if after == DriveState::Fault {
             self.fault_cause = None; // the reaction is done; a fault reset may follow
@@ -395,10 +352,7 @@ impl Cia402Node {
         if !self.torque_enabled() {
             self.torque_cmd = 0.0;
         }
-        o.ev.push(EventKind::DriveState {
-            from: before,
-            to: after,
-        });
+        o.ev.push(EventKind::DriveState { from: before, to: after });
         if before == DriveState::Fault && after == DriveState::SwitchOnDisabled {
             let (reg, code) = if self.comm_lost {
                 (REG_GENERIC | REG_COMMUNICATION, Emcy::HEARTBEAT)
@@ -427,20 +381,13 @@ impl Cia402Node {
             return;
         }
         let s = self.scaling();
-        let counts = s
-            .rad_to_counts(sample.q)
-            .unwrap_or(if sample.q * s.direction.sign() > 0.0 {
-                i32::MAX
-            } else {
-                i32::MIN
-            });
-        let v = s.rad_s_to_velocity_counts(sample.qd).unwrap_or(
-            if sample.qd * s.direction.sign() > 0.0 {
-                i32::MAX
-            } else {
-                i32::MIN
-            },
-        );
+        let counts =
+            s.rad_to_counts(sample.q).unwrap_or(if sample.q * s.direction.sign() > 0.0 { i32::MAX } else { i32::MIN });
+        let v = s.rad_s_to_velocity_counts(sample.qd).unwrap_or(if sample.qd * s.direction.sign() > 0.0 {
+            i32::MAX
+        } else {
+            i32::MIN
+        });
         let t = s.torque_to_permille(sample.tau).unwrap_or(0);
         self.od.set(obj::POSITION_ACTUAL, 0, i64::from(counts));
         self.od.set(obj::VELOCITY_ACTUAL, 0, i64::from(v));
@@ -452,8 +399,7 @@ impl Cia402Node {
             let max = self.od.get(obj::MAX_TORQUE, 0).unwrap_or(0);
             let pm = i64::from(self.od.target_torque()).clamp(-max, max) as i16;
             let s = self.scaling();
-            s.permille_to_torque(pm)
-                .clamp(-s.max_torque_nm, s.max_torque_nm)
+            s.permille_to_torque(pm).clamp(-s.max_torque_nm, s.max_torque_nm)
         } else {
             0.0
         };
@@ -535,11 +481,7 @@ impl Cia402Node {
         if reg & !REG_GENERIC == 0 && self.sm.state != DriveState::Fault {
             reg = 0;
         }
-        let code = if reg == 0 {
-            Emcy::ERROR_RESET
-        } else {
-            self.od.get(obj::ERROR_CODE, 0).unwrap_or(0) as u16
-        };
+        let code = if reg == 0 { Emcy::ERROR_RESET } else { self.od.get(obj::ERROR_CODE, 0).unwrap_or(0) as u16 };
         self.set_error(reg, code);
         let (master, _) = self.consumer();
         o.ev.push(EventKind::HeartbeatResumed { master });
@@ -567,13 +509,7 @@ impl Cia402Node {
         let period = u64::from(ms) * NS_PER_MS;
         self.hb_elapsed_ns = self.hb_elapsed_ns.saturating_add(elapsed_ns);
         if self.hb_elapsed_ns >= period {
-            o.send(
-                Heartbeat {
-                    node_id: self.node_id,
-                    state: self.nmt,
-                }
-                .encode(),
-            );
+            o.send(Heartbeat { node_id: self.node_id, state: self.nmt }.encode());
             self.hb_elapsed_ns -= period;
             if self.hb_elapsed_ns >= period {
                 self.hb_elapsed_ns = 0;
@@ -595,10 +531,7 @@ impl Cia402Node {
             self.comm_lost = true;
             let reg = self.error_register() | REG_GENERIC | REG_COMMUNICATION;
             self.set_error(reg, Emcy::HEARTBEAT);
-            o.ev.push(EventKind::HeartbeatLost {
-                master,
-                timeout_ms: ms,
-            });
+            o.ev.push(EventKind::HeartbeatLost { master, timeout_ms: ms });
             self.send_emcy(Emcy::HEARTBEAT, reg, o);
             self.quick_stop_reaction(clock, o);
         }

@@ -29,8 +29,7 @@ impl SimConfig {
 
     /// Reads and parses a TOML file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::ConfigFile(rmc_can::ConfigError::Io(e)))?;
+        let text = std::fs::read_to_string(path).map_err(|e| Error::ConfigFile(rmc_can::ConfigError::Io(e)))?;
         Self::from_toml_str(&text)
     }
 }

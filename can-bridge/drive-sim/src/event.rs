@@ -121,30 +121,17 @@ impl fmt::Display for EventKind {
         match self {
             Self::BootUp => f.write_str("boot-up sent, pre-operational"),
             Self::Nmt { from, to } => {
-                write!(
-                    f,
-                    "NMT {} -> {}",
-                    nmt_state_name(*from),
-                    nmt_state_name(*to)
-                )
+                write!(f, "NMT {} -> {}", nmt_state_name(*from), nmt_state_name(*to))
             }
-            Self::DriveState { from, to } => write!(
-                f,
-                "{} -> {}",
-                drive_state_name(*from),
-                drive_state_name(*to)
-            ),
+            Self::DriveState { from, to } => write!(f, "{} -> {}", drive_state_name(*from), drive_state_name(*to)),
             Self::FaultInjected { spec } => write!(f, "fault {spec} injected"),
             Self::FaultIgnored { spec, reason } => write!(f, "fault {spec} ignored: {reason}"),
-            Self::EmcySent { code, register } => write!(
-                f,
-                "EMCY 0x{code:04X} ({}), error register 0x{register:02X}",
-                Emcy::description(*code)
-            ),
-            Self::HeartbeatLost { master, timeout_ms } => write!(
-                f,
-                "heartbeat of node {master} lost (> {timeout_ms} ms simulated): quick stop"
-            ),
+            Self::EmcySent { code, register } => {
+                write!(f, "EMCY 0x{code:04X} ({}), error register 0x{register:02X}", Emcy::description(*code))
+            }
+            Self::HeartbeatLost { master, timeout_ms } => {
+                write!(f, "heartbeat of node {master} lost (> {timeout_ms} ms simulated): quick stop")
+            }
             Self::HeartbeatResumed { master } => write!(f, "heartbeat of node {master} back"),
             Self::MotorMode { on: true } => f.write_str("MIT motor mode on"),
             Self::MotorMode { on: false } => f.write_str("MIT motor mode off (brake)"),
@@ -160,10 +147,6 @@ impl fmt::Display for EventKind {
 
 impl fmt::Display for SimEvent {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "t={:.3} s {} node {} ({}): {}",
-            self.t_s, self.interface, self.node, self.joint, self.kind
-        )
+        write!(f, "t={:.3} s {} node {} ({}): {}", self.t_s, self.interface, self.node, self.joint, self.kind)
     }
 }

@@ -53,15 +53,8 @@ pub enum FaultKindName {
 
 impl FaultKindName {
     /// All kinds.
-    pub const ALL: [Self; 7] = [
-        Self::Drop,
-        Self::Delay,
-        Self::Silent,
-        Self::Emcy,
-        Self::Reboot,
-        Self::WrongDlc,
-        Self::Frozen,
-    ];
+    pub const ALL: [Self; 7] =
+        [Self::Drop, Self::Delay, Self::Silent, Self::Emcy, Self::Reboot, Self::WrongDlc, Self::Frozen];
 
     /// The name.
     #[must_use]
@@ -140,9 +133,7 @@ impl FaultKind {
         match *self {
             Self::Drop { count } => Some(i64::from(count)),
             Self::Delay { delay_ms } => Some(i64::from(delay_ms)),
-            Self::Silent { duration_ms } | Self::Frozen { duration_ms } => {
-                duration_ms.map(i64::from)
-            }
+            Self::Silent { duration_ms } | Self::Frozen { duration_ms } => duration_ms.map(i64::from),
             Self::Emcy { code } => Some(i64::from(code)),
             Self::Reboot => None,
             Self::WrongDlc { dlc } => dlc.map(i64::from),
@@ -162,10 +153,7 @@ pub struct FaultSpec {
 }
 
 fn bad(spec: &str, reason: impl Into<String>) -> Error {
-    Error::InvalidFault {
-        spec: spec.to_string(),
-        reason: reason.into(),
-    }
+    Error::InvalidFault { spec: spec.to_string(), reason: reason.into() }
 }
 
 fn parse_int(s: &str) -> Option<i64> {
@@ -209,30 +197,21 @@ impl FaultSpec {
         let u32_arg = |what: &str| -> Result<Option<u32>> {
             match arg {
                 None => Ok(None),
-                Some(a) => u32::try_from(a)
-                    .map(Some)
-                    .map_err(|_| bad(&shown, format!("{what} must be in 0..=4294967295"))),
+                Some(a) => {
+                    u32::try_from(a).map(Some).map_err(|_| bad(&shown, format!("{what} must be in 0..=4294967295")))
+                }
             }
         };
         let kind = match kind {
-            FaultKindName::Drop => FaultKind::Drop {
-                count: u32_arg("frame count")?.unwrap_or(1),
-            },
+            FaultKindName::Drop => FaultKind::Drop { count: u32_arg("frame count")?.unwrap_or(1) },
             FaultKindName::Delay => FaultKind::Delay {
-                delay_ms: u32_arg("delay")?
-                    .ok_or_else(|| bad(&shown, "delay needs ARG = delay in ms"))?,
+                delay_ms: u32_arg("delay")?.ok_or_else(|| bad(&shown, "delay needs ARG = delay in ms"))?,
             },
-            FaultKindName::Silent => FaultKind::Silent {
-                duration_ms: u32_arg("duration")?,
-            },
-            FaultKindName::Frozen => FaultKind::Frozen {
-                duration_ms: u32_arg("duration")?,
-            },
+            FaultKindName::Silent => FaultKind::Silent { duration_ms: u32_arg("duration")? },
+            FaultKindName::Frozen => FaultKind::Frozen { duration_ms: u32_arg("duration")? },
             FaultKindName::Emcy => {
-                let a =
-                    arg.ok_or_else(|| bad(&shown, "emcy needs ARG = error code, e.g. 0x2310"))?;
-                let code = u16::try_from(a)
-                    .map_err(|_| bad(&shown, "error code must be in 0..=0xFFFF"))?;
+                let a = arg.ok_or_else(|| bad(&shown, "emcy needs ARG = error code, e.g. 0x2310"))?;
+                let code = u16::try_from(a).map_err(|_| bad(&shown, "error code must be in 0..=0xFFFF"))?;
                 FaultKind::Emcy { code }
             }
             FaultKindName::Reboot => {
@@ -254,33 +233,17 @@ impl FaultSpec {
 
     /// Parses the CLI form `NODE:KIND@T[:ARG]`.
     pub fn parse(spec: &str) -> Result<Self> {
-        let (node, rest) = spec
-            .split_once(':')
-            .ok_or_else(|| bad(spec, "expected NODE:KIND@T[:ARG]"))?;
+        let (node, rest) = spec.split_once(':').ok_or_else(|| bad(spec, "expected NODE:KIND@T[:ARG]"))?;
         let node = parse_int(node)
             .and_then(|n| u8::try_from(n).ok())
             .ok_or_else(|| bad(spec, "NODE must be a node id 1..=127"))?;
-        let (kind, rest) = rest
-            .split_once('@')
-            .ok_or_else(|| bad(spec, "expected @T after KIND"))?;
+        let (kind, rest) = rest.split_once('@').ok_or_else(|| bad(spec, "expected @T after KIND"))?;
         let kind = FaultKindName::parse(kind.trim()).ok_or_else(|| {
             let names: Vec<&str> = FaultKindName::ALL.iter().map(|k| k.name()).collect();
-            bad(
-                spec,
-                format!(
-                    "unknown KIND `{kind}`, expected one of {}",
-                    names.join(", ")
-                ),
-            )
+            bad(spec, format!("unknown KIND `{kind}`, expected one of {}", names.join(", ")))
         })?;
         let (t, arg) = match rest.split_once(':') {
-            Some((t, a)) => (
-                t,
-                Some(
-                    parse_int(a)
-                        .ok_or_else(|| bad(spec, format!("ARG `{a}` is not an integer")))?,
-                ),
-            ),
+            Some((t, a)) => (t, Some(parse_int(a).ok_or_else(|| bad(spec, format!("ARG `{a}` is not an integer")))?)),
             None => (rest, None),
         };
         let at_s = parse_time(t).ok_or_else(|| bad(spec, format!("T `{t}` is not a time in s")))?;
@@ -312,11 +275,7 @@ impl FaultSpec {
     pub fn from_toml_tables(text: &str) -> Result<Vec<Self>> {
         let tables: FaultTables =
             toml::from_str(text).map_err(|e| Error::ConfigFile(rmc_can::ConfigError::Parse(e)))?;
-        tables
-            .fault
-            .into_iter()
-            .map(|f| Self::from_parts(f.node, f.kind, f.at, f.arg))
-            .collect()
+        tables.fault.into_iter().map(|f| Self::from_parts(f.node, f.kind, f.at, f.arg)).collect()
     }
 }
 
@@ -346,46 +305,16 @@ mod tests {
     #[test]
     fn cli_forms() {
         let f = FaultSpec::parse("3:emcy@2.5:0x2310").unwrap();
-        assert_eq!(
-            f,
-            FaultSpec {
-                node: 3,
-                at_s: 2.5,
-                kind: FaultKind::Emcy { code: 0x2310 }
-            }
-        );
+        assert_eq!(f, FaultSpec { node: 3, at_s: 2.5, kind: FaultKind::Emcy { code: 0x2310 } });
         assert_eq!(f.to_string(), "3:emcy@2.5:0x2310");
-        assert_eq!(
-            FaultSpec::parse("2:drop@1").unwrap().kind,
-            FaultKind::Drop { count: 1 }
-        );
-        assert_eq!(
-            FaultSpec::parse("2:drop@1:10").unwrap().kind,
-            FaultKind::Drop { count: 10 }
-        );
+        assert_eq!(FaultSpec::parse("2:drop@1").unwrap().kind, FaultKind::Drop { count: 1 });
+        assert_eq!(FaultSpec::parse("2:drop@1:10").unwrap().kind, FaultKind::Drop { count: 10 });
         assert_eq!(FaultSpec::parse("1:silent@500ms").unwrap().at_s, 0.5);
-        assert_eq!(
-            FaultSpec::parse("1:silent@2s:300").unwrap().kind,
-            FaultKind::Silent {
-                duration_ms: Some(300)
-            }
-        );
-        assert_eq!(
-            FaultSpec::parse("1:reboot@0").unwrap().kind,
-            FaultKind::Reboot
-        );
-        assert_eq!(
-            FaultSpec::parse("1:wrong-dlc@1:3").unwrap().kind,
-            FaultKind::WrongDlc { dlc: Some(3) }
-        );
-        assert_eq!(
-            FaultSpec::parse("1:frozen@1").unwrap().kind,
-            FaultKind::Frozen { duration_ms: None }
-        );
-        assert_eq!(
-            FaultSpec::parse("4:delay@1:5").unwrap().kind,
-            FaultKind::Delay { delay_ms: 5 }
-        );
+        assert_eq!(FaultSpec::parse("1:silent@2s:300").unwrap().kind, FaultKind::Silent { duration_ms: Some(300) });
+        assert_eq!(FaultSpec::parse("1:reboot@0").unwrap().kind, FaultKind::Reboot);
+        assert_eq!(FaultSpec::parse("1:wrong-dlc@1:3").unwrap().kind, FaultKind::WrongDlc { dlc: Some(3) });
+        assert_eq!(FaultSpec::parse("1:frozen@1").unwrap().kind, FaultKind::Frozen { duration_ms: None });
+        assert_eq!(FaultSpec::parse("4:delay@1:5").unwrap().kind, FaultKind::Delay { delay_ms: 5 });
     }
 
     #[test]
@@ -415,28 +344,17 @@ mod tests {
         assert_eq!(f[0].kind, FaultKind::Emcy { code: 0x2310 });
         assert_eq!(f[0].at_s, 2.0);
         let t = "[[fault]]\nnode = 1\nkind = \"emcy\"\nat = 2\n";
-        assert!(matches!(
-            FaultSpec::from_toml_tables(t),
-            Err(Error::InvalidFault { .. })
-        ));
+        assert!(matches!(FaultSpec::from_toml_tables(t), Err(Error::InvalidFault { .. })));
         let t = "[[fault]]\nnode = 1\nkind = \"emcy\"\nat = 2\nwhen = 3\n";
         let e = FaultSpec::from_toml_tables(t).unwrap_err().to_string();
-        assert!(
-            e.starts_with("configuration: TOML parse error") && e.contains("when"),
-            "{e}"
-        );
+        assert!(e.starts_with("configuration: TOML parse error") && e.contains("when"), "{e}");
     }
 
     #[test]
     fn display_round_trips() {
-        for s in [
-            "1:drop@0.25:4",
-            "2:silent@3",
-            "5:emcy@1:0x4200",
-            "7:wrong-dlc@0.001",
-            "1:frozen@2:100",
-            "3:reboot@10",
-        ] {
+        for s in
+            ["1:drop@0.25:4", "2:silent@3", "5:emcy@1:0x4200", "7:wrong-dlc@0.001", "1:frozen@2:100", "3:reboot@10"]
+        {
             let f = FaultSpec::parse(s).unwrap();
             assert_eq!(FaultSpec::parse(&f.to_string()).unwrap(), f, "{s}");
         }

@@ -82,8 +82,6 @@ pub use error::{Error, Result};
 pub use event::{drive_state_name, nmt_state_name, EventKind, SimEvent};
 pub use fault::{FaultKind, FaultKindName, FaultSpec};
 pub use node::JointSample;
-pub use options::{
-    SimOptions, DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_MAX_STEP_S, DEFAULT_TORQUE_LAG_S,
-};
+pub use options::{SimOptions, DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_MAX_STEP_S, DEFAULT_TORQUE_LAG_S};
 pub use output::{Outgoing, Output};
 pub use sim::{DriveInfo, DriveSim, DriveView};

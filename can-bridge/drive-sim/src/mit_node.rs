@@ -127,8 +127,7 @@ impl MitNode {
                 let p_motor = s.direction.sign() * s.gear_ratio * self.fb.q;
                 let step = s.ranges.p.step(P_BITS);
                 let o_steps = (-p_motor / step).round();
-                self.scaling.offset_counts =
-                    o_steps.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32;
+                self.scaling.offset_counts = o_steps.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32;
                 o.ev.push(EventKind::ZeroSet);
             }
             MitCommandFrame::Command(c) => {
@@ -142,10 +141,7 @@ impl MitNode {
                 }
             }
         }
-        if let Ok(r) = self
-            .scaling
-            .reply(self.node_id, self.fb.q, self.fb.qd, self.fb.tau)
-        {
+        if let Ok(r) = self.scaling.reply(self.node_id, self.fb.q, self.fb.qd, self.fb.tau) {
             o.feedback(r.encode(self.master_id, &self.scaling.ranges));
         }
     }
@@ -159,9 +155,7 @@ impl MitNode {
         if self.since_cmd > timeout && !self.timed_out {
             self.timed_out = true;
             self.cmd = MitCommand::default();
-            o.ev.push(EventKind::CommandTimeout {
-                cycles: self.since_cmd,
-            });
+            o.ev.push(EventKind::CommandTimeout { cycles: self.since_cmd });
         }
     }
 

@@ -31,30 +31,21 @@ pub(crate) struct NodeOut<F> {
 
 impl<F> NodeOut<F> {
     pub(crate) fn new() -> Self {
-        Self {
-            tx: Vec::new(),
-            ev: Vec::new(),
-        }
+        Self { tx: Vec::new(), ev: Vec::new() }
     }
 
     /// Queues a frame (encoding errors cannot happen for the validated node ids; they are
     /// dropped rather than panicking).
     pub(crate) fn send(&mut self, frame: Result<F, rmc_can::CodecError>) {
         if let Ok(frame) = frame {
-            self.tx.push(Tx {
-                frame,
-                feedback: false,
-            });
+            self.tx.push(Tx { frame, feedback: false });
         }
     }
 
     /// Queues a feedback frame.
     pub(crate) fn feedback(&mut self, frame: Result<F, rmc_can::CodecError>) {
         if let Ok(frame) = frame {
-            self.tx.push(Tx {
-                frame,
-                feedback: true,
-            });
+            self.tx.push(Tx { frame, feedback: true });
         }
     }
 }

@@ -66,11 +66,7 @@ impl SimOptions {
             });
         }
         if let Some(0) = self.substeps {
-            return Err(Error::InvalidOption {
-                name: "substeps",
-                value: 0.0,
-                reason: "must be at least 1",
-            });
+            return Err(Error::InvalidOption { name: "substeps", value: 0.0, reason: "must be at least 1" });
         }
         if !(self.brake_torque_ratio.is_finite() && self.brake_torque_ratio > 0.0) {
             return Err(Error::InvalidOption {
@@ -80,19 +76,11 @@ impl SimOptions {
             });
         }
         if let Some(0) = self.mit_timeout_cycles {
-            return Err(Error::InvalidOption {
-                name: "mit-timeout-cycles",
-                value: 0.0,
-                reason: "must be at least 1",
-            });
+            return Err(Error::InvalidOption { name: "mit-timeout-cycles", value: 0.0, reason: "must be at least 1" });
         }
         if let Some(q0) = &self.q0 {
             if let Some(bad) = q0.iter().find(|v| !v.is_finite()) {
-                return Err(Error::InvalidOption {
-                    name: "q0",
-                    value: *bad,
-                    reason: "must be finite",
-                });
+                return Err(Error::InvalidOption { name: "q0", value: *bad, reason: "must be finite" });
             }
         }
         Ok(())

@@ -23,10 +23,7 @@ pub struct Output<F> {
 
 impl<F> Default for Output<F> {
     fn default() -> Self {
-        Self {
-            frames: Vec::new(),
-            events: Vec::new(),
-        }
+        Self { frames: Vec::new(), events: Vec::new() }
     }
 }
 

@@ -32,11 +32,7 @@ pub struct RunOptions {
 
 impl Default for RunOptions {
     fn default() -> Self {
-        Self {
-            poll: Duration::from_millis(50),
-            idle_after: Duration::from_millis(100),
-            batch: 64,
-        }
+        Self { poll: Duration::from_millis(50), idle_after: Duration::from_millis(100), batch: 64 }
     }
 }
 

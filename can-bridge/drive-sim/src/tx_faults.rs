@@ -63,9 +63,7 @@ impl TxFaults {
         match kind {
             FaultKind::Drop { count } => self.drop_left = self.drop_left.saturating_add(count),
             FaultKind::Delay { delay_ms } => self.delay_ns = u64::from(delay_ms) * NS_PER_MS,
-            FaultKind::Silent { duration_ms } => {
-                self.silent = Some(Until::from_ms(now, duration_ms))
-            }
+            FaultKind::Silent { duration_ms } => self.silent = Some(Until::from_ms(now, duration_ms)),
             FaultKind::Frozen { duration_ms } => {
                 self.frozen = Some(Until::from_ms(now, duration_ms));
             }
@@ -133,16 +131,8 @@ mod tests {
         let mut t = TxFaults::default();
         assert_eq!(t.route(0), Route::Send);
         t.apply(FaultKind::Drop { count: 2 }, 0);
-        assert_eq!(
-            (t.route(1), t.route(2), t.route(3)),
-            (Route::Drop, Route::Drop, Route::Send)
-        );
-        t.apply(
-            FaultKind::Silent {
-                duration_ms: Some(2),
-            },
-            10,
-        );
+        assert_eq!((t.route(1), t.route(2), t.route(3)), (Route::Drop, Route::Drop, Route::Send));
+        t.apply(FaultKind::Silent { duration_ms: Some(2) }, 10);
         assert_eq!(t.route(10 + 2 * NS_PER_MS - 1), Route::Drop);
         assert_eq!(t.route(10 + 2 * NS_PER_MS), Route::Send);
         t.apply(FaultKind::Delay { delay_ms: 3 }, 0);

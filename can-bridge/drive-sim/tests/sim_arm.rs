@@ -17,10 +17,7 @@ const PANDA_Q0: [f64; 7] = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
 
 fn panda_bench() -> (Bench, BridgeConfig) {
     let cfg = BridgeConfig::from_toml_str(rmc_can_fixtures::PANDA_BRIDGE).unwrap();
-    let opts = SimOptions {
-        q0: Some(PANDA_Q0.to_vec()),
-        ..SimOptions::default()
-    };
+    let opts = SimOptions { q0: Some(PANDA_Q0.to_vec()), ..SimOptions::default() };
     (Bench::from_config(&panda(), &cfg, opts), cfg)
 }
 
@@ -54,19 +51,8 @@ fn brakes_hold_the_panda_and_it_falls_without_them() {
     let e = -(m.try_inverse().unwrap() * g) / (omega * omega);
     for i in 0..7 {
         let got = q[i] - PANDA_Q0[i];
-        assert!(
-            (got - e[i]).abs() < 0.05 * e.amax() + 1e-9,
-            "joint {}: deflection {got}, expected {}",
-            i + 1,
-            e[i]
-        );
-        assert!(
-            (q[i] - q100[i]).abs() < 1e-9,
-            "joint {} drifts: {} → {}",
-            i + 1,
-            q100[i],
-            q[i]
-        );
+        assert!((got - e[i]).abs() < 0.05 * e.amax() + 1e-9, "joint {}: deflection {got}, expected {}", i + 1, e[i]);
+        assert!((q[i] - q100[i]).abs() < 1e-9, "joint {} drifts: {} → {}", i + 1, q100[i], q[i]);
     }
     assert!(e.amax() < 1e-4, "{e}");
     // Enable the CiA 402 joints 1–4 with zero torque: the arm sags under gravity while the
@@ -82,12 +68,7 @@ fn brakes_hold_the_panda_and_it_falls_without_them() {
     assert!((q[1] - q_enabled[1]).abs() > 0.01, "joint 2 falls: {:?}", q);
     assert!((q[3] - q_enabled[3]).abs() > 0.01, "joint 4 falls: {:?}", q);
     for i in 4..7 {
-        assert!(
-            (q[i] - PANDA_Q0[i]).abs() < 1e-3,
-            "braked joint {} held: {:?}",
-            i + 1,
-            q
-        );
+        assert!((q[i] - PANDA_Q0[i]).abs() < 1e-3, "braked joint {} held: {:?}", i + 1, q);
     }
 }
 
@@ -96,24 +77,14 @@ fn gravity_compensation_from_reported_positions_holds_the_panda() {
     let (mut b, cfg) = panda_bench();
     let model = panda();
     let mut ws = Workspace::new(&model);
-    let cia: Vec<_> = (1..=4)
-        .map(|i| cfg.joints[i - 1].cia402_scaling().unwrap())
-        .collect();
-    let mit: Vec<_> = (5..=7)
-        .map(|i| cfg.joints[i - 1].mit_scaling().unwrap())
-        .collect();
+    let cia: Vec<_> = (1..=4).map(|i| cfg.joints[i - 1].cia402_scaling().unwrap()).collect();
+    let mit: Vec<_> = (5..=7).map(|i| cfg.joints[i - 1].mit_scaling().unwrap()).collect();
     let mit_bus = [2usize, 2, 3];
     b.enable(0, &[1, 2]);
     b.enable(1, &[3, 4]);
     let mut q = panda_q(&b);
     for (k, id) in (5u8..=7).enumerate() {
-        b.mit(
-            mit_bus[k],
-            special(MitSpecial::EnterMotorMode, id),
-            id,
-            0x7F,
-            &mit[k].ranges,
-        );
+        b.mit(mit_bus[k], special(MitSpecial::EnterMotorMode, id), id, 0x7F, &mit[k].ranges);
     }
     let q_start = q.clone();
     let mut qd = [0.0; 7];
@@ -122,30 +93,17 @@ fn gravity_compensation_from_reported_positions_holds_the_panda() {
     let (kp, kd) = (50.0, 5.0);
     for _ in 0..1000 {
         let g = gravity(&model, &mut ws, &q).unwrap().clone();
-        let tau: Vec<f64> = (0..7)
-            .map(|i| g[i] + kp * (q_start[i] - q[i]) - kd * qd[i])
-            .collect();
-        let pm: Vec<i16> = (0..4)
-            .map(|i| cia[i].torque_to_permille(tau[i]).unwrap())
-            .collect();
+        let tau: Vec<f64> = (0..7).map(|i| g[i] + kp * (q_start[i] - q[i]) - kd * qd[i]).collect();
+        let pm: Vec<i16> = (0..4).map(|i| cia[i].torque_to_permille(tau[i]).unwrap()).collect();
         for (k, id) in (5u8..=7).enumerate() {
             let c = mit[k].torque_command(tau[4 + k]).unwrap();
-            let (rep, _) = b.mit(
-                mit_bus[k],
-                mit_cmd(c, id, &mit[k].ranges),
-                id,
-                0x7F,
-                &mit[k].ranges,
-            );
+            let (rep, _) = b.mit(mit_bus[k], mit_cmd(c, id, &mit[k].ranges), id, 0x7F, &mit[k].ranges);
             let fb = mit[k].feedback(&rep[0]);
             (q[4 + k], qd[4 + k]) = (fb.q, fb.qd);
         }
         let f0 = b.cycle(0, &[(1, 0x0F, pm[0]), (2, 0x0F, pm[1])]);
         let f1 = b.cycle(1, &[(3, 0x0F, pm[2]), (4, 0x0F, pm[3])]);
-        for (i, (f, node)) in [(&f0, 1u8), (&f0, 2), (&f1, 3), (&f1, 4)]
-            .into_iter()
-            .enumerate()
-        {
+        for (i, (f, node)) in [(&f0, 1u8), (&f0, 2), (&f1, 3), (&f1, 4)].into_iter().enumerate() {
             let p = f.tpdo2(node).unwrap();
             q[i] = cia[i].counts_to_rad(p.position_actual);
             qd[i] = cia[i].velocity_counts_to_rad_s(p.velocity_actual);
@@ -166,10 +124,7 @@ fn gravity_compensation_from_reported_positions_holds_the_panda() {
 
 #[test]
 fn torque_lag_is_first_order() {
-    let opts = SimOptions {
-        torque_lag_s: 2e-3,
-        ..SimOptions::default()
-    };
+    let opts = SimOptions { torque_lag_s: 2e-3, ..SimOptions::default() };
     let mut b = Bench::new(&planar2(), PLANAR_CIA, opts);
     b.enable(0, &[1]);
     b.cycle(0, &[(1, 0x0F, 1000)]); // latched here, applied from this SYNC on
@@ -177,56 +132,35 @@ fn torque_lag_is_first_order() {
         let f = b.cycle(0, &[(1, 0x0F, 1000)]);
         let got = f64::from(f.tpdo1(1).unwrap().torque_actual);
         let want = 1000.0 * (1.0 - (-f64::from(n) * 1e-3 / 2e-3).exp());
-        assert!(
-            (got - want).abs() <= 1.0,
-            "after {n} ms: {got} ‰, expected {want:.1} ‰"
-        );
+        assert!((got - want).abs() <= 1.0, "after {n} ms: {got} ‰, expected {want:.1} ‰");
     }
 }
 
 #[test]
 fn positions_follow_an_independent_plant_with_one_cycle_latency() {
-    let opts = SimOptions {
-        torque_lag_s: 0.0,
-        ..SimOptions::default()
-    };
+    let opts = SimOptions { torque_lag_s: 0.0, ..SimOptions::default() };
     let cfg = BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
-    let s = [
-        cfg.joints[0].cia402_scaling().unwrap(),
-        cfg.joints[1].cia402_scaling().unwrap(),
-    ];
+    let s = [cfg.joints[0].cia402_scaling().unwrap(), cfg.joints[1].cia402_scaling().unwrap()];
     let model = planar2();
     let mut b = Bench::from_config(&model, &cfg, opts);
     b.enable(0, &[1, 2]);
     let d1 = b.sim.drive("joint1").unwrap().sample;
     let d2 = b.sim.drive("joint2").unwrap().sample;
     let mut reference = Plant::new(&model, PlantConfig::default(), &[d1.q, d2.q]).unwrap();
-    reference
-        .set_joint_state(&[d1.q, d2.q], &[d1.qd, d2.qd])
-        .unwrap();
+    reference.set_joint_state(&[d1.q, d2.q], &[d1.qd, d2.qd]).unwrap();
     let m = (1e-3 / DEFAULT_MAX_STEP_S).round() as usize;
     let mut latched = [0.0, 0.0]; // the enable cycles sent torque 0
     for k in 0..150 {
-        let pm = [
-            (400.0 * (k as f64 * 0.1).sin()) as i16,
-            (-300.0 * (k as f64 * 0.07).cos()) as i16,
-        ];
+        let pm = [(400.0 * (k as f64 * 0.1).sin()) as i16, (-300.0 * (k as f64 * 0.07).cos()) as i16];
         let f = b.cycle(0, &[(1, 0x0F, pm[0]), (2, 0x0F, pm[1])]);
         for _ in 0..m {
             reference.step(&latched, 1e-3 / m as f64).unwrap();
         }
-        latched = [
-            s[0].permille_to_torque(pm[0]),
-            s[1].permille_to_torque(pm[1]),
-        ];
+        latched = [s[0].permille_to_torque(pm[0]), s[1].permille_to_torque(pm[1])];
         let q_ref = &reference.state().q;
         for (i, node) in [1u8, 2].into_iter().enumerate() {
             let q_sim = b.sim.drive(["joint1", "joint2"][i]).unwrap().sample.q;
-            assert!(
-                (q_sim - q_ref[i]).abs() < 1e-9,
-                "cycle {k} joint {node}: {q_sim} vs {}",
-                q_ref[i]
-            );
+            assert!((q_sim - q_ref[i]).abs() < 1e-9, "cycle {k} joint {node}: {q_sim} vs {}", q_ref[i]);
             let reported = s[i].counts_to_rad(f.tpdo2(node).unwrap().position_actual);
             assert!((reported - q_ref[i]).abs() <= 0.5 * s[i].position_step_rad() + 1e-12);
         }
@@ -243,13 +177,7 @@ fn mit_impedance_reaches_its_static_equilibrium() {
     let mut b = Bench::from_config(&model, &cfg, SimOptions::default());
     let (kp, kd, q_ref) = (100.0, 5.0, 0.3);
     let hold = s2.command(q_ref, 0.0, kp, kd, 0.0).unwrap();
-    b.mit(
-        0,
-        special(MitSpecial::EnterMotorMode, 2),
-        2,
-        0x7F,
-        &s2.ranges,
-    );
+    b.mit(0, special(MitSpecial::EnterMotorMode, 2), 2, 0x7F, &s2.ranges);
     let mut last: Option<MitReply> = None;
     for _ in 0..1500 {
         // Motor 1 stays out of motor mode (its joint braked) but takes part in every round.
@@ -263,11 +191,7 @@ fn mit_impedance_reaches_its_static_equilibrium() {
     let mut ws = Workspace::new(&model);
     let g = gravity(&model, &mut ws, &q).unwrap()[1];
     let residual = kp * (q_ref - q[1]) - g;
-    assert!(
-        residual.abs() < 0.25,
-        "kp·(q_ref − q) = {} vs g = {g} (Coulomb friction 0.2 N·m)",
-        kp * (q_ref - q[1])
-    );
+    assert!(residual.abs() < 0.25, "kp·(q_ref − q) = {} vs g = {g} (Coulomb friction 0.2 N·m)", kp * (q_ref - q[1]));
     let fb = s2.feedback(&last.unwrap());
     assert!((fb.q - q[1]).abs() <= s2.ranges.p.step(16));
 }
@@ -319,17 +243,8 @@ fn a_brake_on_a_moving_joint_slips_at_its_holding_torque_then_holds() {
     let distance = q_stop - s0.q;
     // a = (τ_h ± |g|) / M₁₁ with |g| ≤ 19.62 N·m and M₁₁ = 2.6677 kg·m² (joint 2 held at 0).
     let m11 = 2.0 * 0.0838333 + 0.25 + 2.25 + 0.0;
-    let (lo, hi) = (
-        s0.qd * s0.qd * m11 / (2.0 * (100.0 + 19.62)),
-        s0.qd * s0.qd * m11 / (2.0 * (100.0 - 19.62)),
-    );
-    assert!(
-        distance > 0.9 * lo && distance < 1.1 * hi,
-        "stopped after {distance} rad (expected {lo}..{hi}) in {k} ms"
-    );
+    let (lo, hi) = (s0.qd * s0.qd * m11 / (2.0 * (100.0 + 19.62)), s0.qd * s0.qd * m11 / (2.0 * (100.0 - 19.62)));
+    assert!(distance > 0.9 * lo && distance < 1.1 * hi, "stopped after {distance} rad (expected {lo}..{hi}) in {k} ms");
     let q_end = b.q("joint1");
-    assert!(
-        (q_end - q_stop).abs() < 3e-4,
-        "held where it stopped: {q_stop} → {q_end}"
-    );
+    assert!((q_end - q_stop).abs() < 3e-4, "held where it stopped: {q_stop} → {q_end}");
 }

@@ -33,18 +33,11 @@ fn boot_up_sdo_in_pre_operational_and_nmt_states() {
     // SDO in pre-operational.
     assert_eq!(b.sdo_read(0, 1, 0x6076, 0).unwrap().to_u32().unwrap(), 1000);
     assert_eq!(b.sdo_read(0, 2, 0x6076, 0).unwrap().to_u32().unwrap(), 500);
-    assert_eq!(
-        b.sdo_read(0, 1, 0x1000, 0).unwrap().to_u32().unwrap(),
-        0x0002_0192
-    );
+    assert_eq!(b.sdo_read(0, 1, 0x1000, 0).unwrap().to_u32().unwrap(), 0x0002_0192);
     let sw = Statusword(b.sdo_read(0, 1, 0x6041, 0).unwrap().to_u16().unwrap());
     assert_eq!((sw.0, seen(sw)), (0x0240, Seen::SwitchOnDisabled));
     b.sdo_write(0, 1, 0x6060, 0, SdoData::i8(10)).unwrap();
-    assert_eq!(
-        b.sdo_read(0, 1, 0x6061, 0).unwrap().to_i8().unwrap(),
-        10,
-        "0x6061 echoes 0x6060"
-    );
+    assert_eq!(b.sdo_read(0, 1, 0x6061, 0).unwrap().to_i8().unwrap(), 10, "0x6061 echoes 0x6060");
     let e = b.sdo_write(0, 1, 0x6060, 0, SdoData::i8(1)).unwrap_err();
     assert!(e.contains("0x06090030"), "{e}");
     let e = b.sdo_write(0, 1, 0x6041, 0, SdoData::u16(0)).unwrap_err();
@@ -52,16 +45,10 @@ fn boot_up_sdo_in_pre_operational_and_nmt_states() {
     let e = b.sdo_read(0, 1, 0x2000, 0).unwrap_err();
     assert!(e.contains("0x06020000"), "{e}");
     // A segmented upload request is refused with 0x05040001.
-    b.send(
-        0,
-        ClassicFrame::standard(0x601, &[0x60, 0, 0x10, 0, 0, 0, 0, 0]).unwrap(),
-    );
+    b.send(0, ClassicFrame::standard(0x601, &[0x60, 0, 0x10, 0, 0, 0, 0, 0]).unwrap());
     let r = b.recv(0).with_id(0x581);
     assert_eq!(r.len(), 1);
-    assert_eq!(
-        r[0].data(),
-        &[0x80, 0x00, 0x10, 0x00, 0x01, 0x00, 0x04, 0x05]
-    );
+    assert_eq!(r[0].data(), &[0x80, 0x00, 0x10, 0x00, 0x01, 0x00, 0x04, 0x05]);
     // SYNC in pre-operational: time advances, no PDO.
     b.sync(0);
     assert!(b.recv(0).is_empty(), "no TPDO in pre-operational");
@@ -70,21 +57,14 @@ fn boot_up_sdo_in_pre_operational_and_nmt_states() {
     b.nmt(0, NmtCommand::Start, 1);
     b.sync(0);
     let f = b.recv(0);
-    assert_eq!(
-        f.ids(),
-        vec![0x181, 0x281],
-        "only the started node sends PDOs"
-    );
+    assert_eq!(f.ids(), vec![0x181, 0x281], "only the started node sends PDOs");
     b.nmt(0, NmtCommand::Start, 0);
     b.sync(0);
     assert_eq!(b.recv(0).ids(), vec![0x181, 0x281, 0x182, 0x282]);
     // Stopped: no SDO, no PDO, heartbeats go on with state 0x04.
     b.sdo_write(0, 2, 0x1017, 0, SdoData::u16(3)).unwrap();
     b.nmt(0, NmtCommand::Stop, 2);
-    assert!(b
-        .sdo_read(0, 2, 0x1017, 0)
-        .unwrap_err()
-        .contains("no SDO response"));
+    assert!(b.sdo_read(0, 2, 0x1017, 0).unwrap_err().contains("no SDO response"));
     let mut hb = Vec::new();
     for _ in 0..6 {
         b.sync(0);
@@ -119,15 +99,8 @@ fn boot_up_sdo_in_pre_operational_and_nmt_states() {
 #[test]
 fn enable_sequence_brake_and_quick_stop() {
     let mut b = cia();
-    assert!(
-        b.braked("joint1") && b.braked("joint2"),
-        "brakes applied at power-on"
-    );
-    assert_eq!(
-        b.enable(0, &[1, 2]),
-        4,
-        "SOD, ready, switched on, enabled: one cycle each"
-    );
+    assert!(b.braked("joint1") && b.braked("joint2"), "brakes applied at power-on");
+    assert_eq!(b.enable(0, &[1, 2]), 4, "SOD, ready, switched on, enabled: one cycle each");
     assert!(!b.braked("joint1") && !b.braked("joint2"));
     let f = b.cycle(0, &[(1, 0x0F, 0), (2, 0x0F, 0)]);
     assert_eq!(f.tpdo1(1).unwrap().statusword.0, 0x1237);
@@ -152,10 +125,7 @@ fn enable_sequence_brake_and_quick_stop() {
     }
     assert!((10..=12).contains(&in_qs), "{in_qs} cycles in quick stop");
     assert!(b.sim.drive("joint1").unwrap().sample.qd.abs() < 0.01);
-    assert_eq!(
-        seen(b.cycle(0, &[(2, 0x0F, 0)]).tpdo1(2).unwrap().statusword),
-        Seen::Enabled
-    );
+    assert_eq!(seen(b.cycle(0, &[(2, 0x0F, 0)]).tpdo1(2).unwrap().statusword), Seen::Enabled);
     // A mode other than CST: enabled but braked, no torque.
     b.sdo_write(0, 2, 0x6060, 0, SdoData::i8(8)).unwrap();
     assert!(b.braked("joint2"));
@@ -163,10 +133,7 @@ fn enable_sequence_brake_and_quick_stop() {
 
 #[test]
 fn torque_is_applied_at_the_next_sync_and_clamped() {
-    let opts = SimOptions {
-        torque_lag_s: 0.0,
-        ..SimOptions::default()
-    };
+    let opts = SimOptions { torque_lag_s: 0.0, ..SimOptions::default() };
     let mut b = Bench::new(&planar2(), PLANAR_CIA, opts);
     b.enable(0, &[1]);
     let mut seen_torque = Vec::new();
@@ -178,13 +145,7 @@ fn torque_is_applied_at_the_next_sync_and_clamped() {
     assert_eq!(seen_torque, vec![0, 500, 500, -200, -200, 2000]);
     b.sdo_write(0, 1, 0x6072, 0, SdoData::u16(400)).unwrap();
     b.cycle(0, &[(1, 0x0F, 3000)]);
-    assert_eq!(
-        b.cycle(0, &[(1, 0x0F, 3000)])
-            .tpdo1(1)
-            .unwrap()
-            .torque_actual,
-        400
-    );
+    assert_eq!(b.cycle(0, &[(1, 0x0F, 3000)]).tpdo1(1).unwrap().torque_actual, 400);
     // A new rated torque changes the unit: 2000 mN·m → 0.1 N·m per ‰, the limit 100 N·m is
     // then 1000 ‰ of the new unit (0x6072 stays 400).
     b.sdo_write(0, 1, 0x6076, 0, SdoData::u32(2000)).unwrap();
@@ -208,23 +169,14 @@ fn feedback_is_the_state_at_sync_in_encoder_counts() {
         let s2 = b.sim.drive("joint2").unwrap().sample;
         let p1 = f.tpdo2(1).unwrap();
         let p2 = f.tpdo2(2).unwrap();
-        assert!(
-            (f64::from(p1.position_actual) - s1.q * c).abs() <= 0.5,
-            "{k}"
-        );
-        assert!(
-            (f64::from(p2.position_actual) - (1000.0 - s2.q * c)).abs() <= 0.5,
-            "{k}"
-        );
+        assert!((f64::from(p1.position_actual) - s1.q * c).abs() <= 0.5, "{k}");
+        assert!((f64::from(p2.position_actual) - (1000.0 - s2.q * c)).abs() <= 0.5, "{k}");
         assert!((f64::from(p1.velocity_actual) - s1.qd * 1000.0 * 50.0).abs() <= 0.5);
         assert!((f64::from(p2.velocity_actual) + s2.qd * c).abs() <= 0.5);
         q_first.get_or_insert(s1.q);
     }
     let q = b.q("joint1");
-    assert!(
-        (q - q_first.unwrap()).abs() > 1e-3,
-        "the joint moved under torque: {q}"
-    );
+    assert!((q - q_first.unwrap()).abs() > 1e-3, "the joint moved under torque: {q}");
 }
 
 #[test]
@@ -286,16 +238,9 @@ fn lost_master_heartbeat_quick_stops_and_blocks_until_it_returns() {
         cw1 = toward_enabled(s1, cw1);
         assert_eq!(seen(f.tpdo1(2).unwrap().statusword), Seen::Enabled);
     }
-    assert_eq!(
-        lost_at,
-        Some(last_hb + 21),
-        "loss after > 20 ms of simulated time"
-    );
+    assert_eq!(lost_at, Some(last_hb + 21), "loss after > 20 ms of simulated time");
     assert!(qs_seen);
-    assert_eq!(
-        b.sdo_read(0, 1, 0x603F, 0).unwrap().to_u16().unwrap(),
-        Emcy::HEARTBEAT
-    );
+    assert_eq!(b.sdo_read(0, 1, 0x603F, 0).unwrap().to_u16().unwrap(), Emcy::HEARTBEAT);
     assert_eq!(b.sdo_read(0, 1, 0x1001, 0).unwrap().to_u8().unwrap(), 0x11);
     // The heartbeat is back: EMCY 0x0000, error register clear, enabling works again.
     b.heartbeat(0, 127, NodeState::Operational);
@@ -304,10 +249,7 @@ fn lost_master_heartbeat_quick_stops_and_blocks_until_it_returns() {
     assert!(e[0].is_reset() && e[0].error_register == 0);
     assert!(b.enable(0, &[1]) <= 4);
     let log = b.events_text().join("\n");
-    assert!(
-        log.contains("heartbeat of node 127 lost (> 20 ms simulated): quick stop"),
-        "{log}"
-    );
+    assert!(log.contains("heartbeat of node 127 lost (> 20 ms simulated): quick stop"), "{log}");
 }
 
 #[test]
@@ -315,13 +257,7 @@ fn leaving_operational_quick_stops_an_enabled_drive() {
     let mut b = cia();
     b.enable(0, &[1]);
     b.nmt(0, NmtCommand::EnterPreOperational, 1);
-    assert!(matches!(
-        b.view("joint1"),
-        DriveView::Cia402 {
-            state: rmc_can::cia402::DriveState::QuickStopActive,
-            ..
-        }
-    ));
+    assert!(matches!(b.view("joint1"), DriveView::Cia402 { state: rmc_can::cia402::DriveState::QuickStopActive, .. }));
     assert!(b.braked("joint1"));
     for _ in 0..12 {
         b.sync(0);
@@ -334,21 +270,14 @@ fn mixed() -> (Bench, rmc_can::mit::MitRanges, rmc_can::mit::MitScaling) {
     let cfg = BridgeConfig::from_toml_str(PLANAR_MIXED).unwrap();
     let j = cfg.joint("joint2").unwrap();
     let (r, s) = (j.mit_ranges().unwrap(), j.mit_scaling().unwrap());
-    (
-        Bench::from_config(&planar2(), &cfg, SimOptions::default()),
-        r,
-        s,
-    )
+    (Bench::from_config(&planar2(), &cfg, SimOptions::default()), r, s)
 }
 
 #[test]
 fn mit_one_reply_per_frame_modes_zero_and_timeout() {
     let (mut b, r, s) = mixed();
     b.recv(0);
-    let torque = |tau| MitCommand {
-        torque: tau,
-        ..MitCommand::default()
-    };
+    let torque = |tau| MitCommand { torque: tau, ..MitCommand::default() };
     // Out of motor mode: commands are answered but ignored; the brake holds.
     let (rep, n) = b.mit(1, mit_cmd(torque(3.0), 2, &r), 2, 0x7E, &r);
     assert_eq!((rep.len(), n), (1, 1));
@@ -368,22 +297,9 @@ fn mit_one_reply_per_frame_modes_zero_and_timeout() {
     let (rep, _) = b.mit(1, mit_cmd(torque(10.0), 2, &r), 2, 0x7E, &r);
     let fb = s.feedback(&rep[0]);
     let smp = b.sim.drive("joint2").unwrap().sample;
-    assert!(
-        (fb.tau + 20.0).abs() <= 2.0 * 2.0 * r.t_reply.step(12),
-        "{}",
-        fb.tau
-    );
-    assert!(
-        (fb.q - smp.q).abs() <= r.p.step(16) / 2.0,
-        "{} vs {}",
-        fb.q,
-        smp.q
-    );
-    assert!(
-        smp.q.abs() > 10.0 * r.p.step(16),
-        "the joint moved: {}",
-        smp.q
-    );
+    assert!((fb.tau + 20.0).abs() <= 2.0 * 2.0 * r.t_reply.step(12), "{}", fb.tau);
+    assert!((fb.q - smp.q).abs() <= r.p.step(16) / 2.0, "{} vs {}", fb.q, smp.q);
+    assert!(smp.q.abs() > 10.0 * r.p.step(16), "the joint moved: {}", smp.q);
     // Set zero: the position now reads 0.
     let (rep, _) = b.mit(1, special(MitSpecial::SetZero, 2), 2, 0x7E, &r);
     assert!(rep[0].position.abs() <= r.p.step(16), "{}", rep[0].position);
@@ -391,38 +307,19 @@ fn mit_one_reply_per_frame_modes_zero_and_timeout() {
     for _ in 0..4 {
         b.cycle(0, &[]);
     }
-    assert!(b
-        .events
-        .iter()
-        .any(|e| matches!(e.kind, EventKind::CommandTimeout { cycles: 4 })));
-    assert!(matches!(
-        b.view("joint2"),
-        DriveView::Mit {
-            timed_out: true,
-            ..
-        }
-    ));
+    assert!(b.events.iter().any(|e| matches!(e.kind, EventKind::CommandTimeout { cycles: 4 })));
+    assert!(matches!(b.view("joint2"), DriveView::Mit { timed_out: true, .. }));
     for _ in 0..5 {
         b.cycle(0, &[]);
     }
     let (rep, _) = b.mit(1, special(MitSpecial::EnterMotorMode, 2), 2, 0x7E, &r);
-    assert!(
-        rep[0].torque.abs() <= r.t_reply.step(12),
-        "{}",
-        rep[0].torque
-    );
+    assert!(rep[0].torque.abs() <= r.t_reply.step(12), "{}", rep[0].torque);
     b.mit(1, mit_cmd(torque(1.0), 2, &r), 2, 0x7E, &r);
-    assert!(b
-        .events
-        .iter()
-        .any(|e| e.kind == EventKind::CommandsResumed));
+    assert!(b.events.iter().any(|e| e.kind == EventKind::CommandsResumed));
     b.mit(1, special(MitSpecial::ExitMotorMode, 2), 2, 0x7E, &r);
     assert!(b.braked("joint2"));
     let log = b.events_text().join("\n");
-    assert!(
-        log.contains("can1 node 2 (joint2): MIT motor mode on"),
-        "{log}"
-    );
+    assert!(log.contains("can1 node 2 (joint2): MIT motor mode on"), "{log}");
 }
 
 #[test]
@@ -451,13 +348,7 @@ fn mit_rounds_advance_time_until_a_sync_appears() {
     }
     assert_eq!(b.sim.cycles(), 16);
     assert!(
-        matches!(
-            b.view("joint2"),
-            DriveView::Mit {
-                timed_out: true,
-                ..
-            }
-        ),
+        matches!(b.view("joint2"), DriveView::Mit { timed_out: true, .. }),
         "motor 2 timed out after 4 cycles without a command"
     );
     assert!(!b.sim.sync_driven());
@@ -468,11 +359,7 @@ fn mit_rounds_advance_time_until_a_sync_appears() {
         send(&mut b, 1, mit_cmd(MitCommand::default(), 1, &r));
         send(&mut b, 2, mit_cmd(MitCommand::default(), 2, &r));
     }
-    assert_eq!(
-        b.sim.cycles(),
-        17,
-        "with SYNC present, only SYNC advances time"
-    );
+    assert_eq!(b.sim.cycles(), 17, "with SYNC present, only SYNC advances time");
 }
 
 #[test]
@@ -503,8 +390,7 @@ fn one_cycle_per_round_of_syncs_on_several_buses() {
 #[test]
 fn the_io_loop_runs_on_memory_transports_until_stopped() {
     let cfg = BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
-    let mut sim: DriveSim<ClassicFrame> =
-        DriveSim::new(&planar2(), &cfg, &SimOptions::default()).unwrap();
+    let mut sim: DriveSim<ClassicFrame> = DriveSim::new(&planar2(), &cfg, &SimOptions::default()).unwrap();
     let bus = MemoryBus::new();
     let mut master = bus.endpoint().unwrap();
     let mut sim_ep = vec![bus.endpoint().unwrap()];
@@ -512,19 +398,12 @@ fn the_io_loop_runs_on_memory_transports_until_stopped() {
     let stop2 = Arc::clone(&stop);
     let t = std::thread::spawn(move || {
         let mut log = Vec::new();
-        let r = runner::run(
-            &mut sim,
-            &mut sim_ep,
-            &stop2,
-            RunOptions::default(),
-            &mut |e| log.push(e.to_string()),
-        );
+        let r = runner::run(&mut sim, &mut sim_ep, &stop2, RunOptions::default(), &mut |e| log.push(e.to_string()));
         (r.map_err(|e| e.to_string()), log)
     });
     let wait_for = |m: &mut rmc_can::transport::MemoryEndpoint, id: u32| -> ClassicFrame {
         for _ in 0..100 {
-            if let Some(Event::Frame { frame, .. }) = m.receive(Duration::from_millis(100)).unwrap()
-            {
+            if let Some(Event::Frame { frame, .. }) = m.receive(Duration::from_millis(100)).unwrap() {
                 if rmc_can::frame::raw_id(frame.id()) == id {
                     return frame;
                 }
@@ -542,15 +421,10 @@ fn the_io_loop_runs_on_memory_transports_until_stopped() {
     wait_for(&mut master, 0x581);
     // No SYNC yet: the heartbeat producer runs on wall clock.
     assert_eq!(wait_for(&mut master, 0x701).data(), &[0x7F]);
-    let start = rmc_can::cia402::Nmt {
-        command: NmtCommand::Start,
-        node_id: 0,
-    };
+    let start = rmc_can::cia402::Nmt { command: NmtCommand::Start, node_id: 0 };
     master.send(&start.encode().unwrap()).unwrap();
     for _ in 0..5 {
-        master
-            .send(&rmc_can::cia402::Sync::default().encode().unwrap())
-            .unwrap();
+        master.send(&rmc_can::cia402::Sync::default().encode().unwrap()).unwrap();
         wait_for(&mut master, 0x182);
         wait_for(&mut master, 0x282);
     }
@@ -559,11 +433,7 @@ fn the_io_loop_runs_on_memory_transports_until_stopped() {
     let stats = r.unwrap();
     assert_eq!(stats.cycles, 5);
     assert!(stats.received >= 7 && stats.sent >= 2 + 1 + 20, "{stats:?}");
-    assert!(
-        log.iter()
-            .any(|l| l.contains("NMT pre-operational -> operational")),
-        "{log:?}"
-    );
+    assert!(log.iter().any(|l| l.contains("NMT pre-operational -> operational")), "{log:?}");
 }
 
 fn frame_strategy() -> impl Strategy<Value = (usize, ClassicFrame)> {

@@ -12,13 +12,8 @@ use rmc_drive_sim::{FaultSpec, SimConfig, SimOptions};
 /// The planar CiA 402 bench with faults in the CLI form.
 fn bench(faults: &[&str]) -> Bench {
     let cfg = BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
-    let opts = SimOptions {
-        faults: faults
-            .iter()
-            .map(|f| FaultSpec::parse(f).unwrap())
-            .collect(),
-        ..SimOptions::default()
-    };
+    let opts =
+        SimOptions { faults: faults.iter().map(|f| FaultSpec::parse(f).unwrap()).collect(), ..SimOptions::default() };
     let mut b = Bench::from_config(&planar2(), &cfg, opts);
     b.recv(0);
     b
@@ -41,22 +36,11 @@ fn drop_removes_exactly_the_next_frames() {
     let f10 = b.cycle(0, &[(1, 0x0F, 0), (2, 0x0F, 0)]);
     let f11 = b.cycle(0, &[(1, 0x0F, 0), (2, 0x0F, 0)]);
     let f12 = b.cycle(0, &[(1, 0x0F, 0), (2, 0x0F, 0)]);
-    assert_eq!(
-        f10.ids(),
-        vec![0x182, 0x282],
-        "TPDO1 + TPDO2 of node 1 dropped"
-    );
-    assert_eq!(
-        f11.ids(),
-        vec![0x281, 0x182, 0x282],
-        "its next TPDO1 dropped"
-    );
+    assert_eq!(f10.ids(), vec![0x182, 0x282], "TPDO1 + TPDO2 of node 1 dropped");
+    assert_eq!(f11.ids(), vec![0x281, 0x182, 0x282], "its next TPDO1 dropped");
     assert_eq!(f12.ids(), vec![0x181, 0x281, 0x182, 0x282]);
     assert_eq!(b.sim.drive("joint1").unwrap().suppressed, 3);
-    assert!(b
-        .events_text()
-        .iter()
-        .any(|e| e.contains("fault 1:drop@0.01:3 injected")));
+    assert!(b.events_text().iter().any(|e| e.contains("fault 1:drop@0.01:3 injected")));
 }
 
 #[test]
@@ -74,26 +58,14 @@ fn delay_holds_frames_back_in_simulated_time() {
         } else {
             // The frames of cycle n − 3 arrive before nothing else of node 1.
             let p = f.tpdo2(1).unwrap();
-            let s = BridgeConfig::from_toml_str(PLANAR_CIA).unwrap().joints[0]
-                .cia402_scaling()
-                .unwrap();
+            let s = BridgeConfig::from_toml_str(PLANAR_CIA).unwrap().joints[0].cia402_scaling().unwrap();
             let q = s.counts_to_rad(p.position_actual);
-            assert!(
-                (q - q_at[&(n - 3)]).abs() <= s.position_step_rad(),
-                "cycle {n}"
-            );
+            assert!((q - q_at[&(n - 3)]).abs() <= s.position_step_rad(), "cycle {n}");
             assert_eq!(f.with_id(0x181).len(), 1);
         }
     }
     // An SDO answer waits for the cycles too.
-    b.send(
-        0,
-        SdoRequest::Read {
-            address: ObjectAddress::new(0x6041, 0),
-        }
-        .encode(1)
-        .unwrap(),
-    );
+    b.send(0, SdoRequest::Read { address: ObjectAddress::new(0x6041, 0) }.encode(1).unwrap());
     assert!(b.recv(0).with_id(0x581).is_empty());
     let got: Vec<usize> = (0..3)
         .map(|_| {
@@ -113,11 +85,7 @@ fn silent_node_keeps_running_and_speaks_again() {
     for n in 5..15 {
         // The master disables node 2 while it is silent: it still obeys.
         let f = b.cycle(0, &[(1, 0x0F, 0), (2, 0x06, 0)]);
-        assert!(
-            f.with_id(0x182).is_empty() && f.heartbeats(2).is_empty(),
-            "cycle {n}: {:?}",
-            f.ids()
-        );
+        assert!(f.with_id(0x182).is_empty() && f.heartbeats(2).is_empty(), "cycle {n}: {:?}", f.ids());
         assert!(f.tpdo1(1).is_some());
     }
     let f = b.cycle(0, &[(1, 0x0F, 0), (2, 0x06, 0)]);
@@ -138,14 +106,8 @@ fn emcy_faults_need_an_edge_triggered_reset() {
     assert_eq!(b.sim.cycles(), 10);
     let e1 = f10.emcys(1);
     let e2 = f10.emcys(2);
-    assert_eq!(
-        (e1.len(), e1[0].error_code, e1[0].error_register),
-        (1, Emcy::OVER_CURRENT, 0x03)
-    );
-    assert_eq!(
-        (e2[0].error_code, e2[0].error_register),
-        (Emcy::TEMPERATURE, 0x09)
-    );
+    assert_eq!((e1.len(), e1[0].error_code, e1[0].error_register), (1, Emcy::OVER_CURRENT, 0x03));
+    assert_eq!((e2[0].error_code, e2[0].error_register), (Emcy::TEMPERATURE, 0x09));
     assert_eq!(seen(f10.tpdo1(1).unwrap().statusword), Seen::FaultReaction);
     assert!(b.braked("joint1") && b.braked("joint2"));
     for _ in 0..4 {
@@ -153,10 +115,7 @@ fn emcy_faults_need_an_edge_triggered_reset() {
         assert_eq!(seen(f.tpdo1(1).unwrap().statusword), Seen::Fault);
         assert_eq!(seen(f.tpdo1(2).unwrap().statusword), Seen::Fault);
     }
-    assert_eq!(
-        b.sdo_read(0, 1, 0x603F, 0).unwrap().to_u16().unwrap(),
-        0x2310
-    );
+    assert_eq!(b.sdo_read(0, 1, 0x603F, 0).unwrap().to_u16().unwrap(), 0x2310);
     assert_eq!(b.sdo_read(0, 1, 0x1001, 0).unwrap().to_u8().unwrap(), 0x03);
     // Rising edges: node 1 from 0x0F, node 2 after a 0x00.
     let f = b.cycle(0, &[(1, 0x80, 0), (2, 0x00, 0)]);
@@ -183,15 +142,10 @@ fn reboot_sends_boot_up_and_starts_over() {
     assert_eq!(b.sdo_read(0, 1, 0x1017, 0).unwrap().to_u16().unwrap(), 0);
     assert_eq!(b.sdo_read(0, 1, 0x6060, 0).unwrap().to_i8().unwrap(), 0);
     assert_eq!(
-        seen(rmc_can::cia402::Statusword(
-            b.sdo_read(0, 1, 0x6041, 0).unwrap().to_u16().unwrap()
-        )),
+        seen(rmc_can::cia402::Statusword(b.sdo_read(0, 1, 0x6041, 0).unwrap().to_u16().unwrap())),
         Seen::SwitchOnDisabled
     );
-    assert!(b
-        .events_text()
-        .iter()
-        .any(|e| e.contains("node 1 (joint1): rebooted")));
+    assert!(b.events_text().iter().any(|e| e.contains("node 1 (joint1): rebooted")));
     assert!(b.enable(0, &[1]) <= 4);
 }
 
@@ -203,20 +157,14 @@ fn wrong_dlc_hits_the_next_feedback_frame_once() {
     let f = b.cycle(0, &[(1, 0x0F, 0), (2, 0x0F, 0)]);
     let t1 = f.with_id(0x181);
     assert_eq!(t1[0].data().len(), 3);
-    assert!(matches!(
-        Tpdo1::decode(1, &t1[0]),
-        Err(CodecError::WrongDlc { dlc: 3, .. })
-    ));
+    assert!(matches!(Tpdo1::decode(1, &t1[0]), Err(CodecError::WrongDlc { dlc: 3, .. })));
     assert_eq!(f.with_id(0x182)[0].data().len(), 6);
     assert!(f.tpdo2(1).is_some() && f.tpdo2(2).is_some());
     let f = b.cycle(0, &[(1, 0x0F, 0), (2, 0x0F, 0)]);
     assert!(f.tpdo1(1).is_some() && f.tpdo1(2).is_some());
     // MIT: the next reply is one byte short (5 < 6).
     let cfg = BridgeConfig::from_toml_str(PLANAR_MIXED).unwrap();
-    let opts = SimOptions {
-        faults: vec![FaultSpec::parse("2:wrong-dlc@0").unwrap()],
-        ..SimOptions::default()
-    };
+    let opts = SimOptions { faults: vec![FaultSpec::parse("2:wrong-dlc@0").unwrap()], ..SimOptions::default() };
     let r = cfg.joint("joint2").unwrap().mit_ranges().unwrap();
     let mut b = Bench::from_config(&planar2(), &cfg, opts);
     b.send(1, special(MitSpecial::EnterMotorMode, 2));
@@ -244,25 +192,16 @@ fn frozen_feedback_stops_changing_while_the_statusword_lives() {
     }
     let f = b.cycle(0, &[(1, 0x06, 0), (2, 0x0F, 0)]);
     let p = f.tpdo2(1).unwrap();
-    assert_ne!(
-        p.position_actual,
-        frozen.unwrap().0,
-        "the arm moved under 1000 ‰ meanwhile"
-    );
+    assert_ne!(p.position_actual, frozen.unwrap().0, "the arm moved under 1000 ‰ meanwhile");
 }
 
 #[test]
 fn silent_from_time_zero_swallows_the_boot_up() {
-    let file = SimConfig::from_toml_str(&format!(
-        "{PLANAR_CIA}\n[[fault]]\nnode = 2\nkind = \"silent\"\nat = 0\n"
-    ))
-    .unwrap();
+    let file =
+        SimConfig::from_toml_str(&format!("{PLANAR_CIA}\n[[fault]]\nnode = 2\nkind = \"silent\"\nat = 0\n")).unwrap();
     let mut faults = file.faults;
     faults.push(FaultSpec::parse("1:drop@0:0").unwrap());
-    let opts = SimOptions {
-        faults,
-        ..SimOptions::default()
-    };
+    let opts = SimOptions { faults, ..SimOptions::default() };
     let mut b = Bench::from_config(&planar2(), &file.bridge, opts);
     assert_eq!(b.recv(0).ids(), vec![0x701]);
     assert!(b.sdo_read(0, 2, 0x6041, 0).is_err(), "node 2 never answers");

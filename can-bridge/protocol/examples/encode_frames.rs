@@ -16,8 +16,8 @@ use std::process::ExitCode;
 
 use embedded_can::Frame;
 use rmc_can::cia402::{
-    Controlword, DriveState, Emcy, Heartbeat, Nmt, NmtCommand, NodeState, ObjectAddress, Rpdo1,
-    SdoData, SdoRequest, SdoResponse, Statusword, Sync, Tpdo1, Tpdo2,
+    Controlword, DriveState, Emcy, Heartbeat, Nmt, NmtCommand, NodeState, ObjectAddress, Rpdo1, SdoData, SdoRequest,
+    SdoResponse, Statusword, Sync, Tpdo1, Tpdo2,
 };
 use rmc_can::dbc::{self, sanitize};
 use rmc_can::mit::MitReply;
@@ -56,59 +56,24 @@ fn cia402(out: &mut Out, k: usize, j: &JointConfig) -> rmc_can::Result<()> {
     let bus = j.bus.as_str();
 
     let tau = frac(k, 0) * j.max_torque_nm;
-    let f: ClassicFrame = Rpdo1 {
-        controlword: Controlword::ENABLE_OPERATION,
-        target_torque: s.torque_to_permille(tau)?,
-    }
-    .encode(n)?;
-    out.push(
-        &format!("{jn}_RPDO1"),
-        bus,
-        &f,
-        json!({"Controlword": 15, "TargetTorque": tau}),
-    );
+    let f: ClassicFrame =
+        Rpdo1 { controlword: Controlword::ENABLE_OPERATION, target_torque: s.torque_to_permille(tau)? }.encode(n)?;
+    out.push(&format!("{jn}_RPDO1"), bus, &f, json!({"Controlword": 15, "TargetTorque": tau}));
 
     let tau2 = frac(k, 1) * j.max_torque_nm;
     let sw = Statusword::typical(DriveState::OperationEnabled);
-    let f: ClassicFrame = Tpdo1 {
-        statusword: sw,
-        torque_actual: s.torque_to_permille(tau2)?,
-    }
-    .encode(n)?;
-    out.push(
-        &format!("{jn}_TPDO1"),
-        bus,
-        &f,
-        json!({"Statusword": sw.0, "TorqueActual": tau2}),
-    );
+    let f: ClassicFrame = Tpdo1 { statusword: sw, torque_actual: s.torque_to_permille(tau2)? }.encode(n)?;
+    out.push(&format!("{jn}_TPDO1"), bus, &f, json!({"Statusword": sw.0, "TorqueActual": tau2}));
 
     let q = 2.5 * frac(k, 2);
     let qd = 1.5 * frac(k, 3);
-    let f: ClassicFrame = Tpdo2 {
-        position_actual: s.rad_to_counts(q)?,
-        velocity_actual: s.rad_s_to_velocity_counts(qd)?,
-    }
-    .encode(n)?;
-    out.push(
-        &format!("{jn}_TPDO2"),
-        bus,
-        &f,
-        json!({"PositionActual": q, "VelocityActual": qd}),
-    );
+    let f: ClassicFrame =
+        Tpdo2 { position_actual: s.rad_to_counts(q)?, velocity_actual: s.rad_s_to_velocity_counts(qd)? }.encode(n)?;
+    out.push(&format!("{jn}_TPDO2"), bus, &f, json!({"PositionActual": q, "VelocityActual": qd}));
 
     let vendor = [1, 2, 3, 4, 5];
-    let f: ClassicFrame = Emcy {
-        node_id: n,
-        error_code: Emcy::OVER_CURRENT,
-        error_register: 0x03,
-        vendor,
-    }
-    .encode()?;
-    let vendor_value: u64 = vendor
-        .iter()
-        .enumerate()
-        .map(|(i, &b)| u64::from(b) << (8 * i))
-        .sum();
+    let f: ClassicFrame = Emcy { node_id: n, error_code: Emcy::OVER_CURRENT, error_register: 0x03, vendor }.encode()?;
+    let vendor_value: u64 = vendor.iter().enumerate().map(|(i, &b)| u64::from(b) << (8 * i)).sum();
     out.push(
         &format!("{jn}_EMCY"),
         bus,
@@ -116,30 +81,15 @@ fn cia402(out: &mut Out, k: usize, j: &JointConfig) -> rmc_can::Result<()> {
         json!({"ErrorCode": 0x2310, "ErrorRegister": 3, "VendorError": vendor_value}),
     );
 
-    let f: ClassicFrame = Heartbeat {
-        node_id: n,
-        state: NodeState::Operational,
-    }
-    .encode()?;
+    let f: ClassicFrame = Heartbeat { node_id: n, state: NodeState::Operational }.encode()?;
     out.push(&format!("{jn}_Heartbeat"), bus, &f, json!({"NMTState": 5}));
 
-    let f: ClassicFrame = SdoRequest::Write {
-        address: ObjectAddress::new(0x6060, 0),
-        data: SdoData::i8(10),
-    }
-    .encode(n)?;
-    out.push(
-        &format!("{jn}_SDO_Req"),
-        bus,
-        &f,
-        json!({"Command": 0x2F, "Index": 0x6060, "Subindex": 0, "Data": 10}),
-    );
+    let f: ClassicFrame =
+        SdoRequest::Write { address: ObjectAddress::new(0x6060, 0), data: SdoData::i8(10) }.encode(n)?;
+    out.push(&format!("{jn}_SDO_Req"), bus, &f, json!({"Command": 0x2F, "Index": 0x6060, "Subindex": 0, "Data": 10}));
 
-    let f: ClassicFrame = SdoResponse::ReadReply {
-        address: ObjectAddress::new(0x6041, 0),
-        data: SdoData::u16(sw.0),
-    }
-    .encode(n)?;
+    let f: ClassicFrame =
+        SdoResponse::ReadReply { address: ObjectAddress::new(0x6041, 0), data: SdoData::u16(sw.0) }.encode(n)?;
     out.push(
         &format!("{jn}_SDO_Resp"),
         bus,
@@ -174,11 +124,7 @@ fn mit(out: &mut Out, k: usize, j: &JointConfig) -> rmc_can::Result<()> {
     let q2 = 0.4 * frac(k, 3) * p.p_max / g;
     let qd2 = 0.35 * frac(k, 4) * p.v_max / g;
     let tau2 = 0.6 * frac(k, 5) * p.t_max_reply * g;
-    let reply = MitReply {
-        temperature: Some(35),
-        error: Some(0),
-        ..s.reply(j.node_id, q2, qd2, tau2)?
-    };
+    let reply = MitReply { temperature: Some(35), error: Some(0), ..s.reply(j.node_id, q2, qd2, tau2)? };
     let f: ClassicFrame = reply.encode(p.master_id, &s.ranges)?;
     let mut sig = Map::new();
     sig.insert("MotorId".into(), json!(j.node_id));
@@ -187,12 +133,7 @@ fn mit(out: &mut Out, k: usize, j: &JointConfig) -> rmc_can::Result<()> {
     sig.insert(format!("{jn}_Torque"), json!(tau2));
     sig.insert(format!("{jn}_Temperature"), json!(35));
     sig.insert(format!("{jn}_Error"), json!(0));
-    out.push(
-        &format!("MIT_Reply_{:03X}", p.master_id),
-        bus,
-        &f,
-        Value::Object(sig),
-    );
+    out.push(&format!("MIT_Reply_{:03X}", p.master_id), bus, &f, Value::Object(sig));
     Ok(())
 }
 
@@ -205,9 +146,7 @@ fn run(args: &[String]) -> Result<(), String> {
         match a.as_str() {
             "--dbc" => dbc_path = Some(it.next().ok_or("--dbc needs a path")?.clone()),
             "--bus" => only_bus = Some(it.next().ok_or("--bus needs an interface")?.clone()),
-            "-h" | "--help" => {
-                return Err("usage: encode_frames CONFIG.toml [--dbc OUT.dbc] [--bus IFACE]".into())
-            }
+            "-h" | "--help" => return Err("usage: encode_frames CONFIG.toml [--dbc OUT.dbc] [--bus IFACE]".into()),
             _ if config.is_none() => config = Some(a.clone()),
             _ => return Err(format!("unexpected argument `{a}`")),
         }
@@ -221,27 +160,15 @@ fn run(args: &[String]) -> Result<(), String> {
     let cia_bus = cfg
         .joints
         .iter()
-        .find(|j| {
-            matches!(j.protocol, JointProtocol::Cia402(_))
-                && only_bus.as_ref().is_none_or(|b| *b == j.bus)
-        })
+        .find(|j| matches!(j.protocol, JointProtocol::Cia402(_)) && only_bus.as_ref().is_none_or(|b| *b == j.bus))
         .map(|j| j.bus.clone());
     if let Some(bus) = cia_bus {
-        let f: ClassicFrame = Nmt {
-            command: NmtCommand::Start,
-            node_id: 0,
-        }
-        .encode()
-        .map_err(text)?;
+        let f: ClassicFrame = Nmt { command: NmtCommand::Start, node_id: 0 }.encode().map_err(text)?;
         out.push("NMT", &bus, &f, json!({"Command": 1, "NodeId": 0}));
         let f: ClassicFrame = Sync::default().encode().map_err(text)?;
         out.push("SYNC", &bus, &f, json!({}));
-        let f: ClassicFrame = Heartbeat {
-            node_id: cfg.master.node_id,
-            state: NodeState::Operational,
-        }
-        .encode()
-        .map_err(text)?;
+        let f: ClassicFrame =
+            Heartbeat { node_id: cfg.master.node_id, state: NodeState::Operational }.encode().map_err(text)?;
         out.push("Master_Heartbeat", &bus, &f, json!({"NMTState": 5}));
     }
     for (k, j) in cfg.joints.iter().enumerate() {
@@ -259,8 +186,7 @@ fn run(args: &[String]) -> Result<(), String> {
         .map_err(text)?;
         std::fs::write(&p, text).map_err(|err| format!("{p}: {err}"))?;
     }
-    let text = serde_json::to_string_pretty(&json!({"frames": out.frames}))
-        .map_err(|err| err.to_string())?;
+    let text = serde_json::to_string_pretty(&json!({"frames": out.frames})).map_err(|err| err.to_string())?;
     let mut stdout = std::io::stdout().lock();
     writeln!(stdout, "{text}").map_err(|err| format!("stdout: {err}"))?;
     Ok(())

@@ -60,11 +60,7 @@ pub const fn mit_joint_bits(stuffing: Stuffing) -> u32 {
 /// Cyclic bits per cycle of a bus with `cia402` and `mit` joints (SYNC only with CiA 402).
 #[must_use]
 pub const fn cycle_bits(cia402: u32, mit: u32, stuffing: Stuffing) -> u32 {
-    let sync = if cia402 > 0 {
-        frame_bits(0, stuffing)
-    } else {
-        0
-    };
+    let sync = if cia402 > 0 { frame_bits(0, stuffing) } else { 0 };
     sync + cia402 * cia402_joint_bits(stuffing) + mit * mit_joint_bits(stuffing)
 }
 
@@ -82,8 +78,8 @@ pub fn heartbeat_bits_per_s(cia402: u32, heartbeat_ms: u16, stuffing: Stuffing) 
 #[must_use]
 pub fn load(cia402: u32, mit: u32, rate_hz: u32, heartbeat_ms: u16, bitrate: u32) -> f64 {
     let s = Stuffing::WorstCase;
-    let bps = f64::from(cycle_bits(cia402, mit, s)) * f64::from(rate_hz)
-        + heartbeat_bits_per_s(cia402, heartbeat_ms, s);
+    let bps =
+        f64::from(cycle_bits(cia402, mit, s)) * f64::from(rate_hz) + heartbeat_bits_per_s(cia402, heartbeat_ms, s);
     bps / f64::from(bitrate)
 }
 
@@ -132,14 +128,7 @@ impl BusLoad {
     /// The plan of bus `interface` at `bitrate` bit/s carrying `cia402` CiA 402 and `mit` MIT
     /// joints at `rate_hz`, with heartbeats every `heartbeat_ms`.
     #[must_use]
-    pub fn new(
-        interface: &str,
-        bitrate: u32,
-        rate_hz: u32,
-        heartbeat_ms: u16,
-        cia402: u32,
-        mit: u32,
-    ) -> Self {
+    pub fn new(interface: &str, bitrate: u32, rate_hz: u32, heartbeat_ms: u16, cia402: u32, mit: u32) -> Self {
         let nominal = cycle_bits(cia402, mit, Stuffing::None);
         let worst = cycle_bits(cia402, mit, Stuffing::WorstCase);
         Self {

@@ -271,9 +271,7 @@ pub enum ConfigError {
         second: String,
     },
     /// The cyclic traffic of a bus exceeds the load limit.
-    #[error(
-        "bus `{bus}` would be loaded {load_percent:.1} % (limit {limit_percent:.0} %) at {rate_hz} Hz: {advice}"
-    )]
+    #[error("bus `{bus}` would be loaded {load_percent:.1} % (limit {limit_percent:.0} %) at {rate_hz} Hz: {advice}")]
     BusOverloaded {
         /// Bus name.
         bus: String,

@@ -43,24 +43,14 @@ impl Frame for ClassicFrame {
         }
         let mut buf = [0u8; MAX_DLC];
         buf[..data.len()].copy_from_slice(data);
-        Some(Self {
-            id: id.into(),
-            dlc: data.len() as u8,
-            data: buf,
-            remote: false,
-        })
+        Some(Self { id: id.into(), dlc: data.len() as u8, data: buf, remote: false })
     }
 
     fn new_remote(id: impl Into<Id>, dlc: usize) -> Option<Self> {
         if dlc > MAX_DLC {
             return None;
         }
-        Some(Self {
-            id: id.into(),
-            dlc: dlc as u8,
-            data: [0; MAX_DLC],
-            remote: true,
-        })
+        Some(Self { id: id.into(), dlc: dlc as u8, data: [0; MAX_DLC], remote: true })
     }
 
     fn is_extended(&self) -> bool {
@@ -105,10 +95,7 @@ pub fn build<F: Frame>(id: u16, data: &[u8]) -> Result<F, CodecError> {
         min: 0,
         max: i64::from(MAX_STANDARD_ID),
     })?;
-    F::new(sid, data).ok_or(CodecError::FrameConstruction {
-        id: u32::from(id),
-        len: data.len(),
-    })
+    F::new(sid, data).ok_or(CodecError::FrameConstruction { id: u32::from(id), len: data.len() })
 }
 
 /// Builds a data frame with a 29-bit identifier. Real-time: allocation-free.
@@ -119,10 +106,7 @@ pub fn build_extended<F: Frame>(id: u32, data: &[u8]) -> Result<F, CodecError> {
         min: 0,
         max: 0x1FFF_FFFF,
     })?;
-    F::new(eid, data).ok_or(CodecError::FrameConstruction {
-        id,
-        len: data.len(),
-    })
+    F::new(eid, data).ok_or(CodecError::FrameConstruction { id, len: data.len() })
 }
 
 /// The 11-bit id of a data frame; errors for extended ids and remote frames.
@@ -131,9 +115,7 @@ pub fn standard_id<F: Frame>(frame: &F) -> Result<u16, CodecError> {
         Id::Extended(e) => Err(CodecError::ExtendedId { id: e.as_raw() }),
         Id::Standard(s) => {
             if frame.is_remote_frame() {
-                Err(CodecError::RemoteFrame {
-                    id: u32::from(s.as_raw()),
-                })
+                Err(CodecError::RemoteFrame { id: u32::from(s.as_raw()) })
             } else {
                 Ok(s.as_raw())
             }
@@ -143,18 +125,10 @@ pub fn standard_id<F: Frame>(frame: &F) -> Result<u16, CodecError> {
 
 /// Checks that `frame` is a data frame with 11-bit id `expected_id` and a data length in
 /// `min..=max`, and returns its data. Real-time: allocation-free.
-pub fn expect<F: Frame>(
-    frame: &F,
-    expected_id: u16,
-    min: usize,
-    max: usize,
-) -> Result<&[u8], CodecError> {
+pub fn expect<F: Frame>(frame: &F, expected_id: u16, min: usize, max: usize) -> Result<&[u8], CodecError> {
     let id = standard_id(frame)?;
     if id != expected_id {
-        return Err(CodecError::WrongId {
-            expected: u32::from(expected_id),
-            actual: u32::from(id),
-        });
+        return Err(CodecError::WrongId { expected: u32::from(expected_id), actual: u32::from(id) });
     }
     expect_dlc(frame, min, max)
 }
@@ -163,12 +137,7 @@ pub fn expect<F: Frame>(
 pub fn expect_dlc<F: Frame>(frame: &F, min: usize, max: usize) -> Result<&[u8], CodecError> {
     let data = frame.data();
     if data.len() < min || data.len() > max || data.len() > MAX_DLC {
-        return Err(CodecError::WrongDlc {
-            id: raw_id(frame.id()),
-            dlc: data.len(),
-            min,
-            max,
-        });
+        return Err(CodecError::WrongDlc { id: raw_id(frame.id()), dlc: data.len(), min, max });
     }
     Ok(data)
 }
@@ -207,36 +176,16 @@ mod tests {
         let r = ClassicFrame::new_remote(StandardId::new(5).unwrap(), 4).unwrap();
         assert!(r.is_remote_frame());
         assert!(r.data().is_empty());
-        assert!(matches!(
-            standard_id(&r),
-            Err(CodecError::RemoteFrame { id: 5 })
-        ));
+        assert!(matches!(standard_id(&r), Err(CodecError::RemoteFrame { id: 5 })));
     }
 
     #[test]
     fn expect_checks_id_and_dlc() {
         let f: ClassicFrame = build(0x181, &[0; 4]).unwrap();
         assert!(expect(&f, 0x181, 4, 4).is_ok());
-        assert!(matches!(
-            expect(&f, 0x182, 4, 4),
-            Err(CodecError::WrongId {
-                expected: 0x182,
-                actual: 0x181
-            })
-        ));
-        assert!(matches!(
-            expect(&f, 0x181, 8, 8),
-            Err(CodecError::WrongDlc {
-                dlc: 4,
-                min: 8,
-                max: 8,
-                ..
-            })
-        ));
+        assert!(matches!(expect(&f, 0x182, 4, 4), Err(CodecError::WrongId { expected: 0x182, actual: 0x181 })));
+        assert!(matches!(expect(&f, 0x181, 8, 8), Err(CodecError::WrongDlc { dlc: 4, min: 8, max: 8, .. })));
         let e: ClassicFrame = build_extended(0x181, &[0; 4]).unwrap();
-        assert!(matches!(
-            expect(&e, 0x181, 4, 4),
-            Err(CodecError::ExtendedId { .. })
-        ));
+        assert!(matches!(expect(&e, 0x181, 4, 4), Err(CodecError::ExtendedId { .. })));
     }
 }

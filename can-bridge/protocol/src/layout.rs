@@ -69,30 +69,17 @@ impl<const N: usize> Layout<N> {
 impl Field {
     /// An unsigned little-endian field without value names.
     const fn le(name: &'static str, start_bit: u32, length: u32) -> Self {
-        Self {
-            name,
-            start_bit,
-            length,
-            order: ByteOrder::LittleEndian,
-            signed: false,
-            values: &[],
-        }
+        Self { name, start_bit, length, order: ByteOrder::LittleEndian, signed: false, values: &[] }
     }
 
     /// A signed little-endian field.
     const fn le_signed(name: &'static str, start_bit: u32, length: u32) -> Self {
-        Self {
-            signed: true,
-            ..Self::le(name, start_bit, length)
-        }
+        Self { signed: true, ..Self::le(name, start_bit, length) }
     }
 
     /// An unsigned big-endian field.
     const fn be(name: &'static str, start_bit: u32, length: u32) -> Self {
-        Self {
-            order: ByteOrder::BigEndian,
-            ..Self::le(name, start_bit, length)
-        }
+        Self { order: ByteOrder::BigEndian, ..Self::le(name, start_bit, length) }
     }
 
     /// The same field with value names.
@@ -153,84 +140,41 @@ pub const NMT_COMMANDS: &[(u32, &str)] = &[
 ];
 
 /// NMT states in a heartbeat, as [`crate::cia402::NodeState::code`] writes them.
-pub const NMT_STATES: &[(u32, &str)] = &[
-    (0x00, "BootUp"),
-    (0x04, "Stopped"),
-    (0x05, "Operational"),
-    (0x7F, "PreOperational"),
-];
+pub const NMT_STATES: &[(u32, &str)] =
+    &[(0x00, "BootUp"), (0x04, "Stopped"), (0x05, "Operational"), (0x7F, "PreOperational")];
 
 /// SDO client command specifiers of expedited transfers ([`crate::cia402::SdoRequest`]).
-pub const SDO_REQUEST_COMMANDS: &[(u32, &str)] = &[
-    (0x23, "Write4"),
-    (0x27, "Write3"),
-    (0x2B, "Write2"),
-    (0x2F, "Write1"),
-    (0x40, "Read"),
-    (0x80, "Abort"),
-];
+pub const SDO_REQUEST_COMMANDS: &[(u32, &str)] =
+    &[(0x23, "Write4"), (0x27, "Write3"), (0x2B, "Write2"), (0x2F, "Write1"), (0x40, "Read"), (0x80, "Abort")];
 
 /// SDO server command specifiers of expedited transfers ([`crate::cia402::SdoResponse`]).
-pub const SDO_RESPONSE_COMMANDS: &[(u32, &str)] = &[
-    (0x43, "Reply4"),
-    (0x47, "Reply3"),
-    (0x4B, "Reply2"),
-    (0x4F, "Reply1"),
-    (0x60, "WriteAck"),
-    (0x80, "Abort"),
-];
+pub const SDO_RESPONSE_COMMANDS: &[(u32, &str)] =
+    &[(0x43, "Reply4"), (0x47, "Reply3"), (0x4B, "Reply2"), (0x4F, "Reply1"), (0x60, "WriteAck"), (0x80, "Abort")];
 
 /// NMT node control, 0x000 ([`crate::cia402::Nmt`]).
-pub const NMT: Layout<2> = Layout {
-    dlc: 2,
-    fields: [
-        Field::le("Command", 0, 8).with_values(NMT_COMMANDS),
-        Field::le("NodeId", 8, 8),
-    ],
-};
+pub const NMT: Layout<2> =
+    Layout { dlc: 2, fields: [Field::le("Command", 0, 8).with_values(NMT_COMMANDS), Field::le("NodeId", 8, 8)] };
 
 /// Heartbeat / boot-up, 0x700 + node ([`crate::cia402::Heartbeat`]).
-pub const HEARTBEAT: Layout<1> = Layout {
-    dlc: 1,
-    fields: [Field::le("NMTState", 0, 8).with_values(NMT_STATES)],
-};
+pub const HEARTBEAT: Layout<1> = Layout { dlc: 1, fields: [Field::le("NMTState", 0, 8).with_values(NMT_STATES)] };
 
 /// Emergency, 0x080 + node ([`crate::cia402::Emcy`]).
 pub const EMCY: Layout<3> = Layout {
     dlc: 8,
-    fields: [
-        Field::le("ErrorCode", 0, 16),
-        Field::le("ErrorRegister", 16, 8),
-        Field::le("VendorError", 24, 40),
-    ],
+    fields: [Field::le("ErrorCode", 0, 16), Field::le("ErrorRegister", 16, 8), Field::le("VendorError", 24, 40)],
 };
 
 /// RPDO1, 0x200 + node ([`crate::cia402::Rpdo1`]).
-pub const RPDO1: Layout<2> = Layout {
-    dlc: 4,
-    fields: [
-        Field::le("Controlword", 0, 16),
-        Field::le_signed("TargetTorque", 16, 16),
-    ],
-};
+pub const RPDO1: Layout<2> =
+    Layout { dlc: 4, fields: [Field::le("Controlword", 0, 16), Field::le_signed("TargetTorque", 16, 16)] };
 
 /// TPDO1, 0x180 + node ([`crate::cia402::Tpdo1`]).
-pub const TPDO1: Layout<2> = Layout {
-    dlc: 4,
-    fields: [
-        Field::le("Statusword", 0, 16),
-        Field::le_signed("TorqueActual", 16, 16),
-    ],
-};
+pub const TPDO1: Layout<2> =
+    Layout { dlc: 4, fields: [Field::le("Statusword", 0, 16), Field::le_signed("TorqueActual", 16, 16)] };
 
 /// TPDO2, 0x280 + node ([`crate::cia402::Tpdo2`]).
-pub const TPDO2: Layout<2> = Layout {
-    dlc: 8,
-    fields: [
-        Field::le_signed("PositionActual", 0, 32),
-        Field::le_signed("VelocityActual", 32, 32),
-    ],
-};
+pub const TPDO2: Layout<2> =
+    Layout { dlc: 8, fields: [Field::le_signed("PositionActual", 0, 32), Field::le_signed("VelocityActual", 32, 32)] };
 
 /// Expedited SDO request, 0x600 + node ([`crate::cia402::SdoRequest`]).
 pub const SDO_REQUEST: Layout<4> = Layout {

@@ -34,8 +34,7 @@ pub mod mit;
 pub mod transport;
 
 pub use config::{
-    BridgeConfig, BusConfig, Direction, JointConfig, JointProtocol, MasterConfig, Protocol,
-    SafetyConfig, StopMode,
+    BridgeConfig, BusConfig, Direction, JointConfig, JointProtocol, MasterConfig, Protocol, SafetyConfig, StopMode,
 };
 pub use error::{CodecError, ConfigError, Error, Result, TransportError};
 pub use frame::ClassicFrame;

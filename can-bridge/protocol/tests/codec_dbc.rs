@@ -26,24 +26,12 @@ fn panda_example_is_valid_and_fits() {
     for l in &loads {
         assert!(l.load() <= 0.8, "{}: {}", l.interface, l.load());
     }
-    assert!(
-        (loads[0].load() - 0.70695).abs() < 1e-4,
-        "{}",
-        loads[0].load()
-    );
-    assert_eq!(
-        cfg.joints
-            .iter()
-            .filter(|j| j.protocol_kind() == Protocol::Cia402)
-            .count(),
-        4
-    );
+    assert!((loads[0].load() - 0.70695).abs() < 1e-4, "{}", loads[0].load());
+    assert_eq!(cfg.joints.iter().filter(|j| j.protocol_kind() == Protocol::Cia402).count(), 4);
     // Missing a joint of the URDF is refused, naming it.
     let mut more = panda_joints();
     more.push("panda_finger_joint1".into());
-    assert!(
-        matches!(cfg.validate(&more), Err(ConfigError::MissingJoint { joint }) if joint == "panda_finger_joint1")
-    );
+    assert!(matches!(cfg.validate(&more), Err(ConfigError::MissingJoint { joint }) if joint == "panda_finger_joint1"));
     // All seven as CiA 402 on one bus: refused with advice.
     let one_bus = rmc_can_fixtures::PANDA_BRIDGE.replace("bus = \"can1\"", "bus = \"can0\"");
     let cfg = BridgeConfig::from_toml_str(&one_bus).unwrap();
@@ -64,10 +52,7 @@ fn ur5_example_is_valid_and_fits() {
     assert!(cfg.validate(&panda_joints()).is_err());
     let text = dbc::generate(&cfg).unwrap();
     assert!(text.contains("BO_ 385 shoulder_pan_joint_TPDO1: 4 shoulder_pan_joint"));
-    assert!(
-        text.contains("BA_ \"GenMsgCycleTime\" BO_ 128 2;"),
-        "SYNC every 2 ms at 500 Hz"
-    );
+    assert!(text.contains("BA_ \"GenMsgCycleTime\" BO_ 128 2;"), "SYNC every 2 ms at 500 Hz");
     for bus in ["can0", "can1"] {
         let one = dbc::generate_for_bus(&cfg, bus).unwrap();
         assert!(one.contains("BO_ 0 NMT: 2 Master"));
@@ -78,17 +63,11 @@ fn ur5_example_is_valid_and_fits() {
 fn dbc_signals_have_units_and_joint_scaling() {
     let cfg = BridgeConfig::from_file(format!("{DIR}/bridge.toml")).unwrap();
     let msgs = dbc::messages(&cfg).unwrap();
-    let t = msgs
-        .iter()
-        .find(|m| m.name == "panda_joint2_RPDO1")
-        .unwrap();
+    let t = msgs.iter().find(|m| m.name == "panda_joint2_RPDO1").unwrap();
     let tq = t.signals.iter().find(|s| s.name == "TargetTorque").unwrap();
     // direction −1, gear 100, rated 450 mN·m: −0.045 N·m per per-mille step
     assert!((tq.factor + 0.045).abs() < 1e-15 && tq.unit == "Nm" && tq.field.signed);
-    let p = msgs
-        .iter()
-        .find(|m| m.name == "panda_joint2_TPDO2")
-        .unwrap();
+    let p = msgs.iter().find(|m| m.name == "panda_joint2_TPDO2").unwrap();
     let pos = &p.signals[0];
     let s = cfg.joints[1].cia402_scaling().unwrap();
     assert!((pos.factor + s.position_step_rad()).abs() < 1e-18);

@@ -7,8 +7,8 @@
 use embedded_can::Frame;
 use proptest::prelude::*;
 use rmc_can::cia402::{
-    Controlword, Emcy, Heartbeat, Nmt, NmtCommand, NodeState, ObjectAddress, Rpdo1, SdoData,
-    SdoRequest, SdoResponse, Statusword, Tpdo1, Tpdo2,
+    Controlword, Emcy, Heartbeat, Nmt, NmtCommand, NodeState, ObjectAddress, Rpdo1, SdoData, SdoRequest, SdoResponse,
+    Statusword, Tpdo1, Tpdo2,
 };
 use rmc_can::layout::{self, Field, Layout};
 use rmc_can::mit::{MitCommandRaw, MitRanges, MitReply, MitReplyRaw};
@@ -21,12 +21,8 @@ const NMT_COMMANDS: [NmtCommand; 5] = [
     NmtCommand::ResetNode,
     NmtCommand::ResetCommunication,
 ];
-const NODE_STATES: [NodeState; 4] = [
-    NodeState::BootUp,
-    NodeState::Stopped,
-    NodeState::Operational,
-    NodeState::PreOperational,
-];
+const NODE_STATES: [NodeState; 4] =
+    [NodeState::BootUp, NodeState::Stopped, NodeState::Operational, NodeState::PreOperational];
 
 /// The 8 data bytes of a frame, zero-padded.
 fn bytes(f: &ClassicFrame) -> [u8; 8] {
@@ -48,11 +44,7 @@ fn value(f: &Field, data: &[u8]) -> i64 {
 
 /// Checks that `frame` holds the value `values[k]` in field `k` of `layout` (with the field's
 /// signedness) and has the layout's DLC.
-fn holds<const N: usize>(
-    layout: &Layout<N>,
-    frame: &ClassicFrame,
-    values: [i64; N],
-) -> Result<(), TestCaseError> {
+fn holds<const N: usize>(layout: &Layout<N>, frame: &ClassicFrame, values: [i64; N]) -> Result<(), TestCaseError> {
     prop_assert_eq!(frame.data().len(), usize::from(layout.dlc));
     let d = bytes(frame);
     for (f, x) in layout.fields.iter().zip(values) {

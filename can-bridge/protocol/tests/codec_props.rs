@@ -5,26 +5,19 @@ use embedded_can::{ExtendedId, Frame, StandardId};
 use proptest::prelude::*;
 
 use rmc_can::cia402::{
-    self, drive_transition, master_controlword, AbortCode, Controlword, DriveEvents, DriveState,
-    Emcy, Heartbeat, Message, Nmt, NmtCommand, NodeState, ObjectAddress, ObjectDictionary,
-    QuickStopOption, Rpdo1, SdoData, SdoRequest, SdoResponse, Statusword, Sync, Tpdo1, Tpdo2,
+    self, drive_transition, master_controlword, AbortCode, Controlword, DriveEvents, DriveState, Emcy, Heartbeat,
+    Message, Nmt, NmtCommand, NodeState, ObjectAddress, ObjectDictionary, QuickStopOption, Rpdo1, SdoData, SdoRequest,
+    SdoResponse, Statusword, Sync, Tpdo1, Tpdo2,
 };
 use rmc_can::config::Direction;
-use rmc_can::mit::{
-    self, MitCommand, MitCommandFrame, MitCommandRaw, MitRanges, MitReply, MitReplyRaw,
-};
+use rmc_can::mit::{self, MitCommand, MitCommandFrame, MitCommandRaw, MitRanges, MitReply, MitReplyRaw};
 use rmc_can::transport::decode_error_frame;
 use rmc_can::{busload, dbc, BridgeConfig, ClassicFrame, CodecError};
 
 /// Any classic frame: 11- or 29-bit id, 0..=8 bytes, data or remote.
 fn any_frame() -> impl Strategy<Value = ClassicFrame> {
-    (
-        any::<bool>(),
-        0u32..0x2000_0000,
-        prop::collection::vec(any::<u8>(), 0..=8),
-        any::<bool>(),
-    )
-        .prop_map(|(ext, id, data, remote)| {
+    (any::<bool>(), 0u32..0x2000_0000, prop::collection::vec(any::<u8>(), 0..=8), any::<bool>()).prop_map(
+        |(ext, id, data, remote)| {
             if ext {
                 let id = ExtendedId::new(id).unwrap();
                 if remote {
@@ -40,7 +33,8 @@ fn any_frame() -> impl Strategy<Value = ClassicFrame> {
                     ClassicFrame::new(id, &data).unwrap()
                 }
             }
-        })
+        },
+    )
 }
 
 /// A data frame with an 11-bit id and 0..=8 bytes (the case the decoders must judge).
@@ -50,14 +44,7 @@ fn std_frame() -> impl Strategy<Value = ClassicFrame> {
 }
 
 fn ak_ranges() -> impl Strategy<Value = MitRanges> {
-    (
-        0.5f64..100.0,
-        1.0f64..100.0,
-        0.5f64..100.0,
-        0.5f64..200.0,
-        1.0f64..1000.0,
-        0.1f64..20.0,
-    )
+    (0.5f64..100.0, 1.0f64..100.0, 0.5f64..100.0, 0.5f64..200.0, 1.0f64..1000.0, 0.1f64..20.0)
         .prop_map(|(p, v, t, tr, kp, kd)| MitRanges::symmetric(p, v, t, tr, kp, kd).unwrap())
 }
 
@@ -368,12 +355,7 @@ proptest! {
     }
 }
 
-fn cia_scaling(
-    direction: Direction,
-    gear_ratio: f64,
-    rated: u32,
-    offset: i32,
-) -> cia402::Cia402Scaling {
+fn cia_scaling(direction: Direction, gear_ratio: f64, rated: u32, offset: i32) -> cia402::Cia402Scaling {
     cia402::Cia402Scaling {
         gear_ratio,
         direction,

@@ -18,10 +18,7 @@ use std::io::ErrorKind;
 use std::time::Duration;
 
 use socketcan::id::{CAN_EFF_FLAG, CAN_EFF_MASK, CAN_RTR_FLAG, CAN_SFF_MASK};
-use socketcan::{
-    CanFilter, CanFrame, CanSocket, EmbeddedFrame, ExtendedId, Frame, Socket, SocketOptions,
-    StandardId,
-};
+use socketcan::{CanFilter, CanFrame, CanSocket, EmbeddedFrame, ExtendedId, Frame, Socket, SocketOptions, StandardId};
 
 const IGNORE_MSG: &str = "needs vcan; run by tests/vcan/run-suite.sh";
 /// One poll of a receive loop.
@@ -35,10 +32,7 @@ const QUIET_POLLS: u32 = 2;
 const MAX_FOREIGN: u32 = 10_000;
 
 fn env_or(var: &str, default: &str) -> String {
-    std::env::var(var)
-        .ok()
-        .filter(|s| !s.is_empty())
-        .unwrap_or_else(|| default.to_owned())
+    std::env::var(var).ok().filter(|s| !s.is_empty()).unwrap_or_else(|| default.to_owned())
 }
 fn bus_a() -> String {
     env_or("RMC_VCAN_IFACE", "vcan0")
@@ -48,8 +42,7 @@ fn bus_b() -> String {
 }
 
 fn open(iface: &str) -> CanSocket {
-    CanSocket::open(iface)
-        .unwrap_or_else(|e| panic!("cannot open a raw CAN socket on {iface}: {e} ({IGNORE_MSG})"))
+    CanSocket::open(iface).unwrap_or_else(|e| panic!("cannot open a raw CAN socket on {iface}: {e} ({IGNORE_MSG})"))
 }
 
 /// Accept exactly one standard (11-bit) data-frame id.
@@ -62,8 +55,7 @@ fn std_frame(id: u16, data: &[u8]) -> CanFrame {
 }
 
 fn send(sock: &CanSocket, frame: &CanFrame, iface: &str) {
-    sock.write_frame(frame)
-        .unwrap_or_else(|e| panic!("write_frame {:#x} on {iface}: {e}", frame.raw_id()));
+    sock.write_frame(frame).unwrap_or_else(|e| panic!("write_frame {:#x} on {iface}: {e}", frame.raw_id()));
 }
 
 /// Next frame queued for `sock`, polling at most `attempts` times; `None` if none arrived.
@@ -71,11 +63,7 @@ fn try_recv(sock: &CanSocket, attempts: u32) -> Option<CanFrame> {
     for _ in 0..attempts {
         match sock.read_frame_timeout(POLL) {
             Ok(f) => return Some(f),
-            Err(e)
-                if matches!(
-                    e.kind(),
-                    ErrorKind::TimedOut | ErrorKind::WouldBlock | ErrorKind::Interrupted
-                ) => {}
+            Err(e) if matches!(e.kind(), ErrorKind::TimedOut | ErrorKind::WouldBlock | ErrorKind::Interrupted) => {}
             Err(e) => panic!("read_frame: {e}"),
         }
     }
@@ -83,8 +71,7 @@ fn try_recv(sock: &CanSocket, attempts: u32) -> Option<CanFrame> {
 }
 
 fn recv(sock: &CanSocket, what: &str) -> CanFrame {
-    try_recv(sock, MAX_ATTEMPTS)
-        .unwrap_or_else(|| panic!("{what}: no frame after {MAX_ATTEMPTS} polls of {POLL:?}"))
+    try_recv(sock, MAX_ATTEMPTS).unwrap_or_else(|| panic!("{what}: no frame after {MAX_ATTEMPTS} polls of {POLL:?}"))
 }
 
 /// First frame for which `want` holds, skipping (and counting) others.
@@ -103,23 +90,13 @@ fn recv_matching(sock: &CanSocket, what: &str, want: impl Fn(&CanFrame) -> bool)
 
 fn assert_quiet(sock: &CanSocket, what: &str) {
     if let Some(f) = try_recv(sock, QUIET_POLLS) {
-        panic!(
-            "{what}: expected no frame, got id {:#x} data {:02x?}",
-            f.raw_id(),
-            f.data()
-        );
+        panic!("{what}: expected no frame, got id {:#x} data {:02x?}", f.raw_id(), f.data());
     }
 }
 
 fn assert_std_data(f: &CanFrame, id: u16, data: &[u8], what: &str) {
-    assert!(
-        !f.is_extended(),
-        "{what}: expected a standard frame, got {f:?}"
-    );
-    assert!(
-        !f.is_remote_frame(),
-        "{what}: expected a data frame, got {f:?}"
-    );
+    assert!(!f.is_extended(), "{what}: expected a standard frame, got {f:?}");
+    assert!(!f.is_remote_frame(), "{what}: expected a data frame, got {f:?}");
     assert_eq!(f.raw_id(), u32::from(id), "{what}: id");
     assert_eq!(f.dlc(), data.len(), "{what}: dlc");
     assert_eq!(f.data(), data, "{what}: data");
@@ -138,9 +115,7 @@ fn standard_frame_0x123_travels_between_two_sockets() {
     let data = [0xde, 0xad, 0xbe, 0xef, 0x01, 0x23, 0x45, 0x67];
     send(&tx, &std_frame(0x123, &data), &iface);
 
-    let got = recv_matching(&rx, "rx on the same bus", |f| {
-        !f.is_extended() && f.raw_id() == 0x123
-    });
+    let got = recv_matching(&rx, "rx on the same bus", |f| !f.is_extended() && f.raw_id() == 0x123);
     assert_std_data(&got, 0x123, &data, "rx on the same bus");
     assert_quiet(&tx, "sender (own frame must not loop back to it)");
 }
@@ -152,21 +127,14 @@ fn extended_frame_keeps_29_bit_id_and_short_payload() {
     let tx = open(&iface);
     let rx = open(&iface);
     let id = 0x1ab_cde0_u32;
-    rx.set_filters(&[CanFilter::new(
-        id | CAN_EFF_FLAG,
-        CAN_EFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG,
-    )])
-    .unwrap();
+    rx.set_filters(&[CanFilter::new(id | CAN_EFF_FLAG, CAN_EFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG)]).unwrap();
 
     let frame = CanFrame::new(ExtendedId::new(id).unwrap(), &[0x5a, 0xa5, 0x00]).unwrap();
     send(&tx, &frame, &iface);
 
     let got = recv(&rx, "extended frame");
     assert!(got.is_extended(), "expected an extended frame, got {got:?}");
-    assert!(
-        got.id_word() & CAN_EFF_FLAG != 0,
-        "EFF flag set in the id word"
-    );
+    assert!(got.id_word() & CAN_EFF_FLAG != 0, "EFF flag set in the id word");
     assert_eq!(got.raw_id(), id);
     assert_eq!(got.data(), &[0x5a, 0xa5, 0x00]);
     assert_quiet(&rx, "extended-frame receiver");
@@ -181,36 +149,21 @@ fn receiver_filter_drops_non_matching_ids() {
     rx.set_filters(&[exact_std(0x2a1)]).unwrap();
     // Control receiver: 0x2a0..=0x2a3 standard data frames, to prove the decoys were on the bus.
     let control = open(&iface);
-    control
-        .set_filters(&[CanFilter::new(0x2a0, 0x7fc | CAN_EFF_FLAG | CAN_RTR_FLAG)])
-        .unwrap();
+    control.set_filters(&[CanFilter::new(0x2a0, 0x7fc | CAN_EFF_FLAG | CAN_RTR_FLAG)]).unwrap();
 
     // Decoys first: a neighbour id, another neighbour, same low bits with a different high bit,
     // the same numeric id as an extended frame, and a remote frame for the id.
     send(&tx, &std_frame(0x2a0, &[0xd0]), &iface);
     send(&tx, &std_frame(0x2a2, &[0xd2]), &iface);
     send(&tx, &std_frame(0x6a1, &[0xd6]), &iface);
-    send(
-        &tx,
-        &CanFrame::new(ExtendedId::new(0x2a1).unwrap(), &[0xde]).unwrap(),
-        &iface,
-    );
-    send(
-        &tx,
-        &CanFrame::new_remote(StandardId::new(0x2a1).unwrap(), 1).unwrap(),
-        &iface,
-    );
+    send(&tx, &CanFrame::new(ExtendedId::new(0x2a1).unwrap(), &[0xde]).unwrap(), &iface);
+    send(&tx, &CanFrame::new_remote(StandardId::new(0x2a1).unwrap(), 1).unwrap(), &iface);
     // Then the one frame the filter accepts.
     send(&tx, &std_frame(0x2a1, &[0x11, 0x22]), &iface);
 
     // Frames are queued in order, so anything the filter let through would arrive first.
     let got = recv(&rx, "filtered receiver");
-    assert_std_data(
-        &got,
-        0x2a1,
-        &[0x11, 0x22],
-        "filtered receiver's first frame",
-    );
+    assert_std_data(&got, 0x2a1, &[0x11, 0x22], "filtered receiver's first frame");
     assert_quiet(&rx, "filtered receiver after the matching frame");
 
     let seen: Vec<(u32, Vec<u8>)> = (0..3)
@@ -221,11 +174,7 @@ fn receiver_filter_drops_non_matching_ids() {
         .collect();
     assert_eq!(
         seen,
-        vec![
-            (0x2a0, vec![0xd0]),
-            (0x2a2, vec![0xd2]),
-            (0x2a1, vec![0x11, 0x22])
-        ],
+        vec![(0x2a0, vec![0xd0]), (0x2a2, vec![0xd2]), (0x2a1, vec![0x11, 0x22])],
         "control receiver sees the decoys in order"
     );
     assert_quiet(&control, "control receiver");
@@ -273,11 +222,6 @@ fn every_configured_bus_carries_frames() {
     }
     for (i, (iface, (_, rx))) in ifaces.iter().zip(&socks).enumerate() {
         let got = recv(rx, &format!("rx on {iface}"));
-        assert_std_data(
-            &got,
-            0x4c0 + i as u16,
-            &[i as u8; 4],
-            &format!("rx on {iface}"),
-        );
+        assert_std_data(&got, 0x4c0 + i as u16, &[i as u8; 4], &format!("rx on {iface}"));
     }
 }

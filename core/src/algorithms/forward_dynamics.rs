@@ -14,7 +14,13 @@ use nalgebra::DVector;
 /// `q̈` of the full plant model (rigid body, armature, friction) into `ws.qdd`.
 ///
 /// Real-time: allocation-free.
-pub fn forward_dynamics<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64], qd: &[f64], tau: &[f64]) -> Result<&'w DVector<f64>> {
+pub fn forward_dynamics<'w>(
+    model: &Model,
+    ws: &'w mut Workspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<&'w DVector<f64>> {
     check(model, ws, &[("q", q), ("qd", qd), ("tau", tau)])?;
     super::friction::friction_torque(model, ws, qd)?;
     // τ − τ_f, in the scratch vector taken out of the workspace for the ABA call (no allocation)

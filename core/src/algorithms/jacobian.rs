@@ -48,7 +48,13 @@ pub fn frame_jacobian<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64], frame
 /// `J̇(q, q̇) q̇` of a frame (world-aligned, linear first) into `ws.jdot_qd`.
 ///
 /// Real-time: allocation-free.
-pub fn frame_jacobian_dot_qd<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64], qd: &[f64], frame: usize) -> Result<&'w Vector6<f64>> {
+pub fn frame_jacobian_dot_qd<'w>(
+    model: &Model,
+    ws: &'w mut Workspace,
+    q: &[f64],
+    qd: &[f64],
+    frame: usize,
+) -> Result<&'w Vector6<f64>> {
     check(model, ws, &[("q", q), ("qd", qd)])?;
     frame_checked(model, frame)?;
     body_placements(model, ws, q);

@@ -21,7 +21,11 @@ use crate::workspace::Workspace;
 #[inline]
 pub(crate) fn check(model: &Model, ws: &Workspace, vectors: &[(&'static str, &[f64])]) -> Result<()> {
     if !ws.fits(model) {
-        return Err(Error::SizeMismatch { what: "workspace (made for another model)", expected: model.nv(), actual: ws.nv() });
+        return Err(Error::SizeMismatch {
+            what: "workspace (made for another model)",
+            expected: model.nv(),
+            actual: ws.nv(),
+        });
     }
     for (what, x) in vectors {
         check_len(what, x, model.nv())?;

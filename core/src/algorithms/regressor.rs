@@ -81,7 +81,11 @@ fn phi_newton_euler(a: &Motion, v: &Motion) -> SMatrix<f64, 6, PARAMS_PER_BODY> 
     let ha = crate::spatial::skew(&(u.cross(w) - a.lin));
     p.fixed_view_mut::<3, 3>(0, 1).copy_from(&hl);
     p.fixed_view_mut::<3, 3>(3, 1).copy_from(&ha);
-    let l = |x: &Vector3<f64>| nalgebra::SMatrix::<f64, 3, 6>::new(x.x, x.y, 0.0, x.z, 0.0, 0.0, 0.0, x.x, x.y, 0.0, x.z, 0.0, 0.0, 0.0, 0.0, x.x, x.y, x.z);
+    let l = |x: &Vector3<f64>| {
+        nalgebra::SMatrix::<f64, 3, 6>::new(
+            x.x, x.y, 0.0, x.z, 0.0, 0.0, 0.0, x.x, x.y, 0.0, x.z, 0.0, 0.0, 0.0, 0.0, x.x, x.y, x.z,
+        )
+    };
     let inert = l(alpha) + crate::spatial::skew(w) * l(w);
     p.fixed_view_mut::<3, 6>(3, 4).copy_from(&inert);
     p
@@ -92,7 +96,10 @@ fn phi_newton_euler(a: &Motion, v: &Motion) -> SMatrix<f64, 6, PARAMS_PER_BODY> 
 fn cross_force_columns(m: &Motion, p: &SMatrix<f64, 6, PARAMS_PER_BODY>) -> SMatrix<f64, 6, PARAMS_PER_BODY> {
     let mut out = SMatrix::<f64, 6, PARAMS_PER_BODY>::zeros();
     for c in 0..PARAMS_PER_BODY {
-        let f = Force { lin: Vector3::new(p[(0, c)], p[(1, c)], p[(2, c)]), ang: Vector3::new(p[(3, c)], p[(4, c)], p[(5, c)]) };
+        let f = Force {
+            lin: Vector3::new(p[(0, c)], p[(1, c)], p[(2, c)]),
+            ang: Vector3::new(p[(3, c)], p[(4, c)], p[(5, c)]),
+        };
         let g = m.cross_force(&f);
         out.fixed_view_mut::<6, 1>(0, c).copy_from(&g.to_vector());
     }
@@ -136,7 +143,9 @@ pub fn regressor<'w>(
             phi_newton_euler(&ari, &vi)
         } else {
             phi_inertia(&ari)
-                + (cross_force_columns(&vi, &phi_inertia(&vri)) - phi_inertia(&vi.cross(&vri)) + cross_force_columns(&vri, &phi_inertia(&vi))) * 0.5
+                + (cross_force_columns(&vi, &phi_inertia(&vri)) - phi_inertia(&vi.cross(&vri))
+                    + cross_force_columns(&vri, &phi_inertia(&vi)))
+                    * 0.5
         };
         phi[i] = local;
         let o = &o_m_i[i];
@@ -157,7 +166,8 @@ pub fn regressor<'w>(
             // mass and first-moment columns are full
             for c in 0..4 {
                 let col = &p[6 * c..6 * c + 6];
-                let dot = sk[0] * col[0] + sk[1] * col[1] + sk[2] * col[2] + sk[3] * col[3] + sk[4] * col[4] + sk[5] * col[5];
+                let dot =
+                    sk[0] * col[0] + sk[1] * col[1] + sk[2] * col[2] + sk[3] * col[3] + sk[4] * col[4] + sk[5] * col[5];
                 y[(PARAMS_PER_BODY * i + c) * rows + k] = dot;
             }
             // rotational-inertia columns have no linear part (I_o only enters the moment)

@@ -71,9 +71,7 @@
 //! `out.lyapunov = ½ sᵀ (M̂(q) + diag(armature)) s` with the controller's model (the true `M` is unknown
 //! to the controller).
 
-use super::defaults::{
-    mean_inertia_diagonal, pd_omega, sample_configurations, OMEGA_MAX, SAMPLES, ZETA,
-};
+use super::defaults::{mean_inertia_diagonal, pd_omega, sample_configurations, OMEGA_MAX, SAMPLES, ZETA};
 use super::params::{Constraint, ParamSet, ParamSpec};
 use super::{ControlLaw, Ctx, Input, Output, Setup, Space};
 use crate::error::{Error, Result};
@@ -98,9 +96,7 @@ pub struct ParamLayout {
 impl ParamLayout {
     /// Number of parameters `p`.
     pub fn len(&self) -> usize {
-        PARAMS_PER_BODY * self.n
-            + if self.friction { 2 * self.n } else { 0 }
-            + if self.armature { self.n } else { 0 }
+        PARAMS_PER_BODY * self.n + if self.friction { 2 * self.n } else { 0 } + if self.armature { self.n } else { 0 }
     }
 
     /// Whether there are no parameters (never for an arm).
@@ -115,8 +111,7 @@ impl ParamLayout {
 
     /// Index of the armature of joint 0, if estimated.
     pub fn armature_offset(&self) -> Option<usize> {
-        self.armature
-            .then_some(PARAMS_PER_BODY * self.n + if self.friction { 2 * self.n } else { 0 })
+        self.armature.then_some(PARAMS_PER_BODY * self.n + if self.friction { 2 * self.n } else { 0 })
     }
 
     /// The regressor's friction columns.
@@ -131,12 +126,10 @@ impl ParamLayout {
     /// A name per parameter (`body3.m`, `body3.h_x`, `body3.I_xy`, `joint2.F_v`, `joint2.F_c`,
     /// `joint2.armature`; 1-based), for FMU outputs and logs.
     pub fn names(&self) -> Vec<String> {
-        const BODY: [&str; PARAMS_PER_BODY] = [
-            "m", "h_x", "h_y", "h_z", "I_xx", "I_xy", "I_yy", "I_xz", "I_yz", "I_zz",
-        ];
-        let mut out: Vec<String> = (0..self.n)
-            .flat_map(|i| BODY.iter().map(move |b| format!("body{}.{b}", i + 1)))
-            .collect();
+        const BODY: [&str; PARAMS_PER_BODY] =
+            ["m", "h_x", "h_y", "h_z", "I_xx", "I_xy", "I_yy", "I_xz", "I_yz", "I_zz"];
+        let mut out: Vec<String> =
+            (0..self.n).flat_map(|i| BODY.iter().map(move |b| format!("body{}.{b}", i + 1))).collect();
         if self.friction {
             out.extend((0..self.n).map(|i| format!("joint{}.F_v", i + 1)));
             out.extend((0..self.n).map(|i| format!("joint{}.F_c", i + 1)));
@@ -149,9 +142,7 @@ impl ParamLayout {
 
     /// The parameters of `model` in this layout (what `π̂` starts from).
     pub fn params_of(&self, model: &Model) -> Vec<f64> {
-        let mut pi = dynamic_params(model, self.friction_columns())
-            .as_slice()
-            .to_vec();
+        let mut pi = dynamic_params(model, self.friction_columns()).as_slice().to_vec();
         if self.armature {
             pi.extend(model.joints.iter().map(|j| j.drive.armature));
         }
@@ -205,42 +196,21 @@ pub fn parameter_scales(model: &Model, layout: &ParamLayout, kd: &[f64], mbar: &
     for b in &model.bodies {
         let m = b.mass.max(0.0);
         let trace = b.i_o.trace();
-        let len = if m > 0.0 && trace > 0.0 {
-            (trace / (2.0 * m)).sqrt().max(0.05)
-        } else {
-            0.05
-        };
+        let len = if m > 0.0 && trace > 0.0 { (trace / (2.0 * m)).sqrt().max(0.05) } else { 0.05 };
         let sm = m + m_floor;
         sigma.push(sm);
         sigma.extend([sm * len; 3]);
         sigma.extend([sm * len * len; 6]);
     }
     if layout.friction {
-        sigma.extend(
-            model
-                .joints
-                .iter()
-                .zip(kd)
-                .map(|(j, k)| j.friction.viscous.abs() + 0.1 * k),
-        );
+        sigma.extend(model.joints.iter().zip(kd).map(|(j, k)| j.friction.viscous.abs() + 0.1 * k));
         sigma.extend(model.joints.iter().map(|j| {
             let e = j.limits.effort;
-            j.friction.coulomb.abs()
-                + if e.is_finite() && e > 0.0 {
-                    0.02 * e
-                } else {
-                    1.0
-                }
+            j.friction.coulomb.abs() + if e.is_finite() && e > 0.0 { 0.02 * e } else { 1.0 }
         }));
     }
     if layout.armature {
-        sigma.extend(
-            model
-                .joints
-                .iter()
-                .zip(mbar)
-                .map(|(j, m)| j.drive.armature.abs() + 0.1 * m),
-        );
+        sigma.extend(model.joints.iter().zip(mbar).map(|(j, m)| j.drive.armature.abs() + 0.1 * m));
     }
     sigma
 }
@@ -278,15 +248,7 @@ impl ParamLayout {
                 actual: y.ncols(),
             });
         }
-        let yr = regressor(
-            model,
-            ws,
-            x.q,
-            x.qd,
-            x.qd_r,
-            x.qdd_r,
-            self.friction_columns(),
-        )?;
+        let yr = regressor(model, ws, x.q, x.qd, x.qd_r, x.qdd_r, self.friction_columns())?;
         let c = yr.ncols();
         y.columns_mut(0, c).copy_from(&yr);
         if let Some(off) = self.armature_offset() {
@@ -318,13 +280,7 @@ pub fn excitation_samples(model: &Model) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> 
     let vbar: Vec<f64> = model
         .joints
         .iter()
-        .map(|j| {
-            if j.limits.velocity.is_finite() && j.limits.velocity > 0.0 {
-                0.2 * j.limits.velocity
-            } else {
-                1.0
-            }
-        })
+        .map(|j| if j.limits.velocity.is_finite() && j.limits.velocity > 0.0 { 0.2 * j.limits.velocity } else { 1.0 })
         .collect();
     let side = |q: &[f64], i: usize| {
         let (lo, hi) = super::defaults::sampling_range(model, i);
@@ -337,9 +293,7 @@ pub fn excitation_samples(model: &Model) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> 
     (0..SAMPLES)
         .map(|k| {
             let v: Vec<f64> = (0..n).map(|i| vbar[i] * side(&qs[k], i)).collect();
-            let a: Vec<f64> = (0..n)
-                .map(|i| 2.0 * vbar[i] * side(&qs[k + 1], i))
-                .collect();
+            let a: Vec<f64> = (0..n).map(|i| 2.0 * vbar[i] * side(&qs[k + 1], i)).collect();
             (qs[k].clone(), v, a)
         })
         .collect()
@@ -365,17 +319,7 @@ pub fn default_adaptation_gains(
     // A_k = K_D^{-½} Y_k diag(σ), one per sample
     let mut a_k = Vec::with_capacity(samples.len());
     for (q, v, a) in &samples {
-        layout.regressor_into(
-            model,
-            &mut ws,
-            &RegressorInput {
-                q,
-                qd: v,
-                qd_r: v,
-                qdd_r: a,
-            },
-            &mut y,
-        )?;
+        layout.regressor_into(model, &mut ws, &RegressorInput { q, qd: v, qd_r: v, qdd_r: a }, &mut y)?;
         let mut m = y.clone();
         for j in 0..p {
             for i in 0..n {
@@ -385,9 +329,8 @@ pub fn default_adaptation_gains(
         a_k.push(m);
     }
     // c_j: mean column energy; the preconditioner 1 / (c_j + δ max c)
-    let c: Vec<f64> = (0..p)
-        .map(|j| a_k.iter().map(|m| m.column(j).norm_squared()).sum::<f64>() / a_k.len() as f64)
-        .collect();
+    let c: Vec<f64> =
+        (0..p).map(|j| a_k.iter().map(|m| m.column(j).norm_squared()).sum::<f64>() / a_k.len() as f64).collect();
     let c_max = c.iter().copied().fold(0.0, f64::max);
     if !(c_max > 0.0 && c_max.is_finite()) {
         return Err(Error::Control {
@@ -395,10 +338,7 @@ pub fn default_adaptation_gains(
             reason: "the regressor vanishes at every sampled state: set gamma or K_pi".into(),
         });
     }
-    let pre: Vec<f64> = c
-        .iter()
-        .map(|cj| 1.0 / (cj + PRECONDITIONER_FLOOR * c_max))
-        .collect();
+    let pre: Vec<f64> = c.iter().map(|cj| 1.0 / (cj + PRECONDITIONER_FLOOR * c_max)).collect();
     let gamma = match gamma {
         Some(g) => g,
         None => {
@@ -415,10 +355,7 @@ pub fn default_adaptation_gains(
             rate / worst
         }
     };
-    Ok((
-        DVector::from_iterator(p, (0..p).map(|j| gamma * sigma[j] * sigma[j] * pre[j])),
-        gamma,
-    ))
+    Ok((DVector::from_iterator(p, (0..p).map(|j| gamma * sigma[j] * sigma[j] * pre[j])), gamma))
 }
 
 /// `½ sᵀ (M̂(q) + diag(armature)) s` of the controller's model, from the body placements the last
@@ -578,8 +515,7 @@ impl ControlLaw for Adaptive {
         ParamSpec::joint("phi", "rad/s", Constraint::Positive, "boundary φ of the robust term (default 0.05 rad/s)"),
     ];
     const SPACE: Space = Space::Joint;
-    const SUMMARY: &'static str =
-        "τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D s, π̂̇ = K_π⁻¹ Yᵀ s (Slotine–Li; Lyapunov ½sᵀMs)";
+    const SUMMARY: &'static str = "τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D s, π̂̇ = K_π⁻¹ Yᵀ s (Slotine–Li; Lyapunov ½sᵀMs)";
 
     fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self> {
         let model = setup.model;
@@ -588,9 +524,7 @@ impl ControlLaw for Adaptive {
         let zeta = params.joint("zeta", || vec![ZETA; n])?;
         let omega_default = pd_omega(model, setup.period, zeta.as_slice(), &mbar, OMEGA_MAX)?;
         let omega = params.joint("omega_n", move || omega_default)?;
-        let kd = params.joint("Kd", || {
-            (0..n).map(|i| 2.0 * zeta[i] * omega[i] * mbar[i]).collect()
-        })?;
+        let kd = params.joint("Kd", || (0..n).map(|i| 2.0 * zeta[i] * omega[i] * mbar[i]).collect())?;
         let lambda = params.joint("Lambda", || omega.as_slice().to_vec())?;
         let has_friction = model.joints.iter().any(|j| !j.friction.is_zero());
         let layout = ParamLayout {
@@ -608,20 +542,9 @@ impl ControlLaw for Adaptive {
             let sigma = parameter_scales(model, &layout, kd.as_slice(), &mbar);
             let ratio = params.scalar("adaptation_ratio", ADAPTATION_RATIO)?;
             let bandwidth: Vec<f64> = (0..n).map(|i| 2.0 * zeta[i] * omega[i]).collect();
-            let explicit = if params.is_set("gamma") {
-                Some(params.scalar("gamma", 1.0)?)
-            } else {
-                None
-            };
-            let (gains, g) = default_adaptation_gains(
-                model,
-                &layout,
-                kd.as_slice(),
-                &bandwidth,
-                &sigma,
-                ratio,
-                explicit,
-            )?;
+            let explicit = if params.is_set("gamma") { Some(params.scalar("gamma", 1.0)?) } else { None };
+            let (gains, g) =
+                default_adaptation_gains(model, &layout, kd.as_slice(), &bandwidth, &sigma, ratio, explicit)?;
             params.scalar("gamma", g)?;
             gains
         };
@@ -640,15 +563,8 @@ impl ControlLaw for Adaptive {
         })
     }
 
-    fn activate(
-        &mut self,
-        _ctx: &mut Ctx,
-        _input: &Input,
-        _qd: &DVector<f64>,
-    ) -> Result<Self::State> {
-        Ok(AdaptiveState {
-            pi_hat: self.pi_0.clone(),
-        })
+    fn activate(&mut self, _ctx: &mut Ctx, _input: &Input, _qd: &DVector<f64>) -> Result<Self::State> {
+        Ok(AdaptiveState { pi_hat: self.pi_0.clone() })
     }
 
     fn reactivate(
@@ -658,8 +574,7 @@ impl ControlLaw for Adaptive {
         qd: &DVector<f64>,
         previous: Self::State,
     ) -> Result<Self::State> {
-        if previous.pi_hat.len() == self.pi_0.len() && previous.pi_hat.iter().all(|v| v.is_finite())
-        {
+        if previous.pi_hat.len() == self.pi_0.len() && previous.pi_hat.iter().all(|v| v.is_finite()) {
             Ok(previous)
         } else {
             self.activate(ctx, input, qd)
@@ -667,13 +582,7 @@ impl ControlLaw for Adaptive {
     }
 
     /// Real-time: allocation-free.
-    fn output(
-        &mut self,
-        ctx: &mut Ctx,
-        state: &Self::State,
-        input: &Input,
-        out: &mut Output,
-    ) -> Result<()> {
+    fn output(&mut self, ctx: &mut Ctx, state: &Self::State, input: &Input, out: &mut Output) -> Result<()> {
         let n = self.qd_r.len();
         if state.pi_hat.len() != self.yts.len() {
             return Err(Error::SizeMismatch {
@@ -703,12 +612,7 @@ impl ControlLaw for Adaptive {
         )?;
         let c = yr.ncols();
         let pi = &state.pi_hat;
-        out.tau_law.gemv(
-            1.0,
-            &yr,
-            &nalgebra::DVectorView::from_slice(&pi[..c], c),
-            0.0,
-        );
+        out.tau_law.gemv(1.0, &yr, &nalgebra::DVectorView::from_slice(&pi[..c], c), 0.0);
         self.yts.rows_mut(0, c).gemv_tr(1.0, &yr, &out.sliding, 0.0);
         if let Some(off) = self.layout.armature_offset() {
             for i in 0..n {
@@ -732,19 +636,8 @@ impl ControlLaw for Adaptive {
     /// input (kept in the law's scratch), then the projection.
     ///
     /// Real-time: allocation-free.
-    fn commit(
-        &mut self,
-        ctx: &mut Ctx,
-        state: &mut Self::State,
-        _input: &Input,
-        _out: &Output,
-    ) -> Result<()> {
-        for ((p, g), ys) in state
-            .pi_hat
-            .iter_mut()
-            .zip(self.gamma.iter())
-            .zip(self.yts.iter())
-        {
+    fn commit(&mut self, ctx: &mut Ctx, state: &mut Self::State, _input: &Input, _out: &Output) -> Result<()> {
+        for ((p, g), ys) in state.pi_hat.iter_mut().zip(self.gamma.iter()).zip(self.yts.iter()) {
             *p += ctx.period * g * ys;
         }
         if self.projection {
@@ -773,30 +666,19 @@ mod tests {
             let a = match case % 3 {
                 0 => b + b.transpose(),
                 1 => Matrix4::from_diagonal(&Vector4::new(1.0, 1.0, -2.0, 1e-9)),
-                _ => {
-                    b * Matrix4::from_diagonal(&Vector4::new(1e3, 1.0, 1e-3, -1e-6)) * b.transpose()
-                }
+                _ => b * Matrix4::from_diagonal(&Vector4::new(1e3, 1.0, 1e-3, -1e-6)) * b.transpose(),
             };
             let (l, v) = symmetric_eigen4(a);
             let scale = a.norm();
             // V orthogonal and A = V Λ Vᵀ to 1e-13 of ‖A‖ (a few ulps per rotation)
-            assert!(
-                (v.transpose() * v - Matrix4::identity()).norm() < 1e-13,
-                "case {case}"
-            );
-            assert!(
-                (v * Matrix4::from_diagonal(&l) * v.transpose() - a).norm() <= 1e-13 * scale,
-                "case {case}"
-            );
+            assert!((v.transpose() * v - Matrix4::identity()).norm() < 1e-13, "case {case}");
+            assert!((v * Matrix4::from_diagonal(&l) * v.transpose() - a).norm() <= 1e-13 * scale, "case {case}");
             let mut mine: Vec<f64> = l.iter().copied().collect();
             let mut reference: Vec<f64> = a.symmetric_eigenvalues().iter().copied().collect();
             mine.sort_by(f64::total_cmp);
             reference.sort_by(f64::total_cmp);
             for (m, r) in mine.iter().zip(&reference) {
-                assert!(
-                    (m - r).abs() <= 1e-13 * scale,
-                    "case {case}: {mine:?} vs {reference:?}"
-                );
+                assert!((m - r).abs() <= 1e-13 * scale, "case {case}: {mine:?} vs {reference:?}");
             }
         }
     }

@@ -43,8 +43,7 @@ pub enum AntiWindup {
 
 impl AntiWindup {
     /// Parameter names, in the order of [`AntiWindup::from_index`].
-    pub const NAMES: &'static [&'static str] =
-        &["back-calculation", "clamping", "conditional", "none"];
+    pub const NAMES: &'static [&'static str] = &["back-calculation", "clamping", "conditional", "none"];
 
     /// The scheme with index `i` of [`NAMES`](Self::NAMES) (`none` beyond the end).
     pub fn from_index(i: usize) -> Self {
@@ -120,10 +119,7 @@ mod tests {
             let exact = 3.0 * t + t * t;
             // I_k = s_k + (h/2) x_k is the trapezoid from 0 to t_k, minus the half step at t = 0
             let trapezoid = i.output(x, h) - 0.5 * h * 3.0;
-            assert!(
-                (trapezoid - exact).abs() < 1e-12,
-                "t = {t}: {trapezoid} vs {exact}"
-            );
+            assert!((trapezoid - exact).abs() < 1e-12, "t = {t}: {trapezoid} vs {exact}");
             i.advance(x, h, 0.0, AntiWindup::None, 1.0);
         }
     }

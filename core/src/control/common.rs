@@ -153,14 +153,8 @@ impl Common {
         let kind = p.choice("velocity_estimator", 0)?;
         let order = p.scalar("differentiator_order", 1.0)? as usize;
         // a second-order filter in a velocity loop needs more bandwidth (see estimator.rs)
-        let cutoff = p.scalar(
-            "velocity_cutoff_hz",
-            if order == 2 { rate / 5.0 } else { rate / 20.0 },
-        )?;
-        let bandwidth = p.scalar(
-            "observer_bandwidth",
-            2.0 * std::f64::consts::PI * rate / 20.0,
-        )?;
+        let cutoff = p.scalar("velocity_cutoff_hz", if order == 2 { rate / 5.0 } else { rate / 20.0 })?;
+        let bandwidth = p.scalar("observer_bandwidth", 2.0 * std::f64::consts::PI * rate / 20.0)?;
         let estimator = match ESTIMATOR_NAMES[kind] {
             "differentiator" => VelocityEstimator::differentiator(n, order, cutoff, period)?,
             "observer" => VelocityEstimator::observer(n, bandwidth, period)?,
@@ -188,15 +182,8 @@ impl Common {
     }
 
     /// The state at activation from the measured `q` and `q̇` (bumpless). May allocate.
-    pub fn activate(
-        &self,
-        model: &Model,
-        ws: &mut Workspace,
-        input: &Input,
-    ) -> Result<CommonState> {
-        Ok(CommonState {
-            estimator: self.estimator.activate(model, ws, input.q, input.qd)?,
-        })
+    pub fn activate(&self, model: &Model, ws: &mut Workspace, input: &Input) -> Result<CommonState> {
+        Ok(CommonState { estimator: self.estimator.activate(model, ws, input.q, input.qd)? })
     }
 
     /// Checks that a restored state fits this configuration (`n` joints).
@@ -216,8 +203,7 @@ impl Common {
         input: &Input,
         out: &mut Output,
     ) -> Result<()> {
-        self.estimator
-            .output(model, ws, &state.estimator, input.q, input.qd, &mut out.qd)?;
+        self.estimator.output(model, ws, &state.estimator, input.q, input.qd, &mut out.qd)?;
         if self.gain_scheduling {
             joint_inertia(model, ws, input.q, &mut self.m_q)?;
             inertia_schedule(
@@ -241,21 +227,11 @@ impl Common {
     /// saturation flags. Changes no state.
     ///
     /// Real-time: allocation-free.
-    pub fn after_law(
-        &mut self,
-        model: &Model,
-        ws: &mut Workspace,
-        input: &Input,
-        out: &mut Output,
-    ) -> Result<()> {
+    pub fn after_law(&mut self, model: &Model, ws: &mut Workspace, input: &Input, out: &mut Output) -> Result<()> {
         match self.friction {
             Some(fv) => {
                 for (i, j) in model.joints.iter().enumerate() {
-                    let v = if fv == FrictionVelocity::Reference {
-                        input.qd_ref[i]
-                    } else {
-                        out.qd[i]
-                    };
+                    let v = if fv == FrictionVelocity::Reference { input.qd_ref[i] } else { out.qd[i] };
                     out.tau_friction[i] = j.friction.torque(v);
                     out.tau_law[i] += out.tau_friction[i];
                 }
@@ -263,8 +239,7 @@ impl Common {
             None => out.tau_friction.fill(0.0),
         }
         out.tau_soft.fill(0.0);
-        self.limits
-            .add_soft_stops(input.q, out.qd.as_slice(), &mut out.tau_soft);
+        self.limits.add_soft_stops(input.q, out.qd.as_slice(), &mut out.tau_soft);
         // the model acceleration of the command so far: law, friction feedforward and soft stops
         for i in 0..out.tau.len() {
             out.tau[i] = out.tau_law[i] + out.tau_soft[i];
@@ -288,7 +263,6 @@ impl Common {
     ///
     /// Real-time: allocation-free.
     pub fn commit(&self, state: &mut CommonState, input: &Input, out: &Output) -> Result<()> {
-        self.estimator
-            .commit(&mut state.estimator, input.q, out.tau.as_slice())
+        self.estimator.commit(&mut state.estimator, input.q, out.tau.as_slice())
     }
 }

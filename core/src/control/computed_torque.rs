@@ -33,7 +33,12 @@ pub struct ComputedTorqueState {}
 
 /// Parameters shared by the unit-mass laws.
 pub(crate) const UNIT_MASS_PARAMS: [ParamSpec; 4] = [
-    ParamSpec::joint("omega_n", "rad/s", Constraint::Positive, "natural frequency of the error dynamics (default: from the sample time, ≤ 25 rad/s)"),
+    ParamSpec::joint(
+        "omega_n",
+        "rad/s",
+        Constraint::Positive,
+        "natural frequency of the error dynamics (default: from the sample time, ≤ 25 rad/s)",
+    ),
     ParamSpec::joint("zeta", "1", Constraint::Positive, "damping ratio (default 1)"),
     ParamSpec::joint("Kp", "1/s2", Constraint::Positive, "position gain K_P (default ω²)"),
     ParamSpec::joint("Kd", "1/s", Constraint::Positive, "velocity gain K_D (default 2 ζ ω)"),

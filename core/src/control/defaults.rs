@@ -63,10 +63,7 @@ pub fn sample_configurations(model: &Model, count: usize) -> Vec<Vec<f64>> {
                     let u = if k == 0 {
                         0.5
                     } else {
-                        halton(
-                            k as u64,
-                            PRIMES[i % PRIMES.len()] + 2 * (i / PRIMES.len()) as u64 * 59,
-                        )
+                        halton(k as u64, PRIMES[i % PRIMES.len()] + 2 * (i / PRIMES.len()) as u64 * 59)
                     };
                     lo + u * (hi - lo)
                 })
@@ -86,12 +83,7 @@ fn halton(mut k: u64, base: u64) -> f64 {
 }
 
 /// `M(q) + diag(armature)` into `out`.
-pub fn joint_inertia(
-    model: &Model,
-    ws: &mut Workspace,
-    q: &[f64],
-    out: &mut DMatrix<f64>,
-) -> Result<()> {
+pub fn joint_inertia(model: &Model, ws: &mut Workspace, q: &[f64], out: &mut DMatrix<f64>) -> Result<()> {
     out.copy_from(crba(model, ws, q)?);
     for (i, j) in model.joints.iter().enumerate() {
         out[(i, i)] += j.drive.armature;
@@ -129,10 +121,7 @@ pub fn max_generalized_eigen(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Option<(f64,
             .iter()
             .copied()
             .enumerate()
-            .fold(
-                (0, f64::NEG_INFINITY),
-                |b, (i, v)| if v > b.1 { (i, v) } else { b },
-            );
+            .fold((0, f64::NEG_INFINITY), |b, (i, v)| if v > b.1 { (i, v) } else { b });
     let w = eig.eigenvectors.column(imax).into_owned();
     let mut u = linv.transpose() * w;
     let nrm = u.norm();
@@ -173,10 +162,8 @@ pub fn sampled_rate_with(
         for i in 0..n {
             k[(i, i)] = kd[i] * s[i];
         }
-        let (l, u) =
-            max_generalized_eigen(&m, &k).ok_or(crate::error::Error::NotPositiveDefinite {
-                what: "M(q) + diag(armature)",
-            })?;
+        let (l, u) = max_generalized_eigen(&m, &k)
+            .ok_or(crate::error::Error::NotPositiveDefinite { what: "M(q) + diag(armature)" })?;
         if period * l > worst.0 {
             worst = (period * l, u, (0..n).map(|i| k[(i, i)]).collect());
         }
@@ -187,13 +174,7 @@ pub fn sampled_rate_with(
 /// Natural frequencies for a PD-type law (`K_D = 2ζω M̄`): start at `min(omega_max, ...)` and lower
 /// the joints that take part in the worst sampled mode until `max_q T·λ_max(M⁻¹K_D) ≤`
 /// [`SAMPLED_BOUND`]. The gains are not scheduled: [`pd_omega_with`] for a law that is.
-pub fn pd_omega(
-    model: &Model,
-    period: f64,
-    zeta: &[f64],
-    mbar: &[f64],
-    omega_max: f64,
-) -> Result<Vec<f64>> {
+pub fn pd_omega(model: &Model, period: f64, zeta: &[f64], mbar: &[f64], omega_max: f64) -> Result<Vec<f64>> {
     pd_omega_with(model, period, zeta, mbar, omega_max, false)
 }
 
@@ -210,9 +191,7 @@ pub fn pd_omega_with(
 ) -> Result<Vec<f64>> {
     let n = model.nv();
     let schedule = scheduled.then_some(mbar);
-    let mut omega: Vec<f64> = (0..n)
-        .map(|i| omega_max.min(SAMPLED_BOUND / (2.0 * zeta[i] * period)))
-        .collect();
+    let mut omega: Vec<f64> = (0..n).map(|i| omega_max.min(SAMPLED_BOUND / (2.0 * zeta[i] * period))).collect();
     for _ in 0..200 {
         let kd: Vec<f64> = (0..n).map(|i| 2.0 * zeta[i] * omega[i] * mbar[i]).collect();
         let (rate, u, kd_q) = sampled_rate_with(model, period, &kd, schedule)?;
@@ -222,11 +201,7 @@ pub fn pd_omega_with(
         let factor = SAMPLED_BOUND / rate;
         // the share of joint i in the mode: its kinetic-energy-weighted amplitude
         let share: Vec<f64> = (0..n).map(|i| u[i] * u[i] * kd_q[i]).collect();
-        let top = share
-            .iter()
-            .copied()
-            .fold(0.0, f64::max)
-            .max(f64::MIN_POSITIVE);
+        let top = share.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
         for i in 0..n {
             omega[i] *= factor.powf((share[i] / top).sqrt());
         }
@@ -234,17 +209,12 @@ pub fn pd_omega_with(
     // not converged (should not happen): fall back to scaling all joints together
     let kd: Vec<f64> = (0..n).map(|i| 2.0 * zeta[i] * omega[i] * mbar[i]).collect();
     let (rate, _, _) = sampled_rate_with(model, period, &kd, schedule)?;
-    Ok(omega
-        .iter()
-        .map(|w| w * (SAMPLED_BOUND / rate).min(1.0))
-        .collect())
+    Ok(omega.iter().map(|w| w * (SAMPLED_BOUND / rate).min(1.0)).collect())
 }
 
 /// Natural frequency for a unit-mass law: `min(omega_max, SAMPLED_BOUND / (2ζT))` per joint.
 pub fn unit_mass_omega(period: f64, zeta: &[f64], omega_max: f64) -> Vec<f64> {
-    zeta.iter()
-        .map(|z| omega_max.min(SAMPLED_BOUND / (2.0 * z * period)))
-        .collect()
+    zeta.iter().map(|z| omega_max.min(SAMPLED_BOUND / (2.0 * z * period))).collect()
 }
 
 #[cfg(test)]
@@ -253,9 +223,7 @@ mod tests {
     use crate::urdf::LoadOptions;
 
     fn panda() -> Model {
-        let opts = LoadOptions::default()
-            .lock("panda_finger_joint1", 0.0)
-            .lock("panda_finger_joint2", 0.0);
+        let opts = LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);
         Model::from_urdf_str(crate::robots::PANDA_URDF, &opts).unwrap()
     }
 
@@ -288,12 +256,6 @@ mod tests {
         assert!(omega.iter().all(|w| *w > 0.0 && *w <= OMEGA_MAX));
         // faster sampling allows at least as much bandwidth
         let omega_fast = pd_omega(&model, 2.5e-4, &zeta, &mbar, OMEGA_MAX).unwrap();
-        assert!(
-            omega_fast
-                .iter()
-                .zip(&omega)
-                .all(|(f, s)| f >= &(s * 0.999)),
-            "{omega_fast:?} vs {omega:?}"
-        );
+        assert!(omega_fast.iter().zip(&omega).all(|(f, s)| f >= &(s * 0.999)), "{omega_fast:?} vs {omega:?}");
     }
 }

@@ -79,25 +79,13 @@ impl Biquad {
         match order {
             1 => {
                 let b = k / (1.0 + k);
-                Ok(Self {
-                    b0: b,
-                    b1: b,
-                    b2: 0.0,
-                    a1: (k - 1.0) / (k + 1.0),
-                    a2: 0.0,
-                })
+                Ok(Self { b0: b, b1: b, b2: 0.0, a1: (k - 1.0) / (k + 1.0), a2: 0.0 })
             }
             2 => {
                 let r2 = std::f64::consts::SQRT_2;
                 let d = 1.0 + r2 * k + k * k;
                 let b = k * k / d;
-                Ok(Self {
-                    b0: b,
-                    b1: 2.0 * b,
-                    b2: b,
-                    a1: 2.0 * (k * k - 1.0) / d,
-                    a2: (1.0 - r2 * k + k * k) / d,
-                })
+                Ok(Self { b0: b, b1: 2.0 * b, b2: b, a1: 2.0 * (k * k - 1.0) / d, a2: (1.0 - r2 * k + k * k) / d })
             }
             _ => Err(Error::InvalidParameter {
                 name: "common.differentiator_order".into(),
@@ -204,12 +192,7 @@ impl VelocityEstimator {
     /// The filtered differentiator of `order` 1 or 2 at `cutoff_hz` for `n` joints.
     pub fn differentiator(n: usize, order: usize, cutoff_hz: f64, period: f64) -> Result<Self> {
         let filter = Biquad::low_pass(order, cutoff_hz, period)?;
-        Ok(Self::Differentiator(Differentiator {
-            filter,
-            period,
-            z1: vec![0.0; n],
-            z2: vec![0.0; n],
-        }))
+        Ok(Self::Differentiator(Differentiator { filter, period, z1: vec![0.0; n], z2: vec![0.0; n] }))
     }
 
     /// The observer with bandwidth `bandwidth` (rad/s, > 0) for `n` joints.
@@ -222,13 +205,7 @@ impl VelocityEstimator {
             });
         }
         let (l1, l2) = Observer::gains(bandwidth, period);
-        Ok(Self::Observer(Observer {
-            l1,
-            l2,
-            period,
-            q_hat: vec![0.0; n],
-            qd_hat: vec![0.0; n],
-        }))
+        Ok(Self::Observer(Observer { l1, l2, period, q_hat: vec![0.0; n], qd_hat: vec![0.0; n] }))
     }
 
     /// The name in [`ESTIMATOR_NAMES`].
@@ -246,24 +223,13 @@ impl VelocityEstimator {
     /// back along `qd`: `q_{−1} = q − T q̇` and the filter at rest at `q̇` (differentiator); `q̂ = q − T q̇`,
     /// `q̂̇ = q̇` and the last torque `τ = C(q̂, q̇) q̇ + g(q̂) + τ_f(q̇)`, which the model turns into `q̈ = 0`
     /// (observer). The first estimate is then `q̇` exactly. May allocate.
-    pub fn activate(
-        &self,
-        model: &Model,
-        ws: &mut Workspace,
-        q: &[f64],
-        qd: &[f64],
-    ) -> Result<EstimatorState> {
+    pub fn activate(&self, model: &Model, ws: &mut Workspace, q: &[f64], qd: &[f64]) -> Result<EstimatorState> {
         let back = |t: f64| -> Vec<f64> { q.iter().zip(qd).map(|(q, v)| q - t * v).collect() };
         Ok(match self {
             Self::Measured => EstimatorState::Measured,
             Self::Differentiator(d) => {
-                let (z1, z2): (Vec<f64>, Vec<f64>) =
-                    qd.iter().map(|v| d.filter.steady_state(*v)).unzip();
-                EstimatorState::Differentiator {
-                    q_prev: back(d.period),
-                    z1,
-                    z2,
-                }
+                let (z1, z2): (Vec<f64>, Vec<f64>) = qd.iter().map(|v| d.filter.steady_state(*v)).unzip();
+                EstimatorState::Differentiator { q_prev: back(d.period), z1, z2 }
             }
             Self::Observer(o) => {
                 let q_hat = back(o.period);
@@ -272,11 +238,7 @@ impl VelocityEstimator {
                 for (t, (j, v)) in tau.iter_mut().zip(model.joints.iter().zip(qd)) {
                     *t += j.friction.torque(*v);
                 }
-                EstimatorState::Observer {
-                    q: q_hat,
-                    qd: qd.to_vec(),
-                    tau,
-                }
+                EstimatorState::Observer { q: q_hat, qd: qd.to_vec(), tau }
             }
         })
     }
@@ -288,9 +250,7 @@ impl VelocityEstimator {
             (Self::Differentiator(_), EstimatorState::Differentiator { q_prev, z1, z2 }) => {
                 [q_prev, z1, z2].iter().all(|v| v.len() == n)
             }
-            (Self::Observer(_), EstimatorState::Observer { q, qd, tau }) => {
-                [q, qd, tau].iter().all(|v| v.len() == n)
-            }
+            (Self::Observer(_), EstimatorState::Observer { q, qd, tau }) => [q, qd, tau].iter().all(|v| v.len() == n),
             _ => false,
         };
         if ok {
@@ -330,14 +290,7 @@ impl VelocityEstimator {
                     qd_out[i] = y;
                 }
             }
-            (
-                Self::Observer(o),
-                EstimatorState::Observer {
-                    q: q_hat,
-                    qd: qd_hat,
-                    tau,
-                },
-            ) => {
+            (Self::Observer(o), EstimatorState::Observer { q: q_hat, qd: qd_hat, tau }) => {
                 check_len("q", q, o.q_hat.len())?;
                 check_len("qd_out", qd_out.as_slice(), o.q_hat.len())?;
                 let acc = forward_dynamics(model, ws, q_hat, qd_hat, tau)?;
@@ -373,14 +326,7 @@ impl VelocityEstimator {
                 z1.copy_from_slice(&d.z1);
                 z2.copy_from_slice(&d.z2);
             }
-            (
-                Self::Observer(o),
-                EstimatorState::Observer {
-                    q: q_hat,
-                    qd: qd_hat,
-                    tau: tau_last,
-                },
-            ) => {
+            (Self::Observer(o), EstimatorState::Observer { q: q_hat, qd: qd_hat, tau: tau_last }) => {
                 q_hat.copy_from_slice(&o.q_hat);
                 qd_hat.copy_from_slice(&o.qd_hat);
                 tau_last.copy_from_slice(tau);
@@ -405,11 +351,7 @@ mod tests {
         let t = 1e-3;
         for order in [1, 2] {
             let f = Biquad::low_pass(order, 50.0, t).unwrap();
-            assert!(
-                (f.dc_gain() - 1.0).abs() < 1e-12,
-                "order {order}: {}",
-                f.dc_gain()
-            );
+            assert!((f.dc_gain() - 1.0).abs() < 1e-12, "order {order}: {}", f.dc_gain());
             // F(z = −1): numerator b0 − b1 + b2 vanishes
             assert!((f.b0 - f.b1 + f.b2).abs() < 1e-15);
             // |F(e^{iωT})| at the cutoff is 1/√2 (prewarped Tustin maps the analog cutoff exactly)
@@ -417,10 +359,7 @@ mod tests {
             let z = nalgebra::Complex::new(w.cos(), -w.sin()); // z⁻¹
             let num = f.b0 + z * f.b1 + z * z * f.b2;
             let den = 1.0 + z * f.a1 + z * z * f.a2;
-            assert!(
-                ((num / den).norm() - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12,
-                "order {order}"
-            );
+            assert!(((num / den).norm() - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12, "order {order}");
         }
         assert!(Biquad::low_pass(1, 500.0, t).is_err(), "at Nyquist");
         assert!(Biquad::low_pass(3, 50.0, t).is_err());

@@ -71,22 +71,13 @@ impl FeedforwardTable {
         let n = model.nv();
         let len = trajectory.q.len();
         if len == 0 {
-            return Err(Error::SizeMismatch {
-                what: "known trajectory ticks",
-                expected: 1,
-                actual: 0,
-            });
+            return Err(Error::SizeMismatch { what: "known trajectory ticks", expected: 1, actual: 0 });
         }
-        for (what, rows) in [
-            ("known trajectory qd ticks", trajectory.qd.len()),
-            ("known trajectory qdd ticks", trajectory.qdd.len()),
-        ] {
+        for (what, rows) in
+            [("known trajectory qd ticks", trajectory.qd.len()), ("known trajectory qdd ticks", trajectory.qdd.len())]
+        {
             if rows != len {
-                return Err(Error::SizeMismatch {
-                    what,
-                    expected: len,
-                    actual: rows,
-                });
+                return Err(Error::SizeMismatch { what, expected: len, actual: rows });
             }
         }
         let mut ws = Workspace::new(model);
@@ -110,14 +101,7 @@ impl FeedforwardTable {
             t.qd.extend_from_slice(&trajectory.qd[k]);
             t.qdd.extend_from_slice(&trajectory.qdd[k]);
             let row = &mut t.tau[k * n..(k + 1) * n];
-            model_term(
-                model,
-                &mut ws,
-                &trajectory.q[k],
-                &trajectory.qd[k],
-                &trajectory.qdd[k],
-                row,
-            )?;
+            model_term(model, &mut ws, &trajectory.q[k], &trajectory.qd[k], &trajectory.qdd[k], row)?;
         }
         Ok(t)
     }
@@ -154,14 +138,7 @@ impl FeedforwardTable {
 /// `rneâ(q, q̇, q̈) + diag(armature) q̈` into `out`.
 ///
 /// Real-time: allocation-free.
-fn model_term(
-    model: &Model,
-    ws: &mut Workspace,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    out: &mut [f64],
-) -> Result<()> {
+fn model_term(model: &Model, ws: &mut Workspace, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) -> Result<()> {
     let tau = rnea(model, ws, q, qd, qdd)?;
     for (i, o) in out.iter_mut().enumerate() {
         *o = tau[i] + model.joints[i].drive.armature * qdd[i];
@@ -195,59 +172,30 @@ impl ControlLaw for FeedforwardComputedTorque {
         ParamSpec::scalar("table_tolerance", "1", Constraint::NonNegative, "largest difference (rad, rad/s, rad/s2) between the reference and the known trajectory's for the table to be used (default 1e-9)"),
     ];
     const SPACE: Space = Space::Joint;
-    const SUMMARY: &'static str = "τ = M̂(q_d)q̈_d + Ĉ(q_d, q̇_d)q̇_d + ĝ(q_d) + K_P q̃ + K_D q̃̇, tabulated along a known trajectory";
+    const SUMMARY: &'static str =
+        "τ = M̂(q_d)q̈_d + Ĉ(q_d, q̇_d)q̇_d + ĝ(q_d) + K_P q̃ + K_D q̃̇, tabulated along a known trajectory";
 
     fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self> {
         let (kp, kd, _) = pd_gains(setup, params)?;
         let table_tolerance = params.scalar("table_tolerance", 1e-9)?;
-        let table = setup
-            .trajectory
-            .map(|t| FeedforwardTable::new(setup.model, t))
-            .transpose()?;
-        Ok(Self {
-            kp,
-            kd,
-            table_tolerance,
-            table,
-            used_table: false,
-        })
+        let table = setup.trajectory.map(|t| FeedforwardTable::new(setup.model, t)).transpose()?;
+        Ok(Self { kp, kd, table_tolerance, table, used_table: false })
     }
 
-    fn activate(
-        &mut self,
-        _ctx: &mut Ctx,
-        _input: &Input,
-        _qd: &DVector<f64>,
-    ) -> Result<Self::State> {
-        Ok(FeedforwardComputedTorqueState {
-            table: self.table.clone(),
-        })
+    fn activate(&mut self, _ctx: &mut Ctx, _input: &Input, _qd: &DVector<f64>) -> Result<Self::State> {
+        Ok(FeedforwardComputedTorqueState { table: self.table.clone() })
     }
 
     /// Real-time: allocation-free.
-    fn output(
-        &mut self,
-        ctx: &mut Ctx,
-        state: &Self::State,
-        input: &Input,
-        out: &mut Output,
-    ) -> Result<()> {
+    fn output(&mut self, ctx: &mut Ctx, state: &Self::State, input: &Input, out: &mut Output) -> Result<()> {
         let n = self.kp.len();
-        let row = state
-            .table
-            .as_ref()
-            .and_then(|t| t.lookup(ctx.tick, input, self.table_tolerance));
+        let row = state.table.as_ref().and_then(|t| t.lookup(ctx.tick, input, self.table_tolerance));
         self.used_table = row.is_some();
         match row {
             Some(row) => out.tau_law.copy_from_slice(row),
-            None => model_term(
-                ctx.model,
-                ctx.ws,
-                input.q_ref,
-                input.qd_ref,
-                input.qdd_ref,
-                out.tau_law.as_mut_slice(),
-            )?,
+            None => {
+                model_term(ctx.model, ctx.ws, input.q_ref, input.qd_ref, input.qdd_ref, out.tau_law.as_mut_slice())?
+            }
         }
         let mut e2 = 0.0;
         for i in 0..n {
@@ -261,13 +209,7 @@ impl ControlLaw for FeedforwardComputedTorque {
         Ok(())
     }
 
-    fn commit(
-        &mut self,
-        _ctx: &mut Ctx,
-        _state: &mut Self::State,
-        _input: &Input,
-        _out: &Output,
-    ) -> Result<()> {
+    fn commit(&mut self, _ctx: &mut Ctx, _state: &mut Self::State, _input: &Input, _out: &Output) -> Result<()> {
         Ok(())
     }
 }

@@ -129,17 +129,8 @@ pub fn limit_omega(model: &Model, period: f64, mbar: &[f64]) -> Result<Vec<f64>>
 
 /// The default soft-stop stiffness `M̄ (ω_s/ζ_s)²`, scaled down to `max_q T² λ_max(M⁻¹ K_s) ≤`
 /// [`STIFFNESS_BOUND`].
-pub fn soft_stop_stiffness(
-    model: &Model,
-    period: f64,
-    mbar: &[f64],
-    omega: &[f64],
-) -> Result<Vec<f64>> {
-    let k: Vec<f64> = mbar
-        .iter()
-        .zip(omega)
-        .map(|(m, w)| m * (w / SOFT_STOP_ZETA).powi(2))
-        .collect();
+pub fn soft_stop_stiffness(model: &Model, period: f64, mbar: &[f64], omega: &[f64]) -> Result<Vec<f64>> {
+    let k: Vec<f64> = mbar.iter().zip(omega).map(|(m, w)| m * (w / SOFT_STOP_ZETA).powi(2)).collect();
     // sampled_rate is max_q T λ_max(M⁻¹ K): one more T gives T² λ_max
     let (rate, _) = sampled_rate(model, period, &k)?;
     let scale = (STIFFNESS_BOUND / (period * rate)).min(1.0);
@@ -158,13 +149,8 @@ impl Limits {
                 NO_LIMIT
             }
         };
-        let torque = p.joint("torque_limit", || {
-            model
-                .joints
-                .iter()
-                .map(|j| finite_or_none(j.limits.effort))
-                .collect()
-        })?;
+        let torque =
+            p.joint("torque_limit", || model.joints.iter().map(|j| finite_or_none(j.limits.effort)).collect())?;
         // off by default: enforcing it costs one more mass matrix per tick, and the default references
         // stay well inside the URDF velocity limits
         let velocity = p.joint("velocity_limit", || vec![NO_LIMIT; n])?;
@@ -176,22 +162,12 @@ impl Limits {
         };
         let range = |i: usize| model.joints[i].limits.upper - model.joints[i].limits.lower;
         let margin = p.joint("soft_stop_margin", || {
-            (0..n)
-                .map(|i| {
-                    if has_range(i) {
-                        SOFT_STOP_MARGIN * range(i)
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
+            (0..n).map(|i| if has_range(i) { SOFT_STOP_MARGIN * range(i) } else { 0.0 }).collect()
         })?;
         let omega = limit_omega(model, period, mbar)?;
         let k_default = soft_stop_stiffness(model, period, mbar, &omega)?;
         let stiffness = p.joint("soft_stop_stiffness", move || k_default)?;
-        let damping = p.joint("soft_stop_damping", || {
-            (0..n).map(|i| 2.0 * omega[i] * mbar[i]).collect()
-        })?;
+        let damping = p.joint("soft_stop_damping", || (0..n).map(|i| 2.0 * omega[i] * mbar[i]).collect())?;
         let mut soft_stops = Vec::with_capacity(n);
         for i in 0..n {
             let l = &model.joints[i].limits;
@@ -211,19 +187,8 @@ impl Limits {
                 damping: damping[i],
             }));
         }
-        let bounds_on = acceleration
-            .iter()
-            .chain(velocity.iter())
-            .any(|a| *a < UNLIMITED);
-        Ok(Self {
-            torque,
-            velocity,
-            velocity_time,
-            acceleration,
-            soft_stops,
-            bounds_on,
-            dqdd: DVector::zeros(n),
-        })
+        let bounds_on = acceleration.iter().chain(velocity.iter()).any(|a| *a < UNLIMITED);
+        Ok(Self { torque, velocity, velocity_time, acceleration, soft_stops, bounds_on, dqdd: DVector::zeros(n) })
     }
 
     /// Whether some joint has a velocity or acceleration limit (the command's model acceleration is then
@@ -266,12 +231,7 @@ impl Limits {
         let qdd = forward_dynamics(model, ws, q, qd, tau)?;
         let mut any = false;
         for i in 0..qdd.len() {
-            let (lo, hi) = acceleration_bounds(
-                qd[i],
-                self.velocity[i],
-                self.velocity_time,
-                self.acceleration[i],
-            );
+            let (lo, hi) = acceleration_bounds(qd[i], self.velocity[i], self.velocity_time, self.acceleration[i]);
             self.dqdd[i] = qdd[i].clamp(lo, hi) - qdd[i];
             any |= self.dqdd[i] != 0.0;
         }
@@ -305,13 +265,7 @@ mod tests {
 
     #[test]
     fn soft_stop_is_zero_inside_and_pushes_back_outside() {
-        let s = SoftStop {
-            lower: -1.0,
-            upper: 2.0,
-            margin: 0.1,
-            stiffness: 100.0,
-            damping: 10.0,
-        };
+        let s = SoftStop { lower: -1.0, upper: 2.0, margin: 0.1, stiffness: 100.0, damping: 10.0 };
         assert_eq!(s.torque(0.5, 3.0), 0.0);
         assert_eq!(s.torque(1.9, 3.0), 0.0);
         assert!((s.torque(1.95, 0.0) + 5.0).abs() < 1e-12);
@@ -325,10 +279,7 @@ mod tests {
     #[test]
     fn acceleration_bounds_pull_the_velocity_to_its_limit() {
         // at rest: ±v_max/τ_v; at the limit: no further acceleration outward; beyond: deceleration
-        assert_eq!(
-            acceleration_bounds(0.0, 2.0, 0.01, NO_LIMIT),
-            (-200.0, 200.0)
-        );
+        assert_eq!(acceleration_bounds(0.0, 2.0, 0.01, NO_LIMIT), (-200.0, 200.0));
         assert_eq!(acceleration_bounds(2.0, 2.0, 0.01, NO_LIMIT).1, 0.0);
         assert!(acceleration_bounds(2.5, 2.0, 0.01, NO_LIMIT).1 < 0.0);
         // the acceleration limit wins over the velocity bound

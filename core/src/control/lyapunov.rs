@@ -43,22 +43,14 @@ fn check_square(what: &'static str, m: &DMatrix<f64>, n: usize) -> Result<()> {
         });
     }
     if let Some(i) = m.iter().position(|v| !v.is_finite()) {
-        return Err(Error::NotFinite {
-            what,
-            index: i,
-            value: m[i],
-        });
+        return Err(Error::NotFinite { what, index: i, value: m[i] });
     }
     Ok(())
 }
 
 /// Checks that every eigenvalue of `a` has a negative real part.
 fn check_hurwitz(a: &DMatrix<f64>) -> Result<()> {
-    let worst = a
-        .complex_eigenvalues()
-        .iter()
-        .map(|c| c.re)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let worst = a.complex_eigenvalues().iter().map(|c| c.re).fold(f64::NEG_INFINITY, f64::max);
     if worst < 0.0 {
         Ok(())
     } else {
@@ -75,7 +67,7 @@ fn check_spd(p: &DMatrix<f64>) -> Result<()> {
     let asym = (p - p.transpose()).amax();
     if asym > 1e-12 * p.amax().max(f64::MIN_POSITIVE) || p.clone().cholesky().is_none() {
         return Err(Error::NotPositiveDefinite {
-            what: "P of AᵀQ + QA = −P (must be symmetric positive definite)",
+            what: "P of AᵀQ + QA = −P (must be symmetric positive definite)"
         });
     }
     Ok(())
@@ -110,23 +102,17 @@ pub fn solve_lyapunov(a: &DMatrix<f64>, p: &DMatrix<f64>) -> Result<DMatrix<f64>
     }
     let lu = l.lu();
     let rhs = DVector::from_iterator(n * n, p.iter().map(|v| -v));
-    let singular = || Error::NotPositiveDefinite {
-        what: "Kronecker operator of AᵀQ + QA (numerically singular)",
-    };
+    let singular = || Error::NotPositiveDefinite { what: "Kronecker operator of AᵀQ + QA (numerically singular)" };
     let mut x = lu.solve(&rhs).ok_or_else(singular)?;
     let mut q = DMatrix::from_column_slice(n, n, x.as_slice());
     // one step of iterative refinement
     let r = -lyapunov_residual(a, p, &q);
-    let dx = lu
-        .solve(&DVector::from_column_slice(r.as_slice()))
-        .ok_or_else(singular)?;
+    let dx = lu.solve(&DVector::from_column_slice(r.as_slice())).ok_or_else(singular)?;
     x += dx;
     q.copy_from_slice(x.as_slice());
     let q = (&q + q.transpose()) * 0.5;
     if q.clone().cholesky().is_none() {
-        return Err(Error::NotPositiveDefinite {
-            what: "Lyapunov solution Q (ill-conditioned A)",
-        });
+        return Err(Error::NotPositiveDefinite { what: "Lyapunov solution Q (ill-conditioned A)" });
     }
     Ok(q)
 }
@@ -155,24 +141,16 @@ pub fn solve_lyapunov_2x2(a: &Matrix2<f64>, p: &Matrix2<f64>) -> Result<Matrix2<
 /// `Q` of `H̃ᵀQ + QH̃ = −P` for [`error_dynamics`] with diagonal gains and `P` built from the per-joint
 /// blocks `P_i = diag(p_q[i], p_v[i])` (in the `[q̃_i, q̃̇_i]` coordinates): the `n` blocks `Q_i` of `Q`
 /// (see [`assemble_blocks`]). Every gain and weight must be positive; then each `Q_i ≻ 0`.
-pub fn solve_lyapunov_decoupled(
-    kp: &[f64],
-    kd: &[f64],
-    p_q: &[f64],
-    p_v: &[f64],
-) -> Result<Vec<Matrix2<f64>>> {
+pub fn solve_lyapunov_decoupled(kp: &[f64], kd: &[f64], p_q: &[f64], p_v: &[f64]) -> Result<Vec<Matrix2<f64>>> {
     let n = kp.len();
     for (what, v) in [("kd", kd), ("p_q", p_q), ("p_v", p_v)] {
         crate::error::check_len(what, v, n)?;
     }
     (0..n)
         .map(|i| {
-            for (name, v) in [
-                ("Kp", kp[i]),
-                ("Kd", kd[i]),
-                ("P (position weight)", p_q[i]),
-                ("P (velocity weight)", p_v[i]),
-            ] {
+            for (name, v) in
+                [("Kp", kp[i]), ("Kd", kd[i]), ("P (position weight)", p_q[i]), ("P (velocity weight)", p_v[i])]
+            {
                 if !(v > 0.0 && v.is_finite()) {
                     return Err(Error::InvalidParameter {
                         name: format!("{name}[{}]", i + 1),
@@ -229,14 +207,7 @@ mod tests {
         let a = DMatrix::from_row_slice(3, 3, &[-1.0, 4.0, 0.5, -3.0, -0.5, 1.0, 0.2, 0.0, -2.0]);
         let p = DMatrix::from_row_slice(3, 3, &[2.0, 0.3, 0.0, 0.3, 1.0, 0.1, 0.0, 0.1, 0.5]);
         let q = solve_lyapunov(&a, &p).unwrap();
-        assert!(
-            rel_residual(&a, &p, &q) <= 1e-13,
-            "{}",
-            rel_residual(&a, &p, &q)
-        );
-        assert!(
-            solve_lyapunov(&(-a), &p).is_err(),
-            "an unstable A has no positive definite Q"
-        );
+        assert!(rel_residual(&a, &p, &q) <= 1e-13, "{}", rel_residual(&a, &p, &q));
+        assert!(solve_lyapunov(&(-a), &p).is_err(), "an unstable A has no positive definite Q");
     }
 }

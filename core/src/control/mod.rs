@@ -258,22 +258,10 @@ pub trait ControlLaw: Sized + Clone + std::fmt::Debug + Send {
     }
     /// Writes `out.tau_law` (and diagnostics) for the input; `qd` is the velocity to use (`out.qd`).
     /// Changes no state. Real-time: allocation-free.
-    fn output(
-        &mut self,
-        ctx: &mut Ctx,
-        state: &Self::State,
-        input: &Input,
-        out: &mut Output,
-    ) -> Result<()>;
+    fn output(&mut self, ctx: &mut Ctx, state: &Self::State, input: &Input, out: &mut Output) -> Result<()>;
     /// Advances the state by one tick, given the output just computed for this input (its `tau` is
     /// after the limits). Real-time: allocation-free.
-    fn commit(
-        &mut self,
-        ctx: &mut Ctx,
-        state: &mut Self::State,
-        input: &Input,
-        out: &Output,
-    ) -> Result<()>;
+    fn commit(&mut self, ctx: &mut Ctx, state: &mut Self::State, input: &Input, out: &Output) -> Result<()>;
 }
 
 macro_rules! laws {
@@ -355,18 +343,12 @@ laws! {
 impl LawKind {
     /// The law with this CLI name (`computed-torque`) or table name (`computed_torque`).
     pub fn from_name(name: &str) -> Result<Self> {
-        Self::ALL
-            .iter()
-            .copied()
-            .find(|k| k.name() == name || k.table() == name)
-            .ok_or_else(|| Error::UnknownController {
+        Self::ALL.iter().copied().find(|k| k.name() == name || k.table() == name).ok_or_else(|| {
+            Error::UnknownController {
                 name: name.to_string(),
-                known: Self::ALL
-                    .iter()
-                    .map(|k| k.name())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            })
+                known: Self::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", "),
+            }
+        })
     }
 }
 
@@ -433,11 +415,7 @@ pub fn check_gains_file(gains: &GainsFile) -> Result<()> {
             return Err(Error::GainsFile {
                 message: format!(
                     "unknown table [{name}] (known: {}, common)",
-                    LawKind::ALL
-                        .iter()
-                        .map(|k| k.table())
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    LawKind::ALL.iter().map(|k| k.table()).collect::<Vec<_>>().join(", ")
                 ),
             });
         }
@@ -474,12 +452,8 @@ impl Controller {
         let mut common_params = config.common.clone();
         let common = Common::configure(model, period, config.law, &mut common_params)?;
         let mut params = config.params.clone();
-        let setup = Setup {
-            model,
-            period,
-            trajectory: config.trajectory.as_ref(),
-            gain_scheduling: common.gain_scheduling,
-        };
+        let setup =
+            Setup { model, period, trajectory: config.trajectory.as_ref(), gain_scheduling: common.gain_scheduling };
         let law = Law::configure(config.law, &setup, &mut params)?;
         let n = model.nv();
         Ok(Self {
@@ -490,13 +464,7 @@ impl Controller {
             common,
             common_params,
             period,
-            state: ControllerState {
-                law_kind: config.law,
-                active: false,
-                tick: 0,
-                law: None,
-                common: None,
-            },
+            state: ControllerState { law_kind: config.law, active: false, tick: 0, law: None, common: None },
             out: Output::new(n),
         })
     }
@@ -544,10 +512,7 @@ impl Controller {
     /// Restores a saved state (same law, same configuration); checked for kind.
     pub fn restore(&mut self, state: ControllerState) -> Result<()> {
         if state.law_kind != self.kind() {
-            return Err(Error::Lifecycle {
-                call: "restore",
-                state: "given the state of another law",
-            });
+            return Err(Error::Lifecycle { call: "restore", state: "given the state of another law" });
         }
         if state.active && (state.law.is_none() || state.common.is_none()) {
             return Err(Error::Lifecycle {
@@ -590,23 +555,9 @@ impl Controller {
         // the estimate starts at the measured velocity: the law's activation sees what its first output will
         self.out.qd.copy_from_slice(input.qd);
         let c = self.common.activate(&self.model, &mut self.ws, input)?;
-        let mut ctx = Ctx {
-            model: &self.model,
-            ws: &mut self.ws,
-            period: self.period,
-            tick: 0,
-            schedule: None,
-        };
-        let s = self
-            .law
-            .activate(&mut ctx, input, &self.out.qd, self.state.law.clone())?;
-        self.state = ControllerState {
-            law_kind: self.kind(),
-            active: true,
-            tick: 0,
-            law: Some(s),
-            common: Some(c),
-        };
+        let mut ctx = Ctx { model: &self.model, ws: &mut self.ws, period: self.period, tick: 0, schedule: None };
+        let s = self.law.activate(&mut ctx, input, &self.out.qd, self.state.law.clone())?;
+        self.state = ControllerState { law_kind: self.kind(), active: true, tick: 0, law: Some(s), common: Some(c) };
         Ok(())
     }
 
@@ -625,24 +576,15 @@ impl Controller {
 
     fn compute(&mut self, input: &Input) -> Result<()> {
         if !self.state.active {
-            return Err(Error::Lifecycle {
-                call: "output",
-                state: "inactive (call activate first)",
-            });
+            return Err(Error::Lifecycle { call: "output", state: "inactive (call activate first)" });
         }
         self.check_input(input)?;
-        let state = self.state.law.as_ref().ok_or(Error::Lifecycle {
-            call: "output",
-            state: "without law state",
-        })?;
-        let common = self.state.common.as_ref().ok_or(Error::Lifecycle {
-            call: "output",
-            state: "without common state",
-        })?;
+        let state = self.state.law.as_ref().ok_or(Error::Lifecycle { call: "output", state: "without law state" })?;
+        let common =
+            self.state.common.as_ref().ok_or(Error::Lifecycle { call: "output", state: "without common state" })?;
         self.out.lyapunov = f64::NAN;
         self.out.sliding.fill(0.0);
-        self.common
-            .before_law(&self.model, &mut self.ws, common, input, &mut self.out)?;
+        self.common.before_law(&self.model, &mut self.ws, common, input, &mut self.out)?;
         let mut ctx = Ctx {
             model: &self.model,
             ws: &mut self.ws,
@@ -657,8 +599,7 @@ impl Controller {
                 reason: format!("non-finite torque at joint {}", i + 1),
             });
         }
-        self.common
-            .after_law(&self.model, &mut self.ws, input, &mut self.out)?;
+        self.common.after_law(&self.model, &mut self.ws, input, &mut self.out)?;
         if let Some(i) = self.out.tau.iter().position(|t| !t.is_finite()) {
             return Err(Error::Control {
                 law: "common layer",
@@ -688,21 +629,11 @@ impl Controller {
 
     fn advance(&mut self, input: &Input) -> Result<()> {
         let schedule = self.common.schedule();
-        let mut ctx = Ctx {
-            model: &self.model,
-            ws: &mut self.ws,
-            period: self.period,
-            tick: self.state.tick,
-            schedule,
-        };
-        let state = self.state.law.as_mut().ok_or(Error::Lifecycle {
-            call: "commit",
-            state: "without law state",
-        })?;
-        let common = self.state.common.as_mut().ok_or(Error::Lifecycle {
-            call: "commit",
-            state: "without common state",
-        })?;
+        let mut ctx =
+            Ctx { model: &self.model, ws: &mut self.ws, period: self.period, tick: self.state.tick, schedule };
+        let state = self.state.law.as_mut().ok_or(Error::Lifecycle { call: "commit", state: "without law state" })?;
+        let common =
+            self.state.common.as_mut().ok_or(Error::Lifecycle { call: "commit", state: "without common state" })?;
         // The output for this input was computed just before, so a law's commit only integrates, and the
         // estimator stores the estimate computed for this input.
         self.law.commit(&mut ctx, state, input, &self.out)?;

@@ -77,20 +77,44 @@ pub struct ParamSpec {
 
 impl ParamSpec {
     /// A per-joint real parameter.
-    pub const fn joint(key: &'static str, unit: &'static str, constraint: Constraint, description: &'static str) -> Self {
+    pub const fn joint(
+        key: &'static str,
+        unit: &'static str,
+        constraint: Constraint,
+        description: &'static str,
+    ) -> Self {
         Self { key, shape: Shape::PerJoint, kind: Kind::Real, unit, constraint, description }
     }
     /// A scalar real parameter.
-    pub const fn scalar(key: &'static str, unit: &'static str, constraint: Constraint, description: &'static str) -> Self {
+    pub const fn scalar(
+        key: &'static str,
+        unit: &'static str,
+        constraint: Constraint,
+        description: &'static str,
+    ) -> Self {
         Self { key, shape: Shape::Scalar, kind: Kind::Real, unit, constraint, description }
     }
     /// A boolean switch.
     pub const fn switch(key: &'static str, description: &'static str) -> Self {
-        Self { key, shape: Shape::Scalar, kind: Kind::Bool, unit: "1", constraint: Constraint::Range(0.0, 1.0), description }
+        Self {
+            key,
+            shape: Shape::Scalar,
+            kind: Kind::Bool,
+            unit: "1",
+            constraint: Constraint::Range(0.0, 1.0),
+            description,
+        }
     }
     /// A choice among names.
     pub const fn choice(key: &'static str, names: &'static [&'static str], description: &'static str) -> Self {
-        Self { key, shape: Shape::Scalar, kind: Kind::Choice(names), unit: "1", constraint: Constraint::NonNegative, description }
+        Self {
+            key,
+            shape: Shape::Scalar,
+            kind: Kind::Choice(names),
+            unit: "1",
+            constraint: Constraint::NonNegative,
+            description,
+        }
     }
     /// A non-negative integer.
     pub const fn integer(key: &'static str, constraint: Constraint, description: &'static str) -> Self {
@@ -102,7 +126,8 @@ impl ParamSpec {
             Some(i) => format!("{table}.{}[{}]", self.key, i + 1),
             None => format!("{table}.{}", self.key),
         };
-        let bad = |reason: &str| Err(Error::InvalidParameter { name: name.clone(), value: v, reason: reason.to_string() });
+        let bad =
+            |reason: &str| Err(Error::InvalidParameter { name: name.clone(), value: v, reason: reason.to_string() });
         if !v.is_finite() {
             return bad("must be finite");
         }
@@ -114,7 +139,9 @@ impl ParamSpec {
         }
         match self.kind {
             Kind::Integer | Kind::Bool if v.fract() != 0.0 => bad("must be an integer"),
-            Kind::Choice(names) if v.fract() != 0.0 || v as usize >= names.len() => bad(&format!("must be one of {names:?}")),
+            Kind::Choice(names) if v.fract() != 0.0 || v as usize >= names.len() => {
+                bad(&format!("must be one of {names:?}"))
+            }
             _ => Ok(()),
         }
     }
@@ -165,9 +192,19 @@ impl ParamSet {
             (Shape::PerJoint, 1) => vec![values[0]; self.n],
             (Shape::PerJoint, len) if len == self.n => values.to_vec(),
             (Shape::PerJoint, len) => {
-                return Err(Error::ParameterLength { name: format!("{}.{}", self.table, key), expected: self.n, actual: len })
+                return Err(Error::ParameterLength {
+                    name: format!("{}.{}", self.table, key),
+                    expected: self.n,
+                    actual: len,
+                })
             }
-            (Shape::Scalar, len) => return Err(Error::ParameterLength { name: format!("{}.{}", self.table, key), expected: 1, actual: len }),
+            (Shape::Scalar, len) => {
+                return Err(Error::ParameterLength {
+                    name: format!("{}.{}", self.table, key),
+                    expected: 1,
+                    actual: len,
+                })
+            }
         };
         for (i, v) in expanded.iter().enumerate() {
             spec.check(self.table, (spec.shape == Shape::PerJoint).then_some(i), *v)?;
@@ -182,7 +219,11 @@ impl ParamSet {
         let spec = self.specs[k];
         let len = if spec.shape == Shape::PerJoint { self.n } else { 1 };
         if index >= len {
-            return Err(Error::ParameterLength { name: format!("{}.{}", self.table, key), expected: len, actual: index + 1 });
+            return Err(Error::ParameterLength {
+                name: format!("{}.{}", self.table, key),
+                expected: len,
+                actual: index + 1,
+            });
         }
         spec.check(self.table, (spec.shape == Shape::PerJoint).then_some(index), value)?;
         let current = match (&self.explicit[k], &self.resolved[k]) {
@@ -215,7 +256,11 @@ impl ParamSet {
                     d = vec![d[0]; len];
                 }
                 if d.len() != len {
-                    return Err(Error::ParameterLength { name: format!("{}.{}", self.table, key), expected: len, actual: d.len() });
+                    return Err(Error::ParameterLength {
+                        name: format!("{}.{}", self.table, key),
+                        expected: len,
+                        actual: d.len(),
+                    });
                 }
                 if let Some(partial) = other {
                     for (di, e) in d.iter_mut().zip(partial) {
@@ -271,12 +316,14 @@ impl ParamSet {
                     (toml::Value::Float(f), Kind::Real) => Ok(*f),
                     (toml::Value::Integer(i), Kind::Real | Kind::Integer) => Ok(*i as f64),
                     (toml::Value::Boolean(b), Kind::Bool) => Ok(if *b { 1.0 } else { 0.0 }),
-                    (toml::Value::String(s), Kind::Choice(names)) => names
-                        .iter()
-                        .position(|n| n == s)
-                        .map(|i| i as f64)
-                        .ok_or_else(|| Error::GainsFile { message: format!("{name} = \"{s}\": expected one of {names:?}") }),
-                    (other, kind) => Err(Error::GainsFile { message: format!("{name}: expected {}, got {}", kind_name(kind), other.type_str()) }),
+                    (toml::Value::String(s), Kind::Choice(names)) => {
+                        names.iter().position(|n| n == s).map(|i| i as f64).ok_or_else(|| Error::GainsFile {
+                            message: format!("{name} = \"{s}\": expected one of {names:?}"),
+                        })
+                    }
+                    (other, kind) => Err(Error::GainsFile {
+                        message: format!("{name}: expected {}, got {}", kind_name(kind), other.type_str()),
+                    }),
                 }
             };
             let values = match value {
@@ -310,7 +357,9 @@ impl GainsFile {
         let tables: toml::Table = toml::from_str(text).map_err(|e| Error::GainsFile { message: e.to_string() })?;
         for (k, v) in &tables {
             if !v.is_table() {
-                return Err(Error::GainsFile { message: format!("`{k}` must be a table ([{k}]) of one controller's parameters") });
+                return Err(Error::GainsFile {
+                    message: format!("`{k}` must be a table ([{k}]) of one controller's parameters"),
+                });
             }
         }
         Ok(Self { tables })
@@ -318,7 +367,8 @@ impl GainsFile {
 
     /// Reads and parses a file.
     pub fn from_file(path: &std::path::Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
         Self::from_toml(&text).map_err(|e| match e {
             Error::GainsFile { message } => Error::GainsFile { message: format!("{}: {message}", path.display()) },
             other => other,
@@ -354,7 +404,9 @@ mod tests {
         p.set("Kp", &[2.0]).unwrap();
         assert_eq!(p.resolve("Kp", || vec![9.0]).unwrap(), vec![2.0; 3]);
         assert!(matches!(p.set("Kp", &[1.0, 2.0]), Err(Error::ParameterLength { expected: 3, actual: 2, .. })));
-        assert!(matches!(p.set("Kp", &[1.0, -2.0, 3.0]), Err(Error::InvalidParameter { ref name, .. }) if name == "law.Kp[2]"));
+        assert!(
+            matches!(p.set("Kp", &[1.0, -2.0, 3.0]), Err(Error::InvalidParameter { ref name, .. }) if name == "law.Kp[2]")
+        );
         assert!(matches!(p.set("Kx", &[1.0]), Err(Error::UnknownParameter { ref key, .. }) if key == "Kx"));
         assert!(matches!(p.set("rho", &[f64::NAN]), Err(Error::InvalidParameter { .. })));
     }

@@ -51,38 +51,20 @@ impl ControlLaw for PartialComputedTorque {
     const TABLE: &'static str = "partial_computed_torque";
     const PARAMS: &'static [ParamSpec] = &PD_PARAMS;
     const SPACE: Space = Space::Joint;
-    const SUMMARY: &'static str =
-        "τ = M̄(q̈_d + K_D' q̃̇ + K_P' q̃) + ĝ(q), M̄ the average diagonal inertia";
+    const SUMMARY: &'static str = "τ = M̄(q̈_d + K_D' q̃̇ + K_P' q̃) + ĝ(q), M̄ the average diagonal inertia";
 
     fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self> {
         let (kp, kd, mbar) = pd_gains(setup, params)?;
         let n = setup.model.nv();
-        Ok(Self {
-            kp,
-            kd,
-            mbar: DVector::from_vec(mbar),
-            m: DMatrix::zeros(n, n),
-            ed: DVector::zeros(n),
-        })
+        Ok(Self { kp, kd, mbar: DVector::from_vec(mbar), m: DMatrix::zeros(n, n), ed: DVector::zeros(n) })
     }
 
-    fn activate(
-        &mut self,
-        _ctx: &mut Ctx,
-        _input: &Input,
-        _qd: &DVector<f64>,
-    ) -> Result<Self::State> {
+    fn activate(&mut self, _ctx: &mut Ctx, _input: &Input, _qd: &DVector<f64>) -> Result<Self::State> {
         Ok(PartialComputedTorqueState {})
     }
 
     /// Real-time: allocation-free.
-    fn output(
-        &mut self,
-        ctx: &mut Ctx,
-        _state: &Self::State,
-        input: &Input,
-        out: &mut Output,
-    ) -> Result<()> {
+    fn output(&mut self, ctx: &mut Ctx, _state: &Self::State, input: &Input, out: &mut Output) -> Result<()> {
         let g = gravity(ctx.model, ctx.ws, input.q)?;
         let (mut e2, mut vp) = (0.0, 0.0);
         for i in 0..g.len() {
@@ -90,9 +72,7 @@ impl ControlLaw for PartialComputedTorque {
             self.ed[i] = input.qd_ref[i] - out.qd[i];
             // [common] gain_scheduling: K_P, K_D scaled by s_i(q)
             let s = ctx.schedule.map_or(1.0, |s| s[i]);
-            out.tau_law[i] = self.mbar[i] * input.qdd_ref[i]
-                + s * (self.kp[i] * e + self.kd[i] * self.ed[i])
-                + g[i];
+            out.tau_law[i] = self.mbar[i] * input.qdd_ref[i] + s * (self.kp[i] * e + self.kd[i] * self.ed[i]) + g[i];
             e2 += e * e;
             vp += 0.5 * s * self.kp[i] * e * e;
         }
@@ -102,13 +82,7 @@ impl ControlLaw for PartialComputedTorque {
         Ok(())
     }
 
-    fn commit(
-        &mut self,
-        _ctx: &mut Ctx,
-        _state: &mut Self::State,
-        _input: &Input,
-        _out: &Output,
-    ) -> Result<()> {
+    fn commit(&mut self, _ctx: &mut Ctx, _state: &mut Self::State, _input: &Input, _out: &Output) -> Result<()> {
         Ok(())
     }
 }

@@ -52,54 +52,25 @@ pub(crate) const PD_PARAMS: [ParamSpec; 4] = [
         Constraint::Positive,
         "natural frequency from which K_P, K_D derive (default: from the sample time, ≤ 25 rad/s)",
     ),
-    ParamSpec::joint(
-        "zeta",
-        "1",
-        Constraint::Positive,
-        "damping ratio (default 1)",
-    ),
-    ParamSpec::joint(
-        "Kp",
-        "N.m/rad",
-        Constraint::Positive,
-        "position gain K_P (default M̄ ω²)",
-    ),
-    ParamSpec::joint(
-        "Kd",
-        "N.m.s/rad",
-        Constraint::Positive,
-        "damping gain K_D (default 2 ζ ω M̄)",
-    ),
+    ParamSpec::joint("zeta", "1", Constraint::Positive, "damping ratio (default 1)"),
+    ParamSpec::joint("Kp", "N.m/rad", Constraint::Positive, "position gain K_P (default M̄ ω²)"),
+    ParamSpec::joint("Kd", "N.m.s/rad", Constraint::Positive, "damping gain K_D (default 2 ζ ω M̄)"),
 ];
 
 /// Resolves `omega_n`, `zeta`, `Kp`, `Kd` of a PD-type law: `(kp, kd, mbar)`; the default `ω` is checked
 /// against the scheduled loop when `setup.gain_scheduling` (the law must then apply `ctx.schedule`).
-pub(crate) fn pd_gains(
-    setup: &Setup,
-    p: &mut ParamSet,
-) -> Result<(DVector<f64>, DVector<f64>, Vec<f64>)> {
+pub(crate) fn pd_gains(setup: &Setup, p: &mut ParamSet) -> Result<(DVector<f64>, DVector<f64>, Vec<f64>)> {
     let n = setup.model.nv();
     let mbar = mean_inertia_diagonal(setup.model)?;
     let zeta = p.joint("zeta", || vec![ZETA; n])?;
     let omega = if p.is_set("omega_n") {
         p.joint("omega_n", Vec::new)?
     } else {
-        let w = pd_omega_with(
-            setup.model,
-            setup.period,
-            zeta.as_slice(),
-            &mbar,
-            OMEGA_MAX,
-            setup.gain_scheduling,
-        )?;
+        let w = pd_omega_with(setup.model, setup.period, zeta.as_slice(), &mbar, OMEGA_MAX, setup.gain_scheduling)?;
         p.joint("omega_n", move || w)?
     };
-    let kp = p.joint("Kp", || {
-        (0..n).map(|i| mbar[i] * omega[i] * omega[i]).collect()
-    })?;
-    let kd = p.joint("Kd", || {
-        (0..n).map(|i| 2.0 * zeta[i] * omega[i] * mbar[i]).collect()
-    })?;
+    let kp = p.joint("Kp", || (0..n).map(|i| mbar[i] * omega[i] * omega[i]).collect())?;
+    let kd = p.joint("Kd", || (0..n).map(|i| 2.0 * zeta[i] * omega[i] * mbar[i]).collect())?;
     Ok((kp, kd, mbar))
 }
 
@@ -112,10 +83,7 @@ impl ControlLaw for PdGravity {
         PD_PARAMS[1],
         PD_PARAMS[2],
         PD_PARAMS[3],
-        ParamSpec::switch(
-            "velocity_reference",
-            "damp q̇_d − q̇ instead of q̇ (default true; equal for a constant q_d)",
-        ),
+        ParamSpec::switch("velocity_reference", "damp q̇_d − q̇ instead of q̇ (default true; equal for a constant q_d)"),
     ];
     const SPACE: Space = Space::Joint;
     const SUMMARY: &'static str = "τ = ĝ(q) + K_P q̃ − K_D q̇ (regulation; Lyapunov ½q̇ᵀMq̇ + ½q̃ᵀK_Pq̃)";
@@ -124,40 +92,20 @@ impl ControlLaw for PdGravity {
         let (kp, kd, _) = pd_gains(setup, params)?;
         let velocity_reference = params.flag("velocity_reference", true)?;
         let n = setup.model.nv();
-        Ok(Self {
-            kp,
-            kd,
-            velocity_reference,
-            m: DMatrix::zeros(n, n),
-        })
+        Ok(Self { kp, kd, velocity_reference, m: DMatrix::zeros(n, n) })
     }
 
-    fn activate(
-        &mut self,
-        _ctx: &mut Ctx,
-        _input: &Input,
-        _qd: &DVector<f64>,
-    ) -> Result<Self::State> {
+    fn activate(&mut self, _ctx: &mut Ctx, _input: &Input, _qd: &DVector<f64>) -> Result<Self::State> {
         Ok(PdGravityState {})
     }
 
     /// Real-time: allocation-free.
-    fn output(
-        &mut self,
-        ctx: &mut Ctx,
-        _state: &Self::State,
-        input: &Input,
-        out: &mut Output,
-    ) -> Result<()> {
+    fn output(&mut self, ctx: &mut Ctx, _state: &Self::State, input: &Input, out: &mut Output) -> Result<()> {
         let g = gravity(ctx.model, ctx.ws, input.q)?;
         let (mut e2, mut vp) = (0.0, 0.0);
         for i in 0..g.len() {
             let e = input.q_ref[i] - input.q[i];
-            let qd_d = if self.velocity_reference {
-                input.qd_ref[i]
-            } else {
-                0.0
-            };
+            let qd_d = if self.velocity_reference { input.qd_ref[i] } else { 0.0 };
             // [common] gain_scheduling: K_P, K_D scaled by s_i(q) = M_ii(q)/M̄_ii
             let s = ctx.schedule.map_or(1.0, |s| s[i]);
             out.tau_law[i] = g[i] + s * (self.kp[i] * e + self.kd[i] * (qd_d - out.qd[i]));
@@ -170,13 +118,7 @@ impl ControlLaw for PdGravity {
         Ok(())
     }
 
-    fn commit(
-        &mut self,
-        _ctx: &mut Ctx,
-        _state: &mut Self::State,
-        _input: &Input,
-        _out: &Output,
-    ) -> Result<()> {
+    fn commit(&mut self, _ctx: &mut Ctx, _state: &mut Self::State, _input: &Input, _out: &Output) -> Result<()> {
         Ok(())
     }
 }

@@ -77,11 +77,7 @@ pub struct PidState {
 fn check_state(state: &PidState, n: usize) -> Result<()> {
     match state.integral.len() {
         len if len == n => Ok(()),
-        actual => Err(Error::SizeMismatch {
-            what: "pid state integral",
-            expected: n,
-            actual,
-        }),
+        actual => Err(Error::SizeMismatch { what: "pid state integral", expected: n, actual }),
     }
 }
 
@@ -100,31 +96,18 @@ impl ControlLaw for Pid {
         ParamSpec::joint("Tt", "s", Constraint::Positive, "tracking time constant of back-calculation (default √(T_i T_d) = √(K_D/K_I), at least the period)"),
     ];
     const SPACE: Space = Space::Joint;
-    const SUMMARY: &'static str =
-        "τ = K_P q̃ + K_I ∫q̃ + K_D q̃̇ (+ ĝ(q)), Tustin integral with anti-windup";
+    const SUMMARY: &'static str = "τ = K_P q̃ + K_I ∫q̃ + K_D q̃̇ (+ ĝ(q)), Tustin integral with anti-windup";
 
     fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self> {
         let (kp, kd, mbar) = pd_gains(setup, params)?;
         let n = setup.model.nv();
         let gravity = params.flag("gravity", GRAVITY_DEFAULT)?;
         let factor = if gravity { KI_FACTOR_TRIM } else { KI_FACTOR };
-        let ki = params.joint("Ki", || {
-            (0..n)
-                .map(|i| factor * kp[i] * (kp[i] / mbar[i]).sqrt())
-                .collect()
-        })?;
+        let ki = params.joint("Ki", || (0..n).map(|i| factor * kp[i] * (kp[i] / mbar[i]).sqrt()).collect())?;
         let anti_windup = AntiWindup::from_index(params.choice("anti_windup", 0)?);
         let period = setup.period;
         let tt = params.joint("Tt", || {
-            (0..n)
-                .map(|i| {
-                    if ki[i] > 0.0 {
-                        (kd[i] / ki[i]).sqrt().max(period)
-                    } else {
-                        1.0
-                    }
-                })
-                .collect()
+            (0..n).map(|i| if ki[i] > 0.0 { (kd[i] / ki[i]).sqrt().max(period) } else { 1.0 }).collect()
         })?;
         if let Some(i) = (0..n).find(|&i| tt[i] < period) {
             return Err(Error::InvalidParameter {
@@ -133,41 +116,20 @@ impl ControlLaw for Pid {
                 reason: format!("must be ≥ the period {period} s"),
             });
         }
-        Ok(Self {
-            kp,
-            ki,
-            kd,
-            tt,
-            anti_windup,
-            gravity,
-        })
+        Ok(Self { kp, ki, kd, tt, anti_windup, gravity })
     }
 
-    fn activate(
-        &mut self,
-        ctx: &mut Ctx,
-        input: &Input,
-        _qd: &DVector<f64>,
-    ) -> Result<Self::State> {
+    fn activate(&mut self, ctx: &mut Ctx, input: &Input, _qd: &DVector<f64>) -> Result<Self::State> {
         let integral = if self.gravity {
             vec![Integrator::default(); self.kp.len()]
         } else {
-            gravity(ctx.model, ctx.ws, input.q)?
-                .iter()
-                .map(|g| Integrator::new(*g))
-                .collect()
+            gravity(ctx.model, ctx.ws, input.q)?.iter().map(|g| Integrator::new(*g)).collect()
         };
         Ok(PidState { integral })
     }
 
     /// Real-time: allocation-free.
-    fn output(
-        &mut self,
-        ctx: &mut Ctx,
-        state: &Self::State,
-        input: &Input,
-        out: &mut Output,
-    ) -> Result<()> {
+    fn output(&mut self, ctx: &mut Ctx, state: &Self::State, input: &Input, out: &mut Output) -> Result<()> {
         let n = self.kp.len();
         check_state(state, n)?;
         if self.gravity {
@@ -181,8 +143,8 @@ impl ControlLaw for Pid {
             let ed = input.qd_ref[i] - out.qd[i];
             // [common] gain_scheduling: K_P, K_I, K_D scaled by s_i(q)
             let s = ctx.schedule.map_or(1.0, |s| s[i]);
-            out.tau_law[i] += s * (self.kp[i] * e + self.kd[i] * ed)
-                + state.integral[i].output(s * self.ki[i] * e, ctx.period);
+            out.tau_law[i] +=
+                s * (self.kp[i] * e + self.kd[i] * ed) + state.integral[i].output(s * self.ki[i] * e, ctx.period);
             e2 += e * e;
         }
         out.e_norm = e2.sqrt();
@@ -190,25 +152,13 @@ impl ControlLaw for Pid {
     }
 
     /// Real-time: allocation-free.
-    fn commit(
-        &mut self,
-        ctx: &mut Ctx,
-        state: &mut Self::State,
-        input: &Input,
-        out: &Output,
-    ) -> Result<()> {
+    fn commit(&mut self, ctx: &mut Ctx, state: &mut Self::State, input: &Input, out: &Output) -> Result<()> {
         check_state(state, self.kp.len())?;
         for (i, integral) in state.integral.iter_mut().enumerate() {
             let e = input.q_ref[i] - input.q[i];
             let excess = out.tau[i] - out.tau_law[i];
             let s = ctx.schedule.map_or(1.0, |s| s[i]);
-            integral.advance(
-                s * self.ki[i] * e,
-                ctx.period,
-                excess,
-                self.anti_windup,
-                self.tt[i],
-            );
+            integral.advance(s * self.ki[i] * e, ctx.period, excess, self.anti_windup, self.tt[i]);
         }
         Ok(())
     }

@@ -154,12 +154,7 @@ pub struct LoopGains {
 
 /// The default gains of `structure` for motor-side inertia `inertia`, natural frequency `omega` and
 /// damping `zeta` (the pole placements of the module docs).
-pub fn default_gains(
-    structure: Structure,
-    inertia: f64,
-    omega: f64,
-    zeta: f64,
-) -> Result<LoopGains> {
+pub fn default_gains(structure: Structure, inertia: f64, omega: f64, zeta: f64) -> Result<LoopGains> {
     let (i, w, z) = (inertia, omega, zeta);
     let mut g = LoopGains::default();
     match structure {
@@ -188,8 +183,7 @@ pub fn default_gains(
             let n = pipipi_normalized(z).ok_or_else(|| Error::InvalidParameter {
                 name: "pid_cascade.zeta".into(),
                 value: z,
-                reason: "no real pi-pi-pi pole placement for this damping ratio; give the gains"
-                    .into(),
+                reason: "no real pi-pi-pi pole placement for this damping ratio; give the gains".into(),
             })?;
             g.tf = 1.0 / (FILTER_RATIO * w);
             g.ta = g.tf;
@@ -219,10 +213,7 @@ struct Normalized {
 /// bisection for the first root with all gains positive.
 fn pipipi_normalized(zeta: f64) -> Option<Normalized> {
     // (s² + 2ζs + 1)(s + 1)³, ascending coefficients
-    let c = poly_mul(
-        &poly_mul(&[1.0, 2.0 * zeta, 1.0], &[1.0, 1.0]),
-        &poly_mul(&[1.0, 1.0], &[1.0, 1.0]),
-    );
+    let c = poly_mul(&poly_mul(&[1.0, 2.0 * zeta, 1.0], &[1.0, 1.0]), &poly_mul(&[1.0, 1.0], &[1.0, 1.0]));
     let tf = 1.0 / FILTER_RATIO;
     let gains = |tv: f64| -> Option<(Normalized, f64)> {
         let (s, p) = (tf + tv, tf * tv);
@@ -235,16 +226,7 @@ fn pipipi_normalized(zeta: f64) -> Option<Normalized> {
         let w = c[0] / kp;
         let u = c[4] - w * p;
         let residual = c[0] * s * inv_kp + c[0] * p * tp - c[3];
-        (u > 0.0).then_some((
-            Normalized {
-                u,
-                kv: w / u,
-                tv,
-                kp,
-                tp,
-            },
-            residual,
-        ))
+        (u > 0.0).then_some((Normalized { u, kv: w / u, tv, kp, tp }, residual))
     };
     let (steps, top) = (4000, c[1] / c[0] - tf);
     let mut prev: Option<(f64, f64)> = None;
@@ -278,9 +260,7 @@ fn take(
     g: &mut [LoopGains],
     field: fn(&mut LoopGains) -> &mut f64,
 ) -> Result<()> {
-    let v = p.joint(key, || {
-        defaults.iter().map(|x| *field(&mut x.clone())).collect()
-    })?;
+    let v = p.joint(key, || defaults.iter().map(|x| *field(&mut x.clone())).collect())?;
     for (gi, vi) in g.iter_mut().zip(v.iter()) {
         *field(gi) = *vi;
     }
@@ -403,19 +383,10 @@ impl PidCascade {
             p.joint("omega_n", Vec::new)?
         } else {
             let zeta_eff: Vec<f64> = zeta.iter().map(|z| structure.zeta_eff(*z)).collect();
-            let w = pd_omega_with(
-                setup.model,
-                setup.period,
-                &zeta_eff,
-                mbar,
-                OMEGA_MAX,
-                setup.gain_scheduling,
-            )?;
+            let w = pd_omega_with(setup.model, setup.period, &zeta_eff, mbar, OMEGA_MAX, setup.gain_scheduling)?;
             p.joint("omega_n", move || w)?
         };
-        let d = (0..n)
-            .map(|i| default_gains(structure, inertia[i], omega[i], zeta[i]))
-            .collect::<Result<Vec<_>>>()?;
+        let d = (0..n).map(|i| default_gains(structure, inertia[i], omega[i], zeta[i])).collect::<Result<Vec<_>>>()?;
         let mut g = d.clone();
         take(p, "Kp", &d, &mut g, |x| &mut x.kp)?;
         if structure.position_pi() {
@@ -443,8 +414,7 @@ impl PidCascade {
 
 /// Reads a per-joint limit where 0 means none.
 fn limit(p: &mut ParamSet, key: &str, default: Vec<f64>) -> Result<DVector<f64>> {
-    Ok(p.joint(key, move || default)?
-        .map(|v| if v > 0.0 { v } else { f64::INFINITY }))
+    Ok(p.joint(key, move || default)?.map(|v| if v > 0.0 { v } else { f64::INFINITY }))
 }
 
 /// `X_R` of one joint: the product of the loops' integral (or P) gains.
@@ -470,11 +440,8 @@ struct DriveData {
 impl DriveData {
     fn new(model: &crate::model::Model) -> Result<Self> {
         let n = model.nv();
-        if let Some((i, j)) = model
-            .joints
-            .iter()
-            .enumerate()
-            .find(|(_, j)| !(j.drive.gear_ratio > 0.0 && j.drive.gear_ratio.is_finite()))
+        if let Some((i, j)) =
+            model.joints.iter().enumerate().find(|(_, j)| !(j.drive.gear_ratio > 0.0 && j.drive.gear_ratio.is_finite()))
         {
             return Err(Error::InvalidParameter {
                 name: format!("joint {} gear_ratio", i + 1),
@@ -484,22 +451,12 @@ impl DriveData {
         }
         let gear_ratio = DVector::from_iterator(n, model.joints.iter().map(|j| j.drive.gear_ratio));
         let mbar = mean_inertia_diagonal(model)?;
-        let inertia = (0..n)
-            .map(|i| mbar[i] / (gear_ratio[i] * gear_ratio[i]))
-            .collect();
+        let inertia = (0..n).map(|i| mbar[i] / (gear_ratio[i] * gear_ratio[i])).collect();
         let viscous = DVector::from_iterator(
             n,
-            model
-                .joints
-                .iter()
-                .map(|j| j.friction.viscous / (j.drive.gear_ratio * j.drive.gear_ratio)),
+            model.joints.iter().map(|j| j.friction.viscous / (j.drive.gear_ratio * j.drive.gear_ratio)),
         );
-        Ok(Self {
-            gear_ratio,
-            mbar,
-            inertia,
-            viscous,
-        })
+        Ok(Self { gear_ratio, mbar, inertia, viscous })
     }
 }
 
@@ -509,18 +466,11 @@ fn check_state(state: &PidCascadeState, n: usize) -> Result<()> {
         ("pid-cascade state position", state.position.len()),
         ("pid-cascade state velocity", state.velocity.len()),
         ("pid-cascade state acceleration", state.acceleration.len()),
-        (
-            "pid-cascade state filtered_velocity",
-            state.filtered_velocity.len(),
-        ),
+        ("pid-cascade state filtered_velocity", state.filtered_velocity.len()),
         ("pid-cascade state held", state.held.len()),
     ] {
         if len != n {
-            return Err(Error::SizeMismatch {
-                what,
-                expected: n,
-                actual: len,
-            });
+            return Err(Error::SizeMismatch { what, expected: n, actual: len });
         }
     }
     Ok(())
@@ -543,13 +493,7 @@ impl ControlLaw for PidCascade {
         let v_default = model
             .joints
             .iter()
-            .map(|j| {
-                if j.limits.velocity.is_finite() {
-                    j.drive.gear_ratio * j.limits.velocity
-                } else {
-                    0.0
-                }
-            })
+            .map(|j| if j.limits.velocity.is_finite() { j.drive.gear_ratio * j.limits.velocity } else { 0.0 })
             .collect();
         let v_max = limit(params, "v_max", v_default)?;
         let a_max = limit(params, "a_max", vec![0.0; n])?;
@@ -564,25 +508,12 @@ impl ControlLaw for PidCascade {
         let h_outer = outer_divider as f64 * period;
         let tt = gains
             .iter()
-            .map(|g| {
-                [
-                    (ratio * g.tp).max(h_outer),
-                    (ratio * g.tv).max(period),
-                    (ratio * g.ta).max(period),
-                ]
-            })
+            .map(|g| [(ratio * g.tp).max(h_outer), (ratio * g.tv).max(period), (ratio * g.ta).max(period)])
             .collect();
-        let x_r =
-            DVector::from_iterator(n, gains.iter().map(|g| disturbance_rejection(structure, g)));
+        let x_r = DVector::from_iterator(n, gains.iter().map(|g| disturbance_rejection(structure, g)));
         let filter_gain = DVector::from_iterator(
             n,
-            gains.iter().map(|g| {
-                if g.tf > 0.0 {
-                    1.0 - (-period / g.tf).exp()
-                } else {
-                    1.0
-                }
-            }),
+            gains.iter().map(|g| if g.tf > 0.0 { 1.0 - (-period / g.tf).exp() } else { 1.0 }),
         );
         Ok(Self {
             structure,
@@ -607,11 +538,8 @@ impl ControlLaw for PidCascade {
 
     fn activate(&mut self, ctx: &mut Ctx, input: &Input, qd: &DVector<f64>) -> Result<Self::State> {
         let n = self.gear_ratio.len();
-        let mut preload: Vec<f64> = gravity(ctx.model, ctx.ws, input.q)?
-            .iter()
-            .zip(self.gear_ratio.iter())
-            .map(|(g, kr)| g / kr)
-            .collect();
+        let mut preload: Vec<f64> =
+            gravity(ctx.model, ctx.ws, input.q)?.iter().zip(self.gear_ratio.iter()).map(|(g, kr)| g / kr).collect();
         if self.gravity {
             let gd = gravity(ctx.model, ctx.ws, input.q_ref)?;
             for i in 0..n {
@@ -627,30 +555,14 @@ impl ControlLaw for PidCascade {
             Structure::PPPi | Structure::PiPiPi => acceleration = preloaded,
         }
         let filtered_velocity = (0..n).map(|i| self.gear_ratio[i] * qd[i]).collect();
-        Ok(PidCascadeState {
-            position,
-            velocity,
-            acceleration,
-            filtered_velocity,
-            held: vec![0.0; n],
-        })
+        Ok(PidCascadeState { position, velocity, acceleration, filtered_velocity, held: vec![0.0; n] })
     }
 
     /// Real-time: allocation-free.
-    fn output(
-        &mut self,
-        ctx: &mut Ctx,
-        state: &Self::State,
-        input: &Input,
-        out: &mut Output,
-    ) -> Result<()> {
+    fn output(&mut self, ctx: &mut Ctx, state: &Self::State, input: &Input, out: &mut Output) -> Result<()> {
         check_state(state, self.gear_ratio.len())?;
         let outer = ctx.tick.is_multiple_of(self.outer_divider);
-        let g = if self.gravity {
-            Some(gravity(ctx.model, ctx.ws, input.q_ref)?)
-        } else {
-            None
-        };
+        let g = if self.gravity { Some(gravity(ctx.model, ctx.ws, input.q_ref)?) } else { None };
         let mut e2 = 0.0;
         for i in 0..self.gear_ratio.len() {
             let kr = self.gear_ratio[i];
@@ -680,13 +592,7 @@ impl ControlLaw for PidCascade {
     }
 
     /// Real-time: allocation-free.
-    fn commit(
-        &mut self,
-        ctx: &mut Ctx,
-        state: &mut Self::State,
-        _input: &Input,
-        out: &Output,
-    ) -> Result<()> {
+    fn commit(&mut self, ctx: &mut Ctx, state: &mut Self::State, _input: &Input, out: &Output) -> Result<()> {
         check_state(state, self.gear_ratio.len())?;
         let outer = ctx.tick.is_multiple_of(self.outer_divider);
         let (h, h_outer) = (ctx.period, self.outer_divider as f64 * ctx.period);
@@ -717,8 +623,7 @@ impl ControlLaw for PidCascade {
             }
             if self.structure.acceleration_loop() {
                 let v = kr * out.qd[i];
-                state.filtered_velocity[i] +=
-                    self.filter_gain[i] * (v - state.filtered_velocity[i]);
+                state.filtered_velocity[i] += self.filter_gain[i] * (v - state.filtered_velocity[i]);
             }
             if outer {
                 state.held[i] = s.u_p;
@@ -782,11 +687,7 @@ impl PidCascade {
             }
             (true, false) => g.kp * e,
         };
-        let v_ff = if self.velocity_feedforward {
-            m.v_d
-        } else {
-            0.0
-        };
+        let v_ff = if self.velocity_feedforward { m.v_d } else { 0.0 };
         if self.structure == Structure::Pi {
             return (s.u_p + g.fe * (v_ff - m.v), s);
         }
@@ -805,21 +706,13 @@ impl PidCascade {
             }
             _ => g.kv * e_v,
         };
-        let a_raw = a_fb
-            + if self.acceleration_feedforward {
-                m.a_d
-            } else {
-                0.0
-            };
+        let a_raw = a_fb + if self.acceleration_feedforward { m.a_d } else { 0.0 };
         let a_c = a_raw.clamp(-self.a_max[i], self.a_max[i]);
         s.excess_v = a_c - a_raw;
         let a_hat = (m.v - state.filtered_velocity[i]) / g.tf;
         let e_a = a_c - a_hat;
         s.x_a = g.ka * e_a;
-        (
-            g.ka * g.ta * e_a + state.acceleration[i].output(s.x_a, h),
-            s,
-        )
+        (g.ka * g.ta * e_a + state.acceleration[i].output(s.x_a, h), s)
     }
 }
 
@@ -828,9 +721,7 @@ mod tests {
     use super::*;
 
     fn add(a: &[f64], b: &[f64]) -> Vec<f64> {
-        (0..a.len().max(b.len()))
-            .map(|i| a.get(i).unwrap_or(&0.0) + b.get(i).unwrap_or(&0.0))
-            .collect()
+        (0..a.len().max(b.len())).map(|i| a.get(i).unwrap_or(&0.0) + b.get(i).unwrap_or(&0.0)).collect()
     }
 
     /// `(numerator, denominator)` of `K` (P) or `K (1 + sT)/s` (PI), ascending powers of `s`.
@@ -862,10 +753,7 @@ mod tests {
                 let (nv, dv) = controller(g.kv, pi.then_some(g.tv));
                 let (na, da) = controller(g.ka, Some(g.ta));
                 let f = [1.0, g.tf];
-                let plant = poly_mul(
-                    &poly_mul(&poly_mul(&poly_mul(&[0.0, 0.0, i], &da), &dv), &dp),
-                    &f,
-                );
+                let plant = poly_mul(&poly_mul(&poly_mul(&poly_mul(&[0.0, 0.0, i], &da), &dv), &dp), &f);
                 let inner = add(
                     &add(
                         &poly_mul(&poly_mul(&nv, &np), &f),
@@ -887,12 +775,7 @@ mod tests {
         // bisection of pi-pi-pi (converged to 1e-15 relative) and rounding.
         for (i, w, z) in [(0.8, 12.0, 1.0), (2.5e-3, 25.0, 0.7), (1.0, 3.0, 1.3)] {
             let pair = [w * w, 2.0 * z * w, 1.0];
-            for structure in [
-                Structure::Pi,
-                Structure::PPi,
-                Structure::PPPi,
-                Structure::PiPiPi,
-            ] {
+            for structure in [Structure::Pi, Structure::PPi, Structure::PPPi, Structure::PiPiPi] {
                 let g = default_gains(structure, i, w, z).unwrap();
                 let target = match structure {
                     Structure::Pi => poly_mul(&pair, &[w, 1.0]),
@@ -907,10 +790,7 @@ mod tests {
                 assert_eq!(c.len(), target.len(), "{structure:?}");
                 let scale = target.iter().fold(0.0f64, |m, x| m.max(x.abs()));
                 for (k, (a, b)) in c.iter().zip(&target).enumerate() {
-                    assert!(
-                        (a - b).abs() <= 1e-9 * scale,
-                        "{structure:?} ω {w} ζ {z}: s^{k}: {a} vs {b}"
-                    );
+                    assert!((a - b).abs() <= 1e-9 * scale, "{structure:?} ω {w} ζ {z}: s^{k}: {a} vs {b}");
                 }
                 // X_R is the constant term of the (monic) polynomial times I, without the filter pole
                 let x_r = match structure {
@@ -918,16 +798,8 @@ mod tests {
                     Structure::PPi => g.kp * g.kv,
                     _ => g.kp * g.kv * g.ka,
                 };
-                let filter = if structure.acceleration_loop() {
-                    g.tf
-                } else {
-                    1.0
-                };
-                assert!(
-                    (x_r - i * c[0] * filter).abs() <= 1e-9 * x_r,
-                    "{structure:?}: {x_r} vs {}",
-                    i * c[0] * filter
-                );
+                let filter = if structure.acceleration_loop() { g.tf } else { 1.0 };
+                assert!((x_r - i * c[0] * filter).abs() <= 1e-9 * x_r, "{structure:?}: {x_r} vs {}", i * c[0] * filter);
             }
         }
     }
@@ -936,12 +808,7 @@ mod tests {
     fn high_frequency_velocity_gain_is_two_zeta_eff_omega_inertia() {
         // the gain pd_omega bounds: F_e, K_V T_V, K_A (1 + K_V T_f), K_A (1 + K_V T_V T_f)
         let (i, w, z) = (0.3, 10.0, 1.0);
-        for structure in [
-            Structure::Pi,
-            Structure::PPi,
-            Structure::PPPi,
-            Structure::PiPiPi,
-        ] {
+        for structure in [Structure::Pi, Structure::PPi, Structure::PPPi, Structure::PiPiPi] {
             let g = default_gains(structure, i, w, z).unwrap();
             let d = match structure {
                 Structure::Pi => g.fe,
@@ -950,10 +817,7 @@ mod tests {
                 Structure::PiPiPi => g.ka * (1.0 + g.kv * g.tv * g.tf),
             };
             let expected = 2.0 * structure.zeta_eff(z) * w * i;
-            assert!(
-                (d - expected).abs() < 1e-9 * expected,
-                "{structure:?}: {d} vs {expected}"
-            );
+            assert!((d - expected).abs() < 1e-9 * expected, "{structure:?}: {d} vs {expected}");
         }
     }
 }

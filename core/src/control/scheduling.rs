@@ -74,10 +74,7 @@ pub struct ScheduleScratch {
 impl ScheduleScratch {
     /// Storage for `n` joints.
     pub fn new(n: usize) -> Self {
-        Self {
-            l: DMatrix::zeros(n, n),
-            y: DVector::zeros(n),
-        }
+        Self { l: DMatrix::zeros(n, n), y: DVector::zeros(n) }
     }
 }
 
@@ -86,11 +83,7 @@ impl ScheduleScratch {
 /// An error if `m_q` is not positive definite.
 ///
 /// Real-time: allocation-free.
-pub fn apparent_inertia(
-    m_q: &DMatrix<f64>,
-    scratch: &mut ScheduleScratch,
-    out: &mut DVector<f64>,
-) -> Result<()> {
+pub fn apparent_inertia(m_q: &DMatrix<f64>, scratch: &mut ScheduleScratch, out: &mut DVector<f64>) -> Result<()> {
     let n = out.len();
     let (l, y) = (&mut scratch.l, &mut scratch.y);
     for j in 0..n {
@@ -99,9 +92,7 @@ pub fn apparent_inertia(
             d -= l[(j, k)] * l[(j, k)];
         }
         if !(d > 0.0 && d.is_finite()) {
-            return Err(Error::NotPositiveDefinite {
-                what: "M(q) + diag(armature)",
-            });
+            return Err(Error::NotPositiveDefinite { what: "M(q) + diag(armature)" });
         }
         let ljj = d.sqrt();
         l[(j, j)] = ljj;
@@ -179,11 +170,7 @@ mod tests {
         apparent_inertia(&m, &mut s, &mut out).unwrap();
         for i in 0..3 {
             let expected = 1.0 / inv[(i, i)];
-            assert!(
-                (out[i] - expected).abs() < 1e-12 * expected,
-                "{i}: {} vs {expected}",
-                out[i]
-            );
+            assert!((out[i] - expected).abs() < 1e-12 * expected, "{i}: {} vs {expected}", out[i]);
             // a Schur complement: positive and at most the diagonal
             assert!(out[i] > 0.0 && out[i] <= m[(i, i)]);
         }

@@ -114,12 +114,7 @@ fn max_gravity_acceleration(model: &Model) -> Result<f64> {
             m[(i, i)] += j.drive.armature;
         }
         let g = gravity(model, &mut ws, &q)?.clone();
-        let acc = m
-            .cholesky()
-            .ok_or(Error::NotPositiveDefinite {
-                what: "M(q) + diag(armature)",
-            })?
-            .solve(&g);
+        let acc = m.cholesky().ok_or(Error::NotPositiveDefinite { what: "M(q) + diag(armature)" })?.solve(&g);
         worst = worst.max(acc.norm());
     }
     Ok(worst)
@@ -146,23 +141,14 @@ impl ControlLaw for SlidingMode {
             Constraint::NonNegative,
             "ρ per unit of ‖ξ‖, ξ = [q̃; q̃̇] (rad/s² per rad; default 0)",
         ),
-        ParamSpec::scalar(
-            "rho_2",
-            "1/(rad.s2)",
-            Constraint::NonNegative,
-            "ρ per unit of ‖ξ‖² (default 0)",
-        ),
+        ParamSpec::scalar("rho_2", "1/(rad.s2)", Constraint::NonNegative, "ρ per unit of ‖ξ‖² (default 0)"),
         ParamSpec::scalar(
             "epsilon",
             "rad",
             Constraint::Positive,
             "boundary-layer width on ‖z‖ (default 4 T ρ₀ max Q₂₂: T ρ₀ Q₂₂/ε = 0.25)",
         ),
-        ParamSpec::choice(
-            "P",
-            P_CHOICES,
-            "P of H̃ᵀQ + QH̃ = −P: \"scaled\" = blockdiag(K_P, I) (default), \"identity\"",
-        ),
+        ParamSpec::choice("P", P_CHOICES, "P of H̃ᵀQ + QH̃ = −P: \"scaled\" = blockdiag(K_P, I) (default), \"identity\""),
     ];
     const SPACE: Space = Space::Joint;
     const SUMMARY: &'static str =
@@ -177,9 +163,7 @@ impl ControlLaw for SlidingMode {
             _ => vec![1.0; n],
         };
         let q_blocks = solve_lyapunov_decoupled(kp.as_slice(), kd.as_slice(), &p_q, &p_v)?;
-        let p_blocks = (0..n)
-            .map(|i| Matrix2::new(p_q[i], 0.0, 0.0, p_v[i]))
-            .collect();
+        let p_blocks = (0..n).map(|i| Matrix2::new(p_q[i], 0.0, 0.0, p_v[i])).collect();
         let rho_0 = if params.is_set("rho_0") {
             params.scalar("rho_0", 0.0)?
         } else {
@@ -190,40 +174,16 @@ impl ControlLaw for SlidingMode {
         let q22 = q_blocks.iter().map(|b| b[(1, 1)]).fold(0.0, f64::max);
         let eps_default = (2.0 / SAMPLED_BOUND) * setup.period * rho_0 * q22;
         // ρ₀ = 0 (a user's choice) leaves no boundary layer to derive: a small positive width instead
-        let epsilon = params.scalar(
-            "epsilon",
-            if eps_default > 0.0 { eps_default } else { 1e-6 },
-        )?;
-        Ok(Self {
-            kp,
-            kd,
-            rho_0,
-            rho_1,
-            rho_2,
-            epsilon,
-            p_blocks,
-            q_blocks,
-            y: DVector::zeros(n),
-        })
+        let epsilon = params.scalar("epsilon", if eps_default > 0.0 { eps_default } else { 1e-6 })?;
+        Ok(Self { kp, kd, rho_0, rho_1, rho_2, epsilon, p_blocks, q_blocks, y: DVector::zeros(n) })
     }
 
-    fn activate(
-        &mut self,
-        _ctx: &mut Ctx,
-        _input: &Input,
-        _qd: &DVector<f64>,
-    ) -> Result<Self::State> {
+    fn activate(&mut self, _ctx: &mut Ctx, _input: &Input, _qd: &DVector<f64>) -> Result<Self::State> {
         Ok(SlidingModeState {})
     }
 
     /// Real-time: allocation-free.
-    fn output(
-        &mut self,
-        ctx: &mut Ctx,
-        _state: &Self::State,
-        input: &Input,
-        out: &mut Output,
-    ) -> Result<()> {
+    fn output(&mut self, ctx: &mut Ctx, _state: &Self::State, input: &Input, out: &mut Output) -> Result<()> {
         let n = self.y.len();
         let (mut e2, mut xi2, mut z2, mut v) = (0.0, 0.0, 0.0, 0.0);
         for i in 0..n {
@@ -245,13 +205,7 @@ impl ControlLaw for SlidingMode {
         for i in 0..n {
             self.y[i] += gain * out.sliding[i];
         }
-        let tau = rnea(
-            ctx.model,
-            ctx.ws,
-            input.q,
-            out.qd.as_slice(),
-            self.y.as_slice(),
-        )?;
+        let tau = rnea(ctx.model, ctx.ws, input.q, out.qd.as_slice(), self.y.as_slice())?;
         for i in 0..n {
             out.tau_law[i] = tau[i] + ctx.model.joints[i].drive.armature * self.y[i];
         }
@@ -260,13 +214,7 @@ impl ControlLaw for SlidingMode {
         Ok(())
     }
 
-    fn commit(
-        &mut self,
-        _ctx: &mut Ctx,
-        _state: &mut Self::State,
-        _input: &Input,
-        _out: &Output,
-    ) -> Result<()> {
+    fn commit(&mut self, _ctx: &mut Ctx, _state: &mut Self::State, _input: &Input, _out: &Output) -> Result<()> {
         Ok(())
     }
 }

@@ -27,8 +27,7 @@ use crate::model::Model;
 use crate::workspace::Workspace;
 use crate::{frame_jacobian, frame_jacobian_dot_qd, frame_placement};
 use nalgebra::{
-    Cholesky, DMatrix, DVector, Matrix3, Matrix6, Quaternion, Rotation3, UnitQuaternion, Vector3,
-    Vector6, U6,
+    Cholesky, DMatrix, DVector, Matrix3, Matrix6, Quaternion, Rotation3, UnitQuaternion, Vector3, Vector6, U6,
 };
 use serde::{Deserialize, Serialize};
 
@@ -135,14 +134,7 @@ impl Damping {
     /// value of `J` over [`sample_configurations`] (so the defaults scale with the arm). May allocate.
     pub fn from_samples(model: &Model, frame: usize, kind: TaskKind) -> Result<Self> {
         let mut ws = Workspace::new(model);
-        let mut dls = Dls::new(
-            kind.rows(),
-            model.nv(),
-            Damping {
-                lambda_max: 0.0,
-                w0: 0.0,
-            },
-        );
+        let mut dls = Dls::new(kind.rows(), model.nv(), Damping { lambda_max: 0.0, w0: 0.0 });
         let qs = sample_configurations(model, SAMPLES);
         let (mut w_sum, mut s2_sum) = (0.0, 0.0);
         for q in &qs {
@@ -152,10 +144,7 @@ impl Damping {
             s2_sum += trace / dls.rank_dim() as f64;
         }
         let k = qs.len() as f64;
-        Ok(Self {
-            lambda_max: LAMBDA_FRACTION * (s2_sum / k).sqrt(),
-            w0: W0_FRACTION * w_sum / k,
-        })
+        Ok(Self { lambda_max: LAMBDA_FRACTION * (s2_sum / k).sqrt(), w0: W0_FRACTION * w_sum / k })
     }
 }
 
@@ -250,10 +239,7 @@ impl Dls {
     fn gram_measures(&self) -> (f64, f64) {
         let g = self.gram();
         let r = self.rank_dim();
-        (
-            g.determinant().max(0.0).sqrt(),
-            (0..r).map(|i| g[(i, i)]).sum(),
-        )
+        (g.determinant().max(0.0).sqrt(), (0..r).map(|i| g[(i, i)]).sum())
     }
 
     /// Factors `G + λ² I` with the damping for the loaded `J`; `λ² = λ_max²` is retried if `G + λ² I` is not
@@ -269,16 +255,9 @@ impl Dls {
             (0..r).map(|i| l[(i, i)]).product::<f64>()
         });
         let Damping { lambda_max, w0 } = self.damping;
-        self.lambda2 = if self.manipulability < w0 {
-            (lambda_max * (1.0 - self.manipulability / w0)).powi(2)
-        } else {
-            0.0
-        };
-        self.chol = if self.lambda2 == 0.0 {
-            chol
-        } else {
-            Self::damped(g, r, self.lambda2)
-        };
+        self.lambda2 =
+            if self.manipulability < w0 { (lambda_max * (1.0 - self.manipulability / w0)).powi(2) } else { 0.0 };
+        self.chol = if self.lambda2 == 0.0 { chol } else { Self::damped(g, r, self.lambda2) };
         if self.chol.is_none() {
             self.lambda2 = lambda_max * lambda_max;
             self.chol = Self::damped(g, r, self.lambda2);
@@ -407,12 +386,8 @@ pub struct TaskKinematics {
 impl TaskKinematics {
     /// For `model`'s tip frame. May allocate.
     pub fn new(model: &Model, kind: TaskKind, damping: Damping) -> Self {
-        let zero = TaskReference {
-            x: Vector3::zeros(),
-            xd: Vector3::zeros(),
-            xdd: Vector3::zeros(),
-            orientation: None,
-        };
+        let zero =
+            TaskReference { x: Vector3::zeros(), xd: Vector3::zeros(), xdd: Vector3::zeros(), orientation: None };
         Self {
             frame: model.tip_frame(),
             kind,
@@ -456,13 +431,10 @@ impl TaskKinematics {
         if with_jdot {
             self.jdot_qd = *frame_jacobian_dot_qd(model, ws, input.q, qd.as_slice(), self.frame)?;
         }
-        self.dls
-            .load(frame_jacobian(model, ws, input.q, self.frame)?);
+        self.dls.load(frame_jacobian(model, ws, input.q, self.frame)?);
         let x = frame_placement(model, ws, self.frame);
         let r = &self.reference;
-        self.e
-            .fixed_rows_mut::<3>(0)
-            .copy_from(&(r.x - x.translation));
+        self.e.fixed_rows_mut::<3>(0).copy_from(&(r.x - x.translation));
         self.xd_d.fixed_rows_mut::<3>(0).copy_from(&r.xd);
         self.xdd_d.fixed_rows_mut::<3>(0).copy_from(&r.xdd);
         self.eta = 1.0;
@@ -502,10 +474,7 @@ impl TaskState {
     pub fn activate(model: &Model, ws: &mut Workspace, frame: usize, q: &[f64]) -> Result<Self> {
         crate::forward_kinematics(model, ws, q)?;
         let r = rotation_to_quaternion(&ws.o_m_f[frame].rotation);
-        Ok(Self {
-            q0: q.to_vec(),
-            rotation0: [r.w, r.i, r.j, r.k],
-        })
+        Ok(Self { q0: q.to_vec(), rotation0: [r.w, r.i, r.j, r.k] })
     }
 
     /// `rotation0` as a unit quaternion.

@@ -50,7 +50,12 @@ impl ControlLaw for TaskSpaceId {
     const NAME: &'static str = "task-space-id";
     const TABLE: &'static str = "task_space_id";
     const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::scalar("omega_n", "rad/s", Constraint::Positive, "natural frequency of the task error dynamics (default: from the sample time, ≤ 25 rad/s)"),
+        ParamSpec::scalar(
+            "omega_n",
+            "rad/s",
+            Constraint::Positive,
+            "natural frequency of the task error dynamics (default: from the sample time, ≤ 25 rad/s)",
+        ),
         ParamSpec::scalar("zeta", "1", Constraint::Positive, "damping ratio (default 1)"),
         ParamSpec::scalar("Kp", "1/s2", Constraint::Positive, "task position gain K_P (default ω²)"),
         ParamSpec::scalar("Kd", "1/s", Constraint::Positive, "task velocity gain K_D (default 2 ζ ω)"),
@@ -62,8 +67,7 @@ impl ControlLaw for TaskSpaceId {
         TASK_PARAMS[3],
     ];
     const SPACE: Space = Space::Task;
-    const SUMMARY: &'static str =
-        "τ = M̂(q) q̈* + n̂, q̈* = J^#(ẍ_d + K_D x̃̇ + K_P x̃ − J̇q̇) + N q̈_0, one RNEA call";
+    const SUMMARY: &'static str = "τ = M̂(q) q̈* + n̂, q̈* = J^#(ẍ_d + K_D x̃̇ + K_P x̃ − J̇q̇) + N q̈_0, one RNEA call";
 
     fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self> {
         let model = setup.model;
@@ -71,17 +75,11 @@ impl ControlLaw for TaskSpaceId {
         let (kind, damping) = task_setup(model, params)?;
         let posture = params.flag("posture", true)? && kind.rows() != n;
         let zeta = params.scalar("zeta", ZETA)?;
-        let omega = params.scalar(
-            "omega_n",
-            unit_mass_omega(setup.period, &[zeta], OMEGA_MAX)[0],
-        )?;
+        let omega = params.scalar("omega_n", unit_mass_omega(setup.period, &[zeta], OMEGA_MAX)[0])?;
         let kp = params.scalar("Kp", omega * omega)?;
         let kd = params.scalar("Kd", 2.0 * zeta * omega)?;
         let (kp_null, kd_null) = if posture {
-            (
-                params.joint("Kp_null", || vec![omega * omega])?,
-                params.joint("Kd_null", || vec![2.0 * zeta * omega])?,
-            )
+            (params.joint("Kp_null", || vec![omega * omega])?, params.joint("Kd_null", || vec![2.0 * zeta * omega])?)
         } else {
             (DVector::zeros(0), DVector::zeros(0))
         };
@@ -96,23 +94,12 @@ impl ControlLaw for TaskSpaceId {
         })
     }
 
-    fn activate(
-        &mut self,
-        ctx: &mut Ctx,
-        input: &Input,
-        _qd: &DVector<f64>,
-    ) -> Result<Self::State> {
+    fn activate(&mut self, ctx: &mut Ctx, input: &Input, _qd: &DVector<f64>) -> Result<Self::State> {
         TaskState::activate(ctx.model, ctx.ws, self.tk.frame, input.q)
     }
 
     /// Real-time: allocation-free.
-    fn output(
-        &mut self,
-        ctx: &mut Ctx,
-        state: &Self::State,
-        input: &Input,
-        out: &mut Output,
-    ) -> Result<()> {
+    fn output(&mut self, ctx: &mut Ctx, state: &Self::State, input: &Input, out: &mut Output) -> Result<()> {
         check_len("q0 (law state)", &state.q0, input.q.len())?;
         let tk = &mut self.tk;
         tk.update(ctx.model, ctx.ws, input, &out.qd, &state.rotation0(), true)?;
@@ -131,43 +118,23 @@ impl ControlLaw for TaskSpaceId {
         } else {
             // q̈* = q̈_0 + J^# (r − J q̈_0) = J^# r + (I − J^# J) q̈_0
             for i in 0..n {
-                self.qdd0[i] =
-                    self.kp_null[i] * (state.q0[i] - input.q[i]) - self.kd_null[i] * out.qd[i];
+                self.qdd0[i] = self.kp_null[i] * (state.q0[i] - input.q[i]) - self.kd_null[i] * out.qd[i];
             }
             r -= tk.dls.apply(&self.qdd0);
             tk.dls.solve(&r, &mut self.qdd);
             self.qdd += &self.qdd0;
         }
-        let tau = rnea(
-            ctx.model,
-            ctx.ws,
-            input.q,
-            out.qd.as_slice(),
-            self.qdd.as_slice(),
-        )?;
+        let tau = rnea(ctx.model, ctx.ws, input.q, out.qd.as_slice(), self.qdd.as_slice())?;
         for i in 0..n {
             out.tau_law[i] = tau[i] + ctx.model.joints[i].drive.armature * self.qdd[i];
         }
         let ep = tk.position_error();
         out.e_norm = ep;
-        out.lyapunov = v
-            + 0.5 * self.kp * ep * ep
-            + 4.0
-                * if rows == 6 {
-                    self.kp * (1.0 - tk.eta)
-                } else {
-                    0.0
-                };
+        out.lyapunov = v + 0.5 * self.kp * ep * ep + 4.0 * if rows == 6 { self.kp * (1.0 - tk.eta) } else { 0.0 };
         Ok(())
     }
 
-    fn commit(
-        &mut self,
-        _ctx: &mut Ctx,
-        _state: &mut Self::State,
-        _input: &Input,
-        _out: &Output,
-    ) -> Result<()> {
+    fn commit(&mut self, _ctx: &mut Ctx, _state: &mut Self::State, _input: &Input, _out: &Output) -> Result<()> {
         Ok(())
     }
 }

@@ -39,8 +39,8 @@
 //! holds over the sampled configurations.
 
 use super::defaults::{
-    joint_inertia, max_generalized_eigen, mean_inertia_diagonal, pd_omega, sample_configurations,
-    OMEGA_MAX, SAMPLED_BOUND, SAMPLES, ZETA,
+    joint_inertia, max_generalized_eigen, mean_inertia_diagonal, pd_omega, sample_configurations, OMEGA_MAX,
+    SAMPLED_BOUND, SAMPLES, ZETA,
 };
 use super::params::{Constraint, ParamSet, ParamSpec};
 use super::task::{task_setup, Damping, Dls, TaskKind, TaskKinematics, TaskState, TASK_PARAMS};
@@ -85,9 +85,7 @@ pub fn effective_masses(model: &Model) -> Result<(f64, f64)> {
     let (mut sum, mut count) = ([0.0; 2], [0usize; 2]);
     for q in sample_configurations(model, SAMPLES) {
         joint_inertia(model, &mut ws, &q, &mut m)?;
-        let chol = m.clone().cholesky().ok_or(Error::NotPositiveDefinite {
-            what: "M(q) + diag(armature)",
-        })?;
+        let chol = m.clone().cholesky().ok_or(Error::NotPositiveDefinite { what: "M(q) + diag(armature)" })?;
         let jac = frame_jacobian(model, &mut ws, &q, frame)?.clone();
         for r in 0..6 {
             let row = jac.row(r).transpose();
@@ -125,11 +123,7 @@ impl TaskSamples {
         let frame = model.tip_frame();
         let mut ws = Workspace::new(model);
         let mut dls = Dls::new(kind.rows(), n, damping);
-        let mut out = Self {
-            m: Vec::new(),
-            j: Vec::new(),
-            n: Vec::new(),
-        };
+        let mut out = Self { m: Vec::new(), j: Vec::new(), n: Vec::new() };
         let (mut e, mut col) = (DVector::zeros(n), DVector::zeros(n));
         for q in sample_configurations(model, SAMPLES) {
             let mut m = DMatrix::zeros(n, n);
@@ -163,17 +157,14 @@ impl TaskSamples {
     ) -> Result<(f64, DVector<f64>)> {
         let mut worst = (0.0, DVector::zeros(self.m.first().map_or(0, |m| m.nrows())));
         for ((m, j), nm) in self.m.iter().zip(&self.j).zip(&self.n) {
-            let kd = DMatrix::from_diagonal(&DVector::from_iterator(
-                j.nrows(),
-                kd_task.iter().copied().take(j.nrows()),
-            ));
+            let kd =
+                DMatrix::from_diagonal(&DVector::from_iterator(j.nrows(), kd_task.iter().copied().take(j.nrows())));
             let mut d = j.transpose() * kd * j;
             if let Some(kd0) = kd_null {
                 d += nm * DMatrix::from_diagonal(kd0) * nm;
             }
-            let (l, u) = max_generalized_eigen(m, &d).ok_or(Error::NotPositiveDefinite {
-                what: "M(q) + diag(armature)",
-            })?;
+            let (l, u) =
+                max_generalized_eigen(m, &d).ok_or(Error::NotPositiveDefinite { what: "M(q) + diag(armature)" })?;
             if period * l > worst.0 {
                 worst = (period * l, u);
             }
@@ -184,18 +175,10 @@ impl TaskSamples {
     /// Posture frequencies `ω_0,i` (`K_D0 = 2ζ ω_0 M̄`) from `start`, lowered joint by joint in proportion to
     /// each joint's share of the worst projected mode (as [`pd_omega`] does unprojected) until the posture
     /// alone meets `bound`. May allocate.
-    pub fn posture_omega(
-        &self,
-        period: f64,
-        zeta: f64,
-        mbar: &[f64],
-        start: Vec<f64>,
-        bound: f64,
-    ) -> Result<Vec<f64>> {
+    pub fn posture_omega(&self, period: f64, zeta: f64, mbar: &[f64], start: Vec<f64>, bound: f64) -> Result<Vec<f64>> {
         let n = mbar.len();
         let mut omega = start;
-        let kd0 =
-            |w: &[f64]| DVector::from_iterator(n, (0..n).map(|i| 2.0 * zeta * w[i] * mbar[i]));
+        let kd0 = |w: &[f64]| DVector::from_iterator(n, (0..n).map(|i| 2.0 * zeta * w[i] * mbar[i]));
         for _ in 0..200 {
             let kd = kd0(&omega);
             let (rate, u) = self.rate(period, &Vector6::zeros(), Some(&kd))?;
@@ -203,11 +186,7 @@ impl TaskSamples {
                 return Ok(omega);
             }
             let share: Vec<f64> = (0..n).map(|i| u[i] * u[i] * kd[i]).collect();
-            let top = share
-                .iter()
-                .copied()
-                .fold(0.0, f64::max)
-                .max(f64::MIN_POSITIVE);
+            let top = share.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
             for i in 0..n {
                 omega[i] *= (bound / rate).powf((share[i] / top).sqrt());
             }
@@ -222,15 +201,28 @@ impl ControlLaw for TaskSpacePd {
     const NAME: &'static str = "task-space-pd";
     const TABLE: &'static str = "task_space_pd";
     const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::scalar("omega_n", "rad/s", Constraint::Positive, "natural frequency from which the gains derive (default: the sampled-stability bound, ≤ 25 rad/s)"),
+        ParamSpec::scalar(
+            "omega_n",
+            "rad/s",
+            Constraint::Positive,
+            "natural frequency from which the gains derive (default: the sampled-stability bound, ≤ 25 rad/s)",
+        ),
         ParamSpec::scalar("zeta", "1", Constraint::Positive, "damping ratio (default 1)"),
-        ParamSpec::scalar("Kp", "N/m", Constraint::Positive, "position stiffness K_P (default λ̄_p ω², λ̄_p the effective tip mass)"),
+        ParamSpec::scalar(
+            "Kp",
+            "N/m",
+            Constraint::Positive,
+            "position stiffness K_P (default λ̄_p ω², λ̄_p the effective tip mass)",
+        ),
         ParamSpec::scalar("Kd", "N.s/m", Constraint::Positive, "position damping K_D (default 2 ζ ω λ̄_p)"),
         ParamSpec::scalar("Kp_o", "N.m/rad", Constraint::Positive, "orientation stiffness (default λ̄_o ω²)"),
         ParamSpec::scalar("Kd_o", "N.m.s/rad", Constraint::Positive, "orientation damping (default 2 ζ ω λ̄_o)"),
         ParamSpec::joint("Kp_null", "N.m/rad", Constraint::NonNegative, "posture stiffness K_P0 (default M̄ ω²)"),
         ParamSpec::joint("Kd_null", "N.m.s/rad", Constraint::NonNegative, "posture damping K_D0 (default 2 ζ ω M̄)"),
-        ParamSpec::switch("velocity_reference", "damp ẋ_d − ẋ_e instead of −ẋ_e (default true; equal for a constant x_d)"),
+        ParamSpec::switch(
+            "velocity_reference",
+            "damp ẋ_d − ẋ_e instead of −ẋ_e (default true; equal for a constant x_d)",
+        ),
         TASK_PARAMS[0],
         TASK_PARAMS[1],
         TASK_PARAMS[2],
@@ -253,15 +245,10 @@ impl ControlLaw for TaskSpacePd {
         let (kp_null, kd_null) = if posture {
             let start = pd_omega(model, setup.period, &vec![zeta; n], &mbar, OMEGA_MAX)?;
             // the projection changes the modes: keep the posture within half the sampled bound
-            let omega0 =
-                samples.posture_omega(setup.period, zeta, &mbar, start, 0.5 * SAMPLED_BOUND)?;
+            let omega0 = samples.posture_omega(setup.period, zeta, &mbar, start, 0.5 * SAMPLED_BOUND)?;
             (
-                params.joint("Kp_null", || {
-                    (0..n).map(|i| mbar[i] * omega0[i] * omega0[i]).collect()
-                })?,
-                params.joint("Kd_null", || {
-                    (0..n).map(|i| 2.0 * zeta * omega0[i] * mbar[i]).collect()
-                })?,
+                params.joint("Kp_null", || (0..n).map(|i| mbar[i] * omega0[i] * omega0[i]).collect())?,
+                params.joint("Kd_null", || (0..n).map(|i| 2.0 * zeta * omega0[i] * mbar[i]).collect())?,
             )
         } else {
             (DVector::zeros(0), DVector::zeros(0))
@@ -291,10 +278,7 @@ impl ControlLaw for TaskSpacePd {
         let kp = params.scalar("Kp", lp * omega * omega)?;
         let kd = params.scalar("Kd", 2.0 * zeta * omega * lp)?;
         let (kp_o, kd_o) = if kind == TaskKind::Pose {
-            (
-                params.scalar("Kp_o", lo * omega * omega)?,
-                params.scalar("Kd_o", 2.0 * zeta * omega * lo)?,
-            )
+            (params.scalar("Kp_o", lo * omega * omega)?, params.scalar("Kd_o", 2.0 * zeta * omega * lo)?)
         } else {
             (0.0, 0.0)
         };
@@ -314,23 +298,12 @@ impl ControlLaw for TaskSpacePd {
         })
     }
 
-    fn activate(
-        &mut self,
-        ctx: &mut Ctx,
-        input: &Input,
-        _qd: &DVector<f64>,
-    ) -> Result<Self::State> {
+    fn activate(&mut self, ctx: &mut Ctx, input: &Input, _qd: &DVector<f64>) -> Result<Self::State> {
         TaskState::activate(ctx.model, ctx.ws, self.tk.frame, input.q)
     }
 
     /// Real-time: allocation-free.
-    fn output(
-        &mut self,
-        ctx: &mut Ctx,
-        state: &Self::State,
-        input: &Input,
-        out: &mut Output,
-    ) -> Result<()> {
+    fn output(&mut self, ctx: &mut Ctx, state: &Self::State, input: &Input, out: &mut Output) -> Result<()> {
         crate::error::check_len("q0 (law state)", &state.q0, input.q.len())?;
         let tk = &mut self.tk;
         tk.update(ctx.model, ctx.ws, input, &out.qd, &state.rotation0(), false)?;
@@ -338,16 +311,8 @@ impl ControlLaw for TaskSpacePd {
         let rows = tk.kind.rows();
         let mut f = Vector6::zeros();
         for r in 0..rows {
-            let (kp, kd) = if r < 3 {
-                (self.kp, self.kd)
-            } else {
-                (self.kp_o, self.kd_o)
-            };
-            let vd = if self.velocity_reference {
-                tk.xd_d[r]
-            } else {
-                0.0
-            };
+            let (kp, kd) = if r < 3 { (self.kp, self.kd) } else { (self.kp_o, self.kd_o) };
+            let vd = if self.velocity_reference { tk.xd_d[r] } else { 0.0 };
             f[r] = kp * tk.e[r] + kd * (vd - tk.xd_e[r]);
         }
         let n = out.tau_law.len();
@@ -357,8 +322,7 @@ impl ControlLaw for TaskSpacePd {
         if !self.kp_null.is_empty() {
             tk.dls.project_null(&out.qd, &mut self.nqd);
             for i in 0..n {
-                self.tau0[i] =
-                    self.kp_null[i] * (state.q0[i] - input.q[i]) - self.kd_null[i] * self.nqd[i];
+                self.tau0[i] = self.kp_null[i] * (state.q0[i] - input.q[i]) - self.kd_null[i] * self.nqd[i];
             }
             tk.dls.project_null(&self.tau0, &mut self.ntau0);
             out.tau_law += &self.ntau0;
@@ -366,19 +330,12 @@ impl ControlLaw for TaskSpacePd {
         let ep = tk.position_error();
         out.e_norm = ep;
         joint_inertia(ctx.model, ctx.ws, input.q, &mut self.m)?;
-        out.lyapunov = 0.5 * quadratic_form(&self.m, &out.qd)
-            + 0.5 * self.kp * ep * ep
-            + 4.0 * self.kp_o * (1.0 - tk.eta);
+        out.lyapunov =
+            0.5 * quadratic_form(&self.m, &out.qd) + 0.5 * self.kp * ep * ep + 4.0 * self.kp_o * (1.0 - tk.eta);
         Ok(())
     }
 
-    fn commit(
-        &mut self,
-        _ctx: &mut Ctx,
-        _state: &mut Self::State,
-        _input: &Input,
-        _out: &Output,
-    ) -> Result<()> {
+    fn commit(&mut self, _ctx: &mut Ctx, _state: &mut Self::State, _input: &Input, _out: &Output) -> Result<()> {
         Ok(())
     }
 }

@@ -112,12 +112,7 @@ impl PathConfig {
                 return Err(Error::InvalidParameter {
                     name: name.into(),
                     value: v,
-                    reason: if zero_ok {
-                        "must be finite and ≥ 0"
-                    } else {
-                        "must be finite and > 0"
-                    }
-                    .into(),
+                    reason: if zero_ok { "must be finite and ≥ 0" } else { "must be finite and > 0" }.into(),
                 });
             }
         }
@@ -128,13 +123,9 @@ impl PathConfig {
                 reason: "must be a fraction of the range in [0, 0.5)".into(),
             });
         }
-        for (name, v) in [
-            ("ik.max_deviation", self.max_deviation),
-            (
-                "ik.max_orientation_deviation",
-                self.max_orientation_deviation,
-            ),
-        ] {
+        for (name, v) in
+            [("ik.max_deviation", self.max_deviation), ("ik.max_orientation_deviation", self.max_orientation_deviation)]
+        {
             if v.is_nan() || v <= 0.0 {
                 return Err(Error::InvalidParameter {
                     name: name.into(),
@@ -308,11 +299,7 @@ impl Clik {
             let mut lowered = false;
             for (i, a) in qdd.iter().enumerate() {
                 let (lo, hi) = self.bound[i];
-                let (excess, side) = if lo - a > a - hi {
-                    (lo - a, lo)
-                } else {
-                    (a - hi, hi)
-                };
+                let (excess, side) = if lo - a > a - hi { (lo - a, lo) } else { (a - hi, hi) };
                 if excess > 0.0 {
                     let x = (excess / self.limit_softness).min(1.0);
                     let h = 1.0 - x * x * (3.0 - 2.0 * x);
@@ -346,11 +333,7 @@ impl Clik {
 
     /// Loads the task rows of `J(q)` and returns `(e, ẋ_d, ẍ_d)` (linear first; angular rows zero for a
     /// position task).
-    fn load(
-        &mut self,
-        target: &TaskReference,
-        q: &[f64],
-    ) -> Result<(Vector6<f64>, Vector6<f64>, Vector6<f64>)> {
+    fn load(&mut self, target: &TaskReference, q: &[f64]) -> Result<(Vector6<f64>, Vector6<f64>, Vector6<f64>)> {
         let rows = self.kind.rows();
         let jac = frame_jacobian(&self.model, &mut self.ws, q, self.frame)?;
         for c in 0..self.model.nv() {
@@ -360,22 +343,19 @@ impl Clik {
         }
         let x = frame_placement(&self.model, &self.ws, self.frame);
         let (mut e, mut xd, mut xdd) = (Vector6::zeros(), Vector6::zeros(), Vector6::zeros());
-        e.fixed_rows_mut::<3>(0)
-            .copy_from(&(target.x - x.translation));
+        e.fixed_rows_mut::<3>(0).copy_from(&(target.x - x.translation));
         xd.fixed_rows_mut::<3>(0).copy_from(&target.xd);
         xdd.fixed_rows_mut::<3>(0).copy_from(&target.xdd);
         if self.kind == TaskKind::Pose {
             let rotation = match &target.orientation {
                 Some(o) => {
                     xd.fixed_rows_mut::<3>(3).copy_from(&o.angular_velocity);
-                    xdd.fixed_rows_mut::<3>(3)
-                        .copy_from(&o.angular_acceleration);
+                    xdd.fixed_rows_mut::<3>(3).copy_from(&o.angular_acceleration);
                     o.rotation
                 }
                 None => self.hold,
             };
-            e.fixed_rows_mut::<3>(3)
-                .copy_from(&orientation_error(&x.rotation, &rotation).0);
+            e.fixed_rows_mut::<3>(3).copy_from(&orientation_error(&x.rotation, &rotation).0);
         }
         Ok((e, xd, xdd))
     }
@@ -386,16 +366,8 @@ impl Clik {
         for (i, &(lo, hi)) in self.bounds.iter().enumerate() {
             let brake = |edge: f64| -2.0 * wl * qd[i] - wl * wl * (q[i] - edge);
             self.bound[i] = (
-                if lo.is_finite() {
-                    brake(lo)
-                } else {
-                    f64::NEG_INFINITY
-                },
-                if hi.is_finite() {
-                    brake(hi)
-                } else {
-                    f64::INFINITY
-                },
+                if lo.is_finite() { brake(lo) } else { f64::NEG_INFINITY },
+                if hi.is_finite() { brake(hi) } else { f64::INFINITY },
             );
         }
     }
@@ -414,15 +386,9 @@ impl Clik {
         let wp = self.posture_omega;
         let n = self.model.nv();
         for i in 0..n {
-            let a0 = self.posture_qdd[i]
-                + 2.0 * wp * (self.posture_qd[i] - qd[i])
-                + wp * wp * (self.posture[i] - q[i]);
+            let a0 = self.posture_qdd[i] + 2.0 * wp * (self.posture_qd[i] - qd[i]) + wp * wp * (self.posture[i] - q[i]);
             let h = self.h[i];
-            self.fixed[i] = if h < 1.0 {
-                (1.0 - h) * self.held[i] + h * a0
-            } else {
-                a0
-            };
+            self.fixed[i] = if h < 1.0 { (1.0 - h) * self.held[i] + h * a0 } else { a0 };
         }
         self.scale_columns();
         let mut rr = *r;
@@ -447,18 +413,11 @@ impl Clik {
             }
         }
         let eig = SymmetricEigen::new(g);
-        let (eps2, lmax2) = (
-            self.epsilon * self.epsilon,
-            self.lambda_max * self.lambda_max,
-        );
+        let (eps2, lmax2) = (self.epsilon * self.epsilon, self.lambda_max * self.lambda_max);
         let mut y = Vector6::zeros();
         for k in 0..6 {
             let s2 = eig.eigenvalues[k].max(0.0);
-            let l2 = if s2 < eps2 {
-                lmax2 * (1.0 - s2 / eps2)
-            } else {
-                0.0
-            };
+            let l2 = if s2 < eps2 { lmax2 * (1.0 - s2 / eps2) } else { 0.0 };
             if s2 + l2 > 0.0 {
                 let u = eig.eigenvectors.column(k);
                 y += u * (u.dot(r) / (s2 + l2));
@@ -472,12 +431,7 @@ impl Clik {
 
 /// `σ̄ = √(mean tr(J Jᵀ) / min(m, n))` over [`sample_configurations`]: the RMS singular value of the task
 /// rows of `J`.
-fn rms_singular_value(
-    model: &Model,
-    ws: &mut Workspace,
-    frame: usize,
-    kind: TaskKind,
-) -> Result<f64> {
+fn rms_singular_value(model: &Model, ws: &mut Workspace, frame: usize, kind: TaskKind) -> Result<f64> {
     let qs = sample_configurations(model, SAMPLES);
     let rows = kind.rows();
     let mut sum = 0.0;
@@ -522,11 +476,7 @@ impl JointTrajectory {
 
     /// The samples as a [`KnownTrajectory`] (meaningful when they are the control ticks `t_k = k T`).
     pub fn to_known(&self) -> KnownTrajectory {
-        KnownTrajectory {
-            q: self.q.clone(),
-            qd: self.qd.clone(),
-            qdd: self.qdd.clone(),
-        }
+        KnownTrajectory { q: self.q.clone(), qd: self.qd.clone(), qdd: self.qdd.clone() }
     }
 }
 
@@ -564,19 +514,10 @@ impl ReferenceSource for JointTrajectory {
             -2.0 * s.powi(3) + 3.0 * s * s,
             s.powi(3) - s * s,
         );
-        let (d00, d10, d01, d11) = (
-            6.0 * s * s - 6.0 * s,
-            3.0 * s * s - 4.0 * s + 1.0,
-            -6.0 * s * s + 6.0 * s,
-            3.0 * s * s - 2.0 * s,
-        );
+        let (d00, d10, d01, d11) =
+            (6.0 * s * s - 6.0 * s, 3.0 * s * s - 4.0 * s + 1.0, -6.0 * s * s + 6.0 * s, 3.0 * s * s - 2.0 * s);
         for i in 0..q.len() {
-            let (q0, q1, v0, v1) = (
-                self.q[k][i],
-                self.q[k + 1][i],
-                self.qd[k][i],
-                self.qd[k + 1][i],
-            );
+            let (q0, q1, v0, v1) = (self.q[k][i], self.q[k + 1][i], self.qd[k][i], self.qd[k + 1][i]);
             q[i] = h00 * q0 + h10 * h * v0 + h01 * q1 + h11 * h * v1;
             qd[i] = (d00 * q0 + d01 * q1) / h + d10 * v0 + d11 * v1;
             qdd[i] = (1.0 - s) * self.qdd[k][i] + s * self.qdd[k + 1][i];
@@ -619,9 +560,7 @@ pub fn joint_trajectory_with_posture(
     for (name, value) in [("ik.t0", t0), ("ik.dt", dt)] {
         if !value.is_finite() || (name == "ik.dt" && value <= 0.0) {
             return Err(Error::InvalidParameter {
-                name: name.into(),
-                value,
-                reason: "must be finite (Δt > 0)".into(),
+                name: name.into(), value, reason: "must be finite (Δt > 0)".into()
             });
         }
     }
@@ -668,12 +607,7 @@ pub fn joint_trajectory_with_posture(
             d.limit = d.limit.max(qi - l.upper).max(l.lower - qi);
         }
         if position > config.max_deviation || orientation > config.max_orientation_deviation {
-            return Err(Error::IkUnreachable {
-                sample: k,
-                t,
-                position,
-                orientation,
-            });
+            return Err(Error::IkUnreachable { sample: k, t, position, orientation });
         }
         out.t.push(t);
         out.q.push(q.clone());

@@ -110,7 +110,11 @@ impl Transmission {
             }
         }
         if !(d.armature > 0.0 && d.armature.is_finite()) {
-            return Err(bad("armature", d.armature, "an elastic joint needs a rotor: give rotor_inertia > 0 or armature > 0"));
+            return Err(bad(
+                "armature",
+                d.armature,
+                "an elastic joint needs a rotor: give rotor_inertia > 0 or armature > 0",
+            ));
         }
         Ok(Some(Self { stiffness, damping: d.joint_damping, backlash: d.backlash, rotor: d.armature }))
     }

@@ -137,16 +137,26 @@ impl Plant {
         check_len("q0", q0, n)?;
         check_finite("q0", q0)?;
         if cfg.substeps == 0 {
-            return Err(Error::InvalidParameter { name: "substeps".into(), value: 0.0, reason: "must be ≥ 1".into() });
+            return Err(Error::InvalidParameter {
+                name: "substeps".into(), value: 0.0, reason: "must be ≥ 1".into()
+            });
         }
         for (name, v) in [("position_noise", cfg.position_noise), ("velocity_noise", cfg.velocity_noise)] {
             if !(v >= 0.0 && v.is_finite()) {
-                return Err(Error::InvalidParameter { name: name.into(), value: v, reason: "must be finite and ≥ 0".into() });
+                return Err(Error::InvalidParameter {
+                    name: name.into(),
+                    value: v,
+                    reason: "must be finite and ≥ 0".into(),
+                });
             }
         }
         if let Some(c) = cfg.counts_per_rad {
             if !(c > 0.0 && c.is_finite()) {
-                return Err(Error::InvalidParameter { name: "counts_per_rad".into(), value: c, reason: "must be finite and > 0".into() });
+                return Err(Error::InvalidParameter {
+                    name: "counts_per_rad".into(),
+                    value: c,
+                    reason: "must be finite and > 0".into(),
+                });
             }
         }
         let model = match &cfg.payload {
@@ -169,7 +179,19 @@ impl Plant {
             el.static_motor_positions(&mut ws, q0, &mut state.theta)?;
         }
         let z = || DVector::zeros(n);
-        Ok(Self { model, ws, cfg, state, kq: [z(), z(), z(), z()], kv: [z(), z(), z(), z()], tq: z(), tv: z(), xq: z(), xv: z(), elastic })
+        Ok(Self {
+            model,
+            ws,
+            cfg,
+            state,
+            kq: [z(), z(), z(), z()],
+            kv: [z(), z(), z(), z()],
+            tq: z(),
+            tv: z(),
+            xq: z(),
+            xv: z(),
+            elastic,
+        })
     }
 
     /// Whether any joint is elastic.
@@ -293,7 +315,11 @@ impl Plant {
         check_len("tau", tau, n)?;
         check_finite("tau", tau)?;
         if !(dt > 0.0 && dt.is_finite()) {
-            return Err(Error::InvalidParameter { name: "dt".into(), value: dt, reason: "must be finite and > 0".into() });
+            return Err(Error::InvalidParameter {
+                name: "dt".into(),
+                value: dt,
+                reason: "must be finite and > 0".into(),
+            });
         }
         let h = dt / self.cfg.substeps as f64;
         if let Some(el) = &self.elastic {
@@ -375,7 +401,8 @@ impl Plant {
         check_len("qd_out", qd_out, n)?;
         for i in 0..n {
             let motor = self.cfg.measure_motor_side && self.transmission(i).is_some();
-            let (mut q, mut qd) = if motor { (self.state.theta[i], self.state.thetad[i]) } else { (self.state.q[i], self.state.qd[i]) };
+            let (mut q, mut qd) =
+                if motor { (self.state.theta[i], self.state.thetad[i]) } else { (self.state.q[i], self.state.qd[i]) };
             if self.cfg.position_noise > 0.0 {
                 q += self.cfg.position_noise * gaussian(&mut self.state.rng);
             }
@@ -412,7 +439,14 @@ impl Plant {
     }
 }
 
-fn accel(model: &Model, ws: &mut Workspace, tau: &[f64], q: &DVector<f64>, v: &DVector<f64>, out: &mut DVector<f64>) -> Result<()> {
+fn accel(
+    model: &Model,
+    ws: &mut Workspace,
+    tau: &[f64],
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    out: &mut DVector<f64>,
+) -> Result<()> {
     let qdd = forward_dynamics(model, ws, q.as_slice(), v.as_slice(), tau)?;
     out.copy_from(qdd);
     Ok(())

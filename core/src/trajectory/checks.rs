@@ -11,18 +11,10 @@ use crate::model::JointLimits;
 /// (choose `dt` accordingly; the trajectory's own bounds, e.g. [`MultiSine::bounds`](super::MultiSine::bounds),
 /// are exact). Velocity limits are not checked. Returns the first violation found, as
 /// [`Error::TrajectoryOutsideLimits`]. Allocates (not for the control loop).
-pub fn check_within_limits(
-    trajectory: &JointTrajectory,
-    limits: &[JointLimits],
-    dt: f64,
-) -> Result<()> {
+pub fn check_within_limits(trajectory: &JointTrajectory, limits: &[JointLimits], dt: f64) -> Result<()> {
     let n = trajectory.n();
     if limits.len() != n {
-        return Err(Error::SizeMismatch {
-            what: "limits",
-            expected: n,
-            actual: limits.len(),
-        });
+        return Err(Error::SizeMismatch { what: "limits", expected: n, actual: limits.len() });
     }
     super::check_positive("dt", dt)?;
     let duration = trajectory.duration();
@@ -34,13 +26,7 @@ pub fn check_within_limits(
         trajectory.sample_into(t, &mut q, &mut qd, &mut qdd);
         for (joint, (&q, l)) in q.iter().zip(limits).enumerate() {
             if !(q >= l.lower && q <= l.upper) {
-                return Err(Error::TrajectoryOutsideLimits {
-                    joint,
-                    t,
-                    q,
-                    lower: l.lower,
-                    upper: l.upper,
-                });
+                return Err(Error::TrajectoryOutsideLimits { joint, t, q, lower: l.lower, upper: l.upper });
             }
         }
     }
@@ -50,11 +36,7 @@ pub fn check_within_limits(
 /// Checks `|q_i(0) − measured_i| ≤ tolerance` for every joint (rad or m): a trajectory (typically one
 /// read from a file) must start where the arm is. Returns the first joint too far as
 /// [`Error::TrajectoryStartFar`].
-pub fn check_start_near(
-    trajectory: &JointTrajectory,
-    measured: &[f64],
-    tolerance: f64,
-) -> Result<()> {
+pub fn check_start_near(trajectory: &JointTrajectory, measured: &[f64], tolerance: f64) -> Result<()> {
     let n = trajectory.n();
     check_len("measured", measured, n)?;
     check_finite("measured", measured)?;
@@ -69,12 +51,7 @@ pub fn check_start_near(
     for (joint, (&start, &measured)) in start.iter().zip(measured).enumerate() {
         // both finite (the trajectory's by construction)
         if (start - measured).abs() > tolerance {
-            return Err(Error::TrajectoryStartFar {
-                joint,
-                start,
-                measured,
-                tolerance,
-            });
+            return Err(Error::TrajectoryStartFar { joint, start, measured, tolerance });
         }
     }
     Ok(())

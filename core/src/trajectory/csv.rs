@@ -9,16 +9,8 @@
 use crate::error::{Error, Result};
 
 /// Parses `text`; `file` names it in errors. Returns (times, points row-major, n).
-pub(crate) fn parse(
-    text: &str,
-    file: &str,
-    n_expected: Option<usize>,
-) -> Result<(Vec<f64>, Vec<f64>, usize)> {
-    let err = |line: usize, reason: String| Error::TrajectoryCsv {
-        file: file.to_string(),
-        line,
-        reason,
-    };
+pub(crate) fn parse(text: &str, file: &str, n_expected: Option<usize>) -> Result<(Vec<f64>, Vec<f64>, usize)> {
+    let err = |line: usize, reason: String| Error::TrajectoryCsv { file: file.to_string(), line, reason };
     let mut times: Vec<f64> = Vec::new();
     let mut points: Vec<f64> = Vec::new();
     // column count, the line that fixed it and what that line was
@@ -38,45 +30,21 @@ pub(crate) fn parse(
         seen_content = true;
         if let Some((expected, at, what)) = columns {
             if fields.len() != expected {
-                return Err(err(
-                    line,
-                    format!(
-                        "{} columns, but {what} (line {at}) has {expected}",
-                        fields.len()
-                    ),
-                ));
+                return Err(err(line, format!("{} columns, but {what} (line {at}) has {expected}", fields.len())));
             }
         } else {
             if fields.len() < 2 {
-                return Err(err(
-                    line,
-                    format!(
-                        "{} column: need `t` and at least one joint position",
-                        fields.len()
-                    ),
-                ));
+                return Err(err(line, format!("{} column: need `t` and at least one joint position", fields.len())));
             }
             if let Some(n) = n_expected {
                 if fields.len() != n + 1 {
                     return Err(err(
                         line,
-                        format!(
-                            "{} columns, expected {} (t and {n} joint positions)",
-                            fields.len(),
-                            n + 1
-                        ),
+                        format!("{} columns, expected {} (t and {n} joint positions)", fields.len(), n + 1),
                     ));
                 }
             }
-            columns = Some((
-                fields.len(),
-                line,
-                if is_header {
-                    "the header"
-                } else {
-                    "the first row"
-                },
-            ));
+            columns = Some((fields.len(), line, if is_header { "the header" } else { "the first row" }));
         }
         if is_header {
             continue;
@@ -86,14 +54,8 @@ pub(crate) fn parse(
         }
         let mut row = Vec::with_capacity(fields.len());
         for (col, field) in fields.iter().enumerate() {
-            let name = if col == 0 {
-                "t".to_string()
-            } else {
-                format!("q_{col}")
-            };
-            let value: f64 = field
-                .parse()
-                .map_err(|_| err(line, format!("{name} = `{field}` is not a number")))?;
+            let name = if col == 0 { "t".to_string() } else { format!("q_{col}") };
+            let value: f64 = field.parse().map_err(|_| err(line, format!("{name} = `{field}` is not a number")))?;
             if !value.is_finite() {
                 return Err(err(line, format!("{name} = {value} is not finite")));
             }
@@ -101,21 +63,21 @@ pub(crate) fn parse(
         }
         if let Some(&previous) = times.last() {
             if row[0] <= previous {
-                return Err(err(line, format!("t = {} is not greater than the previous row's t = {previous}: t must increase strictly", row[0])));
+                return Err(err(
+                    line,
+                    format!(
+                        "t = {} is not greater than the previous row's t = {previous}: t must increase strictly",
+                        row[0]
+                    ),
+                ));
             }
         }
         times.push(row[0]);
         points.extend_from_slice(&row[1..]);
     }
     match times.len() {
-        0 => Err(err(
-            last_line.max(1),
-            "no data rows: need at least 2 rows `t,q_1,...,q_n`".into(),
-        )),
-        1 => Err(err(
-            first_row_line,
-            "only one data row: need at least 2".into(),
-        )),
+        0 => Err(err(last_line.max(1), "no data rows: need at least 2 rows `t,q_1,...,q_n`".into())),
+        1 => Err(err(first_row_line, "only one data row: need at least 2".into())),
         _ => {
             let n = points.len() / times.len();
             Ok((times, points, n))

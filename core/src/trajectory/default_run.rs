@@ -58,12 +58,8 @@ impl DefaultRun {
     /// infinite range keeps its finite side and spans 2π from it.
     pub fn new(limits: &[JointLimits]) -> Result<Self> {
         let n = limits.len();
-        let (mut q_start, mut q_goal, mut band_lo, mut band_hi) = (
-            Vec::with_capacity(n),
-            Vec::with_capacity(n),
-            Vec::with_capacity(n),
-            Vec::with_capacity(n),
-        );
+        let (mut q_start, mut q_goal, mut band_lo, mut band_hi) =
+            (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
         for (i, l) in limits.iter().enumerate() {
             if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
                 return Err(Error::InvalidParameter {
@@ -88,12 +84,7 @@ impl DefaultRun {
             band_lo.push(b_lo);
             band_hi.push(b_hi);
         }
-        Ok(Self {
-            q_start,
-            q_goal,
-            band_lo,
-            band_hi,
-        })
+        Ok(Self { q_start, q_goal, band_lo, band_hi })
     }
 
     /// From a model's joint limits.
@@ -109,10 +100,7 @@ impl DefaultRun {
 
     /// Direction `σ_i = ±1` toward the side with more room from `q_start`, and that room (≥ 0).
     pub fn direction(&self, i: usize) -> (f64, f64) {
-        let (up, down) = (
-            self.band_hi[i] - self.q_start[i],
-            self.q_start[i] - self.band_lo[i],
-        );
+        let (up, down) = (self.band_hi[i] - self.q_start[i], self.q_start[i] - self.band_lo[i]);
         if up >= down {
             (1.0, up.max(0.0))
         } else {
@@ -127,27 +115,15 @@ impl DefaultRun {
 
     /// `q_start → q_goal` in 2 s (rest-to-rest quintic), then hold `q_goal` for 1 s: 3 s.
     pub fn quintic(&self) -> JointTrajectory {
-        let motion = Quintic::from_parts(
-            self.q_start.clone(),
-            self.q_goal.clone(),
-            Self::QUINTIC_MOTION,
-        );
+        let motion = Quintic::from_parts(self.q_start.clone(), self.q_goal.clone(), Self::QUINTIC_MOTION);
         let hold = Hold::from_parts(self.q_goal.clone(), Self::QUINTIC_HOLD);
         Sequence::from_parts(vec![motion.into(), hold.into()]).into()
     }
 
     /// `q_i = q_start,i + σ_i A_i (1 − cos(2π·0.5·t))` for 10 s.
     pub fn sine(&self) -> JointTrajectory {
-        let amplitude = (0..self.n())
-            .map(|i| self.direction(i).0 * self.amplitude(i))
-            .collect();
-        Sine::from_parts(
-            self.q_start.clone(),
-            amplitude,
-            Self::SINE_FREQUENCY,
-            Self::DURATION,
-        )
-        .into()
+        let amplitude = (0..self.n()).map(|i| self.direction(i).0 * self.amplitude(i)).collect();
+        Sine::from_parts(self.q_start.clone(), amplitude, Self::SINE_FREQUENCY, Self::DURATION).into()
     }
 
     /// Multi-sine excitation for 10 s (see the module doc).
@@ -156,27 +132,14 @@ impl DefaultRun {
         let primes = primes(k_terms * self.n());
         let terms = (0..self.n())
             .map(|i| {
-                let frequencies: Vec<f64> = (0..k_terms)
-                    .map(|k| 0.15 + 0.6 * (primes[k_terms * i + k] as f64).sqrt().fract())
-                    .collect();
+                let frequencies: Vec<f64> =
+                    (0..k_terms).map(|k| 0.15 + 0.6 * (primes[k_terms * i + k] as f64).sqrt().fract()).collect();
                 let weight_sum: f64 = frequencies.iter().map(|f| 1.0 / f).sum();
                 let a = self.direction(i).0 * self.amplitude(i);
-                frequencies
-                    .iter()
-                    .map(|&f| SineTerm {
-                        amplitude: a * (1.0 / f) / weight_sum,
-                        frequency: f,
-                    })
-                    .collect()
+                frequencies.iter().map(|&f| SineTerm { amplitude: a * (1.0 / f) / weight_sum, frequency: f }).collect()
             })
             .collect();
-        MultiSine::from_parts(
-            self.q_start.clone(),
-            terms,
-            Self::EXCITE_TAPER,
-            Self::DURATION,
-        )
-        .into()
+        MultiSine::from_parts(self.q_start.clone(), terms, Self::EXCITE_TAPER, Self::DURATION).into()
     }
 }
 
@@ -185,11 +148,7 @@ fn primes(count: usize) -> Vec<u64> {
     let mut found: Vec<u64> = Vec::with_capacity(count);
     let mut candidate = 2;
     while found.len() < count {
-        if found
-            .iter()
-            .take_while(|&&p| p * p <= candidate)
-            .all(|&p| candidate % p != 0)
-        {
+        if found.iter().take_while(|&&p| p * p <= candidate).all(|&p| candidate % p != 0) {
             found.push(candidate);
         }
         candidate += 1;

@@ -47,9 +47,7 @@ impl Hold {
 
     /// Without validation.
     pub(crate) fn from_parts(q: Vec<f64>, duration: f64) -> Self {
-        Self {
-            spec: HoldSpec { q, duration },
-        }
+        Self { spec: HoldSpec { q, duration } }
     }
 
     /// Number of joints.

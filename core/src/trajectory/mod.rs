@@ -112,10 +112,7 @@ impl JointTrajectory {
     /// If `q`, `qd` or `qdd` does not have [`n`](Self::n) entries (a programming error, not an input one).
     pub fn sample_into(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
         let n = self.n();
-        assert!(
-            q.len() == n && qd.len() == n && qdd.len() == n,
-            "sample_into: slices must have n = {n} entries"
-        );
+        assert!(q.len() == n && qd.len() == n && qdd.len() == n, "sample_into: slices must have n = {n} entries");
         let duration = self.duration();
         if t >= 0.0 && t <= duration {
             self.eval(t, q, qd, qdd);
@@ -158,27 +155,14 @@ macro_rules! from_kind {
         }
     )*};
 }
-from_kind!(
-    Quintic,
-    Trapezoidal,
-    ViaPoints,
-    Sine,
-    MultiSine,
-    Spline,
-    Hold,
-    Sequence
-);
+from_kind!(Quintic, Trapezoidal, ViaPoints, Sine, MultiSine, Spline, Hold, Sequence);
 
 /// `value` must be finite and `> 0`.
 pub(crate) fn check_positive(name: &str, value: f64) -> Result<()> {
     if value > 0.0 && value.is_finite() {
         Ok(())
     } else {
-        Err(Error::InvalidParameter {
-            name: name.into(),
-            value,
-            reason: "must be finite and > 0".into(),
-        })
+        Err(Error::InvalidParameter { name: name.into(), value, reason: "must be finite and > 0".into() })
     }
 }
 
@@ -198,11 +182,7 @@ pub(crate) fn check_knots(times: &[f64], points: &[Vec<f64>]) -> Result<usize> {
         });
     }
     if points.len() != times.len() {
-        return Err(Error::SizeMismatch {
-            what: "points (one per time)",
-            expected: times.len(),
-            actual: points.len(),
-        });
+        return Err(Error::SizeMismatch { what: "points (one per time)", expected: times.len(), actual: points.len() });
     }
     check_finite("times", times)?;
     for k in 1..times.len() {
@@ -210,11 +190,7 @@ pub(crate) fn check_knots(times: &[f64], points: &[Vec<f64>]) -> Result<usize> {
             return Err(Error::InvalidParameter {
                 name: format!("times[{k}]"),
                 value: times[k],
-                reason: format!(
-                    "times must increase strictly (times[{}] = {})",
-                    k - 1,
-                    times[k - 1]
-                ),
+                reason: format!("times must increase strictly (times[{}] = {})", k - 1, times[k - 1]),
             });
         }
     }

@@ -16,11 +16,7 @@ use serde::{Deserialize, Serialize};
 #[inline]
 pub fn quintic_scaling(tau: f64) -> [f64; 3] {
     let u = 1.0 - tau;
-    [
-        s(tau),
-        30.0 * tau * tau * u * u,
-        60.0 * tau * u * (1.0 - 2.0 * tau),
-    ]
+    [s(tau), 30.0 * tau * tau * u * u, 60.0 * tau * u * (1.0 - 2.0 * tau)]
 }
 
 /// `s(τ) = τ³ (10 − 15τ + 6τ²)`.
@@ -55,11 +51,7 @@ impl TryFrom<QuinticSpec> for Quintic {
 
 impl From<Quintic> for QuinticSpec {
     fn from(x: Quintic) -> Self {
-        QuinticSpec {
-            q0: x.q0,
-            q1: x.q1,
-            duration: x.duration,
-        }
+        QuinticSpec { q0: x.q0, q1: x.q1, duration: x.duration }
     }
 }
 

@@ -66,11 +66,7 @@ impl Sequence {
                     return Err(Error::InvalidParameter {
                         name: format!("parts[{k}] q_{j}(0)"),
                         value: start[j],
-                        reason: format!(
-                            "part {} ends at {}: parts must join in position",
-                            k - 1,
-                            end[j]
-                        ),
+                        reason: format!("part {} ends at {}: parts must join in position", k - 1, end[j]),
                     });
                 }
             }
@@ -86,11 +82,7 @@ impl Sequence {
             starts.push(t);
             t += part.duration();
         }
-        Self {
-            parts,
-            starts,
-            duration: t,
-        }
+        Self { parts, starts, duration: t }
     }
 
     /// Number of joints.

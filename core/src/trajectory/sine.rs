@@ -53,29 +53,12 @@ impl Sine {
         check_vector("amplitude", amplitude, q0.len())?;
         check_positive("frequency", frequency)?;
         check_positive("duration", duration)?;
-        Ok(Self::from_parts(
-            q0.to_vec(),
-            amplitude.to_vec(),
-            frequency,
-            duration,
-        ))
+        Ok(Self::from_parts(q0.to_vec(), amplitude.to_vec(), frequency, duration))
     }
 
     /// Without validation.
-    pub(crate) fn from_parts(
-        q0: Vec<f64>,
-        amplitude: Vec<f64>,
-        frequency: f64,
-        duration: f64,
-    ) -> Self {
-        Self {
-            spec: SineSpec {
-                q0,
-                amplitude,
-                frequency,
-                duration,
-            },
-        }
+    pub(crate) fn from_parts(q0: Vec<f64>, amplitude: Vec<f64>, frequency: f64, duration: f64) -> Self {
+        Self { spec: SineSpec { q0, amplitude, frequency, duration } }
     }
 
     /// Number of joints.
@@ -189,20 +172,8 @@ impl MultiSine {
     }
 
     /// Without validation.
-    pub(crate) fn from_parts(
-        q0: Vec<f64>,
-        terms: Vec<Vec<SineTerm>>,
-        taper: f64,
-        duration: f64,
-    ) -> Self {
-        Self {
-            spec: MultiSineSpec {
-                q0,
-                terms,
-                taper,
-                duration,
-            },
-        }
+    pub(crate) fn from_parts(q0: Vec<f64>, terms: Vec<Vec<SineTerm>>, taper: f64, duration: f64) -> Self {
+        Self { spec: MultiSineSpec { q0, terms, taper, duration } }
     }
 
     /// Number of joints.

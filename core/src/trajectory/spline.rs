@@ -59,10 +59,7 @@ impl TryFrom<SplineSpec> for Spline {
 impl From<Spline> for SplineSpec {
     fn from(x: Spline) -> Self {
         let points = x.points.chunks(x.n).map(<[f64]>::to_vec).collect();
-        SplineSpec {
-            times: x.given_times,
-            points,
-        }
+        SplineSpec { times: x.given_times, points }
     }
 }
 
@@ -71,11 +68,7 @@ impl Spline {
     /// joint). Time is measured from `times[0]`: the spline passes `points[k]` at `t = times[k] − times[0]`.
     pub fn new(times: &[f64], points: &[Vec<f64>]) -> Result<Self> {
         let n = check_knots(times, points)?;
-        Ok(Self::from_flat(
-            times.to_vec(),
-            points.iter().flatten().copied().collect(),
-            n,
-        ))
+        Ok(Self::from_flat(times.to_vec(), points.iter().flatten().copied().collect(), n))
     }
 
     /// Reads `t,q_1..q_n` rows (see [`from_csv_file`](Self::from_csv_file)) from `text`.
@@ -90,10 +83,8 @@ impl Spline {
     /// `n_expected = Some(n)` the rows must have `1 + n` columns. Errors name the file and the line.
     pub fn from_csv_file(path: impl AsRef<Path>, n_expected: Option<usize>) -> Result<Self> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
         let (times, flat, n) = csv::parse(&text, &path.display().to_string(), n_expected)?;
         Ok(Self::from_flat(times, flat, n))
     }
@@ -102,13 +93,7 @@ impl Spline {
     fn from_flat(given_times: Vec<f64>, points: Vec<f64>, n: usize) -> Self {
         let times: Vec<f64> = given_times.iter().map(|t| t - given_times[0]).collect();
         let moments = clamped_moments(&times, &points, n);
-        Self {
-            times,
-            given_times,
-            points,
-            moments,
-            n,
-        }
+        Self { times, given_times, points, moments, n }
     }
 
     /// Number of joints.
@@ -134,11 +119,7 @@ impl Spline {
     /// Real-time: allocation-free (binary search of the interval). `t ∈ [0, T]`.
     pub(crate) fn eval(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
         let m = self.times.len();
-        let k = self
-            .times
-            .partition_point(|&tk| tk <= t)
-            .saturating_sub(1)
-            .min(m - 2);
+        let k = self.times.partition_point(|&tk| tk <= t).saturating_sub(1).min(m - 2);
         let (t0, t1) = (self.times[k], self.times[k + 1]);
         let h = t1 - t0;
         let (a, b) = ((t1 - t).clamp(0.0, h) / h, (t - t0).clamp(0.0, h) / h);
@@ -147,8 +128,7 @@ impl Spline {
             let (y0, y1) = (self.points[k * n + j], self.points[(k + 1) * n + j]);
             let (m0, m1) = (self.moments[k * n + j], self.moments[(k + 1) * n + j]);
             q[j] = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
-            qd[j] = (y1 - y0) / h - (3.0 * a * a - 1.0) * h * m0 / 6.0
-                + (3.0 * b * b - 1.0) * h * m1 / 6.0;
+            qd[j] = (y1 - y0) / h - (3.0 * a * a - 1.0) * h * m0 / 6.0 + (3.0 * b * b - 1.0) * h * m1 / 6.0;
             qdd[j] = a * m0 + b * m1;
         }
     }
@@ -170,21 +150,12 @@ fn clamped_moments(times: &[f64], points: &[f64], n: usize) -> Vec<f64> {
             } else if k == m - 1 {
                 (h[m - 2], 2.0 * h[m - 2], 0.0, -6.0 * d(m - 2))
             } else {
-                (
-                    h[k - 1],
-                    2.0 * (h[k - 1] + h[k]),
-                    h[k],
-                    6.0 * (d(k) - d(k - 1)),
-                )
+                (h[k - 1], 2.0 * (h[k - 1] + h[k]), h[k], 6.0 * (d(k) - d(k - 1)))
             }
         };
         for k in 0..m {
             let (a, b, c, r) = row(k);
-            let (cp, rp) = if k == 0 {
-                (0.0, 0.0)
-            } else {
-                (c_prime[k - 1], r_prime[k - 1])
-            };
+            let (cp, rp) = if k == 0 { (0.0, 0.0) } else { (c_prime[k - 1], r_prime[k - 1]) };
             let denom = b - a * cp;
             c_prime[k] = c / denom;
             r_prime[k] = (r - a * rp) / denom;

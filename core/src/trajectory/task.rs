@@ -65,11 +65,7 @@ impl TryFrom<TaskSpec> for TaskTrajectory {
 
 impl From<TaskTrajectory> for TaskSpec {
     fn from(x: TaskTrajectory) -> Self {
-        TaskSpec {
-            start: x.start,
-            goal: x.goal,
-            duration: x.duration,
-        }
+        TaskSpec { start: x.start, goal: x.goal, duration: x.duration }
     }
 }
 
@@ -77,24 +73,14 @@ impl TaskTrajectory {
     /// From pose `start` to pose `goal` (world frame, finite) in `duration > 0` (s).
     pub fn quintic(start: &Isometry3<f64>, goal: &Isometry3<f64>, duration: f64) -> Result<Self> {
         for (what, pose) in [("start", start), ("goal", goal)] {
-            let entries = pose
-                .translation
-                .vector
-                .iter()
-                .chain(pose.rotation.coords.iter());
+            let entries = pose.translation.vector.iter().chain(pose.rotation.coords.iter());
             if let Some((index, &value)) = entries.enumerate().find(|(_, v)| !v.is_finite()) {
                 return Err(Error::NotFinite { what, index, value });
             }
         }
         check_positive("duration", duration)?;
         let phi = (start.rotation.inverse() * goal.rotation).scaled_axis();
-        Ok(Self {
-            start: *start,
-            goal: *goal,
-            duration,
-            phi,
-            phi_world: start.rotation * phi,
-        })
+        Ok(Self { start: *start, goal: *goal, duration, phi, phi_world: start.rotation * phi })
     }
 
     /// Holds `pose` for `duration > 0` (s).
@@ -131,15 +117,8 @@ impl TaskTrajectory {
         };
         let tau = t / self.duration;
         let [s, ds, dds] = quintic::quintic_scaling(tau);
-        let (ds, dds) = if inside {
-            (ds / self.duration, dds / (self.duration * self.duration))
-        } else {
-            (0.0, 0.0)
-        };
-        let (p0, p1) = (
-            &self.start.translation.vector,
-            &self.goal.translation.vector,
-        );
+        let (ds, dds) = if inside { (ds / self.duration, dds / (self.duration * self.duration)) } else { (0.0, 0.0) };
+        let (p0, p1) = (&self.start.translation.vector, &self.goal.translation.vector);
         let x = Vector3::from_fn(|i, _| blend(p0[i], p1[i], tau, quintic::s));
         let rot = if tau <= 0.5 {
             self.start.rotation * UnitQuaternion::from_scaled_axis(self.phi * s)
@@ -147,13 +126,6 @@ impl TaskTrajectory {
             self.goal.rotation * UnitQuaternion::from_scaled_axis(self.phi * -quintic::s(1.0 - tau))
         };
         let dx = p1 - p0;
-        TaskSample {
-            x,
-            xd: dx * ds,
-            xdd: dx * dds,
-            rot,
-            w: self.phi_world * ds,
-            wd: self.phi_world * dds,
-        }
+        TaskSample { x, xd: dx * ds, xdd: dx * dds, rot, w: self.phi_world * ds, wd: self.phi_world * dds }
     }
 }

@@ -85,11 +85,7 @@ impl Trapezoidal {
             }
         }
         let alone = |i: usize| {
-            let (h, v, a) = (
-                (spec.q1[i] - spec.q0[i]).abs(),
-                spec.v_max[i],
-                spec.a_max[i],
-            );
+            let (h, v, a) = ((spec.q1[i] - spec.q0[i]).abs(), spec.v_max[i], spec.a_max[i]);
             if h >= v * v / a {
                 h / v + v / a
             } else {
@@ -142,12 +138,7 @@ impl Trapezoidal {
     pub(crate) fn eval(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
         let big_t = self.duration;
         for i in 0..self.n() {
-            let (q0, q1, a, v) = (
-                self.spec.q0[i],
-                self.spec.q1[i],
-                self.spec.a_max[i],
-                self.v[i],
-            );
+            let (q0, q1, a, v) = (self.spec.q0[i], self.spec.q1[i], self.spec.a_max[i], self.v[i]);
             let sigma = if q1 >= q0 { 1.0 } else { -1.0 };
             let t_a = v / a;
             let (p, pd, pdd) = if v == 0.0 {

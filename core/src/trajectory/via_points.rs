@@ -56,10 +56,7 @@ impl TryFrom<ViaPointsSpec> for ViaPoints {
 impl From<ViaPoints> for ViaPointsSpec {
     fn from(x: ViaPoints) -> Self {
         let points = x.points.chunks(x.n.max(1)).map(<[f64]>::to_vec).collect();
-        ViaPointsSpec {
-            times: x.given_times,
-            points,
-        }
+        ViaPointsSpec { times: x.given_times, points }
     }
 }
 
@@ -96,24 +93,13 @@ impl ViaPoints {
         let mut velocities = vec![0.0; m * n];
         for k in 1..m - 1 {
             for j in 0..n {
-                let d_before =
-                    (flat[k * n + j] - flat[(k - 1) * n + j]) / (shifted[k] - shifted[k - 1]);
-                let d_after =
-                    (flat[(k + 1) * n + j] - flat[k * n + j]) / (shifted[k + 1] - shifted[k]);
-                velocities[k * n + j] = if d_before * d_after > 0.0 {
-                    2.0 * d_before * d_after / (d_before + d_after)
-                } else {
-                    0.0
-                };
+                let d_before = (flat[k * n + j] - flat[(k - 1) * n + j]) / (shifted[k] - shifted[k - 1]);
+                let d_after = (flat[(k + 1) * n + j] - flat[k * n + j]) / (shifted[k + 1] - shifted[k]);
+                velocities[k * n + j] =
+                    if d_before * d_after > 0.0 { 2.0 * d_before * d_after / (d_before + d_after) } else { 0.0 };
             }
         }
-        Ok(Self {
-            times: shifted,
-            given_times: times.to_vec(),
-            points: flat,
-            velocities,
-            n,
-        })
+        Ok(Self { times: shifted, given_times: times.to_vec(), points: flat, velocities, n })
     }
 
     /// Number of joints.
@@ -139,11 +125,7 @@ impl ViaPoints {
     /// Real-time: allocation-free (binary search of the segment). `t ∈ [0, T]`.
     pub(crate) fn eval(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
         let m = self.times.len();
-        let k = self
-            .times
-            .partition_point(|&tk| tk <= t)
-            .saturating_sub(1)
-            .min(m - 2);
+        let k = self.times.partition_point(|&tk| tk <= t).saturating_sub(1).min(m - 2);
         let big_t = self.times[k + 1] - self.times[k];
         let tau = ((t - self.times[k]) / big_t).clamp(0.0, 1.0);
         let [_, ds, dds] = quintic::quintic_scaling(tau);

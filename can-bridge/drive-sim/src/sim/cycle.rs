@@ -33,10 +33,7 @@ impl<F: Frame + Clone> DriveSim<F> {
         let clock = self.clock();
         self.delayed.retain(|x| {
             if x.at_ns <= clock.now_ns {
-                out.frames.push(Outgoing {
-                    bus: x.bus,
-                    frame: x.frame.clone(),
-                });
+                out.frames.push(Outgoing { bus: x.bus, frame: x.frame.clone() });
                 false
             } else {
                 true
@@ -85,10 +82,9 @@ impl<F: Frame + Clone> DriveSim<F> {
                 o.ev.push(EventKind::FaultInjected { spec });
                 c.inject_emcy(code, clock, o);
             }
-            (FaultKind::Emcy { .. }, Node::Mit(_)) => o.ev.push(EventKind::FaultIgnored {
-                spec,
-                reason: "EMCY needs a CiA 402 node",
-            }),
+            (FaultKind::Emcy { .. }, Node::Mit(_)) => {
+                o.ev.push(EventKind::FaultIgnored { spec, reason: "EMCY needs a CiA 402 node" })
+            }
             (FaultKind::Reboot, Node::Cia402(c)) => {
                 o.ev.push(EventKind::FaultInjected { spec });
                 c.reboot(o);
@@ -111,20 +107,13 @@ impl<F: Frame + Clone> DriveSim<F> {
             if r == Route::Drop {
                 continue;
             }
-            let frame = match (
-                tx.feedback,
-                tx.feedback.then(|| d.tx.take_wrong_dlc()).flatten(),
-            ) {
+            let frame = match (tx.feedback, tx.feedback.then(|| d.tx.take_wrong_dlc()).flatten()) {
                 (true, Some(dlc)) => with_dlc(&tx.frame, dlc).unwrap_or(tx.frame),
                 _ => tx.frame,
             };
             match r {
                 Route::Send => out.frames.push(Outgoing { bus: d.bus, frame }),
-                Route::Delay(at_ns) => self.delayed.push(Delayed {
-                    at_ns,
-                    bus: d.bus,
-                    frame,
-                }),
+                Route::Delay(at_ns) => self.delayed.push(Delayed { at_ns, bus: d.bus, frame }),
                 Route::Drop => {}
             }
         }

@@ -205,18 +205,11 @@ impl<F: Frame + Clone> DriveSim<F> {
     }
 
     fn clock(&self) -> Clock {
-        Clock {
-            cycle: self.cycles,
-            now_ns: self.now_ns(),
-        }
+        Clock { cycle: self.cycles, now_ns: self.now_ns() }
     }
 
     fn sample(&self, joint: usize) -> JointSample {
-        JointSample {
-            q: self.arm.q()[joint],
-            qd: self.arm.qd()[joint],
-            tau: self.arm.tau_motor()[joint],
-        }
+        JointSample { q: self.arm.q()[joint], qd: self.arm.qd()[joint], tau: self.arm.tau_motor()[joint] }
     }
 
     fn info<'a>(&'a self, d: &'a Drive) -> DriveInfo<'a> {
@@ -230,12 +223,9 @@ impl<F: Frame + Clone> DriveSim<F> {
             braked: d.node.braked(),
             suppressed: d.tx.suppressed,
             view: match &d.node {
-                Node::Cia402(c) => DriveView::Cia402 {
-                    nmt: c.nmt(),
-                    state: c.state(),
-                    heartbeat_lost: c.heartbeat_lost(),
-                    od: c.od(),
-                },
+                Node::Cia402(c) => {
+                    DriveView::Cia402 { nmt: c.nmt(), state: c.state(), heartbeat_lost: c.heartbeat_lost(), od: c.od() }
+                }
                 Node::Mit(m) => DriveView::Mit {
                     motor_mode: m.motor_mode(),
                     timed_out: m.timed_out(),
@@ -253,9 +243,6 @@ impl<F: Frame + Clone> DriveSim<F> {
     /// The drive of joint `name`.
     #[must_use]
     pub fn drive(&self, name: &str) -> Option<DriveInfo<'_>> {
-        self.drives
-            .iter()
-            .find(|d| d.name == name)
-            .map(|d| self.info(d))
+        self.drives.iter().find(|d| d.name == name).map(|d| self.info(d))
     }
 }

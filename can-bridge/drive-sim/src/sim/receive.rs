@@ -49,16 +49,14 @@ impl<F: Frame + Clone> DriveSim<F> {
             nmt::NMT_ID => self.on_nmt(bus, frame, out),
             nmt::SYNC_ID => return self.on_sync(bus, frame, out),
             1..=0x7F => match self.lookup[bus][usize::from(id)] {
-                Some(k) if matches!(self.drives[k].node, Node::Mit(_)) => {
-                    return self.on_mit(k, frame, out)
-                }
+                Some(k) if matches!(self.drives[k].node, Node::Mit(_)) => return self.on_mit(k, frame, out),
                 _ => self.ignored += 1,
             },
             _ => {
                 let node = (id & 0x7F) as u8;
                 let base = id & 0x780;
-                let cia = self.lookup[bus][usize::from(node)]
-                    .filter(|&k| matches!(self.drives[k].node, Node::Cia402(_)));
+                let cia =
+                    self.lookup[bus][usize::from(node)].filter(|&k| matches!(self.drives[k].node, Node::Cia402(_)));
                 let clock = self.clock();
                 match (base, cia) {
                     (pdo::RPDO1_BASE, Some(k)) => {
@@ -160,11 +158,7 @@ impl<F: Frame + Clone> DriveSim<F> {
         self.route(k, out);
         if !self.sync_mode {
             self.round[k] = true;
-            let complete = self
-                .drives
-                .iter()
-                .zip(&self.round)
-                .all(|(d, &r)| r || !matches!(d.node, Node::Mit(_)));
+            let complete = self.drives.iter().zip(&self.round).all(|(d, &r)| r || !matches!(d.node, Node::Mit(_)));
             if complete {
                 self.advance_cycle(out)?;
                 self.round.iter_mut().for_each(|r| *r = false);

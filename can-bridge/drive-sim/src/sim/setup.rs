@@ -23,32 +23,20 @@ impl<F: Frame + Clone> DriveSim<F> {
     pub fn new(model: &Model, cfg: &BridgeConfig, opts: &SimOptions) -> Result<Self, Error> {
         opts.check()?;
         let names = model.joint_names();
-        cfg.validate(&names)
-            .map_err(|source| Error::Config { source })?;
+        cfg.validate(&names).map_err(|source| Error::Config { source })?;
         check_faults(cfg, &opts.faults)?;
         let n = model.nv();
         let period_ns = (1e9 / f64::from(cfg.master.rate_hz)).round().max(1.0) as u64;
         let dt = period_ns as f64 * 1e-9;
         let q0 = initial_positions(model, opts)?;
         let interfaces: Vec<String> = cfg.buses.iter().map(|b| b.interface.clone()).collect();
-        let drives = cfg
-            .joints
-            .iter()
-            .map(|j| drive(j, &names, &interfaces))
-            .collect::<Result<Vec<_>, _>>()?;
+        let drives = cfg.joints.iter().map(|j| drive(j, &names, &interfaces)).collect::<Result<Vec<_>, _>>()?;
         let mut hold = vec![0.0; n];
         for (j, d) in cfg.joints.iter().zip(&drives) {
             hold[d.joint] = opts.brake_torque_ratio * j.max_torque_nm;
         }
         let substeps = opts.substeps_for(dt);
-        let arm = Arm::new(
-            model,
-            opts.integrator,
-            &q0,
-            opts.torque_lag_s,
-            substeps,
-            &hold,
-        )?;
+        let arm = Arm::new(model, opts.integrator, &q0, opts.torque_lag_s, substeps, &hold)?;
         let (lookup, on_bus) = bus_tables(interfaces.len(), &drives);
         Ok(Self {
             bus_syncs: vec![0; interfaces.len()],
@@ -64,10 +52,7 @@ impl<F: Frame + Clone> DriveSim<F> {
             on_bus,
             faults: schedule(&opts.faults),
             delayed: Vec::new(),
-            mit_timeout: opts
-                .mit_timeout_cycles
-                .unwrap_or(cfg.safety.feedback_timeout_cycles)
-                .max(1),
+            mit_timeout: opts.mit_timeout_cycles.unwrap_or(cfg.safety.feedback_timeout_cycles).max(1),
             started: false,
             act: vec![Actuation::Torque(0.0); n],
             braked: vec![true; n],
@@ -81,21 +66,12 @@ impl<F: Frame + Clone> DriveSim<F> {
 fn check_faults(cfg: &BridgeConfig, faults: &[FaultSpec]) -> Result<(), Error> {
     for f in faults {
         if !cfg.joints.iter().any(|j| j.node_id == f.node) {
-            return Err(Error::FaultTarget {
-                spec: f.to_string(),
-                reason: format!("no joint has node id {}", f.node),
-            });
+            return Err(Error::FaultTarget { spec: f.to_string(), reason: format!("no joint has node id {}", f.node) });
         }
         if matches!(f.kind, FaultKind::Emcy { .. })
-            && !cfg
-                .joints
-                .iter()
-                .any(|j| j.node_id == f.node && j.protocol_kind() == Protocol::Cia402)
+            && !cfg.joints.iter().any(|j| j.node_id == f.node && j.protocol_kind() == Protocol::Cia402)
         {
-            return Err(Error::FaultTarget {
-                spec: f.to_string(),
-                reason: "EMCY needs a CiA 402 node".into(),
-            });
+            return Err(Error::FaultTarget { spec: f.to_string(), reason: "EMCY needs a CiA 402 node".into() });
         }
     }
     Ok(())
@@ -106,12 +82,7 @@ fn check_faults(cfg: &BridgeConfig, faults: &[FaultSpec]) -> Result<(), Error> {
 fn initial_positions(model: &Model, opts: &SimOptions) -> Result<Vec<f64>, Error> {
     let n = model.nv();
     Ok(match &opts.q0 {
-        Some(q0) if q0.len() != n => {
-            return Err(Error::InitialPositions {
-                expected: n,
-                actual: q0.len(),
-            })
-        }
+        Some(q0) if q0.len() != n => return Err(Error::InitialPositions { expected: n, actual: q0.len() }),
         Some(q0) => q0.clone(),
         None => model
             .joints
@@ -134,40 +105,26 @@ fn drive(j: &JointConfig, names: &[String], interfaces: &[String]) -> Result<Dri
     let joint = names
         .iter()
         .position(|m| m == &j.name)
-        .ok_or_else(|| Error::Joint {
-            joint: j.name.clone(),
-            reason: "not a movable joint of the model".into(),
-        })?;
+        .ok_or_else(|| Error::Joint { joint: j.name.clone(), reason: "not a movable joint of the model".into() })?;
     let bus = interfaces
         .iter()
         .position(|i| i == &j.bus)
-        .ok_or_else(|| Error::Joint {
-            joint: j.name.clone(),
-            reason: format!("bus `{}` is not declared", j.bus),
-        })?;
+        .ok_or_else(|| Error::Joint { joint: j.name.clone(), reason: format!("bus `{}` is not declared", j.bus) })?;
     let node = match j.protocol {
         JointProtocol::Cia402(_) => {
-            let s = j.cia402_scaling().ok_or_else(|| Error::Joint {
-                joint: j.name.clone(),
-                reason: "no CiA 402 scaling".into(),
-            })?;
+            let s = j
+                .cia402_scaling()
+                .ok_or_else(|| Error::Joint { joint: j.name.clone(), reason: "no CiA 402 scaling".into() })?;
             Node::Cia402(Cia402Node::new(j.node_id, s))
         }
         JointProtocol::Mit(p) => {
-            let s = j.mit_scaling().ok_or_else(|| Error::Joint {
-                joint: j.name.clone(),
-                reason: "invalid MIT ranges".into(),
-            })?;
+            let s = j
+                .mit_scaling()
+                .ok_or_else(|| Error::Joint { joint: j.name.clone(), reason: "invalid MIT ranges".into() })?;
             Node::Mit(MitNode::new(j.node_id, p.master_id, s))
         }
     };
-    Ok(Drive {
-        name: j.name.clone(),
-        bus,
-        joint,
-        node,
-        tx: TxFaults::default(),
-    })
+    Ok(Drive { name: j.name.clone(), bus, joint, node, tx: TxFaults::default() })
 }
 
 /// Per bus: the drive of each node id (`lookup[bus][node]`), and the drives on it in order.
@@ -185,10 +142,6 @@ fn bus_tables(buses: usize, drives: &[Drive]) -> (Vec<Vec<Option<usize>>>, Vec<V
 fn schedule(faults: &[FaultSpec]) -> Vec<Scheduled> {
     faults
         .iter()
-        .map(|&spec| Scheduled {
-            spec,
-            at_ns: (spec.at_s * 1e9).round().max(0.0) as u64,
-            fired: false,
-        })
+        .map(|&spec| Scheduled { spec, at_ns: (spec.at_s * 1e9).round().max(0.0) as u64, fired: false })
         .collect()
 }

@@ -10,8 +10,8 @@
 use std::time::Duration;
 
 use rmc_can::cia402::{
-    Controlword, Emcy, Heartbeat, Nmt, NmtCommand, NodeState, ObjectAddress, Rpdo1, SdoData,
-    SdoRequest, SdoResponse, Statusword, Sync, Tpdo1, Tpdo2,
+    Controlword, Emcy, Heartbeat, Nmt, NmtCommand, NodeState, ObjectAddress, Rpdo1, SdoData, SdoRequest, SdoResponse,
+    Statusword, Sync, Tpdo1, Tpdo2,
 };
 use rmc_can::frame::raw_id;
 use rmc_can::mit::{MitCommand, MitRanges, MitReply, MitSpecial};
@@ -29,9 +29,7 @@ pub fn planar2() -> Model {
 
 /// The bundled Panda with the fingers locked (7 joints).
 pub fn panda() -> Model {
-    let opts = LoadOptions::default()
-        .lock("panda_finger_joint1", 0.0)
-        .lock("panda_finger_joint2", 0.0);
+    let opts = LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);
     Model::from_urdf_str(rmc_core::robots::PANDA_URDF, &opts).unwrap()
 }
 
@@ -47,27 +45,16 @@ impl Frames {
         self.0.iter().map(|f| raw_id(f.id())).collect()
     }
     pub fn with_id(&self, id: u16) -> Vec<ClassicFrame> {
-        self.0
-            .iter()
-            .filter(|f| raw_id(f.id()) == u32::from(id))
-            .copied()
-            .collect()
+        self.0.iter().filter(|f| raw_id(f.id()) == u32::from(id)).copied().collect()
     }
     pub fn tpdo1(&self, node: u8) -> Option<Tpdo1> {
-        self.with_id(0x180 + u16::from(node))
-            .first()
-            .and_then(|f| Tpdo1::decode(node, f).ok())
+        self.with_id(0x180 + u16::from(node)).first().and_then(|f| Tpdo1::decode(node, f).ok())
     }
     pub fn tpdo2(&self, node: u8) -> Option<Tpdo2> {
-        self.with_id(0x280 + u16::from(node))
-            .first()
-            .and_then(|f| Tpdo2::decode(node, f).ok())
+        self.with_id(0x280 + u16::from(node)).first().and_then(|f| Tpdo2::decode(node, f).ok())
     }
     pub fn emcys(&self, node: u8) -> Vec<Emcy> {
-        self.with_id(0x80 + u16::from(node))
-            .iter()
-            .filter_map(|f| Emcy::decode(node, f).ok())
-            .collect()
+        self.with_id(0x80 + u16::from(node)).iter().filter_map(|f| Emcy::decode(node, f).ok()).collect()
     }
     pub fn heartbeats(&self, node: u8) -> Vec<NodeState> {
         self.with_id(0x700 + u16::from(node))
@@ -145,14 +132,7 @@ impl Bench {
         let buses: Vec<MemoryBus> = cfg.buses.iter().map(|_| MemoryBus::new()).collect();
         let sim_eps = buses.iter().map(|b| b.endpoint().unwrap()).collect();
         let master = buses.iter().map(|b| b.endpoint().unwrap()).collect();
-        let mut b = Self {
-            sim,
-            buses,
-            sim_eps,
-            master,
-            events: Vec::new(),
-            out: Output::new(),
-        };
+        let mut b = Self { sim, buses, sim_eps, master, events: Vec::new(), out: Output::new() };
         b.sim.start(&mut b.out);
         b.flush();
         b
@@ -205,12 +185,7 @@ impl Bench {
     }
 
     pub fn nmt(&mut self, bus: usize, command: NmtCommand, node: u8) {
-        let f = Nmt {
-            command,
-            node_id: node,
-        }
-        .encode()
-        .unwrap();
+        let f = Nmt { command, node_id: node }.encode().unwrap();
         self.send(bus, f);
     }
 
@@ -219,34 +194,16 @@ impl Bench {
     }
 
     pub fn rpdo(&mut self, bus: usize, node: u8, cw: u16, torque_permille: i16) {
-        let f = Rpdo1 {
-            controlword: Controlword(cw),
-            target_torque: torque_permille,
-        }
-        .encode(node)
-        .unwrap();
+        let f = Rpdo1 { controlword: Controlword(cw), target_torque: torque_permille }.encode(node).unwrap();
         self.send(bus, f);
     }
 
     pub fn heartbeat(&mut self, bus: usize, node: u8, state: NodeState) {
-        self.send(
-            bus,
-            Heartbeat {
-                node_id: node,
-                state,
-            }
-            .encode()
-            .unwrap(),
-        );
+        self.send(bus, Heartbeat { node_id: node, state }.encode().unwrap());
     }
 
     /// An expedited SDO transfer; `Err` for aborts and wrong answers, `Ok(None)` for a write.
-    pub fn sdo(
-        &mut self,
-        bus: usize,
-        node: u8,
-        req: SdoRequest,
-    ) -> Result<Option<SdoData>, String> {
+    pub fn sdo(&mut self, bus: usize, node: u8, req: SdoRequest) -> Result<Option<SdoData>, String> {
         self.send(bus, req.encode(node).unwrap());
         let frames = self.recv(bus);
         let resp = frames
@@ -258,40 +215,13 @@ impl Bench {
         resp.answer_to(&req).map_err(|e| e.to_string())
     }
 
-    pub fn sdo_read(
-        &mut self,
-        bus: usize,
-        node: u8,
-        index: u16,
-        sub: u8,
-    ) -> Result<SdoData, String> {
-        self.sdo(
-            bus,
-            node,
-            SdoRequest::Read {
-                address: ObjectAddress::new(index, sub),
-            },
-        )?
-        .ok_or_else(|| "write ack to a read".to_string())
+    pub fn sdo_read(&mut self, bus: usize, node: u8, index: u16, sub: u8) -> Result<SdoData, String> {
+        self.sdo(bus, node, SdoRequest::Read { address: ObjectAddress::new(index, sub) })?
+            .ok_or_else(|| "write ack to a read".to_string())
     }
 
-    pub fn sdo_write(
-        &mut self,
-        bus: usize,
-        node: u8,
-        index: u16,
-        sub: u8,
-        data: SdoData,
-    ) -> Result<(), String> {
-        self.sdo(
-            bus,
-            node,
-            SdoRequest::Write {
-                address: ObjectAddress::new(index, sub),
-                data,
-            },
-        )
-        .map(|_| ())
+    pub fn sdo_write(&mut self, bus: usize, node: u8, index: u16, sub: u8, data: SdoData) -> Result<(), String> {
+        self.sdo(bus, node, SdoRequest::Write { address: ObjectAddress::new(index, sub), data }).map(|_| ())
     }
 
     /// One CiA 402 cycle on bus `bus`: RPDO1 for each `(node, controlword, torque ‰)`, then
@@ -315,8 +245,7 @@ impl Bench {
         let mut cws = vec![0u16; nodes.len()];
         let mut states = vec![Seen::Unknown; nodes.len()];
         for k in 0..10 {
-            let rp: Vec<(u8, u16, i16)> =
-                nodes.iter().zip(&cws).map(|(&n, &cw)| (n, cw, 0)).collect();
+            let rp: Vec<(u8, u16, i16)> = nodes.iter().zip(&cws).map(|(&n, &cw)| (n, cw, 0)).collect();
             let f = self.cycle(bus, &rp);
             for (i, &n) in nodes.iter().enumerate() {
                 states[i] = seen(f.tpdo1(n).expect("TPDO1 at every SYNC").statusword);

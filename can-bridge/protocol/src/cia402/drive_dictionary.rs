@@ -135,10 +135,7 @@ impl ObjectDictionary {
 
     /// Adds (or replaces) an entry. Allocates.
     pub fn insert(&mut self, entry: Entry) {
-        match self
-            .entries
-            .binary_search_by_key(&entry.address, |e| e.address)
-        {
+        match self.entries.binary_search_by_key(&entry.address, |e| e.address) {
             Ok(i) => self.entries[i] = entry,
             Err(i) => self.entries.insert(i, entry),
         }
@@ -182,10 +179,7 @@ impl ObjectDictionary {
     /// The entry at `address`.
     #[must_use]
     pub fn entry(&self, address: ObjectAddress) -> Option<&Entry> {
-        self.entries
-            .binary_search_by_key(&address, |e| e.address)
-            .ok()
-            .map(|i| &self.entries[i])
+        self.entries.binary_search_by_key(&address, |e| e.address).ok().map(|i| &self.entries[i])
     }
 
     fn entry_mut(&mut self, address: ObjectAddress) -> Option<&mut Entry> {
@@ -196,19 +190,13 @@ impl ObjectDictionary {
     }
 
     fn locate(&self, address: ObjectAddress) -> Result<usize, AbortCode> {
-        self.entries
-            .binary_search_by_key(&address, |e| e.address)
-            .map_err(|_| {
-                if self
-                    .entries
-                    .iter()
-                    .any(|e| e.address.index == address.index)
-                {
-                    AbortCode::SUBINDEX_DOES_NOT_EXIST
-                } else {
-                    AbortCode::OBJECT_DOES_NOT_EXIST
-                }
-            })
+        self.entries.binary_search_by_key(&address, |e| e.address).map_err(|_| {
+            if self.entries.iter().any(|e| e.address.index == address.index) {
+                AbortCode::SUBINDEX_DOES_NOT_EXIST
+            } else {
+                AbortCode::OBJECT_DOES_NOT_EXIST
+            }
+        })
     }
 
     /// SDO read (upload) with access rights.
@@ -276,8 +264,7 @@ impl ObjectDictionary {
     /// Device-side read of a value (no access check); `None` if the entry does not exist.
     #[must_use]
     pub fn get(&self, index: u16, subindex: u8) -> Option<i64> {
-        self.entry(ObjectAddress::new(index, subindex))
-            .map(|e| e.value)
+        self.entry(ObjectAddress::new(index, subindex)).map(|e| e.value)
     }
 
     /// Device-side write of a value (no access or range check, but clipped to the type's
@@ -356,44 +343,16 @@ impl ObjectDictionary {
         use DataType::{I16, I32, I8, U16, U32, U8};
         let n = u32::from(node_id);
         let mut od = Self::new();
-        od.add(
-            obj::DEVICE_TYPE,
-            0,
-            "device type",
-            U32,
-            Const,
-            i64::from(obj::DEVICE_TYPE_SERVO),
-        )
-        .add(obj::ERROR_REGISTER, 0, "error register", U8, Ro, 0)
-        .add(
-            obj::CONSUMER_HEARTBEAT,
-            0,
-            "consumer heartbeat entries",
-            U8,
-            Const,
-            1,
-        )
-        .add(
-            obj::CONSUMER_HEARTBEAT,
-            1,
-            "consumer heartbeat time 1",
-            U32,
-            Rw,
-            0,
-        )
-        .add(
-            obj::PRODUCER_HEARTBEAT,
-            0,
-            "producer heartbeat time",
-            U16,
-            Rw,
-            0,
-        )
-        .add(obj::IDENTITY, 0, "identity entries", U8, Const, 4)
-        .add(obj::IDENTITY, 1, "vendor id", U32, Const, 0)
-        .add(obj::IDENTITY, 2, "product code", U32, Const, 0x0402)
-        .add(obj::IDENTITY, 3, "revision", U32, Const, 1)
-        .add(obj::IDENTITY, 4, "serial number", U32, Const, i64::from(n));
+        od.add(obj::DEVICE_TYPE, 0, "device type", U32, Const, i64::from(obj::DEVICE_TYPE_SERVO))
+            .add(obj::ERROR_REGISTER, 0, "error register", U8, Ro, 0)
+            .add(obj::CONSUMER_HEARTBEAT, 0, "consumer heartbeat entries", U8, Const, 1)
+            .add(obj::CONSUMER_HEARTBEAT, 1, "consumer heartbeat time 1", U32, Rw, 0)
+            .add(obj::PRODUCER_HEARTBEAT, 0, "producer heartbeat time", U16, Rw, 0)
+            .add(obj::IDENTITY, 0, "identity entries", U8, Const, 4)
+            .add(obj::IDENTITY, 1, "vendor id", U32, Const, 0)
+            .add(obj::IDENTITY, 2, "product code", U32, Const, 0x0402)
+            .add(obj::IDENTITY, 3, "revision", U32, Const, 1)
+            .add(obj::IDENTITY, 4, "serial number", U32, Const, i64::from(n));
         let comm = [
             (obj::RPDO1_COMM, pdo::RPDO1_BASE),
             (obj::TPDO1_COMM, pdo::TPDO1_BASE),
@@ -402,14 +361,7 @@ impl ObjectDictionary {
         for (index, base) in comm {
             od.add(index, 0, "PDO communication entries", U8, Const, 2)
                 .add(index, 1, "COB-ID", U32, Ro, i64::from(u32::from(base) + n))
-                .add(
-                    index,
-                    2,
-                    "transmission type",
-                    U8,
-                    Ro,
-                    i64::from(pdo::TRANSMISSION_TYPE),
-                );
+                .add(index, 2, "transmission type", U8, Ro, i64::from(pdo::TRANSMISSION_TYPE));
         }
         let maps = [
             (obj::RPDO1_MAPPING, pdo::RPDO1_MAPPING),
@@ -424,42 +376,14 @@ impl ObjectDictionary {
         }
         od.add(obj::CONTROLWORD, 0, "controlword", U16, Rw, 0)
             .add(obj::STATUSWORD, 0, "statusword", U16, Ro, 0)
-            .add(
-                obj::QUICK_STOP_OPTION,
-                0,
-                "quick stop option code",
-                I16,
-                Rw,
-                2,
-            )
+            .add(obj::QUICK_STOP_OPTION, 0, "quick stop option code", I16, Rw, 2)
             .add(obj::MODES_OF_OPERATION, 0, "modes of operation", I8, Rw, 0)
-            .add(
-                obj::MODES_OF_OPERATION_DISPLAY,
-                0,
-                "modes of operation display",
-                I8,
-                Ro,
-                0,
-            )
+            .add(obj::MODES_OF_OPERATION_DISPLAY, 0, "modes of operation display", I8, Ro, 0)
             .add(obj::POSITION_ACTUAL, 0, "position actual value", I32, Ro, 0)
             .add(obj::VELOCITY_ACTUAL, 0, "velocity actual value", I32, Ro, 0)
             .add(obj::TARGET_TORQUE, 0, "target torque", I16, Rw, 0)
-            .add(
-                obj::MAX_TORQUE,
-                0,
-                "max torque",
-                U16,
-                Rw,
-                i64::from(scaling.max_torque_permille()),
-            )
-            .add(
-                obj::RATED_TORQUE,
-                0,
-                "motor rated torque",
-                U32,
-                Rw,
-                i64::from(scaling.rated_torque_mnm),
-            )
+            .add(obj::MAX_TORQUE, 0, "max torque", U16, Rw, i64::from(scaling.max_torque_permille()))
+            .add(obj::RATED_TORQUE, 0, "motor rated torque", U32, Rw, i64::from(scaling.rated_torque_mnm))
             .add(obj::TORQUE_ACTUAL, 0, "torque actual value", I16, Ro, 0);
         let supported = [
             ModeOfOperation::CyclicSyncPosition,
@@ -469,17 +393,13 @@ impl ObjectDictionary {
         .iter()
         .filter_map(|m| m.supported_bit())
         .fold(0u32, |a, b| a | b);
-        od.add(
-            obj::SUPPORTED_DRIVE_MODES,
+        od.add(obj::SUPPORTED_DRIVE_MODES, 0, "supported drive modes", U32, Const, i64::from(supported));
+        od.set_range(obj::MODES_OF_OPERATION, 0, 8, 10).set_range(obj::QUICK_STOP_OPTION, 0, 0, 8).set_range(
+            obj::RATED_TORQUE,
             0,
-            "supported drive modes",
-            U32,
-            Const,
-            i64::from(supported),
+            1,
+            i64::from(u32::MAX),
         );
-        od.set_range(obj::MODES_OF_OPERATION, 0, 8, 10)
-            .set_range(obj::QUICK_STOP_OPTION, 0, 0, 8)
-            .set_range(obj::RATED_TORQUE, 0, 1, i64::from(u32::MAX));
         od
     }
 }
@@ -507,36 +427,15 @@ mod tests {
     fn access_rights_and_aborts() {
         let mut od = od();
         let a = |i, s| ObjectAddress::new(i, s);
-        assert_eq!(
-            od.read(a(0x1000, 0)).unwrap().to_u32().unwrap(),
-            0x0002_0192
-        );
+        assert_eq!(od.read(a(0x1000, 0)).unwrap().to_u32().unwrap(), 0x0002_0192);
         assert_eq!(od.read(a(0x2000, 0)), Err(AbortCode::OBJECT_DOES_NOT_EXIST));
-        assert_eq!(
-            od.read(a(0x1018, 9)),
-            Err(AbortCode::SUBINDEX_DOES_NOT_EXIST)
-        );
-        assert_eq!(
-            od.write(a(0x6041, 0), SdoData::u16(1)),
-            Err(AbortCode::READ_ONLY)
-        );
-        assert_eq!(
-            od.write(a(0x1000, 0), SdoData::u32(1)),
-            Err(AbortCode::READ_ONLY)
-        );
-        assert_eq!(
-            od.write(a(0x6040, 0), SdoData::u32(6)),
-            Err(AbortCode::LENGTH_MISMATCH)
-        );
-        assert_eq!(
-            od.write(a(0x6060, 0), SdoData::i8(3)),
-            Err(AbortCode::VALUE_RANGE_EXCEEDED)
-        );
+        assert_eq!(od.read(a(0x1018, 9)), Err(AbortCode::SUBINDEX_DOES_NOT_EXIST));
+        assert_eq!(od.write(a(0x6041, 0), SdoData::u16(1)), Err(AbortCode::READ_ONLY));
+        assert_eq!(od.write(a(0x1000, 0), SdoData::u32(1)), Err(AbortCode::READ_ONLY));
+        assert_eq!(od.write(a(0x6040, 0), SdoData::u32(6)), Err(AbortCode::LENGTH_MISMATCH));
+        assert_eq!(od.write(a(0x6060, 0), SdoData::i8(3)), Err(AbortCode::VALUE_RANGE_EXCEEDED));
         assert_eq!(od.write(a(0x6060, 0), SdoData::i8(10)), Ok(()));
-        assert_eq!(
-            od.mode_of_operation().unwrap(),
-            ModeOfOperation::CyclicSyncTorque
-        );
+        assert_eq!(od.mode_of_operation().unwrap(), ModeOfOperation::CyclicSyncTorque);
         assert_eq!(od.write(a(0x6071, 0), SdoData::i16(-300)), Ok(()));
         assert_eq!(od.target_torque(), -300);
         assert_eq!(od.read(a(0x6071, 0)).unwrap().to_i16().unwrap(), -300);
@@ -558,12 +457,8 @@ mod tests {
     #[test]
     fn serve_frames() {
         let mut od = od();
-        let req: ClassicFrame = SdoRequest::Write {
-            address: ObjectAddress::new(0x1017, 0),
-            data: SdoData::u16(100),
-        }
-        .encode(2)
-        .unwrap();
+        let req: ClassicFrame =
+            SdoRequest::Write { address: ObjectAddress::new(0x1017, 0), data: SdoData::u16(100) }.encode(2).unwrap();
         let resp = od.serve(2, &req).unwrap().unwrap();
         assert_eq!(resp.raw_id(), 0x582);
         assert_eq!(resp.data(), &[0x60, 0x17, 0x10, 0, 0, 0, 0, 0]);
@@ -571,12 +466,8 @@ mod tests {
         let seg = ClassicFrame::standard(0x602, &[0x21, 0x00, 0x20, 0, 9, 0, 0, 0]).unwrap();
         let resp = od.serve(2, &seg).unwrap().unwrap();
         assert_eq!(resp.data(), &[0x80, 0x00, 0x20, 0, 0x01, 0x00, 0x04, 0x05]);
-        let abort: ClassicFrame = SdoRequest::Abort {
-            address: ObjectAddress::new(0x6040, 0),
-            code: AbortCode::TIMEOUT,
-        }
-        .encode(2)
-        .unwrap();
+        let abort: ClassicFrame =
+            SdoRequest::Abort { address: ObjectAddress::new(0x6040, 0), code: AbortCode::TIMEOUT }.encode(2).unwrap();
         assert!(od.serve(2, &abort).unwrap().is_none());
         assert!(od.serve(3, &req).is_err());
     }

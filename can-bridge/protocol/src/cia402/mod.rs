@@ -42,8 +42,8 @@ pub use objects::ModeOfOperation;
 pub use pdo::{Rpdo1, Tpdo1, Tpdo2};
 pub use sdo::{ObjectAddress, SdoData, SdoRequest, SdoResponse};
 pub use state::{
-    drive_transition, master_controlword, Command, Controlword, DriveEvents, DriveState,
-    DriveStateMachine, QuickStopOption, Statusword,
+    drive_transition, master_controlword, Command, Controlword, DriveEvents, DriveState, DriveStateMachine,
+    QuickStopOption, Statusword,
 };
 pub use units::Cia402Scaling;
 
@@ -106,35 +106,17 @@ impl Message {
             return Sync::decode(frame).map(Self::Sync);
         }
         let node_id = (id & 0x7F) as u8;
-        let unknown = CodecError::UnknownCobId {
-            id: u32::from(id),
-            protocol: "CiA 301/402",
-        };
+        let unknown = CodecError::UnknownCobId { id: u32::from(id), protocol: "CiA 301/402" };
         if node_id == 0 {
             return Err(unknown);
         }
         Ok(match id & 0x780 {
             nmt::EMCY_BASE => Self::Emcy(Emcy::decode(node_id, frame)?),
-            pdo::TPDO1_BASE => Self::Tpdo1 {
-                node_id,
-                pdo: Tpdo1::decode(node_id, frame)?,
-            },
-            pdo::RPDO1_BASE => Self::Rpdo1 {
-                node_id,
-                pdo: Rpdo1::decode(node_id, frame)?,
-            },
-            pdo::TPDO2_BASE => Self::Tpdo2 {
-                node_id,
-                pdo: Tpdo2::decode(node_id, frame)?,
-            },
-            sdo::RESPONSE_BASE => Self::SdoResponse {
-                node_id,
-                response: SdoResponse::decode(node_id, frame)?,
-            },
-            sdo::REQUEST_BASE => Self::SdoRequest {
-                node_id,
-                request: SdoRequest::decode(node_id, frame)?,
-            },
+            pdo::TPDO1_BASE => Self::Tpdo1 { node_id, pdo: Tpdo1::decode(node_id, frame)? },
+            pdo::RPDO1_BASE => Self::Rpdo1 { node_id, pdo: Rpdo1::decode(node_id, frame)? },
+            pdo::TPDO2_BASE => Self::Tpdo2 { node_id, pdo: Tpdo2::decode(node_id, frame)? },
+            sdo::RESPONSE_BASE => Self::SdoResponse { node_id, response: SdoResponse::decode(node_id, frame)? },
+            sdo::REQUEST_BASE => Self::SdoRequest { node_id, request: SdoRequest::decode(node_id, frame)? },
             nmt::HEARTBEAT_BASE => Self::Heartbeat(Heartbeat::decode(node_id, frame)?),
             _ => return Err(unknown),
         })
@@ -180,59 +162,26 @@ mod tests {
     #[test]
     fn dispatch() {
         let msgs = [
-            Message::Nmt(Nmt {
-                command: NmtCommand::Start,
-                node_id: 0,
-            }),
+            Message::Nmt(Nmt { command: NmtCommand::Start, node_id: 0 }),
             Message::Sync(Sync { counter: None }),
-            Message::Emcy(Emcy {
-                node_id: 9,
-                error_code: 0x4200,
-                error_register: 8,
-                vendor: [0; 5],
-            }),
-            Message::Tpdo1 {
-                node_id: 1,
-                pdo: Tpdo1::default(),
-            },
-            Message::Rpdo1 {
-                node_id: 2,
-                pdo: Rpdo1::default(),
-            },
-            Message::Tpdo2 {
-                node_id: 127,
-                pdo: Tpdo2::default(),
-            },
-            Message::SdoRequest {
-                node_id: 4,
-                request: SdoRequest::Read {
-                    address: ObjectAddress::new(0x6041, 0),
-                },
-            },
+            Message::Emcy(Emcy { node_id: 9, error_code: 0x4200, error_register: 8, vendor: [0; 5] }),
+            Message::Tpdo1 { node_id: 1, pdo: Tpdo1::default() },
+            Message::Rpdo1 { node_id: 2, pdo: Rpdo1::default() },
+            Message::Tpdo2 { node_id: 127, pdo: Tpdo2::default() },
+            Message::SdoRequest { node_id: 4, request: SdoRequest::Read { address: ObjectAddress::new(0x6041, 0) } },
             Message::SdoResponse {
                 node_id: 4,
-                response: SdoResponse::WriteAck {
-                    address: ObjectAddress::new(0x6040, 0),
-                },
+                response: SdoResponse::WriteAck { address: ObjectAddress::new(0x6040, 0) },
             },
-            Message::Heartbeat(Heartbeat {
-                node_id: 5,
-                state: NodeState::BootUp,
-            }),
+            Message::Heartbeat(Heartbeat { node_id: 5, state: NodeState::BootUp }),
         ];
         for m in msgs {
             let f: ClassicFrame = m.encode().unwrap();
             assert_eq!(Message::decode(&f).unwrap(), m);
         }
         let f = ClassicFrame::standard(0x300 + 1, &[0; 8]).unwrap();
-        assert!(matches!(
-            Message::decode(&f),
-            Err(CodecError::UnknownCobId { id: 0x301, .. })
-        ));
+        assert!(matches!(Message::decode(&f), Err(CodecError::UnknownCobId { id: 0x301, .. })));
         let f = ClassicFrame::standard(0x180, &[0; 4]).unwrap();
-        assert!(matches!(
-            Message::decode(&f),
-            Err(CodecError::UnknownCobId { .. })
-        ));
+        assert!(matches!(Message::decode(&f), Err(CodecError::UnknownCobId { .. })));
     }
 }

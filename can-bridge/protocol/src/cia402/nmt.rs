@@ -104,10 +104,7 @@ impl Nmt {
         if d[1] > 127 {
             return Err(CodecError::InvalidNodeId { node_id: d[1] });
         }
-        Ok(Self {
-            command,
-            node_id: d[1],
-        })
+        Ok(Self { command, node_id: d[1] })
     }
 }
 
@@ -331,19 +328,7 @@ impl Emcy {
         let n = check_node_id(self.node_id)?;
         let c = self.error_code.to_le_bytes();
         let v = self.vendor;
-        build(
-            EMCY_BASE + u16::from(n),
-            &[
-                c[0],
-                c[1],
-                self.error_register,
-                v[0],
-                v[1],
-                v[2],
-                v[3],
-                v[4],
-            ],
-        )
+        build(EMCY_BASE + u16::from(n), &[c[0], c[1], self.error_register, v[0], v[1], v[2], v[3], v[4]])
     }
 
     /// Decodes the EMCY of node `node_id`.
@@ -366,31 +351,15 @@ mod tests {
 
     #[test]
     fn nmt_bytes() {
-        let f: ClassicFrame = Nmt {
-            command: NmtCommand::Start,
-            node_id: 0,
-        }
-        .encode()
-        .unwrap();
+        let f: ClassicFrame = Nmt { command: NmtCommand::Start, node_id: 0 }.encode().unwrap();
         assert_eq!(f.raw_id(), 0);
         assert_eq!(f.data(), &[0x01, 0x00]);
-        let f: ClassicFrame = Nmt {
-            command: NmtCommand::ResetCommunication,
-            node_id: 5,
-        }
-        .encode()
-        .unwrap();
+        let f: ClassicFrame = Nmt { command: NmtCommand::ResetCommunication, node_id: 5 }.encode().unwrap();
         assert_eq!(f.data(), &[0x82, 0x05]);
         let bad = ClassicFrame::standard(0, &[0x03, 1]).unwrap();
-        assert!(matches!(
-            Nmt::decode(&bad),
-            Err(CodecError::UnknownCommand { value: 3, .. })
-        ));
+        assert!(matches!(Nmt::decode(&bad), Err(CodecError::UnknownCommand { value: 3, .. })));
         let bad = ClassicFrame::standard(0, &[0x01, 200]).unwrap();
-        assert!(matches!(
-            Nmt::decode(&bad),
-            Err(CodecError::InvalidNodeId { node_id: 200 })
-        ));
+        assert!(matches!(Nmt::decode(&bad), Err(CodecError::InvalidNodeId { node_id: 200 })));
     }
 
     #[test]
@@ -402,33 +371,17 @@ mod tests {
         assert_eq!(f.data(), &[7]);
         assert_eq!(Sync::decode(&f).unwrap().counter, Some(7));
         let bad = ClassicFrame::standard(0x80, &[241]).unwrap();
-        assert!(matches!(
-            Sync::decode(&bad),
-            Err(CodecError::FieldOutOfRange { .. })
-        ));
+        assert!(matches!(Sync::decode(&bad), Err(CodecError::FieldOutOfRange { .. })));
         let bad = ClassicFrame::standard(0x80, &[1, 2]).unwrap();
-        assert!(matches!(
-            Sync::decode(&bad),
-            Err(CodecError::WrongDlc { .. })
-        ));
+        assert!(matches!(Sync::decode(&bad), Err(CodecError::WrongDlc { .. })));
     }
 
     #[test]
     fn heartbeat_and_emcy_bytes() {
-        let f: ClassicFrame = Heartbeat {
-            node_id: 3,
-            state: NodeState::PreOperational,
-        }
-        .encode()
-        .unwrap();
+        let f: ClassicFrame = Heartbeat { node_id: 3, state: NodeState::PreOperational }.encode().unwrap();
         assert_eq!((f.raw_id(), f.data()), (0x703, &[0x7F][..]));
         assert!(Heartbeat::decode(4, &f).is_err());
-        let e = Emcy {
-            node_id: 3,
-            error_code: Emcy::OVER_CURRENT,
-            error_register: 0x03,
-            vendor: [1, 2, 3, 4, 5],
-        };
+        let e = Emcy { node_id: 3, error_code: Emcy::OVER_CURRENT, error_register: 0x03, vendor: [1, 2, 3, 4, 5] };
         let f: ClassicFrame = e.encode().unwrap();
         assert_eq!(f.raw_id(), 0x83);
         assert_eq!(f.data(), &[0x10, 0x23, 0x03, 1, 2, 3, 4, 5]);

@@ -27,20 +27,14 @@ pub const TPDO2_BASE: u16 = 0x280;
 pub const TRANSMISSION_TYPE: u8 = 1;
 
 /// Default mapping of RPDO1 (entries of object 0x1600).
-pub const RPDO1_MAPPING: [u32; 2] = [
-    mapping_entry(objects::CONTROLWORD, 0, 16),
-    mapping_entry(objects::TARGET_TORQUE, 0, 16),
-];
+pub const RPDO1_MAPPING: [u32; 2] =
+    [mapping_entry(objects::CONTROLWORD, 0, 16), mapping_entry(objects::TARGET_TORQUE, 0, 16)];
 /// Default mapping of TPDO1 (entries of object 0x1A00).
-pub const TPDO1_MAPPING: [u32; 2] = [
-    mapping_entry(objects::STATUSWORD, 0, 16),
-    mapping_entry(objects::TORQUE_ACTUAL, 0, 16),
-];
+pub const TPDO1_MAPPING: [u32; 2] =
+    [mapping_entry(objects::STATUSWORD, 0, 16), mapping_entry(objects::TORQUE_ACTUAL, 0, 16)];
 /// Default mapping of TPDO2 (entries of object 0x1A01).
-pub const TPDO2_MAPPING: [u32; 2] = [
-    mapping_entry(objects::POSITION_ACTUAL, 0, 32),
-    mapping_entry(objects::VELOCITY_ACTUAL, 0, 32),
-];
+pub const TPDO2_MAPPING: [u32; 2] =
+    [mapping_entry(objects::POSITION_ACTUAL, 0, 32), mapping_entry(objects::VELOCITY_ACTUAL, 0, 32)];
 
 /// RPDO1, master → drive: controlword and target torque.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -79,10 +73,7 @@ impl Rpdo1 {
     /// Encodes for drive `node_id` (0x200 + node, DLC 4).
     pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F, CodecError> {
         let n = check_node_id(node_id)?;
-        build(
-            RPDO1_BASE + u16::from(n),
-            &le16(self.controlword.0, self.target_torque as u16),
-        )
+        build(RPDO1_BASE + u16::from(n), &le16(self.controlword.0, self.target_torque as u16))
     }
     /// Decodes the RPDO1 of drive `node_id`.
     pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self, CodecError> {
@@ -99,10 +90,7 @@ impl Tpdo1 {
     /// Encodes for drive `node_id` (0x180 + node, DLC 4).
     pub fn encode<F: Frame>(&self, node_id: u8) -> Result<F, CodecError> {
         let n = check_node_id(node_id)?;
-        build(
-            TPDO1_BASE + u16::from(n),
-            &le16(self.statusword.0, self.torque_actual as u16),
-        )
+        build(TPDO1_BASE + u16::from(n), &le16(self.statusword.0, self.torque_actual as u16))
     }
     /// Decodes the TPDO1 of drive `node_id`.
     pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self, CodecError> {
@@ -121,10 +109,7 @@ impl Tpdo2 {
         let n = check_node_id(node_id)?;
         let p = self.position_actual.to_le_bytes();
         let v = self.velocity_actual.to_le_bytes();
-        build(
-            TPDO2_BASE + u16::from(n),
-            &[p[0], p[1], p[2], p[3], v[0], v[1], v[2], v[3]],
-        )
+        build(TPDO2_BASE + u16::from(n), &[p[0], p[1], p[2], p[3], v[0], v[1], v[2], v[3]])
     }
     /// Decodes the TPDO2 of drive `node_id`.
     pub fn decode<F: Frame>(node_id: u8, frame: &F) -> Result<Self, CodecError> {
@@ -145,43 +130,19 @@ mod tests {
 
     #[test]
     fn pdo_bytes() {
-        let f: ClassicFrame = Rpdo1 {
-            controlword: Controlword(0x000F),
-            target_torque: -100,
-        }
-        .encode(3)
-        .unwrap();
+        let f: ClassicFrame = Rpdo1 { controlword: Controlword(0x000F), target_torque: -100 }.encode(3).unwrap();
         assert_eq!(f.raw_id(), 0x203);
         assert_eq!(f.data(), &[0x0F, 0x00, 0x9C, 0xFF]);
-        let f: ClassicFrame = Tpdo1 {
-            statusword: Statusword(0x1637),
-            torque_actual: 500,
-        }
-        .encode(3)
-        .unwrap();
+        let f: ClassicFrame = Tpdo1 { statusword: Statusword(0x1637), torque_actual: 500 }.encode(3).unwrap();
         assert_eq!(f.raw_id(), 0x183);
         assert_eq!(f.data(), &[0x37, 0x16, 0xF4, 0x01]);
-        let f: ClassicFrame = Tpdo2 {
-            position_actual: 0x0102_0304,
-            velocity_actual: -2,
-        }
-        .encode(3)
-        .unwrap();
+        let f: ClassicFrame = Tpdo2 { position_actual: 0x0102_0304, velocity_actual: -2 }.encode(3).unwrap();
         assert_eq!(f.raw_id(), 0x283);
         assert_eq!(f.data(), &[4, 3, 2, 1, 0xFE, 0xFF, 0xFF, 0xFF]);
         assert_eq!(Tpdo2::decode(3, &f).unwrap().velocity_actual, -2);
-        assert!(matches!(
-            Tpdo2::decode(4, &f),
-            Err(CodecError::WrongId { .. })
-        ));
+        assert!(matches!(Tpdo2::decode(4, &f), Err(CodecError::WrongId { .. })));
         let short = ClassicFrame::standard(0x183, &[0; 3]).unwrap();
-        assert!(matches!(
-            Tpdo1::decode(3, &short),
-            Err(CodecError::WrongDlc { dlc: 3, .. })
-        ));
-        assert!(matches!(
-            Rpdo1::default().encode::<ClassicFrame>(0),
-            Err(CodecError::InvalidNodeId { node_id: 0 })
-        ));
+        assert!(matches!(Tpdo1::decode(3, &short), Err(CodecError::WrongDlc { dlc: 3, .. })));
+        assert!(matches!(Rpdo1::default().encode::<ClassicFrame>(0), Err(CodecError::InvalidNodeId { node_id: 0 })));
     }
 }

@@ -52,18 +52,12 @@ impl SdoData {
         }
         let mut b = [0u8; 4];
         b[..len].copy_from_slice(&bytes[..len]);
-        Ok(Self {
-            len: len as u8,
-            bytes: b,
-        })
+        Ok(Self { len: len as u8, bytes: b })
     }
     /// One byte.
     #[must_use]
     pub fn u8(v: u8) -> Self {
-        Self {
-            len: 1,
-            bytes: [v, 0, 0, 0],
-        }
+        Self { len: 1, bytes: [v, 0, 0, 0] }
     }
     /// One signed byte.
     #[must_use]
@@ -74,10 +68,7 @@ impl SdoData {
     #[must_use]
     pub fn u16(v: u16) -> Self {
         let b = v.to_le_bytes();
-        Self {
-            len: 2,
-            bytes: [b[0], b[1], 0, 0],
-        }
+        Self { len: 2, bytes: [b[0], b[1], 0, 0] }
     }
     /// Two bytes LE, signed.
     #[must_use]
@@ -87,10 +78,7 @@ impl SdoData {
     /// Four bytes LE.
     #[must_use]
     pub fn u32(v: u32) -> Self {
-        Self {
-            len: 4,
-            bytes: v.to_le_bytes(),
-        }
+        Self { len: 4, bytes: v.to_le_bytes() }
     }
     /// Four bytes LE, signed.
     #[must_use]
@@ -129,10 +117,7 @@ impl SdoData {
         if self.len() == n {
             Ok(())
         } else {
-            Err(CodecError::SdoSize {
-                expected: n,
-                actual: self.len(),
-            })
+            Err(CodecError::SdoSize { expected: n, actual: self.len() })
         }
     }
     /// The value as u8 (exactly 1 byte).
@@ -145,8 +130,7 @@ impl SdoData {
     }
     /// The value as u16 (exactly 2 bytes).
     pub fn to_u16(&self) -> Result<u16, CodecError> {
-        self.expect_len(2)
-            .map(|()| u16::from_le_bytes([self.bytes[0], self.bytes[1]]))
+        self.expect_len(2).map(|()| u16::from_le_bytes([self.bytes[0], self.bytes[1]]))
     }
     /// The value as i16 (exactly 2 bytes).
     pub fn to_i16(&self) -> Result<i16, CodecError> {
@@ -262,9 +246,7 @@ impl SdoRequest {
     #[must_use]
     pub fn address(&self) -> ObjectAddress {
         match *self {
-            Self::Write { address, .. } | Self::Read { address } | Self::Abort { address, .. } => {
-                address
-            }
+            Self::Write { address, .. } | Self::Read { address } | Self::Abort { address, .. } => address,
         }
     }
 
@@ -301,20 +283,10 @@ impl SdoRequest {
         let address = get_address(d);
         match d[0] {
             CMD_UPLOAD => Ok(Self::Read { address }),
-            CMD_ABORT => Ok(Self::Abort {
-                address,
-                code: AbortCode(u32::from_le_bytes([d[4], d[5], d[6], d[7]])),
-            }),
+            CMD_ABORT => Ok(Self::Abort { address, code: AbortCode(u32::from_le_bytes([d[4], d[5], d[6], d[7]])) }),
             c => match expedited_len(&CMD_DOWNLOAD, c) {
-                Some(len) => Ok(Self::Write {
-                    address,
-                    data: data_of(d, len),
-                }),
-                None => Err(CodecError::UnknownCommand {
-                    what: "SDO client command",
-                    value: c,
-                    id: u32::from(id),
-                }),
+                Some(len) => Ok(Self::Write { address, data: data_of(d, len) }),
+                None => Err(CodecError::UnknownCommand { what: "SDO client command", value: c, id: u32::from(id) }),
             },
         }
     }
@@ -325,9 +297,7 @@ impl SdoResponse {
     #[must_use]
     pub fn address(&self) -> ObjectAddress {
         match *self {
-            Self::WriteAck { address }
-            | Self::ReadReply { address, .. }
-            | Self::Abort { address, .. } => address,
+            Self::WriteAck { address } | Self::ReadReply { address, .. } | Self::Abort { address, .. } => address,
         }
     }
 
@@ -364,20 +334,10 @@ impl SdoResponse {
         let address = get_address(d);
         match d[0] {
             CMD_DOWNLOAD_ACK => Ok(Self::WriteAck { address }),
-            CMD_ABORT => Ok(Self::Abort {
-                address,
-                code: AbortCode(u32::from_le_bytes([d[4], d[5], d[6], d[7]])),
-            }),
+            CMD_ABORT => Ok(Self::Abort { address, code: AbortCode(u32::from_le_bytes([d[4], d[5], d[6], d[7]])) }),
             c => match expedited_len(&CMD_UPLOAD_REPLY, c) {
-                Some(len) => Ok(Self::ReadReply {
-                    address,
-                    data: data_of(d, len),
-                }),
-                None => Err(CodecError::UnknownCommand {
-                    what: "SDO server command",
-                    value: c,
-                    id: u32::from(id),
-                }),
+                Some(len) => Ok(Self::ReadReply { address, data: data_of(d, len) }),
+                None => Err(CodecError::UnknownCommand { what: "SDO server command", value: c, id: u32::from(id) }),
             },
         }
     }
@@ -398,11 +358,9 @@ impl SdoResponse {
             return Err(mismatch);
         }
         match (*self, request) {
-            (Self::Abort { code, .. }, _) => Err(CodecError::SdoAbort {
-                index: got.index,
-                subindex: got.subindex,
-                code,
-            }),
+            (Self::Abort { code, .. }, _) => {
+                Err(CodecError::SdoAbort { index: got.index, subindex: got.subindex, code })
+            }
             (Self::WriteAck { .. }, SdoRequest::Write { .. }) => Ok(None),
             (Self::ReadReply { data, .. }, SdoRequest::Read { .. }) => Ok(Some(data)),
             _ => Err(mismatch),
@@ -438,19 +396,13 @@ mod tests {
 
     #[test]
     fn write_request_bytes() {
-        let r = SdoRequest::Write {
-            address: ObjectAddress::new(0x6060, 0),
-            data: SdoData::i8(10),
-        };
+        let r = SdoRequest::Write { address: ObjectAddress::new(0x6060, 0), data: SdoData::i8(10) };
         let f: ClassicFrame = r.encode(2).unwrap();
         assert_eq!(f.raw_id(), 0x602);
         assert_eq!(f.data(), &[0x2F, 0x60, 0x60, 0x00, 0x0A, 0, 0, 0]);
         assert_eq!(SdoRequest::decode(2, &f).unwrap(), r);
 
-        let r = SdoRequest::Write {
-            address: ObjectAddress::new(0x1017, 0),
-            data: SdoData::u16(100),
-        };
+        let r = SdoRequest::Write { address: ObjectAddress::new(0x1017, 0), data: SdoData::u16(100) };
         assert_eq!(r.to_bytes(), [0x2B, 0x17, 0x10, 0, 100, 0, 0, 0]);
         let r = SdoRequest::Write {
             address: ObjectAddress::new(0x1016, 1),
@@ -459,11 +411,7 @@ mod tests {
         assert_eq!(r.to_bytes(), [0x23, 0x16, 0x10, 1, 150, 0, 127, 0]);
         let three = SdoData::new(3, [1, 2, 3, 4]).unwrap();
         assert_eq!(
-            SdoRequest::Write {
-                address: ObjectAddress::new(0x2000, 1),
-                data: three
-            }
-            .to_bytes(),
+            SdoRequest::Write { address: ObjectAddress::new(0x2000, 1), data: three }.to_bytes(),
             [0x27, 0x00, 0x20, 1, 1, 2, 3, 0]
         );
     }
@@ -471,54 +419,22 @@ mod tests {
     #[test]
     fn responses() {
         let a = ObjectAddress::new(0x6041, 0);
-        let f: ClassicFrame = SdoResponse::ReadReply {
-            address: a,
-            data: SdoData::u16(0x0237),
-        }
-        .encode(1)
-        .unwrap();
+        let f: ClassicFrame = SdoResponse::ReadReply { address: a, data: SdoData::u16(0x0237) }.encode(1).unwrap();
         assert_eq!(f.raw_id(), 0x581);
         assert_eq!(f.data(), &[0x4B, 0x41, 0x60, 0, 0x37, 0x02, 0, 0]);
         let resp = SdoResponse::decode(1, &f).unwrap();
-        assert_eq!(
-            resp.answer_to(&SdoRequest::Read { address: a })
-                .unwrap()
-                .unwrap()
-                .to_u16()
-                .unwrap(),
-            0x0237
-        );
-        let abort = SdoResponse::Abort {
-            address: a,
-            code: AbortCode::READ_ONLY,
-        };
-        assert_eq!(
-            abort.to_bytes(),
-            [0x80, 0x41, 0x60, 0, 0x02, 0x00, 0x01, 0x06]
-        );
+        assert_eq!(resp.answer_to(&SdoRequest::Read { address: a }).unwrap().unwrap().to_u16().unwrap(), 0x0237);
+        let abort = SdoResponse::Abort { address: a, code: AbortCode::READ_ONLY };
+        assert_eq!(abort.to_bytes(), [0x80, 0x41, 0x60, 0, 0x02, 0x00, 0x01, 0x06]);
         assert!(matches!(
-            abort.answer_to(&SdoRequest::Write {
-                address: a,
-                data: SdoData::u16(1)
-            }),
-            Err(CodecError::SdoAbort {
-                code: AbortCode::READ_ONLY,
-                ..
-            })
+            abort.answer_to(&SdoRequest::Write { address: a, data: SdoData::u16(1) }),
+            Err(CodecError::SdoAbort { code: AbortCode::READ_ONLY, .. })
         ));
-        let ack = SdoResponse::WriteAck {
-            address: ObjectAddress::new(0x6040, 0),
-        };
+        let ack = SdoResponse::WriteAck { address: ObjectAddress::new(0x6040, 0) };
         assert_eq!(ack.to_bytes()[0], 0x60);
-        assert!(matches!(
-            ack.answer_to(&SdoRequest::Read { address: a }),
-            Err(CodecError::SdoMismatch { .. })
-        ));
+        assert!(matches!(ack.answer_to(&SdoRequest::Read { address: a }), Err(CodecError::SdoMismatch { .. })));
         let seg = ClassicFrame::standard(0x581, &[0x41, 0, 0x10, 0, 0, 0, 0, 0]).unwrap();
-        assert!(matches!(
-            SdoResponse::decode(1, &seg),
-            Err(CodecError::UnknownCommand { value: 0x41, .. })
-        ));
+        assert!(matches!(SdoResponse::decode(1, &seg), Err(CodecError::UnknownCommand { value: 0x41, .. })));
     }
 
     #[test]
@@ -527,10 +443,7 @@ mod tests {
         assert_eq!(SdoData::i8(-1).as_i64_signed(), -1);
         assert_eq!(SdoData::u32(0xFFFF_FFFF).as_i64_signed(), -1);
         assert!(SdoData::u16(3).to_u32().is_err());
-        assert_eq!(
-            parse_heartbeat_consumer_entry(0x007F_0096).unwrap(),
-            (127, 150)
-        );
+        assert_eq!(parse_heartbeat_consumer_entry(0x007F_0096).unwrap(), (127, 150));
         assert!(parse_heartbeat_consumer_entry(0x0100_0000).is_err());
     }
 }

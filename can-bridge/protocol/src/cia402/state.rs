@@ -65,10 +65,7 @@ impl DriveState {
     /// Whether the power stage drives the motor (torque is applied) in this state.
     #[must_use]
     pub const fn torque_enabled(self) -> bool {
-        matches!(
-            self,
-            Self::OperationEnabled | Self::QuickStopActive | Self::FaultReactionActive
-        )
+        matches!(self, Self::OperationEnabled | Self::QuickStopActive | Self::FaultReactionActive)
     }
 }
 
@@ -113,9 +110,7 @@ impl Statusword {
     pub const fn typical(state: DriveState) -> Self {
         let base = Self::for_state(state).0 | Self::REMOTE;
         let extra = match state {
-            DriveState::ReadyToSwitchOn | DriveState::SwitchedOn | DriveState::QuickStopActive => {
-                Self::VOLTAGE_ENABLED
-            }
+            DriveState::ReadyToSwitchOn | DriveState::SwitchedOn | DriveState::QuickStopActive => Self::VOLTAGE_ENABLED,
             DriveState::OperationEnabled => Self::VOLTAGE_ENABLED | Self::FOLLOWS_COMMAND,
             DriveState::FaultReactionActive => Self::VOLTAGE_ENABLED,
             _ => 0,
@@ -284,14 +279,14 @@ pub const fn drive_transition(
             _ => state,
         },
         S::ReadyToSwitchOn => match cmd {
-            Some(C::SwitchOn) => S::SwitchedOn,              // 3
-            Some(C::EnableOperation) => S::OperationEnabled, // 3 + 4
+            Some(C::SwitchOn) => S::SwitchedOn,                            // 3
+            Some(C::EnableOperation) => S::OperationEnabled,               // 3 + 4
             Some(C::DisableVoltage | C::QuickStop) => S::SwitchOnDisabled, // 7
             _ => state,
         },
         S::SwitchedOn => match cmd {
-            Some(C::EnableOperation) => S::OperationEnabled, // 4
-            Some(C::Shutdown) => S::ReadyToSwitchOn,         // 6
+            Some(C::EnableOperation) => S::OperationEnabled,               // 4
+            Some(C::Shutdown) => S::ReadyToSwitchOn,                       // 6
             Some(C::DisableVoltage | C::QuickStop) => S::SwitchOnDisabled, // 10
             _ => state,
         },
@@ -363,11 +358,7 @@ pub struct DriveStateMachine {
 
 impl Default for DriveStateMachine {
     fn default() -> Self {
-        Self {
-            state: DriveState::NotReadyToSwitchOn,
-            previous: Controlword(0),
-            quick_stop: QuickStopOption::default(),
-        }
+        Self { state: DriveState::NotReadyToSwitchOn, previous: Controlword(0), quick_stop: QuickStopOption::default() }
     }
 }
 
@@ -409,10 +400,7 @@ mod tests {
             assert_eq!(Statusword::for_state(st).state().unwrap(), st);
             assert_eq!(Statusword::typical(st).state().unwrap(), st);
         }
-        assert!(matches!(
-            Statusword(0x0001).state(),
-            Err(CodecError::InvalidStatusword { statusword: 1 })
-        ));
+        assert!(matches!(Statusword(0x0001).state(), Err(CodecError::InvalidStatusword { statusword: 1 })));
     }
 
     #[test]
@@ -435,78 +423,29 @@ mod tests {
     #[test]
     fn standard_enable_sequence() {
         let mut sm = DriveStateMachine::default();
-        let init = DriveEvents {
-            initialised: true,
-            ..DriveEvents::default()
-        };
+        let init = DriveEvents { initialised: true, ..DriveEvents::default() };
         assert_eq!(sm.step(Controlword(0), init), DriveState::SwitchOnDisabled);
-        assert_eq!(
-            sm.step(Controlword::SHUTDOWN, DriveEvents::default()),
-            DriveState::ReadyToSwitchOn
-        );
-        assert_eq!(
-            sm.step(Controlword::SWITCH_ON, DriveEvents::default()),
-            DriveState::SwitchedOn
-        );
-        assert_eq!(
-            sm.step(Controlword::ENABLE_OPERATION, DriveEvents::default()),
-            DriveState::OperationEnabled
-        );
-        assert_eq!(
-            sm.step(Controlword::QUICK_STOP, DriveEvents::default()),
-            DriveState::QuickStopActive
-        );
-        let done = DriveEvents {
-            quick_stop_done: true,
-            ..DriveEvents::default()
-        };
-        assert_eq!(
-            sm.step(Controlword::QUICK_STOP, done),
-            DriveState::SwitchOnDisabled
-        );
+        assert_eq!(sm.step(Controlword::SHUTDOWN, DriveEvents::default()), DriveState::ReadyToSwitchOn);
+        assert_eq!(sm.step(Controlword::SWITCH_ON, DriveEvents::default()), DriveState::SwitchedOn);
+        assert_eq!(sm.step(Controlword::ENABLE_OPERATION, DriveEvents::default()), DriveState::OperationEnabled);
+        assert_eq!(sm.step(Controlword::QUICK_STOP, DriveEvents::default()), DriveState::QuickStopActive);
+        let done = DriveEvents { quick_stop_done: true, ..DriveEvents::default() };
+        assert_eq!(sm.step(Controlword::QUICK_STOP, done), DriveState::SwitchOnDisabled);
     }
 
     #[test]
     fn fault_and_reset_edge() {
-        let mut sm = DriveStateMachine {
-            state: DriveState::OperationEnabled,
-            ..Default::default()
-        };
-        let fault = DriveEvents {
-            fault: true,
-            ..DriveEvents::default()
-        };
-        assert_eq!(
-            sm.step(Controlword::ENABLE_OPERATION, fault),
-            DriveState::FaultReactionActive
-        );
-        let done = DriveEvents {
-            fault: true,
-            fault_reaction_done: true,
-            ..DriveEvents::default()
-        };
-        assert_eq!(
-            sm.step(Controlword::ENABLE_OPERATION, done),
-            DriveState::Fault
-        );
+        let mut sm = DriveStateMachine { state: DriveState::OperationEnabled, ..Default::default() };
+        let fault = DriveEvents { fault: true, ..DriveEvents::default() };
+        assert_eq!(sm.step(Controlword::ENABLE_OPERATION, fault), DriveState::FaultReactionActive);
+        let done = DriveEvents { fault: true, fault_reaction_done: true, ..DriveEvents::default() };
+        assert_eq!(sm.step(Controlword::ENABLE_OPERATION, done), DriveState::Fault);
         // Reset while the fault persists: stays.
-        assert_eq!(
-            sm.step(Controlword::FAULT_RESET_CMD, fault),
-            DriveState::Fault
-        );
+        assert_eq!(sm.step(Controlword::FAULT_RESET_CMD, fault), DriveState::Fault);
         // Fault gone but bit 7 still high: no edge, stays.
-        assert_eq!(
-            sm.step(Controlword::FAULT_RESET_CMD, DriveEvents::default()),
-            DriveState::Fault
-        );
-        assert_eq!(
-            sm.step(Controlword(0), DriveEvents::default()),
-            DriveState::Fault
-        );
-        assert_eq!(
-            sm.step(Controlword::FAULT_RESET_CMD, DriveEvents::default()),
-            DriveState::SwitchOnDisabled
-        );
+        assert_eq!(sm.step(Controlword::FAULT_RESET_CMD, DriveEvents::default()), DriveState::Fault);
+        assert_eq!(sm.step(Controlword(0), DriveEvents::default()), DriveState::Fault);
+        assert_eq!(sm.step(Controlword::FAULT_RESET_CMD, DriveEvents::default()), DriveState::SwitchOnDisabled);
     }
 
     #[test]
@@ -519,35 +458,18 @@ mod tests {
             QuickStopOption::StayInQuickStop,
         );
         assert_eq!(s, DriveState::OperationEnabled);
-        assert_eq!(
-            QuickStopOption::from_code(6),
-            QuickStopOption::StayInQuickStop
-        );
-        assert_eq!(
-            QuickStopOption::from_code(2),
-            QuickStopOption::ToSwitchOnDisabled
-        );
+        assert_eq!(QuickStopOption::from_code(6), QuickStopOption::StayInQuickStop);
+        assert_eq!(QuickStopOption::from_code(2), QuickStopOption::ToSwitchOnDisabled);
     }
 
     /// The master's controlwords bring a drive from every state to operation enabled.
     #[test]
     fn master_reaches_operation_enabled_from_every_state() {
         for start in DriveState::ALL {
-            for qs in [
-                QuickStopOption::ToSwitchOnDisabled,
-                QuickStopOption::StayInQuickStop,
-            ] {
+            for qs in [QuickStopOption::ToSwitchOnDisabled, QuickStopOption::StayInQuickStop] {
                 for prev in [Controlword(0), Controlword(0x80), Controlword(0x0F)] {
-                    let mut sm = DriveStateMachine {
-                        state: start,
-                        previous: prev,
-                        quick_stop: qs,
-                    };
-                    let ev = DriveEvents {
-                        initialised: true,
-                        fault_reaction_done: true,
-                        ..Default::default()
-                    };
+                    let mut sm = DriveStateMachine { state: start, previous: prev, quick_stop: qs };
+                    let ev = DriveEvents { initialised: true, fault_reaction_done: true, ..Default::default() };
                     let mut last = prev;
                     let mut steps = 0;
                     while sm.state != DriveState::OperationEnabled {

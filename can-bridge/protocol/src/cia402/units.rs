@@ -112,10 +112,7 @@ impl Cia402Scaling {
     /// Joint velocity (rad/s) → counts/s; an error when outside the i32 range.
     pub fn rad_s_to_velocity_counts(&self, qd: f64) -> Result<i32, CodecError> {
         let qd = finite("joint velocity", qd)?;
-        to_i32(
-            "velocity counts",
-            self.sign() * qd / self.velocity_step_rad_s(),
-        )
+        to_i32("velocity counts", self.sign() * qd / self.velocity_step_rad_s())
     }
 
     /// Joint torque limit as 0x6072 max torque (‰ of rated motor torque, rounded up so the
@@ -125,11 +122,7 @@ impl Cia402Scaling {
         let x = self.max_torque_nm / self.torque_step_nm();
         let r = x.round();
         // An exact multiple (up to rounding noise) is not rounded up.
-        let pm = if (x - r).abs() <= 1e-9 * r.abs().max(1.0) {
-            r
-        } else {
-            x.ceil()
-        };
+        let pm = if (x - r).abs() <= 1e-9 * r.abs().max(1.0) { r } else { x.ceil() };
         pm.clamp(0.0, f64::from(u16::MAX)) as u16
     }
 }
@@ -156,10 +149,7 @@ mod tests {
         // 10 N·m at the joint → 0.1 N·m at the motor → 100 ‰ of 1 N·m.
         assert_eq!(p.torque_to_permille(10.0).unwrap(), 100);
         assert_eq!(p.torque_to_permille(1000.0).unwrap(), 870);
-        assert_eq!(
-            s(Direction::Negative).torque_to_permille(10.0).unwrap(),
-            -100
-        );
+        assert_eq!(s(Direction::Negative).torque_to_permille(10.0).unwrap(), -100);
         assert!((p.permille_to_torque(-870) + 87.0).abs() < 1e-12);
         assert!(p.torque_to_permille(f64::NAN).is_err());
         assert_eq!(p.max_torque_permille(), 870);
@@ -170,10 +160,7 @@ mod tests {
         let p = s(Direction::Negative);
         assert_eq!(p.rad_to_counts(0.0).unwrap(), 1000);
         // one joint revolution = 100 motor revolutions = 100·2^17 counts
-        assert_eq!(
-            p.rad_to_counts(std::f64::consts::TAU).unwrap(),
-            1000 - 100 * 131072
-        );
+        assert_eq!(p.rad_to_counts(std::f64::consts::TAU).unwrap(), 1000 - 100 * 131072);
         assert!((p.counts_to_rad(1000 - 100 * 131072) - std::f64::consts::TAU).abs() < 1e-9);
         assert!(p.rad_to_counts(1e9).is_err());
         assert_eq!(p.rad_s_to_velocity_counts(0.0).unwrap(), 0);

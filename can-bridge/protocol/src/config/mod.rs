@@ -49,7 +49,6 @@ mod validate;
 
 pub use parse::{DEFAULT_KD_MAX, DEFAULT_KP_MAX};
 pub use types::{
-    BridgeConfig, BusConfig, Cia402Params, Direction, JointConfig, JointProtocol, MasterConfig,
-    MitParams, Protocol, SafetyConfig, StopMode, DEFAULT_BITRATE, DEFAULT_HEARTBEAT_MS,
-    DEFAULT_MASTER_NODE_ID, DEFAULT_RATE_HZ,
+    BridgeConfig, BusConfig, Cia402Params, Direction, JointConfig, JointProtocol, MasterConfig, MitParams, Protocol,
+    SafetyConfig, StopMode, DEFAULT_BITRATE, DEFAULT_HEARTBEAT_MS, DEFAULT_MASTER_NODE_ID, DEFAULT_RATE_HZ,
 };

@@ -4,8 +4,8 @@
 use serde::Deserialize;
 
 use super::types::{
-    BridgeConfig, BusConfig, Cia402Params, Direction, JointConfig, JointProtocol, MasterConfig,
-    MitParams, Protocol, SafetyConfig,
+    BridgeConfig, BusConfig, Cia402Params, Direction, JointConfig, JointProtocol, MasterConfig, MitParams, Protocol,
+    SafetyConfig,
 };
 use crate::error::ConfigError;
 
@@ -64,18 +64,10 @@ impl RawJoint {
     fn into_joint(self) -> Result<JointConfig, ConfigError> {
         let joint = self.name.clone();
         let protocol = self.protocol.name();
-        let missing = |key| ConfigError::MissingKey {
-            joint: joint.clone(),
-            protocol,
-            key,
-        };
+        let missing = |key| ConfigError::MissingKey { joint: joint.clone(), protocol, key };
         let forbid = |key: &'static str, present: bool| {
             if present {
-                Err(ConfigError::ForbiddenKey {
-                    joint: joint.clone(),
-                    protocol,
-                    key,
-                })
+                Err(ConfigError::ForbiddenKey { joint: joint.clone(), protocol, key })
             } else {
                 Ok(())
             }
@@ -89,26 +81,17 @@ impl RawJoint {
                 forbid("kp_max", self.kp_max.is_some())?;
                 forbid("kd_max", self.kd_max.is_some())?;
                 forbid("master_id", self.master_id.is_some())?;
-                let counts_per_rad = self
-                    .counts_per_rad
-                    .ok_or_else(|| missing("counts_per_rad"))?;
+                let counts_per_rad = self.counts_per_rad.ok_or_else(|| missing("counts_per_rad"))?;
                 JointProtocol::Cia402(Cia402Params {
-                    rated_torque_mnm: self
-                        .rated_torque_mnm
-                        .ok_or_else(|| missing("rated_torque_mnm"))?,
+                    rated_torque_mnm: self.rated_torque_mnm.ok_or_else(|| missing("rated_torque_mnm"))?,
                     counts_per_rad,
-                    velocity_counts_per_rad_s: self
-                        .velocity_counts_per_rad_s
-                        .unwrap_or(counts_per_rad),
+                    velocity_counts_per_rad_s: self.velocity_counts_per_rad_s.unwrap_or(counts_per_rad),
                 })
             }
             Protocol::Mit => {
                 forbid("rated_torque_mnm", self.rated_torque_mnm.is_some())?;
                 forbid("counts_per_rad", self.counts_per_rad.is_some())?;
-                forbid(
-                    "velocity_counts_per_rad_s",
-                    self.velocity_counts_per_rad_s.is_some(),
-                )?;
+                forbid("velocity_counts_per_rad_s", self.velocity_counts_per_rad_s.is_some())?;
                 let t_max = self.t_max.ok_or_else(|| missing("t_max"))?;
                 JointProtocol::Mit(MitParams {
                     p_max: self.p_max.ok_or_else(|| missing("p_max"))?,
@@ -139,17 +122,8 @@ impl BridgeConfig {
     /// are errors that name the key (and joint). Does not run [`BridgeConfig::validate`].
     pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
         let raw: RawConfig = toml::from_str(text)?;
-        let joints = raw
-            .joint
-            .into_iter()
-            .map(RawJoint::into_joint)
-            .collect::<Result<Vec<_>, ConfigError>>()?;
-        Ok(Self {
-            buses: raw.bus,
-            joints,
-            master: raw.master,
-            safety: raw.safety,
-        })
+        let joints = raw.joint.into_iter().map(RawJoint::into_joint).collect::<Result<Vec<_>, ConfigError>>()?;
+        Ok(Self { buses: raw.bus, joints, master: raw.master, safety: raw.safety })
     }
 
     /// Reads and parses a TOML file.
@@ -171,17 +145,9 @@ mod tests {
         assert_eq!(c.safety, SafetyConfig::default());
         let a = &c.joints[0];
         assert_eq!(a.direction, Direction::Positive);
-        assert_eq!(
-            a.cia402_scaling().unwrap().velocity_counts_per_rad_s,
-            20000.0
-        );
-        let JointProtocol::Mit(p) = c.joints[1].protocol else {
-            panic!()
-        };
-        assert_eq!(
-            (p.t_max_reply, p.kp_max, p.kd_max, p.master_id),
-            (18.0, 500.0, 5.0, 0x7F)
-        );
+        assert_eq!(a.cia402_scaling().unwrap().velocity_counts_per_rad_s, 20000.0);
+        let JointProtocol::Mit(p) = c.joints[1].protocol else { panic!() };
+        assert_eq!((p.t_max_reply, p.kp_max, p.kd_max, p.master_id), (18.0, 500.0, 5.0, 0x7F));
         assert_eq!(c.joints[1].gear_ratio, 1.0);
         c.validate(&names(&["a", "b"])).unwrap();
     }
@@ -190,30 +156,15 @@ mod tests {
     fn protocol_keys_required_and_forbidden() {
         let t = BASE.replace("counts_per_rad = 20000.0", "");
         let e = BridgeConfig::from_toml_str(&t).unwrap_err();
-        assert!(
-            matches!(&e, ConfigError::MissingKey { joint, key: "counts_per_rad", .. } if joint == "a"),
-            "{e}"
-        );
-        let t = BASE.replace(
-            "rated_torque_mnm = 1000",
-            "rated_torque_mnm = 1000\nmaster_id = 3",
-        );
+        assert!(matches!(&e, ConfigError::MissingKey { joint, key: "counts_per_rad", .. } if joint == "a"), "{e}");
+        let t = BASE.replace("rated_torque_mnm = 1000", "rated_torque_mnm = 1000\nmaster_id = 3");
         let e = BridgeConfig::from_toml_str(&t).unwrap_err();
-        assert!(
-            matches!(&e, ConfigError::ForbiddenKey { joint, key: "master_id", .. } if joint == "a"),
-            "{e}"
-        );
+        assert!(matches!(&e, ConfigError::ForbiddenKey { joint, key: "master_id", .. } if joint == "a"), "{e}");
         let t = BASE.replace("t_max = 18", "t_max = 18\ncounts_per_rad = 3.0");
         let e = BridgeConfig::from_toml_str(&t).unwrap_err();
-        assert!(
-            e.to_string().contains("counts_per_rad") && e.to_string().contains("`b`"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("counts_per_rad") && e.to_string().contains("`b`"), "{e}");
         let t = BASE.replace("p_max = 12.5", "");
-        assert!(matches!(
-            BridgeConfig::from_toml_str(&t),
-            Err(ConfigError::MissingKey { key: "p_max", .. })
-        ));
+        assert!(matches!(BridgeConfig::from_toml_str(&t), Err(ConfigError::MissingKey { key: "p_max", .. })));
     }
 
     #[test]
@@ -227,10 +178,7 @@ mod tests {
         let t = format!("{BASE}\n[safety]\nstop = \"brake\"\n");
         assert!(BridgeConfig::from_toml_str(&t).is_err());
         let t = format!("{BASE}\n[master]\nrate = 5\n");
-        assert!(BridgeConfig::from_toml_str(&t)
-            .unwrap_err()
-            .to_string()
-            .contains("rate"));
+        assert!(BridgeConfig::from_toml_str(&t).unwrap_err().to_string().contains("rate"));
     }
 
     #[test]

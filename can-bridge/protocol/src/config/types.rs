@@ -49,11 +49,7 @@ pub struct MasterConfig {
 
 impl Default for MasterConfig {
     fn default() -> Self {
-        Self {
-            node_id: DEFAULT_MASTER_NODE_ID,
-            heartbeat_ms: DEFAULT_HEARTBEAT_MS,
-            rate_hz: DEFAULT_RATE_HZ,
-        }
+        Self { node_id: DEFAULT_MASTER_NODE_ID, heartbeat_ms: DEFAULT_HEARTBEAT_MS, rate_hz: DEFAULT_RATE_HZ }
     }
 }
 
@@ -156,14 +152,7 @@ pub struct MitParams {
 impl MitParams {
     /// The field ranges these parameters give; an error for an empty or non-finite range.
     pub fn ranges(&self) -> Result<MitRanges, CodecError> {
-        MitRanges::symmetric(
-            self.p_max,
-            self.v_max,
-            self.t_max,
-            self.t_max_reply,
-            self.kp_max,
-            self.kd_max,
-        )
+        MitRanges::symmetric(self.p_max, self.v_max, self.t_max, self.t_max_reply, self.kp_max, self.kd_max)
     }
 }
 
@@ -276,10 +265,7 @@ impl BridgeConfig {
     }
 
     /// The joints on bus `interface`, in file order.
-    pub fn joints_on<'a>(
-        &'a self,
-        interface: &'a str,
-    ) -> impl Iterator<Item = &'a JointConfig> + 'a {
+    pub fn joints_on<'a>(&'a self, interface: &'a str) -> impl Iterator<Item = &'a JointConfig> + 'a {
         self.joints.iter().filter(move |j| j.bus == interface)
     }
 

@@ -11,28 +11,13 @@ use crate::cia402;
 use crate::error::ConfigError;
 use crate::frame::MAX_STANDARD_ID;
 
-fn invalid(
-    context: String,
-    key: &'static str,
-    value: impl fmt::Display,
-    reason: &'static str,
-) -> ConfigError {
-    ConfigError::InvalidValue {
-        context,
-        key,
-        value: value.to_string(),
-        reason,
-    }
+fn invalid(context: String, key: &'static str, value: impl fmt::Display, reason: &'static str) -> ConfigError {
+    ConfigError::InvalidValue { context, key, value: value.to_string(), reason }
 }
 
 fn positive(out: &mut Vec<ConfigError>, context: &str, key: &'static str, v: f64) {
     if !(v.is_finite() && v > 0.0) {
-        out.push(invalid(
-            context.to_string(),
-            key,
-            v,
-            "must be finite and > 0",
-        ));
+        out.push(invalid(context.to_string(), key, v, "must be finite and > 0"));
     }
 }
 
@@ -75,26 +60,17 @@ impl BridgeConfig {
         self.bus_problems(&mut out);
         for (i, j) in self.joints.iter().enumerate() {
             if self.joints[..i].iter().any(|o| o.name == j.name) {
-                out.push(ConfigError::DuplicateJoint {
-                    joint: j.name.clone(),
-                });
+                out.push(ConfigError::DuplicateJoint { joint: j.name.clone() });
             }
             if self.bus(&j.bus).is_none() {
-                out.push(ConfigError::UnknownBus {
-                    joint: j.name.clone(),
-                    bus: j.bus.clone(),
-                });
+                out.push(ConfigError::UnknownBus { joint: j.name.clone(), bus: j.bus.clone() });
             }
             joint_value_problems(j, &mut out);
         }
         for b in &self.buses {
             let on_bus: Vec<&JointConfig> = self.joints_on(&b.interface).collect();
             out.extend(duplicate_node_ids(&b.interface, &on_bus));
-            out.extend(cob_id_collisions(
-                &b.interface,
-                &on_bus,
-                self.master.node_id,
-            ));
+            out.extend(cob_id_collisions(&b.interface, &on_bus, self.master.node_id));
         }
         out
     }
@@ -137,56 +113,29 @@ impl BridgeConfig {
     fn master_and_safety_problems(&self, out: &mut Vec<ConfigError>) {
         node_range(out, "[master]", "node_id", self.master.node_id);
         if self.master.heartbeat_ms == 0 {
-            out.push(invalid(
-                "[master]".into(),
-                "heartbeat_ms",
-                0,
-                "must be at least 1 ms",
-            ));
+            out.push(invalid("[master]".into(), "heartbeat_ms", 0, "must be at least 1 ms"));
         }
         if !(1..=100_000).contains(&self.master.rate_hz) {
-            out.push(invalid(
-                "[master]".into(),
-                "rate_hz",
-                self.master.rate_hz,
-                "must be in 1..=100000 Hz",
-            ));
+            out.push(invalid("[master]".into(), "rate_hz", self.master.rate_hz, "must be in 1..=100000 Hz"));
         }
         let s = &self.safety;
         if s.feedback_timeout_cycles == 0 {
-            out.push(invalid(
-                "[safety]".into(),
-                "feedback_timeout_cycles",
-                0,
-                "must be at least 1",
-            ));
+            out.push(invalid("[safety]".into(), "feedback_timeout_cycles", 0, "must be at least 1"));
         }
         positive(out, "[safety]", "max_velocity", s.max_velocity);
         if !(s.soft_limit_margin.is_finite() && s.soft_limit_margin >= 0.0) {
-            out.push(invalid(
-                "[safety]".into(),
-                "soft_limit_margin",
-                s.soft_limit_margin,
-                "must be finite and >= 0",
-            ));
+            out.push(invalid("[safety]".into(), "soft_limit_margin", s.soft_limit_margin, "must be finite and >= 0"));
         }
     }
 
     /// `[[bus]]` tables: at least one, no duplicate, interface names and bitrates.
     fn bus_problems(&self, out: &mut Vec<ConfigError>) {
         if self.buses.is_empty() {
-            out.push(invalid(
-                "configuration".into(),
-                "bus",
-                "[]",
-                "at least one [[bus]] is needed",
-            ));
+            out.push(invalid("configuration".into(), "bus", "[]", "at least one [[bus]] is needed"));
         }
         for (i, b) in self.buses.iter().enumerate() {
             if self.buses[..i].iter().any(|o| o.interface == b.interface) {
-                out.push(ConfigError::DuplicateBus {
-                    interface: b.interface.clone(),
-                });
+                out.push(ConfigError::DuplicateBus { interface: b.interface.clone() });
             }
             if b.interface.is_empty() || b.interface.len() > 15 {
                 out.push(invalid(
@@ -220,9 +169,7 @@ impl BridgeConfig {
         }
         for j in &self.joints {
             if !movable_joints.iter().any(|m| m == &j.name) {
-                out.push(ConfigError::UnknownJoint {
-                    joint: j.name.clone(),
-                });
+                out.push(ConfigError::UnknownJoint { joint: j.name.clone() });
             }
         }
     }
@@ -240,12 +187,7 @@ fn joint_value_problems(j: &JointConfig, out: &mut Vec<ConfigError>) {
                 out.push(invalid(ctx.clone(), "rated_torque_mnm", 0, "must be > 0"));
             }
             positive(out, &ctx, "counts_per_rad", p.counts_per_rad);
-            positive(
-                out,
-                &ctx,
-                "velocity_counts_per_rad_s",
-                p.velocity_counts_per_rad_s,
-            );
+            positive(out, &ctx, "velocity_counts_per_rad_s", p.velocity_counts_per_rad_s);
         }
         JointProtocol::Mit(p) => {
             for (key, v) in [
@@ -259,12 +201,7 @@ fn joint_value_problems(j: &JointConfig, out: &mut Vec<ConfigError>) {
                 positive(out, &ctx, key, v);
             }
             if p.master_id > MAX_STANDARD_ID {
-                out.push(invalid(
-                    ctx,
-                    "master_id",
-                    p.master_id,
-                    "must be an 11-bit CAN id (0..=0x7FF)",
-                ));
+                out.push(invalid(ctx, "master_id", p.master_id, "must be an 11-bit CAN id (0..=0x7FF)"));
             }
         }
     }
@@ -303,9 +240,7 @@ fn overload(l: &BusLoad, heartbeat_ms: u16, limit: f64) -> ConfigError {
     let fit_cia = busload::max_joints(true, l.rate_hz, heartbeat_ms, l.bitrate, limit);
     let fit_mit = busload::max_joints(false, l.rate_hz, heartbeat_ms, l.bitrate, limit);
     let hb_bps = busload::heartbeat_bits_per_s(l.cia402_joints, heartbeat_ms, Stuffing::WorstCase);
-    let max_rate = ((limit * f64::from(l.bitrate) - hb_bps) / f64::from(l.cycle_bits_worst))
-        .floor()
-        .max(0.0);
+    let max_rate = ((limit * f64::from(l.bitrate) - hb_bps) / f64::from(l.cycle_bits_worst)).floor().max(0.0);
     let advice = format!(
         "{} need {} worst case ({} without stuff bits) of {}; split them over more buses or put fewer joints on this bus \
          (at {} Hz one bus carries at most {} CiA 402 or {} MIT joints), or lower [master] rate_hz to at most {} Hz",
@@ -334,11 +269,7 @@ fn cob_id_collisions(bus: &str, on_bus: &[&JointConfig], master_node: u8) -> Vec
     if on_bus.iter().any(|j| j.protocol_kind() == Protocol::Cia402) {
         users.push((cia402::nmt::NMT_ID, "NMT".into(), false));
         users.push((cia402::nmt::SYNC_ID, "SYNC".into(), false));
-        users.push((
-            cia402::nmt::HEARTBEAT_BASE + u16::from(master_node),
-            "the master's heartbeat".into(),
-            false,
-        ));
+        users.push((cia402::nmt::HEARTBEAT_BASE + u16::from(master_node), "the master's heartbeat".into(), false));
     }
     for (i, j) in on_bus.iter().enumerate() {
         if on_bus[..i].iter().any(|o| o.node_id == j.node_id) {
@@ -351,16 +282,8 @@ fn cob_id_collisions(bus: &str, on_bus: &[&JointConfig], master_node: u8) -> Vec
                 }
             }
             JointProtocol::Mit(p) => {
-                users.push((
-                    u16::from(j.node_id),
-                    format!("MIT command of `{}`", j.name),
-                    false,
-                ));
-                users.push((
-                    p.master_id,
-                    format!("MIT reply (master_id) of `{}`", j.name),
-                    true,
-                ));
+                users.push((u16::from(j.node_id), format!("MIT command of `{}`", j.name), false));
+                users.push((p.master_id, format!("MIT reply (master_id) of `{}`", j.name), true));
             }
         }
     }
@@ -391,14 +314,9 @@ mod tests {
         assert!(
             matches!(c.validate(&names(&["a", "b", "c"])), Err(ConfigError::MissingJoint { joint }) if joint == "c")
         );
-        assert!(
-            matches!(c.validate(&names(&["a"])), Err(ConfigError::UnknownJoint { joint }) if joint == "b")
-        );
+        assert!(matches!(c.validate(&names(&["a"])), Err(ConfigError::UnknownJoint { joint }) if joint == "b"));
 
-        let t = BASE.replace(
-            "bus = \"can0\"\nprotocol = \"mit\"",
-            "bus = \"can9\"\nprotocol = \"mit\"",
-        );
+        let t = BASE.replace("bus = \"can0\"\nprotocol = \"mit\"", "bus = \"can9\"\nprotocol = \"mit\"");
         let c = BridgeConfig::from_toml_str(&t).unwrap();
         assert!(
             matches!(c.validate(&names(&["a", "b"])), Err(ConfigError::UnknownBus { joint, bus }) if joint == "b" && bus == "can9")
@@ -414,33 +332,22 @@ mod tests {
 
         let t = BASE.replace("name = \"b\"", "name = \"a\"");
         let c = BridgeConfig::from_toml_str(&t).unwrap();
-        assert!(
-            matches!(c.validate(&names(&["a"])), Err(ConfigError::DuplicateJoint { joint }) if joint == "a")
-        );
+        assert!(matches!(c.validate(&names(&["a"])), Err(ConfigError::DuplicateJoint { joint }) if joint == "a"));
 
         // MIT master id 0 on a bus with CiA 402: collides with NMT.
         let t = BASE.replace("master_id = 0x7F", "master_id = 0");
         let c = BridgeConfig::from_toml_str(&t).unwrap();
         let e = c.validate(&names(&["a", "b"])).unwrap_err();
-        assert!(
-            matches!(&e, ConfigError::CobIdCollision { id: 0, .. }),
-            "{e}"
-        );
+        assert!(matches!(&e, ConfigError::CobIdCollision { id: 0, .. }), "{e}");
 
         let t = BASE.replace("gear_ratio = 100", "gear_ratio = -1");
         let c = BridgeConfig::from_toml_str(&t).unwrap();
         let e = c.validate(&names(&["a", "b"])).unwrap_err();
-        assert!(
-            e.to_string().contains("joint `a`") && e.to_string().contains("gear_ratio"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("joint `a`") && e.to_string().contains("gear_ratio"), "{e}");
 
         let t = format!("{BASE}\n[[bus]]\ninterface = \"can0\"\n");
         let c = BridgeConfig::from_toml_str(&t).unwrap();
-        assert!(matches!(
-            c.validate(&names(&["a", "b"])),
-            Err(ConfigError::DuplicateBus { .. })
-        ));
+        assert!(matches!(c.validate(&names(&["a", "b"])), Err(ConfigError::DuplicateBus { .. })));
     }
 
     #[test]
@@ -449,38 +356,22 @@ mod tests {
             "{BASE}\n[[joint]]\nname = \"c\"\nbus = \"can0\"\nprotocol = \"mit\"\nnode_id = 3\nmax_torque_nm = 5.0\np_max = 12.5\nv_max = 50\nt_max = 18\nmaster_id = 0x7F\n"
         );
         let c = BridgeConfig::from_toml_str(&t).unwrap();
-        assert!(
-            c.structural_problems().is_empty(),
-            "{:?}",
-            c.structural_problems()
-        );
+        assert!(c.structural_problems().is_empty(), "{:?}", c.structural_problems());
     }
 
     #[test]
     fn overload_message_says_what_to_change() {
-        let cfg =
-            BridgeConfig::from_toml_str(&rmc_can_fixtures::cia402_joints_on_one_bus(6)).unwrap();
+        let cfg = BridgeConfig::from_toml_str(&rmc_can_fixtures::cia402_joints_on_one_bus(6)).unwrap();
         let e = cfg.check_bus_load(busload::DEFAULT_LIMIT).unwrap_err();
         let m = e.to_string();
         assert!(matches!(e, ConfigError::BusOverloaded { .. }));
-        for needle in [
-            "can0",
-            "6 CiA 402",
-            "2.010",
-            "1.665",
-            "split",
-            "fewer joints",
-            "at most 2 CiA 402",
-            "rate_hz",
-            "396 Hz",
-        ] {
+        for needle in
+            ["can0", "6 CiA 402", "2.010", "1.665", "split", "fewer joints", "at most 2 CiA 402", "rate_hz", "396 Hz"]
+        {
             assert!(m.contains(needle), "`{needle}` missing in: {m}");
         }
         let names: Vec<String> = (1..=6).map(|i| format!("j{i}")).collect();
-        assert!(matches!(
-            cfg.validate(&names),
-            Err(ConfigError::BusOverloaded { .. })
-        ));
+        assert!(matches!(cfg.validate(&names), Err(ConfigError::BusOverloaded { .. })));
         let l = &cfg.bus_loads()[0];
         assert!(l.load() > 2.0 && l.load_nominal() > 1.6);
     }

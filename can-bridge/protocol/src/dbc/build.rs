@@ -13,10 +13,7 @@ use crate::layout::{self, Layout};
 use crate::mit::{self, MitRanges};
 
 /// The messages of the joints `joints` of `cfg`, sorted by id.
-pub(super) fn messages<'a>(
-    cfg: &'a BridgeConfig,
-    joints: Vec<&'a JointConfig>,
-) -> Result<Vec<Message>, ConfigError> {
+pub(super) fn messages<'a>(cfg: &'a BridgeConfig, joints: Vec<&'a JointConfig>) -> Result<Vec<Message>, ConfigError> {
     let mut b = Builder {
         cfg,
         joints,
@@ -31,10 +28,7 @@ pub(super) fn messages<'a>(
         match j.protocol {
             JointProtocol::Cia402(_) => b.cia402_joint(j)?,
             JointProtocol::Mit(p) => {
-                let ranges = p.ranges().map_err(|source| ConfigError::Codec {
-                    joint: j.name.clone(),
-                    source,
-                })?;
+                let ranges = p.ranges().map_err(|source| ConfigError::Codec { joint: j.name.clone(), source })?;
                 b.mit_command(j, &ranges)?;
                 b.mit_reply(&mut replies, j, &p, &ranges)?;
             }
@@ -102,19 +96,13 @@ impl<'a> Drive<'a> {
             me: vec![name.clone()],
             name,
             node: u16::from(joint.node_id),
-            context: format!(
-                "joint {} on {}, node {}",
-                joint.name, joint.bus, joint.node_id
-            ),
+            context: format!("joint {} on {}, node {}", joint.name, joint.bus, joint.node_id),
         }
     }
 
     /// A message this drive sends.
     fn sends(&self, id: u16, name: String, dlc: u8, signals: Vec<Signal>) -> Message {
-        Message {
-            sender: self.name.clone(),
-            ..from_master(id, name, dlc, signals)
-        }
+        Message { sender: self.name.clone(), ..from_master(id, name, dlc, signals) }
     }
 }
 
@@ -133,11 +121,7 @@ impl Builder<'_> {
     fn add(&mut self, m: Message, bus: &str) -> Result<(), ConfigError> {
         if let Some((old, old_bus)) = self.messages.get(&m.id) {
             return Err(ConfigError::CobIdCollision {
-                bus: if old_bus == bus {
-                    bus.to_string()
-                } else {
-                    format!("{old_bus} + {bus} (one DBC)")
-                },
+                bus: if old_bus == bus { bus.to_string() } else { format!("{old_bus} + {bus} (one DBC)") },
                 id: u32::from(m.id),
                 first: old.name.clone(),
                 second: m.name,
@@ -164,11 +148,8 @@ impl Builder<'_> {
     /// NMT, SYNC and the master's heartbeat, on the bus of the first CiA 402 joint (none
     /// without one).
     fn master_messages(&mut self) -> Result<(), ConfigError> {
-        let Some(bus) = self
-            .joints
-            .iter()
-            .find(|j| matches!(j.protocol, JointProtocol::Cia402(_)))
-            .map(|j| j.bus.clone())
+        let Some(bus) =
+            self.joints.iter().find(|j| matches!(j.protocol, JointProtocol::Cia402(_))).map(|j| j.bus.clone())
         else {
             return Ok(());
         };
@@ -192,7 +173,9 @@ impl Builder<'_> {
         self.add(
             Message {
                 cycle_ms: self.cycle_ms,
-                comment: "CiA 301 SYNC without counter; every PDO is sent or applied on each SYNC (transmission type 1)".into(),
+                comment:
+                    "CiA 301 SYNC without counter; every PDO is sent or applied on each SYNC (transmission type 1)"
+                        .into(),
                 ..from_master(nmt::SYNC_ID, "SYNC".into(), 0, vec![])
             },
             &bus,
@@ -240,21 +223,13 @@ impl Builder<'_> {
         );
         let rpdo1 = vec![
             Signal::raw(controlword, me, "0x6040 controlword"),
-            Signal {
-                factor: t_f,
-                unit: "Nm",
-                ..Signal::raw(target_torque, me, target_comment)
-            },
+            Signal { factor: t_f, unit: "Nm", ..Signal::raw(target_torque, me, target_comment) },
         ];
         let [statusword, torque_actual] = &layout::TPDO1.fields;
         let torque_comment = "0x6077 torque actual value as joint torque";
         let tpdo1 = vec![
             Signal::raw(statusword, master, "0x6041 statusword"),
-            Signal {
-                factor: t_f,
-                unit: "Nm",
-                ..Signal::raw(torque_actual, master, torque_comment)
-            },
+            Signal { factor: t_f, unit: "Nm", ..Signal::raw(torque_actual, master, torque_comment) },
         ];
         let [position, velocity] = &layout::TPDO2.fields;
         let position_comment = format!(
@@ -266,46 +241,18 @@ impl Builder<'_> {
             s.velocity_counts_per_rad_s
         );
         let tpdo2 = vec![
-            Signal {
-                factor: p_f,
-                offset: p_o,
-                unit: "rad",
-                ..Signal::raw(position, master, position_comment)
-            },
-            Signal {
-                factor: v_f,
-                unit: "rad/s",
-                ..Signal::raw(velocity, master, velocity_comment)
-            },
+            Signal { factor: p_f, offset: p_o, unit: "rad", ..Signal::raw(position, master, position_comment) },
+            Signal { factor: v_f, unit: "rad/s", ..Signal::raw(velocity, master, velocity_comment) },
         ];
         let cyclic = |m: Message, what: &str| Message {
             cycle_ms: self.cycle_ms,
             comment: format!("{what} of {}", drive.context),
             ..m
         };
-        let rpdo1 = from_master(
-            pdo::RPDO1_BASE + n,
-            format!("{jn}_RPDO1"),
-            layout::RPDO1.dlc,
-            rpdo1,
-        );
-        let tpdo1 = drive.sends(
-            pdo::TPDO1_BASE + n,
-            format!("{jn}_TPDO1"),
-            layout::TPDO1.dlc,
-            tpdo1,
-        );
-        let tpdo2 = drive.sends(
-            pdo::TPDO2_BASE + n,
-            format!("{jn}_TPDO2"),
-            layout::TPDO2.dlc,
-            tpdo2,
-        );
-        let (rpdo1, tpdo1, tpdo2) = (
-            cyclic(rpdo1, "RPDO1"),
-            cyclic(tpdo1, "TPDO1"),
-            cyclic(tpdo2, "TPDO2"),
-        );
+        let rpdo1 = from_master(pdo::RPDO1_BASE + n, format!("{jn}_RPDO1"), layout::RPDO1.dlc, rpdo1);
+        let tpdo1 = drive.sends(pdo::TPDO1_BASE + n, format!("{jn}_TPDO1"), layout::TPDO1.dlc, tpdo1);
+        let tpdo2 = drive.sends(pdo::TPDO2_BASE + n, format!("{jn}_TPDO2"), layout::TPDO2.dlc, tpdo2);
+        let (rpdo1, tpdo1, tpdo2) = (cyclic(rpdo1, "RPDO1"), cyclic(tpdo1, "TPDO1"), cyclic(tpdo2, "TPDO2"));
         self.add(rpdo1, &drive.joint.bus)?;
         self.add(tpdo1, &drive.joint.bus)?;
         self.add(tpdo2, &drive.joint.bus)
@@ -323,12 +270,7 @@ impl Builder<'_> {
         ];
         let emcy = Message {
             comment: format!("EMCY of {ctx}"),
-            ..drive.sends(
-                nmt::EMCY_BASE + n,
-                format!("{jn}_EMCY"),
-                layout::EMCY.dlc,
-                emcy,
-            )
+            ..drive.sends(nmt::EMCY_BASE + n, format!("{jn}_EMCY"), layout::EMCY.dlc, emcy)
         };
         let response = Message {
             comment: format!("SDO server to client, {ctx}"),
@@ -373,33 +315,17 @@ impl Builder<'_> {
         let n2 = j.gear_ratio * j.gear_ratio;
         let [p, v, kp, kd, t] = &layout::MIT_COMMAND.fields;
         let dir_v = mit_scaled(j, r.v, mit::V_BITS, 1.0 / j.gear_ratio, true);
-        let (kp_s, kd_s) = (
-            mit_scaled(j, r.kp, mit::KP_BITS, n2, false),
-            mit_scaled(j, r.kd, mit::KD_BITS, n2, false),
-        );
+        let (kp_s, kd_s) = (mit_scaled(j, r.kp, mit::KP_BITS, n2, false), mit_scaled(j, r.kd, mit::KD_BITS, n2, false));
         let dir_t = mit_scaled(j, r.t, mit::T_BITS, j.gear_ratio, true);
         let signals = vec![
             Signal {
                 unit: "rad",
-                ..Signal::raw(p, &me, "position set-point as joint position")
-                    .scaled(mit_position(j, r))
+                ..Signal::raw(p, &me, "position set-point as joint position").scaled(mit_position(j, r))
             },
-            Signal {
-                unit: "rad/s",
-                ..Signal::raw(v, &me, "velocity set-point as joint velocity").scaled(dir_v)
-            },
-            Signal {
-                unit: "Nm/rad",
-                ..Signal::raw(kp, &me, "stiffness as joint stiffness").scaled(kp_s)
-            },
-            Signal {
-                unit: "Nms/rad",
-                ..Signal::raw(kd, &me, "damping as joint damping").scaled(kd_s)
-            },
-            Signal {
-                unit: "Nm",
-                ..Signal::raw(t, &me, "feed-forward torque as joint torque").scaled(dir_t)
-            },
+            Signal { unit: "rad/s", ..Signal::raw(v, &me, "velocity set-point as joint velocity").scaled(dir_v) },
+            Signal { unit: "Nm/rad", ..Signal::raw(kp, &me, "stiffness as joint stiffness").scaled(kp_s) },
+            Signal { unit: "Nms/rad", ..Signal::raw(kd, &me, "damping as joint damping").scaled(kd_s) },
+            Signal { unit: "Nm", ..Signal::raw(t, &me, "feed-forward torque as joint torque").scaled(dir_t) },
         ];
         self.add(
             Message {
@@ -460,14 +386,8 @@ impl Builder<'_> {
                 second: format!("MIT reply of `{}`", j.name),
             });
         }
-        m.signals.extend(
-            mit_reply_signals(j, r, &self.master)
-                .into_iter()
-                .map(|s| Signal {
-                    mux: Mux::Value(id),
-                    ..s
-                }),
-        );
+        m.signals
+            .extend(mit_reply_signals(j, r, &self.master).into_iter().map(|s| Signal { mux: Mux::Value(id), ..s }));
         Ok(())
     }
 }
@@ -482,13 +402,7 @@ fn mit_position(j: &JointConfig, r: &MitRanges) -> (f64, f64) {
 }
 
 /// Factor and offset of another MIT field scaled by `scale` (and the direction if `directed`).
-fn mit_scaled(
-    j: &JointConfig,
-    range: mit::Range,
-    bits: u32,
-    scale: f64,
-    directed: bool,
-) -> (f64, f64) {
+fn mit_scaled(j: &JointConfig, range: mit::Range, bits: u32, scale: f64, directed: bool) -> (f64, f64) {
     let d = if directed { j.direction.sign() } else { 1.0 };
     (d * range.step(bits) * scale, d * range.min * scale)
 }
@@ -497,10 +411,7 @@ fn mit_scaled(
 fn mit_reply_signals(j: &JointConfig, r: &MitRanges, master: &[String]) -> Vec<Signal> {
     let jn = sanitize(&j.name);
     let [_, p, v, t, temperature, error] = &layout::MIT_REPLY.fields;
-    let named = |s: Signal| Signal {
-        name: format!("{jn}_{}", s.name),
-        ..s
-    };
+    let named = |s: Signal| Signal { name: format!("{jn}_{}", s.name), ..s };
     let dir_v = mit_scaled(j, r.v, mit::V_BITS, 1.0 / j.gear_ratio, true);
     let dir_t = mit_scaled(j, r.t_reply, mit::T_BITS, j.gear_ratio, true);
     let name = &j.name;
@@ -509,26 +420,15 @@ fn mit_reply_signals(j: &JointConfig, r: &MitRanges, master: &[String]) -> Vec<S
             unit: "rad",
             ..Signal::raw(p, master, format!("position of joint {name}")).scaled(mit_position(j, r))
         }),
-        named(Signal {
-            unit: "rad/s",
-            ..Signal::raw(v, master, format!("velocity of joint {name}")).scaled(dir_v)
-        }),
+        named(Signal { unit: "rad/s", ..Signal::raw(v, master, format!("velocity of joint {name}")).scaled(dir_v) }),
         named(Signal {
             unit: "Nm",
             ..Signal::raw(t, master, format!("torque of joint {name} (reply range)")).scaled(dir_t)
         }),
         named(Signal {
             unit: "degC",
-            ..Signal::raw(
-                temperature,
-                master,
-                "byte 6 if sent (model specific: temperature)",
-            )
+            ..Signal::raw(temperature, master, "byte 6 if sent (model specific: temperature)")
         }),
-        named(Signal::raw(
-            error,
-            master,
-            "byte 7 if sent (model specific: error code)",
-        )),
+        named(Signal::raw(error, master, "byte 7 if sent (model specific: error code)")),
     ]
 }

@@ -96,11 +96,7 @@ impl Signal {
     /// pair (the scaling helpers return one).
     #[must_use]
     pub fn scaled(self, (factor, offset): (f64, f64)) -> Self {
-        Self {
-            factor,
-            offset,
-            ..self
-        }
+        Self { factor, offset, ..self }
     }
 
     /// The signal's raw (unscaled, unsigned) bits in `data`, as DBC defines them (see
@@ -136,16 +132,7 @@ pub struct Message {
 /// leading digit gets a `J` prefix.
 #[must_use]
 pub fn sanitize(name: &str) -> String {
-    let mut s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
+    let mut s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
     if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
         s.insert(0, 'J');
     }
@@ -171,11 +158,7 @@ pub fn generate(cfg: &BridgeConfig) -> Result<String, ConfigError> {
 
 /// A DBC file describing the frames of bus `interface`.
 pub fn generate_for_bus(cfg: &BridgeConfig, interface: &str) -> Result<String, ConfigError> {
-    Ok(render::render(
-        cfg,
-        &messages_for_bus(cfg, interface)?,
-        interface,
-    ))
+    Ok(render::render(cfg, &messages_for_bus(cfg, interface)?, interface))
 }
 
 #[cfg(test)]
@@ -188,24 +171,12 @@ mod tests {
         let cfg = BridgeConfig::from_toml_str(rmc_can_fixtures::ONE_MIT_JOINT).unwrap();
         let msgs = messages(&cfg).unwrap();
         let cmd = msgs.iter().find(|m| m.name == "m_MIT_Cmd").unwrap();
-        let raw = mit::MitCommandRaw {
-            p: 0xABCD,
-            v: 0x123,
-            kp: 0x456,
-            kd: 0x789,
-            t: 0xABC,
-        };
+        let raw = mit::MitCommandRaw { p: 0xABCD, v: 0x123, kp: 0x456, kd: 0x789, t: 0xABC };
         let bytes = raw.to_bytes();
         let got: Vec<u64> = cmd.signals.iter().map(|s| s.extract_raw(&bytes)).collect();
         assert_eq!(got, vec![0xABCD, 0x123, 0x456, 0x789, 0xABC]);
         let rep = msgs.iter().find(|m| m.name == "MIT_Reply_020").unwrap();
-        let head = mit::MitReplyRaw {
-            motor_id: 9,
-            p: 0x1234,
-            v: 0xFED,
-            t: 0x0A5,
-        }
-        .to_bytes();
+        let head = mit::MitReplyRaw { motor_id: 9, p: 0x1234, v: 0xFED, t: 0x0A5 }.to_bytes();
         let mut b = [0u8; 8];
         b[..6].copy_from_slice(&head);
         b[6] = 33;
@@ -224,10 +195,7 @@ mod tests {
     #[test]
     fn collisions_between_buses_are_reported() {
         let cfg = BridgeConfig::from_toml_str(rmc_can_fixtures::TWO_BUSES_ONE_NODE_ID).unwrap();
-        assert!(matches!(
-            generate(&cfg),
-            Err(ConfigError::CobIdCollision { .. })
-        ));
+        assert!(matches!(generate(&cfg), Err(ConfigError::CobIdCollision { .. })));
         let d0 = generate_for_bus(&cfg, "can0").unwrap();
         assert!(d0.contains("BO_ 513 joint1_RPDO1: 4 Master") && !d0.contains("joint2_RPDO1"));
     }

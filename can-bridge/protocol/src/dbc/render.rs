@@ -18,10 +18,7 @@ fn quote(s: &str) -> String {
 fn phys_range(s: &Signal) -> (f64, f64) {
     let f = &s.field;
     let (lo, hi) = if f.signed {
-        (
-            -(2f64.powi(f.length as i32 - 1)),
-            2f64.powi(f.length as i32 - 1) - 1.0,
-        )
+        (-(2f64.powi(f.length as i32 - 1)), 2f64.powi(f.length as i32 - 1) - 1.0)
     } else {
         (0.0, 2f64.powi(f.length as i32) - 1.0)
     };
@@ -71,9 +68,7 @@ pub(super) fn render(cfg: &BridgeConfig, msgs: &[Message], scope: &str) -> Strin
     for j in &cfg.joints {
         let n = sanitize(&j.name);
         if msgs.iter().any(|m| {
-            m.sender == n
-                || m.other_senders.contains(&n)
-                || m.signals.iter().any(|s| s.receivers.contains(&n))
+            m.sender == n || m.other_senders.contains(&n) || m.signals.iter().any(|s| s.receivers.contains(&n))
         }) && !nodes.contains(&n)
         {
             nodes.push(n);
@@ -118,11 +113,7 @@ pub(super) fn render(cfg: &BridgeConfig, msgs: &[Message], scope: &str) -> Strin
         cfg.joints.len(),
         cfg.master.rate_hz
     );
-    let _ = writeln!(
-        o,
-        "CM_ BU_ {MASTER_NODE} \"the bridge (CANopen master node {})\";",
-        cfg.master.node_id
-    );
+    let _ = writeln!(o, "CM_ BU_ {MASTER_NODE} \"the bridge (CANopen master node {})\";", cfg.master.node_id);
     for j in &cfg.joints {
         let n = sanitize(&j.name);
         if nodes.contains(&n) {
@@ -156,13 +147,7 @@ pub(super) fn render(cfg: &BridgeConfig, msgs: &[Message], scope: &str) -> Strin
     }
     for m in msgs {
         if !m.other_senders.is_empty() {
-            let _ = writeln!(
-                o,
-                "BO_TX_BU_ {} : {},{};",
-                m.id,
-                m.sender,
-                m.other_senders.join(",")
-            );
+            let _ = writeln!(o, "BO_TX_BU_ {} : {},{};", m.id, m.sender, m.other_senders.join(","));
         }
     }
     for m in msgs {

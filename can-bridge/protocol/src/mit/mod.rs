@@ -143,27 +143,12 @@ pub struct MitRanges {
 impl MitRanges {
     /// CubeMars AK80-9: p ±12.5 rad, v ±50 rad/s, t ±18 N·m, Kp 0–500, Kd 0–5.
     pub const AK80_9: Self = Self {
-        p: Range {
-            min: -12.5,
-            max: 12.5,
-        },
-        v: Range {
-            min: -50.0,
-            max: 50.0,
-        },
-        kp: Range {
-            min: 0.0,
-            max: 500.0,
-        },
+        p: Range { min: -12.5, max: 12.5 },
+        v: Range { min: -50.0, max: 50.0 },
+        kp: Range { min: 0.0, max: 500.0 },
         kd: Range { min: 0.0, max: 5.0 },
-        t: Range {
-            min: -18.0,
-            max: 18.0,
-        },
-        t_reply: Range {
-            min: -18.0,
-            max: 18.0,
-        },
+        t: Range { min: -18.0, max: 18.0 },
+        t_reply: Range { min: -18.0, max: 18.0 },
     };
 
     /// Symmetric ranges as in the configuration: p ±`p_max`, v ±`v_max`, t ±`t_max`, reply
@@ -221,13 +206,7 @@ impl MitCommandRaw {
     /// The 8 data bytes.
     #[must_use]
     pub fn to_bytes(&self) -> [u8; 8] {
-        let (p, v, kp, kd, t) = (
-            self.p,
-            self.v & 0xFFF,
-            self.kp & 0xFFF,
-            self.kd & 0xFFF,
-            self.t & 0xFFF,
-        );
+        let (p, v, kp, kd, t) = (self.p, self.v & 0xFFF, self.kp & 0xFFF, self.kd & 0xFFF, self.t & 0xFFF);
         [
             (p >> 8) as u8,
             p as u8,
@@ -362,10 +341,7 @@ impl MitCommandFrame {
         }
         let mut b = [0u8; 8];
         b.copy_from_slice(d);
-        Ok(Self::Command(MitCommand::from_raw(
-            &MitCommandRaw::from_bytes(&b),
-            r,
-        )))
+        Ok(Self::Command(MitCommand::from_raw(&MitCommandRaw::from_bytes(&b), r)))
     }
 }
 
@@ -404,26 +380,14 @@ impl MitReplyRaw {
     #[must_use]
     pub fn to_bytes(&self) -> [u8; 6] {
         let (p, v, t) = (self.p, self.v & 0xFFF, self.t & 0xFFF);
-        [
-            self.motor_id,
-            (p >> 8) as u8,
-            p as u8,
-            (v >> 4) as u8,
-            (((v & 0xF) << 4) | (t >> 8)) as u8,
-            t as u8,
-        ]
+        [self.motor_id, (p >> 8) as u8, p as u8, (v >> 4) as u8, (((v & 0xF) << 4) | (t >> 8)) as u8, t as u8]
     }
 
     /// From the first 6 data bytes.
     #[must_use]
     pub fn from_bytes(b: &[u8; 6]) -> Self {
         let w = b.map(u16::from);
-        Self {
-            motor_id: b[0],
-            p: (w[1] << 8) | w[2],
-            v: (w[3] << 4) | (w[4] >> 4),
-            t: ((w[4] & 0xF) << 8) | w[5],
-        }
+        Self { motor_id: b[0], p: (w[1] << 8) | w[2], v: (w[3] << 4) | (w[4] >> 4), t: ((w[4] & 0xF) << 8) | w[5] }
     }
 }
 
@@ -482,19 +446,11 @@ impl MitReply {
     }
 
     /// Decodes the reply of motor `motor_id` sent on `master_id`.
-    pub fn decode<F: Frame>(
-        motor_id: u8,
-        master_id: u16,
-        frame: &F,
-        r: &MitRanges,
-    ) -> Result<Self, CodecError> {
+    pub fn decode<F: Frame>(motor_id: u8, master_id: u16, frame: &F, r: &MitRanges) -> Result<Self, CodecError> {
         let motor_id = check_node_id(motor_id)?;
         let d = expect(frame, check_master_id(master_id)?, 6, 8)?;
         if d[0] != motor_id {
-            return Err(CodecError::WrongMotorId {
-                expected: motor_id,
-                actual: d[0],
-            });
+            return Err(CodecError::WrongMotorId { expected: motor_id, actual: d[0] });
         }
         let mut head = [0u8; 6];
         head.copy_from_slice(&d[..6]);
@@ -521,21 +477,12 @@ mod tests {
 
     #[test]
     fn vector_zero_command() {
-        assert_eq!(
-            bytes(MitCommand::default()),
-            [0x7F, 0xFF, 0x7F, 0xF0, 0x00, 0x00, 0x07, 0xFF]
-        );
+        assert_eq!(bytes(MitCommand::default()), [0x7F, 0xFF, 0x7F, 0xF0, 0x00, 0x00, 0x07, 0xFF]);
     }
 
     #[test]
     fn vector_p1_kp20_kd05_t15() {
-        let c = MitCommand {
-            position: 1.0,
-            velocity: 0.0,
-            kp: 20.0,
-            kd: 0.5,
-            torque: 1.5,
-        };
+        let c = MitCommand { position: 1.0, velocity: 0.0, kp: 20.0, kd: 0.5, torque: 1.5 };
         assert_eq!(bytes(c), [0x8A, 0x3C, 0x7F, 0xF0, 0xA3, 0x19, 0x98, 0xAA]);
         let f: ClassicFrame = c.encode(1, &MitRanges::AK80_9).unwrap();
         assert_eq!(f.raw_id(), 1);
@@ -544,32 +491,11 @@ mod tests {
 
     #[test]
     fn clamps_before_packing() {
-        let c = MitCommand {
-            position: 100.0,
-            velocity: -100.0,
-            kp: 1e4,
-            kd: -1.0,
-            torque: 50.0,
-        };
+        let c = MitCommand { position: 100.0, velocity: -100.0, kp: 1e4, kd: -1.0, torque: 50.0 };
         let raw = c.to_raw(&MitRanges::AK80_9).unwrap();
-        assert_eq!(
-            raw,
-            MitCommandRaw {
-                p: 0xFFFF,
-                v: 0,
-                kp: 0xFFF,
-                kd: 0,
-                t: 0xFFF
-            }
-        );
-        let bad = MitCommand {
-            torque: f64::NAN,
-            ..MitCommand::default()
-        };
-        assert!(matches!(
-            bad.to_raw(&MitRanges::AK80_9),
-            Err(CodecError::NotFinite { .. })
-        ));
+        assert_eq!(raw, MitCommandRaw { p: 0xFFFF, v: 0, kp: 0xFFF, kd: 0, t: 0xFFF });
+        let bad = MitCommand { torque: f64::NAN, ..MitCommand::default() };
+        assert!(matches!(bad.to_raw(&MitRanges::AK80_9), Err(CodecError::NotFinite { .. })));
     }
 
     #[test]
@@ -578,13 +504,7 @@ mod tests {
         for t_raw in 0xFF0u16..=0xFFF {
             let torque = uint_to_float(t_raw, -18.0, 18.0, T_BITS);
             // every field at its maximum
-            let c = MitCommand {
-                position: 12.5,
-                velocity: 50.0,
-                kp: 500.0,
-                kd: 5.0,
-                torque,
-            };
+            let c = MitCommand { position: 12.5, velocity: 50.0, kp: 500.0, kd: 5.0, torque };
             let raw = c.to_raw(&r).unwrap();
             let b = raw.to_bytes();
             assert!(MitSpecial::from_bytes(&b).is_none(), "{b:02X?}");
@@ -612,14 +532,8 @@ mod tests {
     fn reply_layout_and_ranges() {
         let mut r = MitRanges::AK80_9;
         r.t_reply = Range::symmetric("t", 36.0).unwrap();
-        let reply = MitReply {
-            motor_id: 5,
-            position: 0.0,
-            velocity: 0.0,
-            torque: 0.0,
-            temperature: Some(40),
-            error: None,
-        };
+        let reply =
+            MitReply { motor_id: 5, position: 0.0, velocity: 0.0, torque: 0.0, temperature: Some(40), error: None };
         let f: ClassicFrame = reply.encode(0x7F, &r).unwrap();
         assert_eq!(f.raw_id(), 0x7F);
         assert_eq!(f.data(), &[5, 0x7F, 0xFF, 0x7F, 0xF7, 0xFF, 40]);
@@ -627,31 +541,15 @@ mod tests {
         assert_eq!(d.temperature, Some(40));
         assert_eq!(d.error, None);
         // torque 18 N·m over ±36 reads back as 18 over the reply range, not the command range
-        let f: ClassicFrame = MitReply {
-            torque: 18.0,
-            ..reply
-        }
-        .encode(0x7F, &r)
-        .unwrap();
+        let f: ClassicFrame = MitReply { torque: 18.0, ..reply }.encode(0x7F, &r).unwrap();
         let d = MitReply::decode(5, 0x7F, &f, &r).unwrap();
         assert!((d.torque - 18.0).abs() <= r.t_reply.step(T_BITS));
-        assert!(matches!(
-            MitReply::decode(6, 0x7F, &f, &r),
-            Err(CodecError::WrongMotorId {
-                expected: 6,
-                actual: 5
-            })
-        ));
+        assert!(matches!(MitReply::decode(6, 0x7F, &f, &r), Err(CodecError::WrongMotorId { expected: 6, actual: 5 })));
         assert_eq!(MitReply::peek_motor_id(0x7F, &f).unwrap(), 5);
         let short = ClassicFrame::standard(0x7F, &[5, 0, 0, 0, 0]).unwrap();
         assert!(matches!(
             MitReply::decode(5, 0x7F, &short, &r),
-            Err(CodecError::WrongDlc {
-                dlc: 5,
-                min: 6,
-                max: 8,
-                ..
-            })
+            Err(CodecError::WrongDlc { dlc: 5, min: 6, max: 8, .. })
         ));
     }
 }

@@ -59,14 +59,7 @@ impl MitScaling {
     /// The motor command for joint set-points: position `q` (rad), velocity `qd` (rad/s),
     /// stiffness `kp` (N·m/rad), damping `kd` (N·m·s/rad), feed-forward torque `tau` (N·m,
     /// clamped to ±`max_torque_nm`). The codec clamps further to the motor's ranges.
-    pub fn command(
-        &self,
-        q: f64,
-        qd: f64,
-        kp: f64,
-        kd: f64,
-        tau: f64,
-    ) -> Result<MitCommand, CodecError> {
+    pub fn command(&self, q: f64, qd: f64, kp: f64, kd: f64, tau: f64) -> Result<MitCommand, CodecError> {
         let n = self.gear_ratio;
         let tau = finite("joint torque", tau)?.clamp(-self.max_torque_nm, self.max_torque_nm);
         Ok(MitCommand {
@@ -130,10 +123,6 @@ mod tests {
         assert_eq!(c.torque, -10.0); // clamped to 20 N·m at the joint, / N, negated
         let r = s.reply(1, 0.5, 1.0, 8.0).unwrap();
         let fb = s.feedback(&r);
-        assert!(
-            (fb.q - 0.5).abs() < 1e-12
-                && (fb.qd - 1.0).abs() < 1e-12
-                && (fb.tau - 8.0).abs() < 1e-12
-        );
+        assert!((fb.q - 0.5).abs() < 1e-12 && (fb.qd - 1.0).abs() < 1e-12 && (fb.tau - 8.0).abs() < 1e-12);
     }
 }

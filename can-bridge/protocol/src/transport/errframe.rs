@@ -115,23 +115,15 @@ impl BusErrorReport {
 /// Real-time: allocation-free.
 pub fn decode_error_frame(can_id: u32, data: &[u8]) -> Result<BusErrorReport, CodecError> {
     if data.len() != 8 {
-        return Err(CodecError::MalformedErrorFrame {
-            reason: "error frames carry 8 data bytes",
-        });
+        return Err(CodecError::MalformedErrorFrame { reason: "error frames carry 8 data bytes" });
     }
     let class = can_id & CAN_ERR_MASK;
     if class == 0 {
-        return Err(CodecError::MalformedErrorFrame {
-            reason: "no error class bit set",
-        });
+        return Err(CodecError::MalformedErrorFrame { reason: "no error class bit set" });
     }
     let has = |bit: u32| class & bit != 0;
     let ctrl = if has(class::CONTROLLER) { data[1] } else { 0 };
-    let (tx, rx) = if has(class::COUNTERS) {
-        (Some(data[6]), Some(data[7]))
-    } else {
-        (None, None)
-    };
+    let (tx, rx) = if has(class::COUNTERS) { (Some(data[6]), Some(data[7])) } else { (None, None) };
     let state = if has(class::BUS_OFF) {
         Some(BusState::BusOff)
     } else if ctrl & (controller::RX_PASSIVE | controller::TX_PASSIVE) != 0 {
@@ -187,11 +179,7 @@ mod tests {
         .unwrap();
         assert_eq!(r.state, Some(BusState::Passive));
         assert_eq!((r.tx_errors, r.rx_errors), (Some(130), Some(5)));
-        let r = decode_error_frame(
-            class::CONTROLLER,
-            &[0, controller::RX_WARNING, 0, 0, 0, 0, 0, 0],
-        )
-        .unwrap();
+        let r = decode_error_frame(class::CONTROLLER, &[0, controller::RX_WARNING, 0, 0, 0, 0, 0, 0]).unwrap();
         assert_eq!(r.state, Some(BusState::Warning));
         let r = decode_error_frame(class::COUNTERS, &[0, 0, 0, 0, 0, 0, 100, 0]).unwrap();
         assert_eq!(r.state, Some(BusState::Warning));
@@ -202,11 +190,7 @@ mod tests {
     #[test]
     fn details_and_malformed() {
         let r = decode_error_frame(
-            CAN_ERR_FLAG
-                | class::PROTOCOL
-                | class::NO_ACK
-                | class::LOST_ARBITRATION
-                | class::CONTROLLER,
+            CAN_ERR_FLAG | class::PROTOCOL | class::NO_ACK | class::LOST_ARBITRATION | class::CONTROLLER,
             &[7, controller::RX_OVERFLOW, 0x04, 0x0A, 0, 0, 0, 0],
         )
         .unwrap();

@@ -67,16 +67,11 @@ impl MemoryBus {
         if let Ok(mut s) = shared.state.lock() {
             s.capacity = capacity.max(1);
         }
-        Self {
-            shared: Arc::new(shared),
-        }
+        Self { shared: Arc::new(shared) }
     }
 
     fn lock(&self) -> Result<MutexGuard<'_, State>, TransportError> {
-        self.shared
-            .state
-            .lock()
-            .map_err(|_| TransportError::BusClosed)
+        self.shared.state.lock().map_err(|_| TransportError::BusClosed)
     }
 
     /// Connects a new endpoint (it receives every frame sent after this call).
@@ -92,10 +87,7 @@ impl MemoryBus {
                 s.endpoints.len() - 1
             }
         };
-        Ok(MemoryEndpoint {
-            shared: Arc::clone(&self.shared),
-            index,
-        })
+        Ok(MemoryEndpoint { shared: Arc::clone(&self.shared), index })
     }
 
     /// Current bus time.
@@ -160,28 +152,19 @@ pub struct MemoryEndpoint {
 
 impl MemoryEndpoint {
     fn lock(&self) -> Result<MutexGuard<'_, State>, TransportError> {
-        self.shared
-            .state
-            .lock()
-            .map_err(|_| TransportError::BusClosed)
+        self.shared.state.lock().map_err(|_| TransportError::BusClosed)
     }
 
     /// Events dropped because this endpoint's queue was full.
     pub fn dropped(&self) -> Result<u64, TransportError> {
         let s = self.lock()?;
-        Ok(s.endpoints
-            .get(self.index)
-            .and_then(Option::as_ref)
-            .map_or(0, |q| q.dropped))
+        Ok(s.endpoints.get(self.index).and_then(Option::as_ref).map_or(0, |q| q.dropped))
     }
 
     /// Events waiting in this endpoint's queue.
     pub fn pending(&self) -> Result<usize, TransportError> {
         let s = self.lock()?;
-        Ok(s.endpoints
-            .get(self.index)
-            .and_then(Option::as_ref)
-            .map_or(0, |q| q.events.len()))
+        Ok(s.endpoints.get(self.index).and_then(Option::as_ref).map_or(0, |q| q.events.len()))
     }
 }
 
@@ -210,14 +193,7 @@ impl Transport for MemoryEndpoint {
             }
             if let Some(q) = q {
                 if passes(&q.filters, frame) {
-                    push(
-                        q,
-                        cap,
-                        Event::Frame {
-                            frame: *frame,
-                            timestamp,
-                        },
-                    );
+                    push(q, cap, Event::Frame { frame: *frame, timestamp });
                 }
             }
         }
@@ -226,18 +202,11 @@ impl Transport for MemoryEndpoint {
         Ok(())
     }
 
-    fn receive(
-        &mut self,
-        timeout: Duration,
-    ) -> Result<Option<Event<ClassicFrame>>, TransportError> {
+    fn receive(&mut self, timeout: Duration) -> Result<Option<Event<ClassicFrame>>, TransportError> {
         let deadline = Instant::now().checked_add(timeout);
         let mut s = self.lock()?;
         loop {
-            let q = s
-                .endpoints
-                .get_mut(self.index)
-                .and_then(Option::as_mut)
-                .ok_or(TransportError::BusClosed)?;
+            let q = s.endpoints.get_mut(self.index).and_then(Option::as_mut).ok_or(TransportError::BusClosed)?;
             if let Some(e) = q.events.pop_front() {
                 return Ok(Some(e));
             }
@@ -247,22 +216,13 @@ impl Transport for MemoryEndpoint {
                 Some(_) => return Ok(None),
                 None => Duration::from_secs(3600),
             };
-            s = self
-                .shared
-                .arrived
-                .wait_timeout(s, left)
-                .map_err(|_| TransportError::BusClosed)?
-                .0;
+            s = self.shared.arrived.wait_timeout(s, left).map_err(|_| TransportError::BusClosed)?.0;
         }
     }
 
     fn set_filters(&mut self, filters: &[Filter]) -> Result<(), TransportError> {
         let mut s = self.lock()?;
-        let q = s
-            .endpoints
-            .get_mut(self.index)
-            .and_then(Option::as_mut)
-            .ok_or(TransportError::BusClosed)?;
+        let q = s.endpoints.get_mut(self.index).and_then(Option::as_mut).ok_or(TransportError::BusClosed)?;
         q.filters = Some(filters.to_vec());
         Ok(())
     }
@@ -323,11 +283,7 @@ mod tests {
         b.set_filters(&[]).unwrap();
         a.send(&f(0x181, 0)).unwrap();
         assert!(b.receive(Duration::ZERO).unwrap().is_none());
-        bus.inject_error(BusErrorReport {
-            state: Some(super::super::BusState::BusOff),
-            ..Default::default()
-        })
-        .unwrap();
+        bus.inject_error(BusErrorReport { state: Some(super::super::BusState::BusOff), ..Default::default() }).unwrap();
         assert!(
             matches!(b.receive(Duration::ZERO).unwrap(), Some(Event::BusError { report, .. }) if report.is_bus_off())
         );

@@ -41,10 +41,7 @@ impl Filter {
     /// Function code `base` (e.g. 0x180) of every node: mask 0x780.
     #[must_use]
     pub const fn function(base: u16) -> Self {
-        Self {
-            id: base,
-            mask: 0x780,
-        }
+        Self { id: base, mask: 0x780 }
     }
 
     /// Whether an 11-bit id passes.

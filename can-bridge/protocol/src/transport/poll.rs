@@ -23,11 +23,7 @@ impl PollSet for super::socketcan::SocketCanTransport {
         use std::os::fd::AsRawFd;
         let mut fds: Vec<libc::pollfd> = buses
             .iter()
-            .map(|b| libc::pollfd {
-                fd: b.socket().as_raw_fd(),
-                events: libc::POLLIN,
-                revents: 0,
-            })
+            .map(|b| libc::pollfd { fd: b.socket().as_raw_fd(), events: libc::POLLIN, revents: 0 })
             .collect();
         let ts = libc::timespec {
             tv_sec: libc::time_t::try_from(timeout.as_secs()).unwrap_or(libc::time_t::MAX),

@@ -35,10 +35,7 @@ impl SocketCanTransport {
         socket.set_nonblocking(false)?;
         socket.set_error_filter_accept_all()?;
         socket.set_recv_timestamp(true)?;
-        Ok(Self {
-            socket,
-            interface: interface.to_string(),
-        })
+        Ok(Self { socket, interface: interface.to_string() })
     }
 
     /// The interface name.
@@ -55,11 +52,7 @@ impl SocketCanTransport {
 
     /// Waits until the socket is readable or `timeout` passes; `true` if readable.
     fn wait_readable(&self, timeout: Duration) -> Result<bool, TransportError> {
-        let mut pfd = libc::pollfd {
-            fd: self.socket.as_raw_fd(),
-            events: libc::POLLIN,
-            revents: 0,
-        };
+        let mut pfd = libc::pollfd { fd: self.socket.as_raw_fd(), events: libc::POLLIN, revents: 0 };
         let ts = libc::timespec {
             tv_sec: libc::time_t::try_from(timeout.as_secs()).unwrap_or(libc::time_t::MAX),
             tv_nsec: libc::c_long::from(i32::try_from(timeout.subsec_nanos()).unwrap_or(0)),
@@ -92,9 +85,7 @@ impl Transport for SocketCanTransport {
     fn send(&mut self, frame: &CanFrame) -> Result<(), TransportError> {
         self.socket.write_frame(frame).map_err(|e| {
             if e.raw_os_error() == Some(libc::ENOBUFS) {
-                TransportError::TxQueueFull {
-                    interface: self.interface.clone(),
-                }
+                TransportError::TxQueueFull { interface: self.interface.clone() }
             } else {
                 TransportError::Io(e)
             }
@@ -107,22 +98,16 @@ impl Transport for SocketCanTransport {
         }
         let (frame, t) = match self.socket.read_frame_with_timestamp() {
             Ok(x) => x,
-            Err(e)
-                if matches!(
-                    e.kind(),
-                    std::io::ErrorKind::WouldBlock | std::io::ErrorKind::Interrupted
-                ) =>
-            {
+            Err(e) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::Interrupted) => {
                 return Ok(None)
             }
             Err(e) => return Err(TransportError::Io(e)),
         };
         let timestamp = kernel_time(t);
         Ok(Some(match frame {
-            CanFrame::Error(ef) => Event::BusError {
-                report: decode_error_frame(ef.error_bits(), ef.data())?,
-                timestamp,
-            },
+            CanFrame::Error(ef) => {
+                Event::BusError { report: decode_error_frame(ef.error_bits(), ef.data())?, timestamp }
+            }
             frame => Event::Frame { frame, timestamp },
         }))
     }
@@ -130,12 +115,7 @@ impl Transport for SocketCanTransport {
     fn set_filters(&mut self, filters: &[Filter]) -> Result<(), TransportError> {
         let f: Vec<CanFilter> = filters
             .iter()
-            .map(|f| {
-                CanFilter::new(
-                    u32::from(f.id & 0x7FF),
-                    u32::from(f.mask & 0x7FF) | CAN_EFF_FLAG,
-                )
-            })
+            .map(|f| CanFilter::new(u32::from(f.id & 0x7FF), u32::from(f.mask & 0x7FF) | CAN_EFF_FLAG))
             .collect();
         self.socket.set_filters(&f)?;
         Ok(())
