@@ -5,37 +5,10 @@ use rmc_core::control::{ControlLaw, Controller, ControllerConfig, ControllerStat
 use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::simulation::{ClosedLoop, ReferenceSource};
 use rmc_core::*;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations<R>(f: impl FnOnce() -> R) -> usize {
-    let before = ALLOCS.with(|c| c.get());
-    std::hint::black_box(f());
-    ALLOCS.with(|c| c.get()) - before
-}
+static GLOBAL: rmc_test_support::Counting = rmc_test_support::Counting;
+use rmc_test_support::allocations;
 
 fn panda() -> Model {
     Model::from_urdf_str(

@@ -3,38 +3,11 @@
 use approx::assert_relative_eq;
 use rmc_core::plant::{Integrator, Plant, PlantConfig, PlantState};
 use rmc_core::*;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
 /// Counts this thread's allocations (for the elastic plant's allocation check; see also `alloc.rs`).
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations<R>(f: impl FnOnce() -> R) -> usize {
-    let before = ALLOCS.with(|c| c.get());
-    std::hint::black_box(f());
-    ALLOCS.with(|c| c.get()) - before
-}
+static GLOBAL: rmc_test_support::Counting = rmc_test_support::Counting;
+use rmc_test_support::allocations;
 
 fn frictionless_panda() -> Model {
     let opts = LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);

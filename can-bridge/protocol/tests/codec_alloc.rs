@@ -1,9 +1,6 @@
 //! The codecs, unit conversions, state machine and object-dictionary service are
 //! "Real-time: allocation-free": proven with a counting global allocator.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use rmc_can::cia402::{
     drive_transition, master_controlword, Controlword, DriveEvents, DriveState, Message, ObjectAddress,
     ObjectDictionary, QuickStopOption, Rpdo1, SdoData, SdoRequest, Statusword, Tpdo1, Tpdo2,
@@ -12,32 +9,9 @@ use rmc_can::mit::{MitCommand, MitCommandFrame, MitRanges, MitReply};
 use rmc_can::transport::decode_error_frame;
 use rmc_can::{BridgeConfig, ClassicFrame};
 
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations(f: impl FnOnce()) -> usize {
-    let before = ALLOCS.with(Cell::get);
-    f();
-    ALLOCS.with(Cell::get) - before
-}
+static GLOBAL: rmc_test_support::Counting = rmc_test_support::Counting;
+use rmc_test_support::allocations;
 
 #[test]
 fn one_control_cycle_allocates_nothing() {
