@@ -22,7 +22,11 @@
 //!   joints 1 and 3 after the default move, against 7.1e-3 rad with the trim and 5.5e-3 rad with PD +
 //!   gravity. (These numbers are for the unscheduled gains, `[common] gain_scheduling = false`. With the
 //!   default scheduling, which lets joints 1 and 3 keep `ω ≈ 11 rad/s`, the model-free default ends the
-//!   default move within 4.9e-3 rad and the default with the gravity model within 1.4e-3 rad.)
+//!   default move within 4.9e-3 rad and the default with the gravity model within 1.4e-3 rad; model-free it
+//!   also reaches the default goal on the UR5 (1.5e-4), the iiwa (1.9e-3), the Jaco 2 (4.1e-3) and the UR10
+//!   (2.8e-3), but holding the Jaco's candle pose, where the schedule leaves joints 1 and 4 a few percent of
+//!   their gains, the model-free integral drifts to 2.4 × the initial offset in 2 s: so the default keeps
+//!   the gravity model.)
 //!
 //! Defaults (PD-type, [`defaults`](super::defaults)): `K_P = M̄ ω²`, `K_D = 2ζω M̄`, and with
 //! `ω = √(K_P/M̄)`: `K_I = (4/27) K_P ω` without the gravity model — for `ζ = 1` the largest `K_I` for
