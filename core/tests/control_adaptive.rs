@@ -1,63 +1,17 @@
 //! Slotine–Li adaptive control: evidence that the estimate does what the theory says.
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4};
 use rmc_core::control::adaptive::{project, Adaptive, ParamLayout, RegressorInput};
-use rmc_core::control::{ControlLaw, Controller, ControllerConfig, ControllerState, Input, LawKind, LawState, Setup};
+use rmc_core::control::{ControlLaw, Controller, ControllerConfig, ControllerState, LawKind, LawState, Setup};
 use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::simulation::{ClosedLoop, ReferenceSource};
 use rmc_core::*;
 
+mod common;
+use common::{band, input, inputs, panda, payload, q_start, sine, wrong_model};
+
 #[global_allocator]
 static GLOBAL: rmc_test_support::Counting = rmc_test_support::Counting;
 use rmc_test_support::allocations;
-
-fn panda() -> Model {
-    Model::from_urdf_str(
-        robots::PANDA_URDF,
-        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
-    )
-    .unwrap()
-}
-
-fn band(model: &Model, i: usize) -> (f64, f64) {
-    let l = &model.joints[i].limits;
-    let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
-    let r = hi - lo;
-    (lo + 0.05 * r, hi - 0.05 * r)
-}
-
-/// The start of the default runs: 0 clamped into the joint band.
-fn q_start(model: &Model) -> Vec<f64> {
-    (0..model.nv()).map(|i| 0.0f64.clamp(band(model, i).0, band(model, i).1)).collect()
-}
-
-/// `q_i(t) = q_start_i + σ_i A (1 − cos(2π f t))`, `σ_i` toward the larger side of the band.
-fn sine(model: &Model, a: f64, f: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
-    let q0 = q_start(model);
-    let sign: Vec<f64> = (0..model.nv())
-        .map(|i| if band(model, i).1 - q0[i] >= q0[i] - band(model, i).0 { 1.0 } else { -1.0 })
-        .collect();
-    let w = 2.0 * std::f64::consts::PI * f;
-    move |t, q, qd, qdd| {
-        for i in 0..q.len() {
-            q[i] = q0[i] + sign[i] * a * (1.0 - (w * t).cos());
-            qd[i] = sign[i] * a * w * (w * t).sin();
-            qdd[i] = sign[i] * a * w * w * (w * t).cos();
-        }
-    }
-}
-
-/// The payload of the evidence runs: a 1.5 kg point mass at the tip frame's origin, in the tip body's frame.
-fn payload(model: &Model) -> Inertia {
-    let f = &model.frames[model.tip_frame()];
-    assert_eq!(f.parent, Some(model.nv() - 1), "the tip frame sits on the last body");
-    Inertia::from_com(1.5, f.placement.translation, nalgebra::Matrix3::zeros())
-}
-
-/// The controller's model with every body's inertial parameters (and friction) scaled by `1 + err`.
-fn wrong_model(model: &Model, err: f64) -> Model {
-    let pi = dynamic_params(model, FrictionColumns::ViscousCoulomb) * (1.0 + err);
-    model_with_params(model, pi.as_slice()).unwrap()
-}
 
 fn run(
     model: &Model,
@@ -377,26 +331,6 @@ fn projection_makes_every_body_physically_consistent() {
             assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{a} vs {b}");
         }
     }
-}
-
-/// Deterministic inputs for the real-time and round-trip checks: a moving reference near `q0`, measured
-/// state off it.
-fn inputs(model: &Model, k: usize) -> [Vec<f64>; 5] {
-    let q0 = q_start(model);
-    let t = k as f64 * 1e-3;
-    let n = model.nv();
-    let f = |i: usize, a: f64, w: f64| a * (w * t + i as f64).sin();
-    [
-        (0..n).map(|i| q0[i] + f(i, 0.05, 3.0)).collect(),
-        (0..n).map(|i| f(i, 0.3, 2.0)).collect(),
-        (0..n).map(|i| q0[i] + f(i, 0.06, 2.5)).collect(),
-        (0..n).map(|i| f(i, 0.2, 1.0)).collect(),
-        (0..n).map(|i| f(i, 1.0, 1.5)).collect(),
-    ]
-}
-
-fn input(x: &[Vec<f64>; 5]) -> Input<'_> {
-    Input { q: &x[0], qd: &x[1], q_ref: &x[2], qd_ref: &x[3], qdd_ref: &x[4], task: None }
 }
 
 #[test]

@@ -9,15 +9,14 @@ use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::simulation::ReferenceSource;
 use rmc_core::*;
 
+mod common;
+use common::{quintic, ur5};
+
 #[global_allocator]
 static GLOBAL: rmc_test_support::Counting = rmc_test_support::Counting;
 use rmc_test_support::allocations;
 
 const STRUCTURES: [&str; 4] = ["pi", "p-pi", "p-p-pi", "pi-pi-pi"];
-
-fn ur5() -> Model {
-    Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap()
-}
 
 /// One joint about the vertical axis (gravity plays no part), rotor `i_m` behind gear `kr`.
 fn one_joint(link_inertia: f64, effort: f64, kr: f64, i_m: f64) -> Model {
@@ -36,23 +35,6 @@ fn one_joint(link_inertia: f64, effort: f64, kr: f64, i_m: f64) -> Model {
         })
         .build()
         .unwrap()
-}
-
-fn quintic(q0: Vec<f64>, q1: Vec<f64>, tf: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
-    move |t, q, qd, qdd| {
-        let s = (t / tf).clamp(0.0, 1.0);
-        let (p, v, a) = (
-            10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5),
-            (30.0 * s.powi(2) - 60.0 * s.powi(3) + 30.0 * s.powi(4)) / tf,
-            (60.0 * s - 180.0 * s.powi(2) + 120.0 * s.powi(3)) / (tf * tf),
-        );
-        for i in 0..q.len() {
-            let d = q1[i] - q0[i];
-            q[i] = q0[i] + d * p;
-            qd[i] = d * v;
-            qdd[i] = d * a;
-        }
-    }
 }
 
 fn config(law: LawKind, n: usize, set: &[(&str, &[f64])]) -> ControllerConfig {

@@ -12,38 +12,12 @@ use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::simulation::{ClosedLoop, ReferenceSource};
 use rmc_core::*;
 
+mod common;
+use common::{panda, quintic, ur5};
+
 #[global_allocator]
 static GLOBAL: rmc_test_support::Counting = rmc_test_support::Counting;
 use rmc_test_support::allocations;
-
-fn panda() -> Model {
-    Model::from_urdf_str(
-        robots::PANDA_URDF,
-        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
-    )
-    .unwrap()
-}
-
-fn ur5() -> Model {
-    Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap()
-}
-
-fn quintic(q0: Vec<f64>, q1: Vec<f64>, tf: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
-    move |t, q, qd, qdd| {
-        let s = (t / tf).clamp(0.0, 1.0);
-        let (p, v, a) = (
-            10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5),
-            (30.0 * s.powi(2) - 60.0 * s.powi(3) + 30.0 * s.powi(4)) / tf,
-            (60.0 * s - 180.0 * s.powi(2) + 120.0 * s.powi(3)) / (tf * tf),
-        );
-        for i in 0..q.len() {
-            let d = q1[i] - q0[i];
-            q[i] = q0[i] + d * p;
-            qd[i] = d * v;
-            qdd[i] = d * a;
-        }
-    }
-}
 
 /// A move of −0.4 rad on every joint in 1.5 s from a bent configuration inside the limits.
 fn bent_move(model: &Model) -> (Vec<f64>, Vec<f64>) {

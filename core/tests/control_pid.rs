@@ -7,15 +7,14 @@ use rmc_core::control::{Controller, ControllerConfig, Input, LawKind, LawState};
 use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::*;
 
+mod common;
+use common::ur5;
+
 #[global_allocator]
 static GLOBAL: rmc_test_support::Counting = rmc_test_support::Counting;
 use rmc_test_support::allocations;
 
 const SCHEMES: [&str; 4] = ["back-calculation", "clamping", "conditional", "none"];
-
-fn ur5() -> Model {
-    Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap()
-}
 
 /// One joint about `axis`, a 1 kg point-like link 0.5 m out along x, under `gravity`, with viscous
 /// friction `viscous` (N·m·s/rad).

@@ -11,6 +11,9 @@ use rmc_core::control::params::GainsFile;
 use rmc_core::control::{Controller, ControllerConfig, ControllerState, Input, LawKind, Output};
 use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::*;
+
+mod common;
+use common::{default_move, panda, quintic, ur5};
 use std::f64::consts::PI;
 
 // ---------------------------------------------------------------------------------------------------
@@ -27,46 +30,6 @@ const RATE: f64 = 1000.0;
 const T: f64 = 1.0 / RATE;
 /// A 17-bit absolute encoder on the joint: 2^17 counts per revolution.
 const COUNTS_PER_RAD: f64 = 131072.0 / (2.0 * PI);
-
-fn panda() -> Model {
-    let opts = LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);
-    Model::from_urdf_str(robots::PANDA_URDF, &opts).unwrap()
-}
-
-fn ur5() -> Model {
-    Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap()
-}
-
-/// Quintic point-to-point from `q0` to `q1` in `tf` seconds, then holding `q1`.
-fn quintic(q0: Vec<f64>, q1: Vec<f64>, tf: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
-    move |t, q, qd, qdd| {
-        let s = (t / tf).clamp(0.0, 1.0);
-        let p = 10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5);
-        let v = (30.0 * s.powi(2) - 60.0 * s.powi(3) + 30.0 * s.powi(4)) / tf;
-        let a = (60.0 * s - 180.0 * s.powi(2) + 120.0 * s.powi(3)) / (tf * tf);
-        for i in 0..q.len() {
-            let d = q1[i] - q0[i];
-            q[i] = q0[i] + d * p;
-            qd[i] = d * v;
-            qdd[i] = d * a;
-        }
-    }
-}
-
-/// The start and goal of control_smoke.rs's default move: `q0 = 0` and `q0 + 0.5` clamped to the middle
-/// 90 % of each range.
-fn default_move(model: &Model) -> (Vec<f64>, Vec<f64>) {
-    let n = model.nv();
-    let band = |i: usize| {
-        let l = &model.joints[i].limits;
-        let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-PI, PI) };
-        let r = hi - lo;
-        (lo + 0.05 * r, hi - 0.05 * r)
-    };
-    let q0: Vec<f64> = (0..n).map(|i| 0.0f64.clamp(band(i).0, band(i).1)).collect();
-    let q1: Vec<f64> = (0..n).map(|i| (q0[i] + 0.5).clamp(band(i).0, band(i).1)).collect();
-    (q0, q1)
-}
 
 fn config(model: &Model, law: LawKind, common: &str) -> ControllerConfig {
     let gains = GainsFile::from_toml(&format!("[common]\n{common}")).unwrap();

@@ -4,34 +4,12 @@ use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::simulation::ClosedLoop;
 use rmc_core::*;
 
-fn quintic(q0: Vec<f64>, q1: Vec<f64>, tf: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
-    move |t, q, qd, qdd| {
-        let s = (t / tf).clamp(0.0, 1.0);
-        let (p, v, a) = (
-            10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5),
-            (30.0 * s.powi(2) - 60.0 * s.powi(3) + 30.0 * s.powi(4)) / tf,
-            (60.0 * s - 180.0 * s.powi(2) + 120.0 * s.powi(3)) / (tf * tf),
-        );
-        for i in 0..q.len() {
-            let d = q1[i] - q0[i];
-            q[i] = q0[i] + d * p;
-            qd[i] = d * v;
-            qdd[i] = d * a;
-        }
-    }
-}
+mod common;
+use common::{default_move, panda, payload, quintic, ur5, wrong_model};
 
 fn run(model: &Model, law: LawKind) -> rmc_core::simulation::Summary {
     let n = model.nv();
-    let band = |i: usize| {
-        let l = &model.joints[i].limits;
-        let (lo, hi) =
-            if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
-        let r = hi - lo;
-        (lo + 0.05 * r, hi - 0.05 * r)
-    };
-    let q0: Vec<f64> = (0..n).map(|i| 0.0f64.clamp(band(i).0, band(i).1)).collect();
-    let q1: Vec<f64> = (0..n).map(|i| (q0[i] + 0.5).clamp(band(i).0, band(i).1)).collect();
+    let (q0, q1) = default_move(model);
     let reference = quintic(q0.clone(), q1, 2.0);
     let plant = Plant::new(model, PlantConfig::default(), &q0).unwrap();
     let ctrl = Controller::configure(model, &ControllerConfig::new(law, n, 1000.0)).unwrap();
@@ -43,12 +21,7 @@ fn run(model: &Model, law: LawKind) -> rmc_core::simulation::Summary {
 
 #[test]
 fn default_run_reaches_goal() {
-    let panda = Model::from_urdf_str(
-        robots::PANDA_URDF,
-        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
-    )
-    .unwrap();
-    let ur5 = Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap();
+    let (panda, ur5) = (panda(), ur5());
     for model in [&panda, &ur5] {
         for &law in LawKind::ALL {
             let s = run(model, law);
@@ -60,15 +33,7 @@ fn default_run_reaches_goal() {
 /// The default move of `run` with explicit parameters and, optionally, the trajectory known in advance.
 fn run_with(model: &Model, law: LawKind, set: &[(&str, f64)], known: bool) -> rmc_core::simulation::Summary {
     let n = model.nv();
-    let band = |i: usize| {
-        let l = &model.joints[i].limits;
-        let (lo, hi) =
-            if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
-        let r = hi - lo;
-        (lo + 0.05 * r, hi - 0.05 * r)
-    };
-    let q0: Vec<f64> = (0..n).map(|i| 0.0f64.clamp(band(i).0, band(i).1)).collect();
-    let q1: Vec<f64> = (0..n).map(|i| (q0[i] + 0.5).clamp(band(i).0, band(i).1)).collect();
+    let (q0, q1) = default_move(model);
     let reference = quintic(q0.clone(), q1, 2.0);
     let mut cfg = ControllerConfig::new(law, n, 1000.0);
     for (k, v) in set {
@@ -100,12 +65,7 @@ fn variants_of_the_pid_laws_reach_goal() {
     // held to ω ≈ 2.6–2.9 rad/s by the sampled bound) the model-free pid (0.15 rad), the purely
     // decentralized cascade (0.04–0.14 rad), and the p-p-pi (9.6e-3 rad, too close to call) and pi-pi-pi
     // (3.9e-2 rad) cascades.
-    let panda = Model::from_urdf_str(
-        robots::PANDA_URDF,
-        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
-    )
-    .unwrap();
-    let ur5 = Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap();
+    let (panda, ur5) = (panda(), ur5());
     struct Case<'m> {
         model: &'m Model,
         law: LawKind,
@@ -140,27 +100,11 @@ fn variants_of_the_pid_laws_reach_goal() {
 /// laws).
 #[test]
 fn task_laws_with_orientation_reach_goal() {
-    let panda = Model::from_urdf_str(
-        robots::PANDA_URDF,
-        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
-    )
-    .unwrap();
-    let ur5 = Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap();
+    let (panda, ur5) = (panda(), ur5());
     for model in [&panda, &ur5] {
         for law in [LawKind::TaskSpacePd, LawKind::TaskSpaceId] {
             let n = model.nv();
-            let band = |i: usize| {
-                let l = &model.joints[i].limits;
-                let (lo, hi) = if l.lower.is_finite() {
-                    (l.lower, l.upper)
-                } else {
-                    (-std::f64::consts::PI, std::f64::consts::PI)
-                };
-                let r = hi - lo;
-                (lo + 0.05 * r, hi - 0.05 * r)
-            };
-            let q0: Vec<f64> = (0..n).map(|i| 0.0f64.clamp(band(i).0, band(i).1)).collect();
-            let q1: Vec<f64> = (0..n).map(|i| (q0[i] + 0.5).clamp(band(i).0, band(i).1)).collect();
+            let (q0, q1) = default_move(model);
             let reference = quintic(q0.clone(), q1, 2.0);
             let plant = Plant::new(model, PlantConfig::default(), &q0).unwrap();
             let mut cfg = ControllerConfig::new(law, n, 1000.0);
@@ -178,28 +122,13 @@ fn task_laws_with_orientation_reach_goal() {
 /// wrong (every body's inertial parameters scaled by 1.2) and an unknown 1.5 kg payload at the tip frame.
 #[test]
 fn robust_laws_reach_goal_with_model_error_and_payload() {
-    let panda = Model::from_urdf_str(
-        robots::PANDA_URDF,
-        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
-    )
-    .unwrap();
-    let ur5 = Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap();
+    let (panda, ur5) = (panda(), ur5());
     for model in [&panda, &ur5] {
         let n = model.nv();
-        let pi = dynamic_params(model, FrictionColumns::ViscousCoulomb) * 1.2;
-        let ctrl_model = model_with_params(model, pi.as_slice()).unwrap();
-        let tip = &model.frames[model.tip_frame()];
-        assert_eq!(tip.parent, Some(n - 1));
-        let payload = Inertia::from_com(1.5, tip.placement.translation, nalgebra::Matrix3::zeros());
-        let band = |i: usize| {
-            let l = &model.joints[i].limits;
-            let (lo, hi) =
-                if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
-            let r = hi - lo;
-            (lo + 0.05 * r, hi - 0.05 * r)
-        };
-        let q0: Vec<f64> = (0..n).map(|i| 0.0f64.clamp(band(i).0, band(i).1)).collect();
-        let q1: Vec<f64> = (0..n).map(|i| (q0[i] + 0.5).clamp(band(i).0, band(i).1)).collect();
+        // 1.0 + 0.2 == 1.2 exactly in f64: the same scaling as before.
+        let ctrl_model = wrong_model(model, 0.2);
+        let payload = payload(model);
+        let (q0, q1) = default_move(model);
         let reference = quintic(q0.clone(), q1, 2.0);
         for law in [LawKind::SlidingMode, LawKind::Adaptive] {
             let plant = Plant::new(model, PlantConfig { payload: Some(payload), ..Default::default() }, &q0).unwrap();

@@ -4,11 +4,14 @@
 //! allocation in output/commit.
 
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3, Vector6};
-use rmc_core::control::task::{orientation_error, task_reference_from_joints, Damping, Dls, TaskKind};
+use rmc_core::control::task::{orientation_error, Damping, Dls, TaskKind};
 use rmc_core::control::{Controller, ControllerConfig, Input, LawKind, Output, TaskReference};
 use rmc_core::plant::{Plant, PlantConfig};
 use rmc_core::simulation::ClosedLoop;
 use rmc_core::*;
+
+mod common;
+use common::{panda, planar, quintic, reference_of, ur5};
 
 #[global_allocator]
 static GLOBAL: rmc_test_support::Counting = rmc_test_support::Counting;
@@ -16,32 +19,8 @@ use rmc_test_support::allocations;
 
 const TASK_LAWS: [LawKind; 2] = [LawKind::TaskSpacePd, LawKind::TaskSpaceId];
 
-fn panda() -> Model {
-    Model::from_urdf_str(
-        robots::PANDA_URDF,
-        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
-    )
-    .unwrap()
-}
-
-fn ur5() -> Model {
-    Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap()
-}
-
-/// The planar arm with its tool frame as the tip: a 3 × 2 position task.
-fn planar() -> Model {
-    Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions { tip: Some("tool".into()), ..Default::default() }).unwrap()
-}
-
 const PANDA_Q0: [f64; 7] = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
 const UR5_Q0: [f64; 6] = [0.3, -1.2, 1.4, -0.6, 0.9, 0.2];
-
-fn reference_of(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> TaskReference {
-    let mut ws = Workspace::new(model);
-    let mut r = TaskReference { x: Vector3::zeros(), xd: Vector3::zeros(), xdd: Vector3::zeros(), orientation: None };
-    task_reference_from_joints(model, &mut ws, model.tip_frame(), q, qd, qdd, &mut r).unwrap();
-    r
-}
 
 fn still(model: &Model, q: &[f64]) -> TaskReference {
     let z = vec![0.0; model.nv()];
@@ -230,22 +209,6 @@ fn reaches_a_constant_target() {
                 );
                 assert!(last.0 < 1e-5 && last.1 < 1e-4, "{} {law:?} orientation={orientation}: {last:?}", model.name);
             }
-        }
-    }
-}
-
-fn quintic(q0: Vec<f64>, q1: Vec<f64>, tf: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
-    move |t, q, qd, qdd| {
-        let s = (t / tf).clamp(0.0, 1.0);
-        let (p, v, a) = (
-            10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5),
-            (30.0 * s.powi(2) - 60.0 * s.powi(3) + 30.0 * s.powi(4)) / tf,
-            (60.0 * s - 180.0 * s.powi(2) + 120.0 * s.powi(3)) / (tf * tf),
-        );
-        for i in 0..q.len() {
-            q[i] = q0[i] + (q1[i] - q0[i]) * p;
-            qd[i] = (q1[i] - q0[i]) * v;
-            qdd[i] = (q1[i] - q0[i]) * a;
         }
     }
 }

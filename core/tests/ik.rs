@@ -7,7 +7,7 @@
 use nalgebra::{Isometry3, Translation3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
-use rmc_core::control::task::{orientation_error, rotation_to_quaternion, task_reference_from_joints, TaskKind};
+use rmc_core::control::task::{orientation_error, rotation_to_quaternion, TaskKind};
 use rmc_core::control::{OrientationReference, TaskReference};
 use rmc_core::ik::{
     frame_jacobian_dot, joint_trajectory, joint_trajectory_with_posture, Clik, IkConfig, IkSolver, JointTrajectory,
@@ -17,30 +17,16 @@ use rmc_core::simulation::ReferenceSource;
 use rmc_core::trajectory::{DefaultRun, TaskTrajectory};
 use rmc_core::*;
 
+mod common;
+use common::{panda, planar, reference_of, ur5};
+
 #[global_allocator]
 static GLOBAL: rmc_test_support::Counting = rmc_test_support::Counting;
 use rmc_test_support::allocations;
 
-fn panda() -> Model {
-    Model::from_urdf_str(
-        robots::PANDA_URDF,
-        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
-    )
-    .unwrap()
-}
-
-fn ur5() -> Model {
-    Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap()
-}
-
 fn kinova() -> Model {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/urdf/kinova_j2s6s200.urdf");
     Model::from_urdf_file(std::path::Path::new(path), &LoadOptions::default()).unwrap()
-}
-
-/// The planar arm with its tool frame as the tip: a 3 × 2 position task.
-fn planar() -> Model {
-    Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions { tip: Some("tool".into()), ..Default::default() }).unwrap()
 }
 
 /// A random configuration inside the limits (continuous joints: [−π, π]), `margin` of each range away
@@ -53,13 +39,6 @@ fn random_q(model: &Model, rng: &mut impl Rng, margin: f64) -> Vec<f64> {
             rng.gen_range(lo + margin * r..=hi - margin * r)
         })
         .collect()
-}
-
-fn reference_of(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> TaskReference {
-    let mut ws = Workspace::new(model);
-    let mut r = TaskReference { x: Vector3::zeros(), xd: Vector3::zeros(), xdd: Vector3::zeros(), orientation: None };
-    task_reference_from_joints(model, &mut ws, model.tip_frame(), q, qd, qdd, &mut r).unwrap();
-    r
 }
 
 /// Tip position and orientation error of `q` against `target`.

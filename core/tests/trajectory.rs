@@ -12,6 +12,9 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use rmc_core::trajectory::*;
 use rmc_core::*;
+
+mod common;
+use common::{panda, ur5};
 use std::f64::consts::PI;
 
 #[global_allocator]
@@ -70,15 +73,6 @@ fn assert_continuous(traj: &JointTrajectory, t: f64, time_scale: f64, c2: bool) 
             "q̈ jumps at t = {t}: {qdd0:?} → {qdd1:?}"
         );
     }
-}
-
-fn panda() -> Model {
-    let opts = LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);
-    Model::from_urdf_str(robots::PANDA_URDF, &opts).unwrap()
-}
-
-fn ur5() -> Model {
-    Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap()
 }
 
 // ---------------------------------------------------------------- quintic

@@ -80,3 +80,126 @@ pub fn max_abs(m: impl IntoIterator<Item = f64>) -> f64 {
 pub fn unit(v: [f64; 3]) -> Unit<Vector3<f64>> {
     Unit::new_normalize(Vector3::from(v))
 }
+
+// ------------------------------------------------------------ arms, bands and references of the control tests
+
+use rmc_core::control::{Input, TaskReference};
+
+/// The Panda with its two finger joints locked at 0 (7 joints), as core/robots/README.md.
+pub fn panda() -> Model {
+    Model::from_urdf_str(
+        robots::PANDA_URDF,
+        &LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0),
+    )
+    .unwrap()
+}
+
+/// The UR5 with the default load options (6 joints).
+pub fn ur5() -> Model {
+    Model::from_urdf_str(robots::UR5_URDF, &LoadOptions::default()).unwrap()
+}
+
+/// The planar arm with its tool frame as the tip: a 3 × 2 position task.
+pub fn planar() -> Model {
+    Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions { tip: Some("tool".into()), ..Default::default() }).unwrap()
+}
+
+/// The band of joint `i` the default runs stay in (rad or m): 5 % of the range inside each limit; a
+/// continuous joint (infinite limits) takes the range [−π, π].
+pub fn band(model: &Model, i: usize) -> (f64, f64) {
+    let l = &model.joints[i].limits;
+    let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
+    let r = hi - lo;
+    (lo + 0.05 * r, hi - 0.05 * r)
+}
+
+/// The start of the default runs: 0 clamped into the joint band.
+pub fn q_start(model: &Model) -> Vec<f64> {
+    (0..model.nv()).map(|i| 0.0f64.clamp(band(model, i).0, band(model, i).1)).collect()
+}
+
+/// The start and goal of the default move (control_smoke.rs): `q0 = `[`q_start`] and `q0 + 0.5` rad
+/// clamped into the joint band.
+pub fn default_move(model: &Model) -> (Vec<f64>, Vec<f64>) {
+    let q0 = q_start(model);
+    let q1 = (0..model.nv()).map(|i| (q0[i] + 0.5).clamp(band(model, i).0, band(model, i).1)).collect();
+    (q0, q1)
+}
+
+/// Quintic point-to-point from `q0` to `q1` in `tf` seconds (rest to rest: `s = 10τ³ − 15τ⁴ + 6τ⁵`,
+/// `τ = t / tf`), then holding `q1`; a `ClosedLoop` reference `(t, q, q̇, q̈)`.
+pub fn quintic(q0: Vec<f64>, q1: Vec<f64>, tf: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
+    move |t, q, qd, qdd| {
+        let s = (t / tf).clamp(0.0, 1.0);
+        let (p, v, a) = (
+            10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5),
+            (30.0 * s.powi(2) - 60.0 * s.powi(3) + 30.0 * s.powi(4)) / tf,
+            (60.0 * s - 180.0 * s.powi(2) + 120.0 * s.powi(3)) / (tf * tf),
+        );
+        for i in 0..q.len() {
+            let d = q1[i] - q0[i];
+            q[i] = q0[i] + d * p;
+            qd[i] = d * v;
+            qdd[i] = d * a;
+        }
+    }
+}
+
+/// `q_i(t) = q_start_i + σ_i A (1 − cos(2π f t))` (`A` rad, `f` Hz), `σ_i` toward the larger side of the
+/// band; a `ClosedLoop` reference `(t, q, q̇, q̈)`.
+pub fn sine(model: &Model, a: f64, f: f64) -> impl Fn(f64, &mut [f64], &mut [f64], &mut [f64]) {
+    let q0 = q_start(model);
+    let sign: Vec<f64> = (0..model.nv())
+        .map(|i| if band(model, i).1 - q0[i] >= q0[i] - band(model, i).0 { 1.0 } else { -1.0 })
+        .collect();
+    let w = 2.0 * std::f64::consts::PI * f;
+    move |t, q, qd, qdd| {
+        for i in 0..q.len() {
+            q[i] = q0[i] + sign[i] * a * (1.0 - (w * t).cos());
+            qd[i] = sign[i] * a * w * (w * t).sin();
+            qdd[i] = sign[i] * a * w * w * (w * t).cos();
+        }
+    }
+}
+
+/// The controller's model with every body's inertial parameters (and friction) scaled by `1 + err`.
+pub fn wrong_model(model: &Model, err: f64) -> Model {
+    let pi = dynamic_params(model, FrictionColumns::ViscousCoulomb) * (1.0 + err);
+    model_with_params(model, pi.as_slice()).unwrap()
+}
+
+/// The payload of the evidence runs: a 1.5 kg point mass at the tip frame's origin, in the tip body's frame.
+pub fn payload(model: &Model) -> Inertia {
+    let f = &model.frames[model.tip_frame()];
+    assert_eq!(f.parent, Some(model.nv() - 1), "the tip frame sits on the last body");
+    Inertia::from_com(1.5, f.placement.translation, Matrix3::zeros())
+}
+
+/// The tip position task reference (m, m/s, m/s²; no orientation) of the joint state `(q, q̇, q̈)`.
+pub fn reference_of(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> TaskReference {
+    let mut ws = Workspace::new(model);
+    let mut r = TaskReference { x: Vector3::zeros(), xd: Vector3::zeros(), xdd: Vector3::zeros(), orientation: None };
+    rmc_core::control::task::task_reference_from_joints(model, &mut ws, model.tip_frame(), q, qd, qdd, &mut r).unwrap();
+    r
+}
+
+/// Deterministic inputs for the real-time and round-trip checks at tick `k` (1 ms): a moving reference
+/// near [`q_start`], measured state off it; `[q, q̇, q_ref, q̇_ref, q̈_ref]`.
+pub fn inputs(model: &Model, k: usize) -> [Vec<f64>; 5] {
+    let q0 = q_start(model);
+    let t = k as f64 * 1e-3;
+    let n = model.nv();
+    let f = |i: usize, a: f64, w: f64| a * (w * t + i as f64).sin();
+    [
+        (0..n).map(|i| q0[i] + f(i, 0.05, 3.0)).collect(),
+        (0..n).map(|i| f(i, 0.3, 2.0)).collect(),
+        (0..n).map(|i| q0[i] + f(i, 0.06, 2.5)).collect(),
+        (0..n).map(|i| f(i, 0.2, 1.0)).collect(),
+        (0..n).map(|i| f(i, 1.0, 1.5)).collect(),
+    ]
+}
+
+/// The joint-space [`Input`] of [`inputs`] (no task reference).
+pub fn input(x: &[Vec<f64>; 5]) -> Input<'_> {
+    Input { q: &x[0], qd: &x[1], q_ref: &x[2], qd_ref: &x[3], qdd_ref: &x[4], task: None }
+}
