@@ -283,7 +283,7 @@ pub enum Error {
         tolerance: f64,
     },
     /// Inverse kinematics did not reach a target within the tolerance.
-    #[error("inverse kinematics: target {sample} (t = {t} s) not reached: residual {position:.3e} m, {orientation:.3e} rad after the iteration limit (unreachable, or too far from the previous solution)")]
+    #[error("inverse kinematics: target {sample} (t = {t} s) not reached: residual {position:.3e} m, {orientation:.3e} rad (unreachable, or off the path the arm can follow from the previous solution)")]
     IkUnreachable {
         /// Index of the target sample.
         sample: usize,

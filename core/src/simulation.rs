@@ -93,8 +93,9 @@ pub struct ClosedLoop<'r> {
 }
 
 impl<'r> ClosedLoop<'r> {
-    /// A loop with `delay_cycles` of torque delay. `kinematics` is the (true) model used to turn the joint
-    /// reference into a task reference and to measure task-space errors; its tip frame is used.
+    /// A loop with `delay_cycles` of torque delay. The controller's model turns the joint reference into a
+    /// task reference and measures the tip error at its tip frame (`--model-error` scales inertial
+    /// parameters only, so its kinematics are the plant's).
     pub fn new(
         plant: Plant,
         controller: Controller,
