@@ -86,10 +86,11 @@ pub struct Joint {
     pub name: String,
     /// Revolute or prismatic.
     pub kind: JointKind,
-    /// Unit axis in the joint frame.
-    pub axis: Vector3<f64>,
-    /// Alignment of `axis`.
-    pub alignment: AxisAlignment,
+    /// Unit axis in the joint frame (read it with [`Joint::axis`]: the alignment is derived from it, so
+    /// neither can be changed on a built model).
+    pub(crate) axis: Vector3<f64>,
+    /// Alignment of `axis`, derived at build time.
+    pub(crate) alignment: AxisAlignment,
     /// Joint frame at `q = 0` in the parent body's frame.
     pub placement: Se3,
     /// Limits.
@@ -107,6 +108,18 @@ pub struct Joint {
 }
 
 impl Joint {
+    /// Unit axis in the joint frame.
+    #[inline(always)]
+    pub fn axis(&self) -> &Vector3<f64> {
+        &self.axis
+    }
+
+    /// Alignment of the axis with a coordinate axis (derived from it when the model was built).
+    #[inline(always)]
+    pub fn alignment(&self) -> AxisAlignment {
+        self.alignment
+    }
+
     /// Joint transform `X_J(q)` composed with the placement: `parent_M_i(q) = placement · X_J(q)`.
     ///
     /// Real-time: allocation-free.

@@ -110,7 +110,7 @@ fn base_and_tip_select_a_sub_chain() {
 fn joint_types_and_axes() {
     let m = Model::from_urdf_str(&one_link("2", "0.1", "prismatic", "0 0 2"), &LoadOptions::default()).unwrap();
     assert_eq!(m.joints[0].kind, JointKind::Prismatic);
-    assert_relative_eq!(m.joints[0].axis, nalgebra::Vector3::z(), epsilon = 1e-15);
+    assert_relative_eq!(*m.joints[0].axis(), nalgebra::Vector3::z(), epsilon = 1e-15);
     let mut ws = Workspace::new(&m);
     // holding 2 kg against gravity along +z: 19.62 N
     assert_relative_eq!(gravity(&m, &mut ws, &[0.0]).unwrap()[0], 2.0 * 9.81, epsilon = 1e-12);
