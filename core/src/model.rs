@@ -108,6 +108,60 @@ pub struct Joint {
 }
 
 impl Joint {
+    /// URDF joint name.
+    #[inline(always)]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Revolute or prismatic.
+    #[inline(always)]
+    pub fn kind(&self) -> JointKind {
+        self.kind
+    }
+
+    /// Joint frame at `q = 0` in the parent body's frame.
+    #[inline(always)]
+    pub fn placement(&self) -> &Se3 {
+        &self.placement
+    }
+
+    /// Position, velocity and effort limits (SI units).
+    #[inline(always)]
+    pub fn limits(&self) -> &JointLimits {
+        &self.limits
+    }
+
+    /// Whether the URDF type was `continuous`.
+    #[inline(always)]
+    pub fn continuous(&self) -> bool {
+        self.continuous
+    }
+
+    /// URDF `<dynamics damping>` (N·m·s/rad).
+    #[inline(always)]
+    pub fn urdf_damping(&self) -> f64 {
+        self.urdf_damping
+    }
+
+    /// URDF `<dynamics friction>` (N·m).
+    #[inline(always)]
+    pub fn urdf_friction(&self) -> f64 {
+        self.urdf_friction
+    }
+
+    /// Drive data (gear ratio, rotor inertia, armature, elasticity).
+    #[inline(always)]
+    pub fn drive(&self) -> &Drive {
+        &self.drive
+    }
+
+    /// Friction model used by the plant and friction compensation.
+    #[inline(always)]
+    pub fn friction(&self) -> &Friction {
+        &self.friction
+    }
+
     /// Unit axis in the joint frame.
     #[inline(always)]
     pub fn axis(&self) -> &Vector3<f64> {
@@ -211,6 +265,26 @@ pub struct Frame {
     pub placement: Se3,
 }
 
+impl Frame {
+    /// Link or joint name.
+    #[inline(always)]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Body it is attached to: `Some(i)` for body `i`, `None` for the base.
+    #[inline(always)]
+    pub fn parent(&self) -> Option<usize> {
+        self.parent
+    }
+
+    /// Placement in the parent body's frame (or the base frame).
+    #[inline(always)]
+    pub fn placement(&self) -> &Se3 {
+        &self.placement
+    }
+}
+
 /// The immutable model of a serial arm. Build it with [`Model::from_urdf_str`](crate::urdf) or
 /// [`ModelBuilder`]; compute with a [`Workspace`](crate::Workspace).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -236,6 +310,61 @@ pub struct Model {
 }
 
 impl Model {
+    /// Robot name from the URDF.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Base link (world frame).
+    pub fn base_link(&self) -> &str {
+        &self.base_link
+    }
+
+    /// Tip link (end of the chain).
+    pub fn tip_link(&self) -> &str {
+        &self.tip_link
+    }
+
+    /// Movable joints, base to tip.
+    #[inline(always)]
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// Joint `i` (panics when `i >= nv()`, as slice indexing does).
+    #[inline(always)]
+    pub fn joint(&self, i: usize) -> &Joint {
+        &self.joints[i]
+    }
+
+    /// Spatial inertia of each body in its joint frame.
+    #[inline(always)]
+    pub fn bodies(&self) -> &[Inertia] {
+        &self.bodies
+    }
+
+    /// Names of the URDF links merged into each body.
+    pub fn body_links(&self) -> &[Vec<String>] {
+        &self.body_links
+    }
+
+    /// Named frames.
+    #[inline(always)]
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// Gravity in the base frame (m/s²).
+    #[inline(always)]
+    pub fn gravity(&self) -> &Vector3<f64> {
+        &self.gravity
+    }
+
+    /// Joints locked at load time, with their values.
+    pub fn locked(&self) -> &[(String, f64)] {
+        &self.locked
+    }
+
     /// Number of degrees of freedom `n`.
     #[inline(always)]
     pub fn nv(&self) -> usize {
