@@ -4,11 +4,12 @@ use crate::arm::ArmArgs;
 use crate::CliError;
 use clap::Args;
 use rmc_core::control::params::GainsFile;
-use rmc_core::control::{check_gains_file, Controller, ControllerConfig, KnownTrajectory, LawKind};
+use rmc_core::control::setup::{tip_payload, ControllerSetup};
+use rmc_core::control::{check_gains_file, KnownTrajectory, LawKind};
 use rmc_core::plant::{Integrator, Plant, PlantConfig};
 use rmc_core::simulation::{ClosedLoop, Record, ReferenceSource, Summary};
 use rmc_core::trajectory::{check_within_limits, DefaultRun, JointTrajectory, Spline};
-use rmc_core::{dynamic_params, model_with_params, FrictionColumns, Inertia, Model};
+use rmc_core::Model;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
@@ -226,15 +227,8 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
     let period = 1.0 / args.rate;
     let ticks = (duration / period).round() as u64;
 
-    // the controller's model: every body's inertial parameters scaled by 1 + model_error
-    let ctrl_model = if args.model_error != 0.0 {
-        let pi = dynamic_params(&model, FrictionColumns::None);
-        let scaled: Vec<f64> = pi.iter().map(|p| p * (1.0 + args.model_error)).collect();
-        model_with_params(&model, &scaled)?
-    } else {
-        model.clone()
-    };
-    let mut config = ControllerConfig::new(law, n, args.rate);
+    let mut setup = ControllerSetup::new(law, args.rate);
+    (setup.model_error, setup.payload_estimate) = (args.model_error, 0.0);
     if let Some(path) = &args.gains {
         let gains = GainsFile::from_file(path)?;
         check_gains_file(&gains)?;
@@ -243,7 +237,7 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
                 eprintln!("note: [{other}] in {} is not used by {}", path.display(), law.name());
             }
         }
-        config = config.with_gains(&gains)?;
+        setup.gains = Some(gains);
     }
     let reference: Box<dyn ReferenceSource + '_> = if args.ik {
         Box::new(ik_reference(args, &model, &run, period, ticks)?)
@@ -260,8 +254,7 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
         known.qdd.push(qdd.clone());
     }
     let q0 = known.q[0].clone();
-    config.trajectory = Some(known);
-    let controller = Controller::configure(&ctrl_model, &config)?;
+    let controller = setup.build(&model, Some(known))?;
 
     let integrator = match args.integrator.as_str() {
         "rk4" => Integrator::Rk4,
@@ -274,10 +267,7 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
         (None, true) => Some(131072.0 / (2.0 * std::f64::consts::PI)),
         (None, false) => None,
     };
-    let payload = (args.payload > 0.0).then(|| {
-        let tip = &model.frames[model.tip_frame()];
-        Inertia::from_com(args.payload, tip.placement.translation, nalgebra::Matrix3::zeros())
-    });
+    let payload = (args.payload > 0.0).then(|| tip_payload(&model, args.payload));
     let plant_cfg = PlantConfig {
         integrator,
         substeps: args.substeps,

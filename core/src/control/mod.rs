@@ -50,6 +50,7 @@ pub mod pd_gravity;
 pub mod pid;
 pub mod pid_cascade;
 pub mod scheduling;
+pub mod setup;
 pub mod sliding_mode;
 pub mod task;
 pub mod task_space_id;
