@@ -60,11 +60,11 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
     let states: Vec<State> = (0..1024)
         .map(|_| {
             let q: Vec<f64> = model
-                .joints
+                .joints()
                 .iter()
                 .map(|j| {
-                    let (lo, hi) = if j.limits.lower.is_finite() && j.limits.upper.is_finite() {
-                        (j.limits.lower, j.limits.upper)
+                    let (lo, hi) = if j.limits().lower.is_finite() && j.limits().upper.is_finite() {
+                        (j.limits().lower, j.limits().upper)
                     } else {
                         (-std::f64::consts::PI, std::f64::consts::PI)
                     };
@@ -141,7 +141,7 @@ pub fn run(args: &BenchArgs) -> Result<(), CliError> {
             results.iter().map(|(k, v)| (format!("{k}_ns"), serde_json::json!((v * 10.0).round() / 10.0))).collect();
         println!("{}", serde_json::Value::Object(obj));
     } else {
-        println!("{} ({} DOF), median of {} × {} calls on random states within the limits:", model.name, n, r, c);
+        println!("{} ({} DOF), median of {} × {} calls on random states within the limits:", model.name(), n, r, c);
         for (k, v) in &results {
             println!("  {k:<10} {v:>9.1} ns");
         }

@@ -17,39 +17,39 @@ pub fn run(args: &InfoArgs) -> Result<(), CliError> {
     let model = args.arm.load()?;
     println!(
         "{}: {} DOF, base `{}`, tip `{}`, {:.3} kg moving, gravity {:?} m/s²",
-        model.name,
+        model.name(),
         model.nv(),
-        model.base_link,
-        model.tip_link,
+        model.base_link(),
+        model.tip_link(),
         model.total_mass(),
-        model.gravity.as_slice()
+        model.gravity().as_slice()
     );
-    for (name, v) in &model.locked {
+    for (name, v) in model.locked() {
         println!("  locked {name} = {v}");
     }
     println!(
         "  {:<22} {:>9} {:>9} {:>8} {:>8} {:>8} {:>9}  merged links",
         "joint", "lower", "upper", "vel", "effort", "mass", "armature"
     );
-    for (i, j) in model.joints.iter().enumerate() {
+    for (i, j) in model.joints().iter().enumerate() {
         println!(
             "  {:<22} {:>9.4} {:>9.4} {:>8.3} {:>8.2} {:>8.3} {:>9.2e}  {}",
-            j.name,
-            j.limits.lower,
-            j.limits.upper,
-            j.limits.velocity,
-            j.limits.effort,
-            model.bodies[i].mass,
-            j.drive.armature,
-            model.body_links[i].join(", ")
+            j.name(),
+            j.limits().lower,
+            j.limits().upper,
+            j.limits().velocity,
+            j.limits().effort,
+            model.bodies()[i].mass,
+            j.drive().armature,
+            model.body_links()[i].join(", ")
         );
     }
     let q: Vec<f64> = model
-        .joints
+        .joints()
         .iter()
         .map(|j| {
-            if j.limits.lower.is_finite() && j.limits.upper.is_finite() {
-                0.5 * (j.limits.lower + j.limits.upper)
+            if j.limits().lower.is_finite() && j.limits().upper.is_finite() {
+                0.5 * (j.limits().lower + j.limits().upper)
             } else {
                 0.0
             }

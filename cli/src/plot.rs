@@ -57,7 +57,7 @@ pub fn error_and_torque(dir: &Path, model: &Model, records: &[Record], summary: 
             let color = Palette99::pick(i).to_rgba();
             chart
                 .draw_series(LineSeries::new(records.iter().map(|r| (r.t, r.tau[i])), color.stroke_width(1)))?
-                .label(model.joints[i].name.clone())
+                .label(model.joints()[i].name().to_string())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
         }
         chart

@@ -86,7 +86,7 @@ fn trajectory(args: &SimArgs, model: &Model) -> Result<(JointTrajectory, Default
         "excite" => run.excite(),
         file => JointTrajectory::from(Spline::from_csv_file(file, Some(model.nv()))?),
     };
-    let limits: Vec<_> = model.joints.iter().map(|j| j.limits).collect();
+    let limits: Vec<_> = model.joints().iter().map(|j| *j.limits()).collect();
     check_within_limits(&traj, &limits, 1.0 / args.rate)?;
     Ok((traj, run))
 }

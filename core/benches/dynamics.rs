@@ -28,10 +28,12 @@ fn states(model: &Model) -> Vec<State> {
     (0..256)
         .map(|_| {
             let q: Vec<f64> = model
-                .joints
+                .joints()
                 .iter()
                 .map(|j| {
-                    rng.gen_range(j.limits.lower.max(-std::f64::consts::PI)..=j.limits.upper.min(std::f64::consts::PI))
+                    rng.gen_range(
+                        j.limits().lower.max(-std::f64::consts::PI)..=j.limits().upper.min(std::f64::consts::PI),
+                    )
                 })
                 .collect();
             let v: Vec<f64> = (0..model.nv()).map(|_| rng.gen_range(-2.0..2.0)).collect();

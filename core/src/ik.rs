@@ -187,8 +187,9 @@ impl IkSolver {
             self.dls.factor_with(lambda2)?;
             self.dls.solve(e, &mut self.dq);
             let mut more = false;
-            for (i, j) in self.model.joints.iter().enumerate() {
-                let out = (q[i] >= j.limits.upper && self.dq[i] > 0.0) || (q[i] <= j.limits.lower && self.dq[i] < 0.0);
+            for (i, j) in self.model.joints().iter().enumerate() {
+                let out =
+                    (q[i] >= j.limits().upper && self.dq[i] > 0.0) || (q[i] <= j.limits().lower && self.dq[i] < 0.0);
                 if out && !self.blocked[i] {
                     self.blocked[i] = true;
                     self.dls.zero_column(i);
@@ -234,11 +235,11 @@ pub fn frame_jacobian_dot(
     };
     let x = frame_placement(model, ws, frame);
     out.fill(0.0);
-    let Some(b) = model.frames[frame].parent else {
+    let Some(b) = model.frames()[frame].parent() else {
         return Ok(());
     };
     let mut v = Motion::zero();
-    for (j, joint) in model.joints.iter().enumerate().take(b + 1) {
+    for (j, joint) in model.joints().iter().enumerate().take(b + 1) {
         let s = joint.subspace_in(&ws.o_m_i[j]);
         v = v.add_scaled(&s, qd[j]);
         let sd = v.cross(&s);
@@ -251,8 +252,8 @@ pub fn frame_jacobian_dot(
 
 /// Clamps `q` onto the finite joint limits.
 fn clamp(model: &Model, q: &mut [f64]) {
-    for (qi, j) in q.iter_mut().zip(&model.joints) {
-        let l = &j.limits;
+    for (qi, j) in q.iter_mut().zip(model.joints()) {
+        let l = &j.limits();
         if l.lower <= l.upper {
             *qi = qi.clamp(l.lower, l.upper);
         }

@@ -115,10 +115,11 @@ impl RobotFile {
     /// error.
     pub fn apply(&self, model: &mut Model) -> Result<()> {
         for (name, spec) in &self.joints {
-            let idx = model.joints.iter().position(|j| &j.name == name).ok_or_else(|| Error::UnknownJoint {
-                joint: name.clone(),
-                hint: " in robot file (not a movable joint of the chain)".to_string(),
-            })?;
+            let idx =
+                model.joints().iter().position(|j| j.name() == name.as_str()).ok_or_else(|| Error::UnknownJoint {
+                    joint: name.clone(),
+                    hint: " in robot file (not a movable joint of the chain)".to_string(),
+                })?;
             let joint = &mut model.joints[idx];
             let field = |key: &str| format!("joints.{name}.{key}");
             let nonneg = |key: &str, v: Option<f64>| -> Result<Option<f64>> {

@@ -66,7 +66,7 @@ impl Workspace {
     /// Allocates everything the algorithms need for `model`.
     pub fn new(model: &Model) -> Self {
         let n = model.nv();
-        let nf = model.frames.len();
+        let nf = model.frames().len();
         Self {
             n,
             li_m_i: vec![Se3::identity(); n],
@@ -110,6 +110,6 @@ impl Workspace {
 
     /// Whether this workspace fits `model` (same size and frame count).
     pub fn fits(&self, model: &Model) -> bool {
-        self.n == model.nv() && self.o_m_f.len() == model.frames.len()
+        self.n == model.nv() && self.o_m_f.len() == model.frames().len()
     }
 }

@@ -87,7 +87,7 @@ fn lyapunov_run(rate_hz: f64) -> (f64, f64, f64, f64) {
         let m = crba(&truth, &mut ws, &q).unwrap().clone();
         let mut v = 0.0;
         for i in 0..n {
-            v += 0.5 * s[i] * s[i] * truth.joints[i].drive.armature;
+            v += 0.5 * s[i] * s[i] * truth.joints()[i].drive().armature;
             for j in 0..n {
                 v += 0.5 * s[i] * m[(i, j)] * s[j];
             }
@@ -300,7 +300,7 @@ fn projection_makes_every_body_physically_consistent() {
         // perturb every parameter by up to ±150 % of its body's scale: most bodies become inconsistent
         let mut pi = pi0.clone();
         for (b, body) in pi[..10 * n].chunks_exact_mut(10).enumerate() {
-            let m = model.bodies[b].mass;
+            let m = model.bodies()[b].mass;
             for (k, v) in body.iter_mut().enumerate() {
                 let scale = [m, 0.1 * m, 0.01 * m][match k {
                     0 => 0,

@@ -71,7 +71,7 @@ fn default_run(model: &Model, law: LawKind, common: &[(&str, &[f64])], params: &
     let plant = Plant::new(model, PlantConfig::default(), &run.q_start).unwrap();
     let sampler = |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| trajectory.sample_into(t, q, qd, qdd);
     let mut cl = ClosedLoop::new(plant, controller, &sampler, 0).unwrap();
-    cl.run(ticks, |_| {}).unwrap_or_else(|e| panic!("{} {}: {e}", model.name, law.name()))
+    cl.run(ticks, |_| {}).unwrap_or_else(|e| panic!("{} {}: {e}", model.name(), law.name()))
 }
 
 fn resolved(c: &Controller, key: &str) -> Vec<f64> {
@@ -106,7 +106,7 @@ fn every_law_brings_every_bundled_arm_to_the_goal() {
 #[test]
 fn the_iiwa_needs_the_friction_feedforward() {
     let model = arm("kuka_iiwa");
-    assert!(model.joints.iter().all(|j| j.friction.viscous == 0.5));
+    assert!(model.joints().iter().all(|j| j.friction().viscous == 0.5));
     let off = default_run(&model, LawKind::ComputedTorque, &[("friction_compensation", &[0.0])], &[]);
     let on = default_run(&model, LawKind::ComputedTorque, &[], &[]);
     eprintln!(

@@ -23,7 +23,7 @@ use rmc_test_support::allocations;
 fn bent_move(model: &Model) -> (Vec<f64>, Vec<f64>) {
     let q0: Vec<f64> = (0..model.nv())
         .map(|i| {
-            let l = &model.joints[i].limits;
+            let l = &model.joints()[i].limits();
             if l.lower.is_finite() {
                 0.6 * l.upper + 0.4 * l.lower
             } else {
@@ -65,12 +65,12 @@ fn partial_ct_defaults_are_pd_type_and_meet_the_sampled_bound() {
         let (kp, kd, w, z) = (resolved(&c, "Kp"), resolved(&c, "Kd"), resolved(&c, "omega_n"), resolved(&c, "zeta"));
         let mbar = mean_inertia_diagonal(&model).unwrap();
         for i in 0..n {
-            assert!((kp[i] / mbar[i] - w[i] * w[i]).abs() <= 1e-12 * w[i] * w[i], "{} joint {}", model.name, i + 1);
-            assert!((kd[i] / mbar[i] - 2.0 * z[i] * w[i]).abs() <= 1e-12 * w[i], "{} joint {}", model.name, i + 1);
+            assert!((kp[i] / mbar[i] - w[i] * w[i]).abs() <= 1e-12 * w[i] * w[i], "{} joint {}", model.name(), i + 1);
+            assert!((kd[i] / mbar[i] - 2.0 * z[i] * w[i]).abs() <= 1e-12 * w[i], "{} joint {}", model.name(), i + 1);
         }
         assert!(c.common().gain_scheduling);
         let (rate, _, _) = sampled_rate_with(&model, 1e-3, &kd, Some(&mbar)).unwrap();
-        assert!(rate <= SAMPLED_BOUND * (1.0 + 1e-6), "{}: {rate}", model.name);
+        assert!(rate <= SAMPLED_BOUND * (1.0 + 1e-6), "{}: {rate}", model.name());
     }
 }
 
@@ -108,7 +108,12 @@ fn partial_and_feedforward_ct_reach_the_goal() {
         let (pd, _) = run(&model, LawKind::PdGravity, &reference, &q0, None, 5000);
         eprintln!(
             "{}: PD + gravity max {:.3e}; partial CT max {:.3e} final {:.3e}; FF CT max {:.3e} final {:.3e}",
-            model.name, pd.max_error, partial.max_error, partial.final_error, ff.max_error, ff.final_error
+            model.name(),
+            pd.max_error,
+            partial.max_error,
+            partial.final_error,
+            ff.max_error,
+            ff.final_error
         );
         assert!(partial.final_error < 1e-2 && ff.final_error < 1e-2, "{partial:?} {ff:?}");
         assert!(partial.max_error < 0.8 * pd.max_error, "{partial:?} {pd:?}");

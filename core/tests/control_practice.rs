@@ -244,7 +244,7 @@ fn friction_feedforward_lowers_the_tracking_error() {
 fn soft_stops_keep_joints_inside_their_limits() {
     let model = panda();
     let (q0, _) = default_move(&model);
-    let (up, low) = (model.joints[0].limits.upper, model.joints[5].limits.lower);
+    let (up, low) = (model.joints()[0].limits().upper, model.joints()[5].limits().lower);
     let mut q1 = q0.clone();
     q1[0] = up + 0.5;
     q1[5] = low - 0.4;
@@ -427,13 +427,13 @@ fn gain_scheduling_narrows_the_spread_of_natural_frequencies() {
         let (without, with) = (stats(0), stats(1));
         eprintln!(
             "{}: mean over modes of std_q ln λ_j: without {:.3}, with {:.3}; worst mode max/min λ: without {:.1}, with {:.1}",
-            model.name, without.0, with.0, without.1, with.1
+            model.name(), without.0, with.0, without.1, with.1
         );
-        assert_eq!(active, model.name == "panda", "{}: schedule active", model.name);
+        assert_eq!(active, model.name() == "panda", "{}: schedule active", model.name());
         if active {
-            assert!(with.0 < without.0, "{}: {with:?} vs {without:?}", model.name);
+            assert!(with.0 < without.0, "{}: {with:?} vs {without:?}", model.name());
         } else {
-            assert!((with.0 - without.0).abs() <= 1e-12 * without.0, "{}: {with:?} vs {without:?}", model.name);
+            assert!((with.0 - without.0).abs() <= 1e-12 * without.0, "{}: {with:?} vs {without:?}", model.name());
         }
     }
 }
@@ -486,9 +486,12 @@ fn scheduled_pd_gravity_scales_its_gains_and_reaches_the_goal() {
                 at_3s = final_error;
             }
         });
-        eprintln!("{}: scheduled PD + gravity error {at_3s:.2e} rad at 3 s, {final_error:.2e} rad at 5 s", model.name);
-        assert!(at_3s < 1e-2, "{} at 3 s: {at_3s}", model.name);
-        assert!(final_error < 1e-2, "{}: {final_error}", model.name);
+        eprintln!(
+            "{}: scheduled PD + gravity error {at_3s:.2e} rad at 3 s, {final_error:.2e} rad at 5 s",
+            model.name()
+        );
+        assert!(at_3s < 1e-2, "{} at 3 s: {at_3s}", model.name());
+        assert!(final_error < 1e-2, "{}: {final_error}", model.name());
     }
 }
 
@@ -532,7 +535,7 @@ fn every_estimator_works_with_every_law() {
                     forward_kinematics(&model, &mut ws, &q_ref_end).unwrap();
                     final_error = (x - ws.o_m_f[tip].translation).norm();
                 }
-                assert!(final_error < 1e-2, "{} {law:?} {common:?}: {final_error}", model.name);
+                assert!(final_error < 1e-2, "{} {law:?} {common:?}: {final_error}", model.name());
             }
         }
     }
@@ -543,7 +546,7 @@ fn every_estimator_works_with_every_law() {
 fn inputs(model: &Model, k: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let n = model.nv();
     let t = k as f64 * T;
-    let up = model.joints[0].limits.upper;
+    let up = model.joints()[0].limits().upper;
     let mut q: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64 + 1.0).sin() + 0.4 * (3.0 * t).sin()).collect();
     q[0] = up - 0.05 + 0.02 * (5.0 * t).sin();
     q[5] = 1.0 + 0.2 * t;
@@ -697,10 +700,10 @@ fn common_table_is_validated_and_reports_its_defaults() {
     let ctrl = Controller::configure(&model, &ControllerConfig::new(LawKind::PdGravity, model.nv(), RATE)).unwrap();
     let used = |key: &str| ctrl.common_params().resolved().find(|(s, _)| s.key == key).unwrap().1.unwrap().to_vec();
     assert_eq!(used("velocity_cutoff_hz"), vec![50.0]);
-    assert_eq!(used("torque_limit"), model.joints.iter().map(|j| j.limits.effort).collect::<Vec<_>>());
+    assert_eq!(used("torque_limit"), model.joints().iter().map(|j| j.limits().effort).collect::<Vec<_>>());
     let margin = used("soft_stop_margin");
-    for (m, j) in margin.iter().zip(&model.joints) {
-        assert!((m - 0.05 * (j.limits.upper - j.limits.lower)).abs() < 1e-12);
+    for (m, j) in margin.iter().zip(model.joints()) {
+        assert!((m - 0.05 * (j.limits().upper - j.limits().lower)).abs() < 1e-12);
     }
     // model-based laws compensate the friction of their model, and PD-type laws are scheduled
     assert_eq!(used("friction_compensation"), vec![1.0]);

@@ -15,7 +15,7 @@ fn run(model: &Model, law: LawKind) -> rmc_core::simulation::Summary {
     let ctrl = Controller::configure(model, &ControllerConfig::new(law, n, 1000.0)).unwrap();
     let mut cl = ClosedLoop::new(plant, ctrl, &reference, 0).unwrap();
     let s = cl.run(3000, |_| {}).unwrap();
-    eprintln!("{:?} {law:?}: {s:?}", model.name);
+    eprintln!("{:?} {law:?}: {s:?}", model.name());
     s
 }
 
@@ -25,7 +25,7 @@ fn default_run_reaches_goal() {
     for model in [&panda, &ur5] {
         for &law in LawKind::ALL {
             let s = run(model, law);
-            assert!(s.final_error < 1e-2, "{law:?} on {}: {s:?}", model.name);
+            assert!(s.final_error < 1e-2, "{law:?} on {}: {s:?}", model.name());
         }
     }
 }
@@ -54,7 +54,7 @@ fn run_with(model: &Model, law: LawKind, set: &[(&str, f64)], known: bool) -> rm
     let ctrl = Controller::configure(model, &cfg).unwrap();
     let mut cl = ClosedLoop::new(plant, ctrl, &reference, 0).unwrap();
     let s = cl.run(3000, |_| {}).unwrap();
-    eprintln!("{:?} {law:?} {set:?} known {known}: {s:?}", model.name);
+    eprintln!("{:?} {law:?} {set:?} known {known}: {s:?}", model.name());
     s
 }
 
@@ -91,7 +91,7 @@ fn variants_of_the_pid_laws_reach_goal() {
     cases.push(Case { model: &ur5, law: LawKind::Pid, set: vec![("gravity", 0.0)], known: false });
     for Case { model, law, set, known } in cases {
         let s = run_with(model, law, &set, known);
-        assert!(s.final_error < 1e-2, "{law:?} {set:?} on {}: {s:?}", model.name);
+        assert!(s.final_error < 1e-2, "{law:?} {set:?} on {}: {s:?}", model.name());
     }
 }
 
@@ -112,8 +112,8 @@ fn task_laws_with_orientation_reach_goal() {
             let ctrl = Controller::configure(model, &cfg).unwrap();
             let mut cl = ClosedLoop::new(plant, ctrl, &reference, 0).unwrap();
             let s = cl.run(3000, |_| {}).unwrap();
-            eprintln!("{:?} {law:?} (orientation): {s:?}", model.name);
-            assert!(s.final_error < 1e-2, "{law:?} (orientation) on {}: {s:?}", model.name);
+            eprintln!("{:?} {law:?} (orientation): {s:?}", model.name());
+            assert!(s.final_error < 1e-2, "{law:?} (orientation) on {}: {s:?}", model.name());
         }
     }
 }
@@ -135,8 +135,8 @@ fn robust_laws_reach_goal_with_model_error_and_payload() {
             let ctrl = Controller::configure(&ctrl_model, &ControllerConfig::new(law, n, 1000.0)).unwrap();
             let mut cl = ClosedLoop::new(plant, ctrl, &reference, 0).unwrap();
             let s = cl.run(3000, |_| {}).unwrap();
-            eprintln!("{:?} {law:?} with model error and payload: {s:?}", model.name);
-            assert!(s.final_error < 1e-2, "{law:?} on {}: {s:?}", model.name);
+            eprintln!("{:?} {law:?} with model error and payload: {s:?}", model.name());
+            assert!(s.final_error < 1e-2, "{law:?} on {}: {s:?}", model.name());
         }
     }
 }

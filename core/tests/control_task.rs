@@ -127,7 +127,7 @@ fn dls_is_the_pseudo_inverse_and_n_projects_on_the_null_space() {
             dls.solve(&e, &mut col);
             jsharp.set_column(r, &col);
         }
-        assert!((&jsharp - &pinv).amax() < 1e-9, "{} {kind:?}: J^# ≠ J⁺", model.name);
+        assert!((&jsharp - &pinv).amax() < 1e-9, "{} {kind:?}: J^# ≠ J⁺", model.name());
         let mut nm = DMatrix::zeros(n, n);
         for i in 0..n {
             let mut e = DVector::zeros(n);
@@ -135,12 +135,12 @@ fn dls_is_the_pseudo_inverse_and_n_projects_on_the_null_space() {
             dls.project_null(&e, &mut ncol);
             nm.set_column(i, &ncol);
         }
-        assert!((&nm - nm.transpose()).amax() < 1e-9, "{}: N not symmetric", model.name);
-        assert!((&nm * &nm - &nm).amax() < 1e-9, "{}: N not idempotent", model.name);
+        assert!((&nm - nm.transpose()).amax() < 1e-9, "{}: N not symmetric", model.name());
+        assert!((&nm * &nm - &nm).amax() < 1e-9, "{}: N not idempotent", model.name());
         // rows of J that the arm cannot move along (the planar arm's y) are zero: J N = 0 regardless
-        assert!((&j * &nm).amax() < 1e-9, "{}: J N ≠ 0", model.name);
+        assert!((&j * &nm).amax() < 1e-9, "{}: J N ≠ 0", model.name());
         let rank = n.saturating_sub(m);
-        assert!((nm.trace() - rank as f64).abs() < 1e-9, "{} {kind:?}: tr N = {}", model.name, nm.trace());
+        assert!((nm.trace() - rank as f64).abs() < 1e-9, "{} {kind:?}: tr N = {}", model.name(), nm.trace());
     }
 }
 
@@ -205,9 +205,11 @@ fn reaches_a_constant_target() {
                 });
                 eprintln!(
                     "{} {law:?} orientation={orientation}: from {start:.3?} to ({:.2e}, {:.2e}), max |τ| {max_tau:.1}",
-                    model.name, last.0, last.1
+                    model.name(),
+                    last.0,
+                    last.1
                 );
-                assert!(last.0 < 1e-5 && last.1 < 1e-4, "{} {law:?} orientation={orientation}: {last:?}", model.name);
+                assert!(last.0 < 1e-5 && last.1 < 1e-4, "{} {law:?} orientation={orientation}: {last:?}", model.name());
             }
         }
     }
@@ -228,8 +230,8 @@ fn run_reference(
     for _ in 0..ticks {
         let error = cl.tick().unwrap().error;
         let out = cl.controller.last_output();
-        for (t, j) in out.tau_law.iter().zip(&model.joints) {
-            tau_ratio = tau_ratio.max(t.abs() / j.limits.effort);
+        for (t, j) in out.tau_law.iter().zip(model.joints()) {
+            tau_ratio = tau_ratio.max(t.abs() / j.limits().effort);
         }
         max_e = max_e.max(error);
         last = error;
@@ -403,9 +405,9 @@ fn task_reference_sources_agree() {
                 let from_joints = ctrl.output(&input).unwrap().clone();
                 input.task = Some(&task);
                 let given = ctrl.output(&input).unwrap().clone();
-                assert_eq!(from_joints.tau_law, given.tau_law, "{} {law:?}", model.name);
+                assert_eq!(from_joints.tau_law, given.tau_law, "{} {law:?}", model.name());
                 let (ep, _) = tip_error(&model, &q, &task);
-                assert!((given.e_norm - ep).abs() < 1e-12, "{} {law:?}: e_norm {} vs {ep}", model.name, given.e_norm);
+                assert!((given.e_norm - ep).abs() < 1e-12, "{} {law:?}: e_norm {} vs {ep}", model.name(), given.e_norm);
                 // no orientation in the reference: the activation orientation is held
                 let held = TaskReference { orientation: None, ..task };
                 input.task = Some(&held);
@@ -423,7 +425,7 @@ fn task_reference_sources_agree() {
                 };
                 input.task = Some(&explicit);
                 let expl = ctrl.output(&input).unwrap().clone();
-                assert!((&hold.tau_law - &expl.tau_law).amax() < 1e-9, "{} {law:?}", model.name);
+                assert!((&hold.tau_law - &expl.tau_law).amax() < 1e-9, "{} {law:?}", model.name());
             }
         }
     }
@@ -455,7 +457,7 @@ fn task_laws_do_not_allocate() {
                         counts,
                         [0, 0, 0],
                         "{} {law:?} orientation={orientation} task={}",
-                        model.name,
+                        model.name(),
                         t.is_some()
                     );
                 }

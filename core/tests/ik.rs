@@ -51,7 +51,7 @@ fn residual(model: &Model, q: &[f64], target: &TaskReference) -> (f64, f64) {
 }
 
 fn within_limits(model: &Model, q: &[f64]) -> bool {
-    q.iter().zip(&model.joints).all(|(v, j)| *v >= j.limits.lower && *v <= j.limits.upper)
+    q.iter().zip(model.joints()).all(|(v, j)| *v >= j.limits().lower && *v <= j.limits().upper)
 }
 
 /// `J̇` against central differences of `J` along `q̇` (h = 1e-6: truncation O(h²) ≈ 1e-12, rounding
@@ -76,10 +76,10 @@ fn jacobian_dot_matches_finite_differences() {
             };
             let fd = (shifted(h, &mut ws) - shifted(-h, &mut ws)) / (2.0 * h);
             let err = (&fd - &jd).amax();
-            assert!(err < 1e-7, "{}: |J̇ − FD| = {err}", model.name);
+            assert!(err < 1e-7, "{}: |J̇ − FD| = {err}", model.name());
             let jdqd = &jd * nalgebra::DVector::from_column_slice(&qd);
             let reference = *frame_jacobian_dot_qd(&model, &mut ws, &q, &qd, f).unwrap();
-            assert!((jdqd - reference).amax() < 1e-12 * (1.0 + reference.amax()), "{}", model.name);
+            assert!((jdqd - reference).amax() < 1e-12 * (1.0 + reference.amax()), "{}", model.name());
         }
     }
 }
@@ -108,13 +108,13 @@ fn fk_of_ik_recovers_random_targets() {
             }
             let mut q: Vec<f64> = qt.iter().map(|v| v + rng.gen_range(-0.5..0.5)).collect();
             let r = solver.solve(&target, &mut q).unwrap();
-            assert!(r.converged, "{} {kind:?} target {k}: {r:?}", model.name);
+            assert!(r.converged, "{} {kind:?} target {k}: {r:?}", model.name());
             let (ep, eo) = residual(&model, &q, &target);
-            assert!(ep <= 1e-6 && eo <= 1e-6, "{} {kind:?} target {k}: {ep} m {eo} rad", model.name);
-            assert!(within_limits(&model, &q), "{} {kind:?} target {k}: {q:?}", model.name);
+            assert!(ep <= 1e-6 && eo <= 1e-6, "{} {kind:?} target {k}: {ep} m {eo} rad", model.name());
+            assert!(within_limits(&model, &q), "{} {kind:?} target {k}: {q:?}", model.name());
             iterations += r.iterations;
         }
-        eprintln!("{} {kind:?}: mean iterations {:.1}", model.name, iterations as f64 / 40.0);
+        eprintln!("{} {kind:?}: mean iterations {:.1}", model.name(), iterations as f64 / 40.0);
     }
 }
 
@@ -126,14 +126,15 @@ fn joint_limits_are_respected() {
     let n = model.nv();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
     let mut solver = IkSolver::new(&model, IkConfig::default()).unwrap();
-    let mid: Vec<f64> = (0..n).map(|i| 0.5 * (model.joints[i].limits.lower + model.joints[i].limits.upper)).collect();
+    let mid: Vec<f64> =
+        (0..n).map(|i| 0.5 * (model.joints()[i].limits().lower + model.joints()[i].limits().upper)).collect();
     let mut at_limit = 0;
     for _ in 0..20 {
         // about a third of the joints at a limit
         let mut qt = random_q(&model, &mut rng, 0.05);
-        for (qi, j) in qt.iter_mut().zip(&model.joints) {
+        for (qi, j) in qt.iter_mut().zip(model.joints()) {
             if rng.gen_bool(0.35) {
-                let l = &j.limits;
+                let l = &j.limits();
                 *qi = if rng.gen_bool(0.5) { l.lower } else { l.upper };
             }
         }
@@ -142,7 +143,8 @@ fn joint_limits_are_respected() {
         let r = solver.solve(&target, &mut q).unwrap();
         assert!(within_limits(&model, &q), "{q:?}");
         assert!(r.converged, "{r:?}");
-        at_limit += q.iter().zip(&model.joints).filter(|(v, j)| **v == j.limits.lower || **v == j.limits.upper).count();
+        at_limit +=
+            q.iter().zip(model.joints()).filter(|(v, j)| **v == j.limits().lower || **v == j.limits().upper).count();
     }
     // the projection was exercised: some solutions end with a joint held at its limit
     eprintln!("joints ending at a limit: {at_limit}");
@@ -189,10 +191,10 @@ fn newton_converges_quadratically() {
             for w in residuals.windows(2) {
                 if w[0] > 1e-7 {
                     worst = worst.max(w[1] / (w[0] * w[0]));
-                    assert!(w[1] <= 10.0 * w[0] * w[0], "{}: residuals {residuals:?}", model.name);
+                    assert!(w[1] <= 10.0 * w[0] * w[0], "{}: residuals {residuals:?}", model.name());
                 }
             }
-            assert!(residuals[5] < 1e-10, "{}: {residuals:?}", model.name);
+            assert!(residuals[5] < 1e-10, "{}: {residuals:?}", model.name());
         }
     }
     eprintln!("largest r_(k+1) / r_k²: {worst:.2}");
@@ -272,7 +274,7 @@ fn straight_line_is_followed_at_every_tick() {
         for k in 0..traj.t().len() {
             let target = path(traj.t()[k]);
             let (ep, eo) = residual(&model, &traj.q()[k], &target);
-            assert!(ep <= 1e-6 && eo <= 1e-5, "{} sample {k}: {ep} m {eo} rad", model.name);
+            assert!(ep <= 1e-6 && eo <= 1e-5, "{} sample {k}: {ep} m {eo} rad", model.name());
             let p = pose(&model, &traj.q()[k]).translation.vector;
             let s = ((p - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
             worst_line = worst_line.max((p - (a + s * (b - a))).norm());
@@ -281,16 +283,16 @@ fn straight_line_is_followed_at_every_tick() {
             let v_err = (back.xd - target.xd).norm() + (w(&back) - w(&target)).norm();
             worst_v = worst_v.max(v_err / (target.xd.norm() + w(&target).norm()).max(1e-3));
         }
-        assert!(worst_line <= 1e-6, "{}: {worst_line} m off the line", model.name);
-        assert!(worst_v <= 1e-6, "{}: J q̇ − ẋ relative {worst_v}", model.name);
+        assert!(worst_line <= 1e-6, "{}: {worst_line} m off the line", model.name());
+        assert!(worst_v <= 1e-6, "{}: J q̇ − ẋ relative {worst_v}", model.name());
         let (fd1, b1, fd2, b2) = consistency(&traj);
         eprintln!(
             "{}: off the line {worst_line:.1e} m, |J q̇ − ẋ| {worst_v:.1e}, |Δq/Δt − q̇| {fd1:.1e} (bound {b1:.1e}), |Δq̇/Δt − q̈| {fd2:.1e} (bound {b2:.1e}), deviation {:?}",
-            model.name,
+            model.name(),
             traj.deviation()
         );
-        assert!(fd1 <= b1 && fd1 < 1e-5, "{}: {fd1} > {b1}", model.name);
-        assert!(fd2 <= b2 && fd2 < 1e-3, "{}: {fd2} > {b2}", model.name);
+        assert!(fd1 <= b1 && fd1 < 1e-5, "{}: {fd1} > {b1}", model.name());
+        assert!(fd2 <= b2 && fd2 < 1e-3, "{}: {fd2} > {b2}", model.name());
         // the interpolated reference hits the samples and stays on the chord between them
         let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         traj.sample(traj.t()[500], &mut q, &mut qd, &mut qdd);
@@ -526,7 +528,7 @@ fn solve_and_clik_do_not_allocate() {
     let (qd, mut qdd) = (vec![0.1; n], vec![0.0; n]);
     // at a limit too: the saturation pass
     let mut q_edge = qt.clone();
-    q_edge[2] = model.joints[2].limits.upper - 0.05 * 2.0 * std::f64::consts::PI;
+    q_edge[2] = model.joints()[2].limits().upper - 0.05 * 2.0 * std::f64::consts::PI;
     let b = allocations(|| {
         clik.acceleration(&target, &qt, &qd, &mut qdd).unwrap();
         clik.acceleration(&target, &q_edge, &qd, &mut qdd).unwrap();

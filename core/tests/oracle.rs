@@ -33,11 +33,11 @@ fn run(arm: &str, urdf: &str, data: &str, opts: LoadOptions) {
     assert_eq!(model.joint_names(), names);
     assert_eq!(model.lower_limits(), vecf(&d["lower"]));
     assert_eq!(model.upper_limits(), vecf(&d["upper"]));
-    let vel: Vec<f64> = model.joints.iter().map(|j| j.limits.velocity).collect();
-    let eff: Vec<f64> = model.joints.iter().map(|j| j.limits.effort).collect();
+    let vel: Vec<f64> = model.joints().iter().map(|j| j.limits().velocity).collect();
+    let eff: Vec<f64> = model.joints().iter().map(|j| j.limits().effort).collect();
     assert_eq!(vel, vecf(&d["velocity_limit"]));
     assert_eq!(eff, vecf(&d["effort_limit"]));
-    let damping: Vec<f64> = model.joints.iter().map(|j| j.urdf_damping).collect();
+    let damping: Vec<f64> = model.joints().iter().map(|j| j.urdf_damping()).collect();
     assert_eq!(damping, vecf(&d["urdf_damping"]));
     let mut worst = 0.0;
     let pi = dynamic_params(&model, FrictionColumns::None);

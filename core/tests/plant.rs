@@ -503,10 +503,10 @@ fn robot_file_elastic_keys_and_their_errors() {
         "[joints.joint1]\ngear_ratio = 50.0\nrotor_inertia = 4.0e-5\njoint_stiffness = 2.0e4\njoint_damping = 3.0\nbacklash = 1.0e-3\n",
     )
     .unwrap();
-    let d = m.joints[0].drive;
+    let d = m.joints()[0].drive();
     assert_eq!((d.joint_stiffness, d.joint_damping, d.backlash), (Some(2.0e4), 3.0, 1.0e-3));
     assert_relative_eq!(d.armature, 0.1, max_relative = 1e-12);
-    assert_eq!(m.joints[1].drive.joint_stiffness, None, "off by default");
+    assert_eq!(m.joints()[1].drive().joint_stiffness, None, "off by default");
     let p = Plant::new(&m, PlantConfig::default(), &[0.0, 0.0]).unwrap();
     assert!(p.is_elastic() && p.transmission(0).is_some() && p.transmission(1).is_none());
     let name_of = |e: Error| match e {

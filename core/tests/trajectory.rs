@@ -500,7 +500,7 @@ fn constructors_reject_bad_input() {
 #[test]
 fn limit_and_start_checks() {
     let model = panda();
-    let limits: Vec<JointLimits> = model.joints.iter().map(|j| j.limits).collect();
+    let limits: Vec<JointLimits> = model.joints().iter().map(|j| *j.limits()).collect();
     let run = DefaultRun::new(&limits).unwrap();
     assert!(check_within_limits(&run.quintic(), &limits, 1e-3).is_ok());
     // a goal beyond joint 3's upper limit
@@ -529,7 +529,7 @@ fn limit_and_start_checks() {
 // ---------------------------------------------------------------- default runs
 
 fn check_default_runs(model: &Model) {
-    let limits: Vec<JointLimits> = model.joints.iter().map(|j| j.limits).collect();
+    let limits: Vec<JointLimits> = model.joints().iter().map(|j| *j.limits()).collect();
     let run = DefaultRun::from_model(model).unwrap();
     let n = model.nv();
     for i in 0..n {

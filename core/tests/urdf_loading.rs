@@ -27,8 +27,8 @@ fn one_link(mass: &str, ixx: &str, kind: &str, axis: &str) -> String {
 fn panda_merges_hand_and_fingers_into_the_last_body() {
     let m = Model::from_urdf_str(robots::PANDA_URDF, &panda_opts()).unwrap();
     assert_eq!(m.nv(), 7);
-    assert_eq!(m.tip_link, "panda_link7");
-    let last = &m.body_links[6];
+    assert_eq!(m.tip_link(), "panda_link7");
+    let last = &m.body_links()[6];
     for l in ["panda_link7", "panda_link8", "panda_hand", "panda_hand_tcp", "panda_leftfinger", "panda_rightfinger"] {
         assert!(last.contains(&l.to_string()), "{l} merged into body 7: {last:?}");
     }
@@ -64,7 +64,7 @@ fn locking_at_a_value_moves_the_merged_mass() {
     .unwrap();
     let closed = Model::from_urdf_str(robots::PANDA_URDF, &panda_opts()).unwrap();
     assert_relative_eq!(open.total_mass(), closed.total_mass(), epsilon = 1e-12);
-    assert!((open.bodies[6].i_o - closed.bodies[6].i_o).norm() > 1e-6);
+    assert!((open.bodies()[6].i_o - closed.bodies()[6].i_o).norm() > 1e-6);
     let e = err(
         robots::PANDA_URDF,
         &LoadOptions::default().lock("panda_finger_joint1", 0.5).lock("panda_finger_joint2", 0.0),
@@ -109,13 +109,13 @@ fn base_and_tip_select_a_sub_chain() {
 #[test]
 fn joint_types_and_axes() {
     let m = Model::from_urdf_str(&one_link("2", "0.1", "prismatic", "0 0 2"), &LoadOptions::default()).unwrap();
-    assert_eq!(m.joints[0].kind, JointKind::Prismatic);
-    assert_relative_eq!(*m.joints[0].axis(), nalgebra::Vector3::z(), epsilon = 1e-15);
+    assert_eq!(m.joints()[0].kind(), JointKind::Prismatic);
+    assert_relative_eq!(*m.joints()[0].axis(), nalgebra::Vector3::z(), epsilon = 1e-15);
     let mut ws = Workspace::new(&m);
     // holding 2 kg against gravity along +z: 19.62 N
     assert_relative_eq!(gravity(&m, &mut ws, &[0.0]).unwrap()[0], 2.0 * 9.81, epsilon = 1e-12);
     let m = Model::from_urdf_str(&one_link("2", "0.1", "continuous", "1 1 0"), &LoadOptions::default()).unwrap();
-    assert!(m.joints[0].continuous && m.joints[0].limits.lower.is_infinite());
+    assert!(m.joints()[0].continuous() && m.joints()[0].limits().lower.is_infinite());
     assert!(matches!(err(&one_link("2", "0.1", "revolute", "0 0 0"), &LoadOptions::default()), Error::ZeroAxis { .. }));
     assert!(matches!(
         err(&one_link("2", "0.1", "floating", "0 0 1"), &LoadOptions::default()),
@@ -185,7 +185,7 @@ fn links_fixed_to_the_base_may_have_any_finite_inertial() {
             Model::from_urdf_str_with_warnings(text, &LoadOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(warnings.is_empty(), "{name}: {warnings:?}");
         // what never moves does not enter the dynamics: bit for bit the same bodies, M and g
-        assert_eq!(m.bodies, reference.bodies, "{name}");
+        assert_eq!(m.bodies(), reference.bodies(), "{name}");
         let (mut wa, mut wb) = (Workspace::new(&m), Workspace::new(&reference));
         assert_eq!(crba(&m, &mut wa, &q).unwrap(), crba(&reference, &mut wb, &q).unwrap(), "{name}");
         assert_eq!(gravity(&m, &mut wa, &q).unwrap(), gravity(&reference, &mut wb, &q).unwrap(), "{name}");
@@ -242,7 +242,7 @@ fn singular_mass_matrices_name_the_joint() {
     let rf = RobotFile::from_toml("[joints.j1]\narmature = 0.5\n").unwrap();
     let m = Model::from_urdf_str(&massless_slider, &LoadOptions { robot_file: Some(rf), ..LoadOptions::default() })
         .unwrap();
-    assert_eq!(m.joints[0].drive.armature, 0.5);
+    assert_eq!(m.joints()[0].drive().armature, 0.5);
     // same for the chain end with no inertial at all (otherwise MissingInertial, see bad_inertials_are_named)
     let no_inertial = r#"<robot name="r"><link name="base"/><link name="l1"/>
       <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
@@ -377,13 +377,13 @@ fn robot_file_sets_drive_data_and_rejects_unknown_keys() {
     )
     .unwrap();
     let m = Model::from_urdf_str(robots::PANDA_URDF, &LoadOptions { robot_file: Some(rf), ..panda_opts() }).unwrap();
-    assert_relative_eq!(m.joints[0].drive.armature, 100.0 * 100.0 * 1.0e-5, epsilon = 1e-15);
-    assert_eq!(m.joints[0].friction.viscous, 0.5);
-    assert_eq!(m.joints[0].friction.sign, SignModel::Smooth { velocity: 0.01 });
-    assert_eq!(m.joints[6].drive.armature, 0.02);
-    assert!(m.joints[6].friction.stribeck.is_some());
+    assert_relative_eq!(m.joints()[0].drive().armature, 100.0 * 100.0 * 1.0e-5, epsilon = 1e-15);
+    assert_eq!(m.joints()[0].friction().viscous, 0.5);
+    assert_eq!(m.joints()[0].friction().sign, SignModel::Smooth { velocity: 0.01 });
+    assert_eq!(m.joints()[6].drive().armature, 0.02);
+    assert!(m.joints()[6].friction().stribeck.is_some());
     // defaults from the URDF: damping is viscous friction
-    assert_eq!(m.joints[3].friction.viscous, 0.003);
+    assert_eq!(m.joints()[3].friction().viscous, 0.003);
     let e = RobotFile::from_toml("[joints.panda_joint1]\ngear_ratoi = 3.0\n").unwrap_err();
     assert!(matches!(e, Error::RobotFile { ref message } if message.contains("gear_ratoi")), "{e}");
     let e = RobotFile::from_toml("[joint.panda_joint1]\n").unwrap_err();
@@ -462,11 +462,11 @@ fn bundled_arms_load_with_an_spd_mass_matrix_and_gravity_equal_to_rnea() {
         let mut ws = Workspace::new(&m);
         for sample in 0..20 {
             let q: Vec<f64> = m
-                .joints
+                .joints()
                 .iter()
                 .map(|j| {
-                    let (lo, hi) = if j.limits.lower.is_finite() {
-                        (j.limits.lower, j.limits.upper)
+                    let (lo, hi) = if j.limits().lower.is_finite() {
+                        (j.limits().lower, j.limits().upper)
                     } else {
                         (-std::f64::consts::PI, std::f64::consts::PI)
                     };
@@ -512,7 +512,7 @@ fn the_massless_pybullet_base_of_the_iiwa_is_ignored() {
         "the file still has the pybullet base"
     );
     let m = Model::from_urdf_str(&text, &bundled_opts(iiwa)).unwrap();
-    assert_eq!(m.base_link, "lbr_iiwa_link_0");
+    assert_eq!(m.base_link(), "lbr_iiwa_link_0");
     // links 1..7: 4 + 4 + 3 + 2.7 + 1.7 + 1.8 + 0.3 kg, summed in f64
     assert_relative_eq!(m.total_mass(), 17.5, max_relative = 1e-15);
 }

@@ -25,8 +25,8 @@ use nalgebra::{DVector, Matrix3, Matrix6};
 pub fn aba<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64], qd: &[f64], tau: &[f64]) -> Result<&'w DVector<f64>> {
     check(model, ws, &[("q", q), ("qd", qd), ("tau", tau)])?;
     let n = model.nv();
-    let joints = &model.joints[..n];
-    let bodies = &model.bodies[..n];
+    let joints = &model.joints()[..n];
+    let bodies = &model.bodies()[..n];
     let li_m_i = &mut ws.li_m_i[..n];
     let v = &mut ws.v[..n];
     let bias = &mut ws.bias[..n];
@@ -58,7 +58,7 @@ pub fn aba<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64], qd: &[f64], tau:
         let joint = &joints[i];
         let s = joint.subspace().to_vector();
         let ui = ia[i] * s;
-        let di = s.dot(&ui) + joint.drive.armature;
+        let di = s.dot(&ui) + joint.drive().armature;
         let u_i = tau[i] - s.dot(&pa[i].to_vector());
         uu[i] = ui;
         d[i] = di;
@@ -75,7 +75,7 @@ pub fn aba<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64], qd: &[f64], tau:
         }
     }
     // 3. accelerations, forward
-    let mut a_parent = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
+    let mut a_parent = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
     for i in 0..n {
         let joint = &joints[i];
         let ai = li_m_i[i].act_inv_motion(&a_parent) + bias[i];

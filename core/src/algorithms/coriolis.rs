@@ -23,8 +23,8 @@ pub fn coriolis<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64], qd: &[f64])
     check(model, ws, &[("q", q), ("qd", qd)])?;
     let n = model.nv();
     body_placements(model, ws, q);
-    let joints = &model.joints[..n];
-    let bodies = &model.bodies[..n];
+    let joints = &model.joints()[..n];
+    let bodies = &model.bodies()[..n];
     let o_m_i = &ws.o_m_i[..n];
     let s = &mut ws.s_world[..n];
     let sdot = &mut ws.sdot_world[..n];

@@ -20,8 +20,8 @@ pub fn crba<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> Result<&'w D
     check(model, ws, &[("q", q)])?;
     let n = model.nv();
     body_placements(model, ws, q);
-    let joints = &model.joints[..n];
-    let bodies = &model.bodies[..n];
+    let joints = &model.joints()[..n];
+    let bodies = &model.bodies()[..n];
     let (o_m_i, s, ic) = (&ws.o_m_i[..n], &mut ws.s_world[..n], &mut ws.ic[..n]);
     for i in 0..n {
         s[i] = o_m_i[i].act_motion(&joints[i].subspace());

@@ -16,10 +16,10 @@ pub fn kinetic_energy(model: &Model, ws: &mut Workspace, q: &[f64], qd: &[f64]) 
     let mut v_p = crate::spatial::Motion::zero();
     let mut t = 0.0;
     for i in 0..n {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let x = joint.local_placement(q[i]);
         let vi = x.act_inv_motion(&v_p) + joint.motion(qd[i]);
-        t += 0.5 * vi.dot(&model.bodies[i].apply(&vi)) + 0.5 * joint.drive.armature * qd[i] * qd[i];
+        t += 0.5 * vi.dot(&model.bodies()[i].apply(&vi)) + 0.5 * joint.drive().armature * qd[i] * qd[i];
         v_p = vi;
     }
     Ok(t)
@@ -32,9 +32,9 @@ pub fn potential_energy(model: &Model, ws: &mut Workspace, q: &[f64]) -> Result<
     check(model, ws, &[("q", q)])?;
     body_placements(model, ws, q);
     let mut u = 0.0;
-    for (o, b) in ws.o_m_i.iter().zip(&model.bodies) {
+    for (o, b) in ws.o_m_i.iter().zip(model.bodies()) {
         let first_moment = o.rotation * b.h + o.translation * b.mass;
-        u -= model.gravity.dot(&first_moment);
+        u -= model.gravity().dot(&first_moment);
     }
     Ok(u)
 }

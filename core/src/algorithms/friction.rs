@@ -14,8 +14,8 @@ use nalgebra::DVector;
 /// Real-time: allocation-free.
 pub fn friction_torque<'w>(model: &Model, ws: &'w mut Workspace, qd: &[f64]) -> Result<&'w DVector<f64>> {
     check(model, ws, &[("qd", qd)])?;
-    for ((o, j), &v) in ws.tau_f.iter_mut().zip(&model.joints).zip(qd) {
-        *o = j.friction.torque(v);
+    for ((o, j), &v) in ws.tau_f.iter_mut().zip(model.joints()).zip(qd) {
+        *o = j.friction().torque(v);
     }
     Ok(&ws.tau_f)
 }

@@ -18,15 +18,15 @@ use nalgebra::DVector;
 pub fn gravity<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> Result<&'w DVector<f64>> {
     check(model, ws, &[("q", q)])?;
     let n = model.nv();
-    let joints = &model.joints[..n];
-    let bodies = &model.bodies[..n];
+    let joints = &model.joints()[..n];
+    let bodies = &model.bodies()[..n];
     let li_m_i = &mut ws.li_m_i[..n];
     let g_local = &mut ws.g_local[..n];
     let h_sub = &mut ws.h_sub[..n];
     let m_sub = &mut ws.m_sub[..n];
     let out = &mut ws.g.as_mut_slice()[..n];
     // forward: placements and gravity in each body frame
-    let mut g_parent = model.gravity;
+    let mut g_parent = *model.gravity();
     for i in 0..n {
         let x = joints[i].local_placement(q[i]);
         g_parent = x.rotation.tr_mul(&g_parent);
@@ -38,9 +38,9 @@ pub fn gravity<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> Result<&'
     // backward: subtree mass and first moment, torques
     for i in (0..n).rev() {
         let joint = &joints[i];
-        out[i] = match joint.kind {
-            JointKind::Revolute => -joint.axis.dot(&h_sub[i].cross(&g_local[i])),
-            JointKind::Prismatic => -m_sub[i] * joint.axis.dot(&g_local[i]),
+        out[i] = match joint.kind() {
+            JointKind::Revolute => -joint.axis().dot(&h_sub[i].cross(&g_local[i])),
+            JointKind::Prismatic => -m_sub[i] * joint.axis().dot(&g_local[i]),
         };
         if i > 0 {
             let x = &li_m_i[i];

@@ -15,7 +15,7 @@ use crate::workspace::Workspace;
 use nalgebra::{DMatrix, Vector3, Vector6};
 
 fn frame_checked(model: &Model, frame: usize) -> Result<()> {
-    if frame < model.frames.len() {
+    if frame < model.frames().len() {
         Ok(())
     } else {
         Err(Error::UnknownFrame { frame: format!("#{frame}") })
@@ -29,13 +29,13 @@ pub fn frame_jacobian<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64], frame
     check(model, ws, &[("q", q)])?;
     frame_checked(model, frame)?;
     body_placements(model, ws, q);
-    let f = &model.frames[frame];
+    let f = &model.frames()[frame];
     let jac = &mut ws.jacobian;
     jac.fill(0.0);
-    if let Some(b) = f.parent {
-        let p_f = ws.o_m_i[b].transform_point(&f.placement.translation);
+    if let Some(b) = f.parent() {
+        let p_f = ws.o_m_i[b].transform_point(&f.placement().translation);
         for j in 0..=b {
-            let s = model.joints[j].subspace_in(&ws.o_m_i[j]);
+            let s = model.joints()[j].subspace_in(&ws.o_m_i[j]);
             // velocity of the point p_f: v_O + ω × p_f
             let lin = s.lin + s.ang.cross(&p_f);
             jac.fixed_view_mut::<3, 1>(0, j).copy_from(&lin);
@@ -58,15 +58,15 @@ pub fn frame_jacobian_dot_qd<'w>(
     check(model, ws, &[("q", q), ("qd", qd)])?;
     frame_checked(model, frame)?;
     body_placements(model, ws, q);
-    let f = &model.frames[frame];
-    let Some(b) = f.parent else {
+    let f = &model.frames()[frame];
+    let Some(b) = f.parent() else {
         ws.jdot_qd = Vector6::zeros();
         return Ok(&ws.jdot_qd);
     };
     let mut v_p = Motion::zero();
     let mut a_p = Motion::zero();
     for i in 0..=b {
-        let joint = &model.joints[i];
+        let joint = &model.joints()[i];
         let x = &ws.li_m_i[i];
         let vj = joint.motion(qd[i]);
         let vi = x.act_inv_motion(&v_p) + vj;
@@ -74,7 +74,7 @@ pub fn frame_jacobian_dot_qd<'w>(
         v_p = vi;
         a_p = ai;
     }
-    let r: &Vector3<f64> = &f.placement.translation;
+    let r: &Vector3<f64> = &f.placement().translation;
     let v_pt = v_p.lin + v_p.ang.cross(r);
     let acc = a_p.lin + a_p.ang.cross(r) + v_p.ang.cross(&v_pt);
     let rot = &ws.o_m_i[b].rotation;

@@ -13,10 +13,10 @@ use crate::workspace::Workspace;
 pub fn forward_kinematics(model: &Model, ws: &mut Workspace, q: &[f64]) -> Result<()> {
     check(model, ws, &[("q", q)])?;
     body_placements(model, ws, q);
-    for (o_m_f, frame) in ws.o_m_f.iter_mut().zip(&model.frames) {
-        *o_m_f = match frame.parent {
-            Some(b) => ws.o_m_i[b].compose(&frame.placement),
-            None => frame.placement,
+    for (o_m_f, frame) in ws.o_m_f.iter_mut().zip(model.frames()) {
+        *o_m_f = match frame.parent() {
+            Some(b) => ws.o_m_i[b].compose(frame.placement()),
+            None => *frame.placement(),
         };
     }
     Ok(())
@@ -26,7 +26,7 @@ pub fn forward_kinematics(model: &Model, ws: &mut Workspace, q: &[f64]) -> Resul
 #[inline(always)]
 pub(crate) fn body_placements(model: &Model, ws: &mut Workspace, q: &[f64]) {
     let n = model.nv();
-    let joints = &model.joints[..n];
+    let joints = &model.joints()[..n];
     let (li, oi) = (&mut ws.li_m_i[..n], &mut ws.o_m_i[..n]);
     let mut parent = Se3::identity();
     for i in 0..n {
@@ -41,9 +41,9 @@ pub(crate) fn body_placements(model: &Model, ws: &mut Workspace, q: &[f64]) {
 /// World placement of one frame; needs [`forward_kinematics`] (or any algorithm that fills `ws.o_m_i`)
 /// to have run for the same `q`.
 pub fn frame_placement(model: &Model, ws: &Workspace, frame: usize) -> Se3 {
-    let f = &model.frames[frame];
-    match f.parent {
-        Some(b) => ws.o_m_i[b].compose(&f.placement),
-        None => f.placement,
+    let f = &model.frames()[frame];
+    match f.parent() {
+        Some(b) => ws.o_m_i[b].compose(f.placement()),
+        None => *f.placement(),
     }
 }

@@ -122,7 +122,7 @@ pub fn regressor<'w>(
     check(model, ws, &[("q", q), ("qd", qd), ("qd_r", qd_r), ("qdd_r", qdd_r)])?;
     let n = model.nv();
     body_placements(model, ws, q);
-    let joints = &model.joints[..n];
+    let joints = &model.joints()[..n];
     let li_m_i = &ws.li_m_i[..n];
     let o_m_i = &ws.o_m_i[..n];
     let s = &mut ws.s_world[..n];
@@ -130,7 +130,7 @@ pub fn regressor<'w>(
     let same_reference = qd == qd_r;
     let mut v_p = Motion::zero();
     let mut vr_p = Motion::zero();
-    let mut ar_p = Motion::new(-model.gravity, Vector3::zeros());
+    let mut ar_p = Motion::new(-model.gravity(), Vector3::zeros());
     for i in 0..n {
         let joint = &joints[i];
         let x = &li_m_i[i];
@@ -191,7 +191,7 @@ pub fn regressor<'w>(
     }
     if cols > base + n {
         for k in 0..n {
-            y[(k, base + n + k)] = joints[k].friction.sign.eval(qd[k]);
+            y[(k, base + n + k)] = joints[k].friction().sign.eval(qd[k]);
         }
     }
     Ok(ws.y.columns(0, cols))
@@ -207,17 +207,17 @@ pub fn dynamic_params(model: &Model, friction: FrictionColumns) -> DVector<f64> 
         FrictionColumns::ViscousCoulomb => 2 * n,
     };
     let mut pi = DVector::zeros(PARAMS_PER_BODY * n + extra);
-    for (i, b) in model.bodies.iter().enumerate() {
+    for (i, b) in model.bodies().iter().enumerate() {
         pi.rows_mut(PARAMS_PER_BODY * i, PARAMS_PER_BODY).copy_from_slice(&b.to_dynamic_params());
     }
     if extra >= n {
-        for (i, j) in model.joints.iter().enumerate() {
-            pi[PARAMS_PER_BODY * n + i] = j.friction.viscous;
+        for (i, j) in model.joints().iter().enumerate() {
+            pi[PARAMS_PER_BODY * n + i] = j.friction().viscous;
         }
     }
     if extra == 2 * n {
-        for (i, j) in model.joints.iter().enumerate() {
-            pi[PARAMS_PER_BODY * n + n + i] = j.friction.coulomb;
+        for (i, j) in model.joints().iter().enumerate() {
+            pi[PARAMS_PER_BODY * n + n + i] = j.friction().coulomb;
         }
     }
     pi

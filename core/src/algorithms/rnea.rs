@@ -41,11 +41,11 @@ pub fn nle<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64], qd: &[f64]) -> R
 #[inline(always)]
 fn forward_pass(model: &Model, ws: &mut Workspace, q: &[f64], qd: &[f64], qdd: Option<&[f64]>) {
     let n = model.nv();
-    let joints = &model.joints[..n];
-    let bodies = &model.bodies[..n];
+    let joints = &model.joints()[..n];
+    let bodies = &model.bodies()[..n];
     let (li_m_i, v, a, f) = (&mut ws.li_m_i[..n], &mut ws.v[..n], &mut ws.a[..n], &mut ws.f[..n]);
     let mut v_parent = Motion::zero();
-    let mut a_parent = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
+    let mut a_parent = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
     for i in 0..n {
         let joint = &joints[i];
         let x = joint.local_placement(q[i]);
@@ -69,7 +69,7 @@ fn forward_pass(model: &Model, ws: &mut Workspace, q: &[f64], qd: &[f64], qdd: O
 #[inline(always)]
 fn backward_pass(model: &Model, ws: &mut Workspace, into_nle: bool) {
     let n = model.nv();
-    let joints = &model.joints[..n];
+    let joints = &model.joints()[..n];
     let out = if into_nle { ws.nle.as_mut_slice() } else { ws.tau.as_mut_slice() };
     let (li_m_i, f) = (&ws.li_m_i[..n], &mut ws.f[..n]);
     let out = &mut out[..n];

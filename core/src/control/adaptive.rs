@@ -144,7 +144,7 @@ impl ParamLayout {
     pub fn params_of(&self, model: &Model) -> Vec<f64> {
         let mut pi = dynamic_params(model, self.friction_columns()).as_slice().to_vec();
         if self.armature {
-            pi.extend(model.joints.iter().map(|j| j.drive.armature));
+            pi.extend(model.joints().iter().map(|j| j.drive().armature));
         }
         pi
     }
@@ -193,7 +193,7 @@ pub fn parameter_scales(model: &Model, layout: &ParamLayout, kd: &[f64], mbar: &
     let n = model.nv();
     let m_floor = 0.1 * model.total_mass() / n as f64;
     let mut sigma = Vec::with_capacity(layout.len());
-    for b in &model.bodies {
+    for b in model.bodies() {
         let m = b.mass.max(0.0);
         let trace = b.i_o.trace();
         let len = if m > 0.0 && trace > 0.0 { (trace / (2.0 * m)).sqrt().max(0.05) } else { 0.05 };
@@ -203,14 +203,14 @@ pub fn parameter_scales(model: &Model, layout: &ParamLayout, kd: &[f64], mbar: &
         sigma.extend([sm * len * len; 6]);
     }
     if layout.friction {
-        sigma.extend(model.joints.iter().zip(kd).map(|(j, k)| j.friction.viscous.abs() + 0.1 * k));
-        sigma.extend(model.joints.iter().map(|j| {
-            let e = j.limits.effort;
-            j.friction.coulomb.abs() + if e.is_finite() && e > 0.0 { 0.02 * e } else { 1.0 }
+        sigma.extend(model.joints().iter().zip(kd).map(|(j, k)| j.friction().viscous.abs() + 0.1 * k));
+        sigma.extend(model.joints().iter().map(|j| {
+            let e = j.limits().effort;
+            j.friction().coulomb.abs() + if e.is_finite() && e > 0.0 { 0.02 * e } else { 1.0 }
         }));
     }
     if layout.armature {
-        sigma.extend(model.joints.iter().zip(mbar).map(|(j, m)| j.drive.armature.abs() + 0.1 * m));
+        sigma.extend(model.joints().iter().zip(mbar).map(|(j, m)| j.drive().armature.abs() + 0.1 * m));
     }
     sigma
 }
@@ -277,11 +277,18 @@ pub const PRECONDITIONER_FLOOR: f64 = 1e-3;
 pub fn excitation_samples(model: &Model) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
     let n = model.nv();
     let qs = sample_configurations(model, SAMPLES + 1);
-    let vbar: Vec<f64> = model
-        .joints
-        .iter()
-        .map(|j| if j.limits.velocity.is_finite() && j.limits.velocity > 0.0 { 0.2 * j.limits.velocity } else { 1.0 })
-        .collect();
+    let vbar: Vec<f64> =
+        model
+            .joints()
+            .iter()
+            .map(|j| {
+                if j.limits().velocity.is_finite() && j.limits().velocity > 0.0 {
+                    0.2 * j.limits().velocity
+                } else {
+                    1.0
+                }
+            })
+            .collect();
     let side = |q: &[f64], i: usize| {
         let (lo, hi) = super::defaults::sampling_range(model, i);
         if q[i] >= 0.5 * (lo + hi) {
@@ -366,9 +373,9 @@ pub fn default_adaptation_gains(
 fn sliding_energy(model: &Model, ws: &Workspace, s: &[f64]) -> f64 {
     let mut v_p = crate::spatial::Motion::zero();
     let mut t = 0.0;
-    for (i, joint) in model.joints.iter().enumerate() {
+    for (i, joint) in model.joints().iter().enumerate() {
         let vi = ws.li_m_i[i].act_inv_motion(&v_p) + joint.motion(s[i]);
-        t += 0.5 * vi.dot(&model.bodies[i].apply(&vi)) + 0.5 * joint.drive.armature * s[i] * s[i];
+        t += 0.5 * vi.dot(&model.bodies()[i].apply(&vi)) + 0.5 * joint.drive().armature * s[i] * s[i];
         v_p = vi;
     }
     t
@@ -526,7 +533,7 @@ impl ControlLaw for Adaptive {
         let omega = params.joint("omega_n", move || omega_default)?;
         let kd = params.joint("Kd", || (0..n).map(|i| 2.0 * zeta[i] * omega[i] * mbar[i]).collect())?;
         let lambda = params.joint("Lambda", || omega.as_slice().to_vec())?;
-        let has_friction = model.joints.iter().any(|j| !j.friction.is_zero());
+        let has_friction = model.joints().iter().any(|j| !j.friction().is_zero());
         let layout = ParamLayout {
             n,
             friction: params.flag("friction_columns", has_friction)?,

@@ -230,9 +230,9 @@ impl Common {
     pub fn after_law(&mut self, model: &Model, ws: &mut Workspace, input: &Input, out: &mut Output) -> Result<()> {
         match self.friction {
             Some(fv) => {
-                for (i, j) in model.joints.iter().enumerate() {
+                for (i, j) in model.joints().iter().enumerate() {
                     let v = if fv == FrictionVelocity::Reference { input.qd_ref[i] } else { out.qd[i] };
-                    out.tau_friction[i] = j.friction.torque(v);
+                    out.tau_friction[i] = j.friction().torque(v);
                     out.tau_law[i] += out.tau_friction[i];
                 }
             }

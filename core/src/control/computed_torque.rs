@@ -84,7 +84,7 @@ impl ControlLaw for ComputedTorque {
         }
         let tau = rnea(ctx.model, ctx.ws, input.q, out.qd.as_slice(), self.y.as_slice())?;
         for i in 0..n {
-            out.tau_law[i] = tau[i] + ctx.model.joints[i].drive.armature * self.y[i];
+            out.tau_law[i] = tau[i] + ctx.model.joints()[i].drive().armature * self.y[i];
         }
         out.e_norm = e2.sqrt();
         out.lyapunov = v;

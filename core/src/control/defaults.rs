@@ -42,7 +42,7 @@ pub const SAMPLES: usize = 64;
 /// The position range used for sampling a joint: its limits, or `[−π, π]` for a continuous joint
 /// (and any infinite range).
 pub fn sampling_range(model: &Model, i: usize) -> (f64, f64) {
-    let l = &model.joints[i].limits;
+    let l = &model.joints()[i].limits();
     if l.lower.is_finite() && l.upper.is_finite() && l.lower < l.upper {
         (l.lower, l.upper)
     } else {
@@ -85,8 +85,8 @@ fn halton(mut k: u64, base: u64) -> f64 {
 /// `M(q) + diag(armature)` into `out`.
 pub fn joint_inertia(model: &Model, ws: &mut Workspace, q: &[f64], out: &mut DMatrix<f64>) -> Result<()> {
     out.copy_from(crba(model, ws, q)?);
-    for (i, j) in model.joints.iter().enumerate() {
-        out[(i, i)] += j.drive.armature;
+    for (i, j) in model.joints().iter().enumerate() {
+        out[(i, i)] += j.drive().armature;
     }
     Ok(())
 }

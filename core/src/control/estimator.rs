@@ -235,8 +235,8 @@ impl VelocityEstimator {
                 let q_hat = back(o.period);
                 let zero = vec![0.0; q.len()];
                 let mut tau = rnea(model, ws, &q_hat, qd, &zero)?.as_slice().to_vec();
-                for (t, (j, v)) in tau.iter_mut().zip(model.joints.iter().zip(qd)) {
-                    *t += j.friction.torque(*v);
+                for (t, (j, v)) in tau.iter_mut().zip(model.joints().iter().zip(qd)) {
+                    *t += j.friction().torque(*v);
                 }
                 EstimatorState::Observer { q: q_hat, qd: qd.to_vec(), tau }
             }

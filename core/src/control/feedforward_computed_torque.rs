@@ -141,7 +141,7 @@ impl FeedforwardTable {
 fn model_term(model: &Model, ws: &mut Workspace, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) -> Result<()> {
     let tau = rnea(model, ws, q, qd, qdd)?;
     for (i, o) in out.iter_mut().enumerate() {
-        *o = tau[i] + model.joints[i].drive.armature * qdd[i];
+        *o = tau[i] + model.joints()[i].drive().armature * qdd[i];
     }
     Ok(())
 }

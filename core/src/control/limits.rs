@@ -150,17 +150,17 @@ impl Limits {
             }
         };
         let torque =
-            p.joint("torque_limit", || model.joints.iter().map(|j| finite_or_none(j.limits.effort)).collect())?;
+            p.joint("torque_limit", || model.joints().iter().map(|j| finite_or_none(j.limits().effort)).collect())?;
         // off by default: enforcing it costs one more mass matrix per tick, and the default references
         // stay well inside the URDF velocity limits
         let velocity = p.joint("velocity_limit", || vec![NO_LIMIT; n])?;
         let velocity_time = p.scalar("velocity_limit_time", VELOCITY_LIMIT_PERIODS * period)?;
         let acceleration = p.joint("acceleration_limit", || vec![NO_LIMIT; n])?;
         let has_range = |i: usize| {
-            let (j, l) = (&model.joints[i], &model.joints[i].limits);
-            !j.continuous && l.lower.is_finite() && l.upper.is_finite() && l.lower < l.upper
+            let (j, l) = (&model.joints()[i], &model.joints()[i].limits());
+            !j.continuous() && l.lower.is_finite() && l.upper.is_finite() && l.lower < l.upper
         };
-        let range = |i: usize| model.joints[i].limits.upper - model.joints[i].limits.lower;
+        let range = |i: usize| model.joints()[i].limits().upper - model.joints()[i].limits().lower;
         let margin = p.joint("soft_stop_margin", || {
             (0..n).map(|i| if has_range(i) { SOFT_STOP_MARGIN * range(i) } else { 0.0 }).collect()
         })?;
@@ -170,7 +170,7 @@ impl Limits {
         let damping = p.joint("soft_stop_damping", || (0..n).map(|i| 2.0 * omega[i] * mbar[i]).collect())?;
         let mut soft_stops = Vec::with_capacity(n);
         for i in 0..n {
-            let l = &model.joints[i].limits;
+            let l = &model.joints()[i].limits();
             if has_range(i) && margin[i] > 0.5 * range(i) {
                 return Err(Error::InvalidParameter {
                     name: format!("common.soft_stop_margin[{}]", i + 1),

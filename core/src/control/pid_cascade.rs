@@ -440,21 +440,24 @@ struct DriveData {
 impl DriveData {
     fn new(model: &crate::model::Model) -> Result<Self> {
         let n = model.nv();
-        if let Some((i, j)) =
-            model.joints.iter().enumerate().find(|(_, j)| !(j.drive.gear_ratio > 0.0 && j.drive.gear_ratio.is_finite()))
+        if let Some((i, j)) = model
+            .joints()
+            .iter()
+            .enumerate()
+            .find(|(_, j)| !(j.drive().gear_ratio > 0.0 && j.drive().gear_ratio.is_finite()))
         {
             return Err(Error::InvalidParameter {
                 name: format!("joint {} gear_ratio", i + 1),
-                value: j.drive.gear_ratio,
+                value: j.drive().gear_ratio,
                 reason: "must be finite and > 0".into(),
             });
         }
-        let gear_ratio = DVector::from_iterator(n, model.joints.iter().map(|j| j.drive.gear_ratio));
+        let gear_ratio = DVector::from_iterator(n, model.joints().iter().map(|j| j.drive().gear_ratio));
         let mbar = mean_inertia_diagonal(model)?;
         let inertia = (0..n).map(|i| mbar[i] / (gear_ratio[i] * gear_ratio[i])).collect();
         let viscous = DVector::from_iterator(
             n,
-            model.joints.iter().map(|j| j.friction.viscous / (j.drive.gear_ratio * j.drive.gear_ratio)),
+            model.joints().iter().map(|j| j.friction().viscous / (j.drive().gear_ratio * j.drive().gear_ratio)),
         );
         Ok(Self { gear_ratio, mbar, inertia, viscous })
     }
@@ -491,9 +494,9 @@ impl ControlLaw for PidCascade {
         let drive = DriveData::new(model)?;
         let gains = Self::resolve_gains(setup, params, structure, &drive.inertia, &drive.mbar)?;
         let v_default = model
-            .joints
+            .joints()
             .iter()
-            .map(|j| if j.limits.velocity.is_finite() { j.drive.gear_ratio * j.limits.velocity } else { 0.0 })
+            .map(|j| if j.limits().velocity.is_finite() { j.drive().gear_ratio * j.limits().velocity } else { 0.0 })
             .collect();
         let v_max = limit(params, "v_max", v_default)?;
         let a_max = limit(params, "a_max", vec![0.0; n])?;

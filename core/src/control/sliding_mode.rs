@@ -110,8 +110,8 @@ fn max_gravity_acceleration(model: &Model) -> Result<f64> {
     let mut worst = 0.0f64;
     for q in sample_configurations(model, SAMPLES) {
         let mut m = crba(model, &mut ws, &q)?.clone();
-        for (i, j) in model.joints.iter().enumerate() {
-            m[(i, i)] += j.drive.armature;
+        for (i, j) in model.joints().iter().enumerate() {
+            m[(i, i)] += j.drive().armature;
         }
         let g = gravity(model, &mut ws, &q)?.clone();
         let acc = m.cholesky().ok_or(Error::NotPositiveDefinite { what: "M(q) + diag(armature)" })?.solve(&g);
@@ -207,7 +207,7 @@ impl ControlLaw for SlidingMode {
         }
         let tau = rnea(ctx.model, ctx.ws, input.q, out.qd.as_slice(), self.y.as_slice())?;
         for i in 0..n {
-            out.tau_law[i] = tau[i] + ctx.model.joints[i].drive.armature * self.y[i];
+            out.tau_law[i] = tau[i] + ctx.model.joints()[i].drive().armature * self.y[i];
         }
         out.e_norm = e2.sqrt();
         out.lyapunov = v;

@@ -126,7 +126,7 @@ impl ControlLaw for TaskSpaceId {
         }
         let tau = rnea(ctx.model, ctx.ws, input.q, out.qd.as_slice(), self.qdd.as_slice())?;
         for i in 0..n {
-            out.tau_law[i] = tau[i] + ctx.model.joints[i].drive.armature * self.qdd[i];
+            out.tau_law[i] = tau[i] + ctx.model.joints()[i].drive().armature * self.qdd[i];
         }
         let ep = tk.position_error();
         out.e_norm = ep;

@@ -220,10 +220,10 @@ impl Clik {
             lambda_max: config.lambda_max.unwrap_or(SINGULAR_FRACTION * sigma),
             limit_omega: config.limit_omega,
             bounds: model
-                .joints
+                .joints()
                 .iter()
                 .map(|j| {
-                    let (lo, hi) = (j.limits.lower, j.limits.upper);
+                    let (lo, hi) = (j.limits().lower, j.limits().upper);
                     let m = config.limit_margin * (hi - lo);
                     if m.is_finite() {
                         (lo + m, hi - m)
@@ -602,8 +602,8 @@ pub fn joint_trajectory_with_posture(
         if orientation > d.orientation {
             (d.orientation, d.orientation_t) = (orientation, t);
         }
-        for (qi, joint) in q.iter().zip(&model.joints) {
-            let l = &joint.limits;
+        for (qi, joint) in q.iter().zip(model.joints()) {
+            let l = &joint.limits();
             d.limit = d.limit.max(qi - l.upper).max(l.lower - qi);
         }
         if position > config.max_deviation || orientation > config.max_orientation_deviation {

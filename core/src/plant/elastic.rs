@@ -87,9 +87,9 @@ impl Transmission {
     /// The joint's transmission: `None` for a rigid joint; an error naming the joint for invalid data
     /// (`K ≤ 0`, `D < 0`, `δ < 0`, no rotor inertia, or damping/backlash on a rigid joint).
     pub fn of_joint(joint: &Joint) -> Result<Option<Self>> {
-        let d = &joint.drive;
+        let d = &joint.drive();
         let bad = |key: &str, value: f64, reason: &str| Error::InvalidParameter {
-            name: format!("joints.{}.{key}", joint.name),
+            name: format!("joints.{}.{key}", joint.name()),
             value,
             reason: reason.into(),
         };
@@ -186,7 +186,7 @@ pub(crate) struct Elastic {
 impl Elastic {
     /// `None` when every joint is rigid. Computes the natural frequencies at `q0` (allocates).
     pub(crate) fn new(model: &Model, ws: &mut Workspace, q0: &[f64]) -> Result<Option<Self>> {
-        let joints = model.joints.iter().map(Transmission::of_joint).collect::<Result<Vec<_>>>()?;
+        let joints = model.joints().iter().map(Transmission::of_joint).collect::<Result<Vec<_>>>()?;
         if joints.iter().all(Option::is_none) {
             return Ok(None);
         }
@@ -198,8 +198,8 @@ impl Elastic {
             }
         }
         let mut m = crba(&link, ws, q0)?.clone();
-        for (i, j) in link.joints.iter().enumerate() {
-            m[(i, i)] += j.drive.armature;
+        for (i, j) in link.joints().iter().enumerate() {
+            m[(i, i)] += j.drive().armature;
         }
         let m_inv = m
             .cholesky()
@@ -271,7 +271,7 @@ impl Elastic {
         }
         let needed = (substeps as f64 * h * lambda / bound).ceil();
         Err(Error::StiffJoint {
-            joint: self.sys.link.joints[i].name.clone(),
+            joint: self.sys.link.joints()[i].name().to_string(),
             omega: lambda,
             h,
             bound,
@@ -394,7 +394,7 @@ impl TwoMass {
         let (qd, thetad) = v.as_slice().split_at(n);
         let (qdd_out, thetadd_out) = out.as_mut_slice().split_at_mut(n);
         for (i, t) in self.joints.iter().enumerate() {
-            let friction = &self.link.joints[i].friction;
+            let friction = &self.link.joints()[i].friction();
             match t {
                 Some(t) => {
                     let tau_j = t.torque(theta[i] - q[i], thetad[i] - qd[i]);

@@ -331,7 +331,7 @@ impl Plant {
             self.state.steps = (t / h).round() as u64;
         }
         for (i, t) in tau.iter().enumerate() {
-            let e = self.model.joints[i].limits.effort;
+            let e = self.model.joints()[i].limits().effort;
             self.state.tau_applied[i] = if self.cfg.saturate && e.is_finite() { t.clamp(-e, e) } else { *t };
         }
         if let Some(el) = &mut self.elastic {

@@ -89,7 +89,7 @@ impl DefaultRun {
 
     /// From a model's joint limits.
     pub fn from_model(model: &Model) -> Result<Self> {
-        let limits: Vec<JointLimits> = model.joints.iter().map(|j| j.limits).collect();
+        let limits: Vec<JointLimits> = model.joints().iter().map(|j| *j.limits()).collect();
         Self::new(&limits)
     }
 

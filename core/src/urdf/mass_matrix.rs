@@ -29,8 +29,8 @@ pub(super) fn check_mass_matrix(model: &Model, end_link: &str) -> Result<()> {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(0x726d_635f_6d61_7373);
     let mut q = vec![0.0; n];
     for sample in 0..=MASS_MATRIX_SAMPLES {
-        for (qi, j) in q.iter_mut().zip(&model.joints) {
-            let (lo, hi) = (j.limits.lower, j.limits.upper);
+        for (qi, j) in q.iter_mut().zip(model.joints()) {
+            let (lo, hi) = (j.limits().lower, j.limits().upper);
             let (lo, hi) = if lo.is_finite() && hi.is_finite() && lo <= hi {
                 (lo, hi)
             } else {
@@ -39,15 +39,15 @@ pub(super) fn check_mass_matrix(model: &Model, end_link: &str) -> Result<()> {
             *qi = if sample == 0 { 0.0f64.clamp(lo, hi) } else { lo + (hi - lo) * rng.gen::<f64>() };
         }
         let mut a = crate::algorithms::crba::crba(model, &mut ws, &q)?.clone();
-        for (k, j) in model.joints.iter().enumerate() {
-            a[(k, k)] += j.drive.armature;
+        for (k, j) in model.joints().iter().enumerate() {
+            a[(k, k)] += j.drive().armature;
         }
         if let Some(k) = first_vanishing_pivot(&mut a) {
-            let body = &model.bodies[k];
+            let body = &model.bodies()[k];
             if k + 1 == n && body.mass <= 0.0 && body.i_o.iter().all(|v| *v == 0.0) {
                 return Err(Error::MissingInertial { link: end_link.to_string() });
             }
-            return Err(Error::SingularMassMatrix { joint: model.joints[k].name.clone() });
+            return Err(Error::SingularMassMatrix { joint: model.joints()[k].name().to_string() });
         }
     }
     Ok(())

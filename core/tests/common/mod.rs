@@ -107,7 +107,7 @@ pub fn planar() -> Model {
 /// The band of joint `i` the default runs stay in (rad or m): 5 % of the range inside each limit; a
 /// continuous joint (infinite limits) takes the range [−π, π].
 pub fn band(model: &Model, i: usize) -> (f64, f64) {
-    let l = &model.joints[i].limits;
+    let l = &model.joints()[i].limits();
     let (lo, hi) = if l.lower.is_finite() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
     let r = hi - lo;
     (lo + 0.05 * r, hi - 0.05 * r)
@@ -170,9 +170,9 @@ pub fn wrong_model(model: &Model, err: f64) -> Model {
 
 /// The payload of the evidence runs: a 1.5 kg point mass at the tip frame's origin, in the tip body's frame.
 pub fn payload(model: &Model) -> Inertia {
-    let f = &model.frames[model.tip_frame()];
-    assert_eq!(f.parent, Some(model.nv() - 1), "the tip frame sits on the last body");
-    Inertia::from_com(1.5, f.placement.translation, Matrix3::zeros())
+    let f = &model.frames()[model.tip_frame()];
+    assert_eq!(f.parent(), Some(model.nv() - 1), "the tip frame sits on the last body");
+    Inertia::from_com(1.5, f.placement().translation, Matrix3::zeros())
 }
 
 /// The tip position task reference (m, m/s, m/s²; no orientation) of the joint state `(q, q̇, q̈)`.
