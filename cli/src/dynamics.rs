@@ -55,11 +55,8 @@ fn check_vec(k: usize, field: &'static str, x: &[f64], n: usize) -> Result<(), C
 
 /// Runs the command: prints the JSON document on stdout.
 pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
-    let mut model = args.arm.load()?;
     // rigid body only: armature belongs to the drive, not to these fields
-    for j in &mut model.joints {
-        j.drive.armature = 0.0;
-    }
+    let model = args.arm.load()?.without_armature();
     let text = std::fs::read_to_string(&args.samples)
         .map_err(|e| CliError::Input(format!("cannot read {}: {e}", args.samples.display())))?;
     let samples: Samples =

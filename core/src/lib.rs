@@ -52,7 +52,7 @@ pub use algorithms::regressor::{dynamic_params, model_with_params, regressor, Fr
 pub use algorithms::rnea::{nle, rnea};
 pub use error::{Error, Result};
 pub use friction::{Friction, SignModel, Stribeck};
-pub use model::{Drive, Frame, Joint, JointKind, JointLimits, Model, ModelBuilder};
+pub use model::{Drive, Frame, Joint, JointKind, JointLimits, Model, ModelBuilder, ModelEdit};
 pub use robot_file::RobotFile;
 pub use spatial::{Force, Inertia, Motion, Se3};
 pub use urdf::{LoadOptions, LoadWarning};

@@ -9,6 +9,9 @@ use crate::spatial::{Inertia, Motion, Se3};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
+mod edit;
+pub use edit::ModelEdit;
+
 /// The motion a joint allows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum JointKind {
@@ -86,8 +89,7 @@ pub struct Joint {
     pub name: String,
     /// Revolute or prismatic.
     pub kind: JointKind,
-    /// Unit axis in the joint frame (read it with [`Joint::axis`]: the alignment is derived from it, so
-    /// neither can be changed on a built model).
+    /// Unit axis in the joint frame (the alignment is derived from it).
     pub(crate) axis: Vector3<f64>,
     /// Alignment of `axis`, derived at build time.
     pub(crate) alignment: AxisAlignment,
@@ -287,6 +289,11 @@ impl Frame {
 
 /// The immutable model of a serial arm. Build it with [`Model::from_urdf_str`](crate::urdf) or
 /// [`ModelBuilder`]; compute with a [`Workspace`](crate::Workspace).
+///
+/// Read it with the accessors ([`joints`](Model::joints), [`joint`](Model::joint),
+/// [`gravity`](Model::gravity), [`Joint::drive`], ...). A built model never changes, so what was derived and checked while building (each axis's alignment, the
+/// positive-definite `M(q) + diag(armature)`) stays true. A variant is a new model: [`Model::edit`] (drive,
+/// friction, limits, gravity; checked again), [`Model::with_payload`], [`Model::without_armature`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Model {
     /// Robot name from the URDF.
@@ -415,6 +422,18 @@ impl Model {
         let mut m = self.clone();
         if let Some(last) = m.bodies.last_mut() {
             *last += *payload;
+        }
+        m
+    }
+
+    /// A copy with every joint's armature set to 0 (allocates): the rigid-body part of the model, for
+    /// reporting rigid-body quantities (`rmc dynamics`). Not checked: where the armature is what made
+    /// `M(q) + diag(armature)` positive definite, the copy's `M(q)` is singular, and an elastic joint loses
+    /// its rotor mass; use it with the rigid-body algorithms only, not in a plant or a controller.
+    pub fn without_armature(&self) -> Model {
+        let mut m = self.clone();
+        for j in &mut m.joints {
+            j.drive.armature = 0.0;
         }
         m
     }

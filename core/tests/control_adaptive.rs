@@ -36,17 +36,18 @@ fn pi_hat(ctrl: &Controller) -> Vec<f64> {
 
 /// The plant of the Lyapunov check: the Panda with smooth Coulomb friction, viscous friction and armature.
 fn panda_with_drives() -> Model {
-    let mut m = panda();
-    for (i, j) in m.joints.iter_mut().enumerate() {
-        j.friction = Friction {
+    let m = panda();
+    let mut edit = m.edit();
+    for i in 0..m.nv() {
+        *edit.friction_mut(i) = Friction {
             viscous: 0.5 - 0.05 * i as f64,
             coulomb: 0.8 - 0.08 * i as f64,
             stribeck: None,
             sign: SignModel::Smooth { velocity: 0.05 },
         };
-        j.drive.armature = 0.05 - 0.005 * i as f64;
+        edit.drive_mut(i).armature = 0.05 - 0.005 * i as f64;
     }
-    m
+    edit.finish().unwrap()
 }
 
 /// `V_k = ½ s_kᵀ M(q_k) s_k + ½ π̃_kᵀ K_π π̃_k` along a run at `rate_hz` (true `M` with payload and
@@ -54,10 +55,11 @@ fn panda_with_drives() -> Model {
 fn lyapunov_run(rate_hz: f64) -> (f64, f64, f64, f64) {
     let model = panda_with_drives();
     let n = model.nv();
-    let mut ctrl_model = wrong_model(&model, 0.2);
-    for j in &mut ctrl_model.joints {
-        j.drive.armature *= 1.2;
+    let mut edit = wrong_model(&model, 0.2).edit();
+    for i in 0..n {
+        edit.drive_mut(i).armature *= 1.2;
     }
+    let ctrl_model = edit.finish().unwrap();
     let reference = sine(&model, 0.3, 0.5);
     let mut c = ControllerConfig::new(LawKind::Adaptive, n, rate_hz);
     // the textbook law: the projection is not a step in the K_π metric

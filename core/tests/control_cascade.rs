@@ -160,17 +160,18 @@ fn tracking_error_shrinks_as_the_gear_ratio_grows() {
     let reference = quintic(q0.clone(), q1, 0.5);
     let mut rms = vec![];
     for kr in [kr_min, 50.0, 100.0] {
-        let mut model = base.clone();
-        for j in &mut model.joints {
-            j.drive = Drive {
+        let mut edit = base.edit();
+        for i in 0..n {
+            *edit.drive_mut(i) = Drive {
                 gear_ratio: kr,
                 rotor_inertia: i_m,
                 armature: kr * kr * i_m,
                 torque_constant: 0.0,
                 ..Drive::default()
             };
-            j.limits.effort = kr * tau_m_max;
+            edit.limits_mut(i).effort = kr * tau_m_max;
         }
+        let model = edit.finish().unwrap();
         let set: &[(&str, &[f64])] =
             &[("structure", &[1.0]), ("gravity", &[0.0]), ("Kp", &kp), ("Kv", &kv), ("Tv", &tv)];
         let mut ctrl = Controller::configure(&model, &config(LawKind::PidCascade, n, set)).unwrap();

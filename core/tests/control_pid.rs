@@ -80,8 +80,9 @@ fn model_free_pid_removes_an_unknown_gravity_error() {
     // ≥ 10 rad/s); PID returns to q_d, within 1e-6 rad after 6 s (its slowest poles, ω/3 ≈ 7 rad/s, have
     // decayed by e⁻⁴⁰ from a sag of 0.04 rad; measured 3e-14).
     let plant_model = ur5();
-    let mut blind = plant_model.clone();
-    blind.gravity = Vector3::zeros();
+    let mut edit = plant_model.edit();
+    edit.set_gravity(Vector3::zeros());
+    let blind = edit.finish().unwrap();
     let n = plant_model.nv();
     let q_d = vec![0.0, -1.0, 1.0, -1.0, 0.5, 0.0];
     let mut pid = Controller::configure(&blind, &config(n, &[("gravity", &[0.0])])).unwrap();

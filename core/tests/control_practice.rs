@@ -204,10 +204,11 @@ fn estimators_start_bumpless() {
 /// velocity): the RMS tracking error must at least halve.
 #[test]
 fn friction_feedforward_lowers_the_tracking_error() {
-    let mut model = panda();
-    for (i, j) in model.joints.iter_mut().enumerate() {
-        j.friction.coulomb = if i < 4 { 2.0 } else { 0.5 };
+    let mut edit = panda().edit();
+    for i in 0..edit.nv() {
+        edit.friction_mut(i).coulomb = if i < 4 { 2.0 } else { 0.5 };
     }
+    let model = edit.finish().unwrap();
     let (q0, q1) = default_move(&model);
     let reference = quintic(q0.clone(), q1, 2.0);
     let mut results = Vec::new();

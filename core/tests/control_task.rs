@@ -334,10 +334,11 @@ fn null_space_posture_holds_the_elbow() {
 /// error stays exactly the 10 cm, nothing blows up.
 #[test]
 fn planar_arm_three_by_two_task() {
-    let mut model = planar();
-    for j in &mut model.joints {
-        j.friction = Friction::default();
+    let mut edit = planar().edit();
+    for i in 0..edit.nv() {
+        *edit.friction_mut(i) = Friction::default();
     }
+    let model = edit.finish().unwrap();
     let q0 = [0.4, 0.9];
     let qb = [0.7, 0.5];
     for law in TASK_LAWS {

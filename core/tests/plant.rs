@@ -11,12 +11,13 @@ use rmc_test_support::allocations;
 
 fn frictionless_panda() -> Model {
     let opts = LoadOptions::default().lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);
-    let mut m = Model::from_urdf_str(robots::PANDA_URDF, &opts).unwrap();
-    for j in &mut m.joints {
-        j.friction = Friction::default();
-        j.limits.effort = f64::INFINITY;
+    let m = Model::from_urdf_str(robots::PANDA_URDF, &opts).unwrap();
+    let mut edit = m.edit();
+    for i in 0..m.nv() {
+        *edit.friction_mut(i) = Friction::default();
+        edit.limits_mut(i).effort = f64::INFINITY;
     }
-    m
+    edit.finish().unwrap()
 }
 
 /// Max |E(t) − E(0)| over a free, frictionless, unactuated swing of 10 s.
@@ -59,11 +60,12 @@ fn semi_implicit_euler_converges_at_first_order() {
 
 #[test]
 fn friction_dissipates_energy() {
-    let mut m = frictionless_panda();
-    for j in &mut m.joints {
-        j.friction =
+    let mut edit = frictionless_panda().edit();
+    for i in 0..edit.nv() {
+        *edit.friction_mut(i) =
             Friction { viscous: 0.5, coulomb: 0.1, stribeck: None, sign: SignModel::Smooth { velocity: 0.01 } };
     }
+    let m = edit.finish().unwrap();
     let q0 = [0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0];
     let mut p = Plant::new(&m, PlantConfig::default(), &q0).unwrap();
     p.set_joint_state(&q0, &[1.0; 7]).unwrap();
@@ -179,15 +181,18 @@ fn state_snapshot_round_trips_through_bincode() {
 // ---------------------------------------------------------------------------------------------------------
 // Elastic joints (two-mass model, backlash)
 
-/// Makes every joint of `m` elastic with rotor inertia `b` (kg·m², joint side), stiffness `k`, damping `d`
-/// and backlash half width `delta`.
-fn make_elastic(m: &mut Model, b: f64, k: f64, d: f64, delta: f64) {
-    for j in &mut m.joints {
-        j.drive.armature = b;
-        j.drive.joint_stiffness = Some(k);
-        j.drive.joint_damping = d;
-        j.drive.backlash = delta;
+/// `m` with every joint elastic: rotor inertia `b` (kg·m², joint side), stiffness `k`, damping `d` and
+/// backlash half width `delta`.
+fn make_elastic(m: &Model, b: f64, k: f64, d: f64, delta: f64) -> Model {
+    let mut edit = m.edit();
+    for i in 0..m.nv() {
+        let drive = edit.drive_mut(i);
+        drive.armature = b;
+        drive.joint_stiffness = Some(k);
+        drive.joint_damping = d;
+        drive.backlash = delta;
     }
+    edit.finish().unwrap()
 }
 
 /// One revolute joint about z without gravity: a link of inertia `link_inertia` (kg·m²) about the axis
@@ -200,15 +205,14 @@ fn one_joint_arm(link_inertia: f64, b: f64, k: f64, d: f64, delta: f64) -> Model
     );
     let limits =
         JointLimits { lower: f64::NEG_INFINITY, upper: f64::INFINITY, velocity: f64::INFINITY, effort: f64::INFINITY };
-    let mut m = ModelBuilder::new("one")
+    let m = ModelBuilder::new("one")
         .gravity(nalgebra::Vector3::zeros())
         .joint("j1", JointKind::Revolute, nalgebra::Vector3::z(), Se3::identity(), body)
         .unwrap()
         .limits(limits)
         .build()
         .unwrap();
-    make_elastic(&mut m, b, k, d, delta);
-    m
+    make_elastic(&m, b, k, d, delta)
 }
 
 #[test]
@@ -216,12 +220,13 @@ fn elastic_plant_converges_to_the_rigid_plant_with_armature_as_stiffness_grows()
     // Rigid: (M + B) q̈ + C q̇ + g + τ_f(q̇) = τ. Elastic: M q̈ + C q̇ + g = τ_J, B θ̈ + τ_f(θ̇) + τ_J = τ.
     // Adding the two, the difference is B (θ̈ − q̈) + τ_f(θ̇) − τ_f(q̇) with θ − q = O(τ_J / K): the
     // trajectories differ by O(1/K). Same open-loop torque (gravity at q0 plus sines), 0.5 s, dt = 1 ms.
-    let mut rigid = frictionless_panda();
-    for j in &mut rigid.joints {
-        j.drive.armature = 0.1;
-        j.friction =
+    let mut edit = frictionless_panda().edit();
+    for i in 0..edit.nv() {
+        edit.drive_mut(i).armature = 0.1;
+        *edit.friction_mut(i) =
             Friction { viscous: 0.2, coulomb: 0.3, stribeck: None, sign: SignModel::Smooth { velocity: 0.05 } };
     }
+    let rigid = edit.finish().unwrap();
     let q0 = [0.3, -0.5, 0.2, -1.8, 0.4, 1.2, -0.3];
     let mut ws = Workspace::new(&rigid);
     let g0 = gravity(&rigid, &mut ws, &q0).unwrap().clone();
@@ -231,8 +236,7 @@ fn elastic_plant_converges_to_the_rigid_plant_with_armature_as_stiffness_grows()
             .collect()
     };
     let stiffest = {
-        let mut m = rigid.clone();
-        make_elastic(&mut m, 0.1, 1e6, 0.0, 0.0);
+        let m = make_elastic(&rigid, 0.1, 1e6, 0.0, 0.0);
         Plant::new(&m, PlantConfig::default(), &q0).unwrap().fastest_mode().unwrap().1
     };
     let substeps = (1e-3 * stiffest / 0.5).ceil() as u32; // h·ω ≤ 0.5 for the stiffest plant
@@ -248,8 +252,7 @@ fn elastic_plant_converges_to_the_rigid_plant_with_armature_as_stiffness_grows()
     let reference = run(&rigid);
     let mut errors = Vec::new();
     for k in [1e4, 1e5, 1e6] {
-        let mut m = rigid.clone();
-        make_elastic(&mut m, 0.1, k, 0.0, 0.0);
+        let m = make_elastic(&rigid, 0.1, k, 0.0, 0.0);
         let traj = run(&m);
         let err = traj
             .iter()
@@ -269,8 +272,7 @@ fn elastic_plant_converges_to_the_rigid_plant_with_armature_as_stiffness_grows()
 
 /// Max |E(t) − E(0)| (J) of the free, frictionless, undamped elastic Panda over `seconds` at step `h`.
 fn elastic_energy_drift(h: f64, seconds: f64) -> (f64, f64) {
-    let mut m = frictionless_panda();
-    make_elastic(&mut m, 0.1, 2e3, 0.0, 0.0);
+    let m = make_elastic(&frictionless_panda(), 0.1, 2e3, 0.0, 0.0);
     let q0 = [0.3, -0.5, 0.2, -1.8, 0.4, 1.2, -0.3];
     let mut p = Plant::new(&m, PlantConfig { saturate: false, ..Default::default() }, &q0).unwrap();
     let qd0 = [0.5, -0.3, 0.8, 0.2, -0.6, 0.4, 1.0];
@@ -390,12 +392,14 @@ fn backlash_transmits_no_torque_until_the_gap_closes() {
 fn measurement_is_link_side_by_default_and_motor_side_on_request() {
     // Planar arm under gravity, joint 1 elastic: at rest its spring is deflected by g₁(q0)/K. (No
     // friction: exact-sign Coulomb friction chatters on rounding-level velocities, elastic or not.)
-    let mut m = Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions::default()).unwrap();
-    for j in &mut m.joints {
-        j.friction = Friction::default();
+    let planar = Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions::default()).unwrap();
+    let mut edit = planar.edit();
+    for i in 0..planar.nv() {
+        *edit.friction_mut(i) = Friction::default();
     }
-    m.joints[0].drive.armature = 0.05;
-    m.joints[0].drive.joint_stiffness = Some(500.0);
+    edit.drive_mut(0).armature = 0.05;
+    edit.drive_mut(0).joint_stiffness = Some(500.0);
+    let m = edit.finish().unwrap();
     let q0 = [0.3, 0.1];
     let mut ws = Workspace::new(&m);
     let g = gravity(&m, &mut ws, &q0).unwrap().clone();
@@ -415,11 +419,13 @@ fn measurement_is_link_side_by_default_and_motor_side_on_request() {
 
 #[test]
 fn elastic_state_snapshot_continues_bit_for_bit() {
-    let mut m = Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions::default()).unwrap();
-    m.joints[0].drive.armature = 0.05;
-    m.joints[0].drive.joint_stiffness = Some(500.0);
-    m.joints[0].drive.joint_damping = 1.0;
-    m.joints[0].drive.backlash = 2e-3;
+    let mut edit = Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions::default()).unwrap().edit();
+    let drive = edit.drive_mut(0);
+    drive.armature = 0.05;
+    drive.joint_stiffness = Some(500.0);
+    drive.joint_damping = 1.0;
+    drive.backlash = 2e-3;
+    let m = edit.finish().unwrap();
     let cfg =
         PlantConfig { position_noise: 1e-3, substeps: 3, seed: 42, measure_motor_side: true, ..Default::default() };
     let mut p = Plant::new(&m, cfg, &[0.3, 0.1]).unwrap();
@@ -534,10 +540,20 @@ fn robot_file_elastic_keys_and_their_errors() {
     // unknown key
     let e = load("[joints.joint1]\njoint_stifness = 100.0\n").unwrap_err();
     assert!(matches!(e, Error::RobotFile { ref message } if message.contains("joint_stifness")), "{e}");
-    // a model built in code is checked by the plant in the same way
-    let mut m = Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions::default()).unwrap();
-    m.joints[1].drive.joint_stiffness = Some(100.0);
-    assert_eq!(name_of(Plant::new(&m, PlantConfig::default(), &[0.0, 0.0]).unwrap_err()), "joints.joint2.armature");
+    // a modified copy is checked in the same way
+    let planar = Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions::default()).unwrap();
+    let mut edit = planar.edit();
+    edit.drive_mut(1).joint_stiffness = Some(100.0);
+    assert_eq!(name_of(edit.finish().unwrap_err()), "joints.joint2.armature");
+    // and a model built in code by the plant
+    let body = Inertia::from_com(1.0, nalgebra::Vector3::new(0.1, 0.0, 0.0), nalgebra::Matrix3::identity() * 0.01);
+    let m = ModelBuilder::new("one")
+        .joint("joint2", JointKind::Revolute, nalgebra::Vector3::z(), Se3::identity(), body)
+        .unwrap()
+        .drive(Drive { joint_stiffness: Some(100.0), ..Drive::default() })
+        .build()
+        .unwrap();
+    assert_eq!(name_of(Plant::new(&m, PlantConfig::default(), &[0.0]).unwrap_err()), "joints.joint2.armature");
 }
 
 #[test]
@@ -550,9 +566,10 @@ fn rigid_pd_faster_than_the_joint_frequency_destabilises_the_elastic_arm() {
     // for both.
     let (i_link, b) = (1.0, 1.0);
     let elastic = one_joint_arm(i_link, b, 1000.0, 4.5, 0.0);
-    let mut rigid = elastic.clone();
-    rigid.joints[0].drive.joint_stiffness = None;
-    rigid.joints[0].drive.joint_damping = 0.0;
+    let mut edit = elastic.edit();
+    edit.drive_mut(0).joint_stiffness = None;
+    edit.drive_mut(0).joint_damping = 0.0;
+    let rigid = edit.finish().unwrap();
     let settle = |model: &Model, omega_c: f64| -> f64 {
         let (kp, kd) = (omega_c * omega_c * (i_link + b), 1.4 * omega_c * (i_link + b));
         let mut p = Plant::new(model, PlantConfig { substeps: 10, ..Default::default() }, &[0.0]).unwrap();
@@ -578,11 +595,12 @@ fn rigid_pd_faster_than_the_joint_frequency_destabilises_the_elastic_arm() {
 
 #[test]
 fn elastic_step_measure_and_energy_do_not_allocate() {
-    let mut m = frictionless_panda();
-    make_elastic(&mut m, 0.1, 2e3, 1.0, 1e-3);
-    m.joints[3].drive.joint_stiffness = None; // a mixed arm: one rigid joint
-    m.joints[3].drive.joint_damping = 0.0;
-    m.joints[3].drive.backlash = 0.0;
+    let mut edit = make_elastic(&frictionless_panda(), 0.1, 2e3, 1.0, 1e-3).edit();
+    let drive = edit.drive_mut(3); // a mixed arm: one rigid joint
+    drive.joint_stiffness = None;
+    drive.joint_damping = 0.0;
+    drive.backlash = 0.0;
+    let m = edit.finish().unwrap();
     let q0 = [0.3, -0.5, 0.2, -1.8, 0.4, 1.2, -0.3];
     let tau = [1.0, -2.0, 0.5, 3.0, 0.1, -0.2, 0.3];
     let (mut mq, mut mv) = ([0.0; 7], [0.0; 7]);

@@ -111,11 +111,12 @@ proptest! {
         let qdd = aba(&model, &mut ws, &q, &v, tau.as_slice()).unwrap().clone();
         prop_assert!(max_abs((qdd - dv(&a)).iter().copied()) <= 1e-8 * (1.0 + max_abs(a.iter().copied())));
         // with armature and friction: (M + diag(arm)) q̈ + nle + τ_f = τ
-        let mut m2 = model.clone();
-        for j in &mut m2.joints {
-            j.drive.armature = armature;
-            j.friction = Friction { viscous: 0.3, coulomb: 0.2, stribeck: None, sign: SignModel::Smooth { velocity: 0.05 } };
+        let mut edit = model.edit();
+        for i in 0..n {
+            edit.drive_mut(i).armature = armature;
+            *edit.friction_mut(i) = Friction { viscous: 0.3, coulomb: 0.2, stribeck: None, sign: SignModel::Smooth { velocity: 0.05 } };
         }
+        let m2 = edit.finish().unwrap();
         let mut ws2 = Workspace::new(&m2);
         let tau = dv(&v) * 0.7;
         let qdd = forward_dynamics(&m2, &mut ws2, &q, &v, tau.as_slice()).unwrap().clone();
@@ -128,10 +129,11 @@ proptest! {
 
     #[test]
     fn friction_columns_extend_the_regressor((model, q, v, a) in arm_and_state()) {
-        let mut m2 = model.clone();
-        for (i, j) in m2.joints.iter_mut().enumerate() {
-            j.friction = Friction { viscous: 0.1 * (i + 1) as f64, coulomb: 0.05 * (i + 2) as f64, stribeck: None, sign: SignModel::Exact };
+        let mut edit = model.edit();
+        for i in 0..model.nv() {
+            *edit.friction_mut(i) = Friction { viscous: 0.1 * (i + 1) as f64, coulomb: 0.05 * (i + 2) as f64, stribeck: None, sign: SignModel::Exact };
         }
+        let m2 = edit.finish().unwrap();
         let n = m2.nv();
         let mut ws = Workspace::new(&m2);
         let pi = dynamic_params(&m2, FrictionColumns::ViscousCoulomb);

@@ -23,7 +23,7 @@ const PIVOT_TOLERANCE: f64 = 1e-12;
 /// The first Cholesky pivot that vanishes names the joint: its column of M is zero (no inertia about or
 /// along its axis below it) or a combination of the columns before it. When that joint is the chain end and
 /// its body has no inertial at all, the error is [`Error::MissingInertial`] naming `end_link`.
-pub(super) fn check_mass_matrix(model: &Model, end_link: &str) -> Result<()> {
+pub(crate) fn check_mass_matrix(model: &Model, end_link: &str) -> Result<()> {
     let n = model.nv();
     let mut ws = Workspace::new(model);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(0x726d_635f_6d61_7373);

@@ -23,6 +23,8 @@ mod mass_matrix;
 mod merge;
 mod tree;
 
+pub(crate) use mass_matrix::check_mass_matrix;
+
 use crate::error::{Error, Result};
 use crate::model::{JointKind, Model};
 use crate::robot_file::RobotFile;
@@ -190,7 +192,7 @@ impl Model {
 }
 
 /// Refuses a gravity vector with a component that is not finite ([`Error::InvalidParameter`]).
-fn finite_gravity(gravity: &Vector3<f64>) -> Result<()> {
+pub(crate) fn finite_gravity(gravity: &Vector3<f64>) -> Result<()> {
     if let Some(bad) = gravity.iter().find(|g| !g.is_finite()) {
         return Err(Error::InvalidParameter { name: "gravity".into(), value: *bad, reason: "must be finite".into() });
     }
