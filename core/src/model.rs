@@ -86,27 +86,27 @@ impl Default for Drive {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Joint {
     /// URDF joint name.
-    pub name: String,
+    pub(crate) name: String,
     /// Revolute or prismatic.
-    pub kind: JointKind,
+    pub(crate) kind: JointKind,
     /// Unit axis in the joint frame (the alignment is derived from it).
     pub(crate) axis: Vector3<f64>,
     /// Alignment of `axis`, derived at build time.
     pub(crate) alignment: AxisAlignment,
     /// Joint frame at `q = 0` in the parent body's frame.
-    pub placement: Se3,
+    pub(crate) placement: Se3,
     /// Limits.
-    pub limits: JointLimits,
+    pub(crate) limits: JointLimits,
     /// Whether the URDF type was `continuous`.
-    pub continuous: bool,
+    pub(crate) continuous: bool,
     /// URDF `<dynamics damping>` (N·m·s/rad); not part of rigid-body algorithms.
-    pub urdf_damping: f64,
+    pub(crate) urdf_damping: f64,
     /// URDF `<dynamics friction>` (N·m); not part of rigid-body algorithms.
-    pub urdf_friction: f64,
+    pub(crate) urdf_friction: f64,
     /// Drive data.
-    pub drive: Drive,
+    pub(crate) drive: Drive,
     /// Friction model used by the plant and friction compensation.
-    pub friction: Friction,
+    pub(crate) friction: Friction,
 }
 
 impl Joint {
@@ -260,11 +260,11 @@ impl Joint {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Frame {
     /// Link or joint name.
-    pub name: String,
+    pub(crate) name: String,
     /// Body it is attached to: `Some(i)` for body `i`, `None` for the base.
-    pub parent: Option<usize>,
+    pub(crate) parent: Option<usize>,
     /// Placement in the parent body's frame (or the base frame).
-    pub placement: Se3,
+    pub(crate) placement: Se3,
 }
 
 impl Frame {
@@ -290,30 +290,31 @@ impl Frame {
 /// The immutable model of a serial arm. Build it with [`Model::from_urdf_str`](crate::urdf) or
 /// [`ModelBuilder`]; compute with a [`Workspace`](crate::Workspace).
 ///
-/// Read it with the accessors ([`joints`](Model::joints), [`joint`](Model::joint),
-/// [`gravity`](Model::gravity), [`Joint::drive`], ...). A built model never changes, so what was derived and checked while building (each axis's alignment, the
+/// Its fields, and those of [`Joint`] and [`Frame`], are private: read them with the accessors
+/// ([`joints`](Model::joints), [`joint`](Model::joint), [`gravity`](Model::gravity), [`Joint::drive`], ...).
+/// A built model never changes, so what was derived and checked while building (each axis's alignment, the
 /// positive-definite `M(q) + diag(armature)`) stays true. A variant is a new model: [`Model::edit`] (drive,
 /// friction, limits, gravity; checked again), [`Model::with_payload`], [`Model::without_armature`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Model {
     /// Robot name from the URDF.
-    pub name: String,
+    pub(crate) name: String,
     /// Base link (world frame).
-    pub base_link: String,
+    pub(crate) base_link: String,
     /// Tip link (end of the chain).
-    pub tip_link: String,
+    pub(crate) tip_link: String,
     /// Movable joints, base to tip.
-    pub joints: Vec<Joint>,
+    pub(crate) joints: Vec<Joint>,
     /// Spatial inertia of each body in its joint frame.
-    pub bodies: Vec<Inertia>,
+    pub(crate) bodies: Vec<Inertia>,
     /// Names of the URDF links merged into each body.
-    pub body_links: Vec<Vec<String>>,
+    pub(crate) body_links: Vec<Vec<String>>,
     /// Named frames.
-    pub frames: Vec<Frame>,
+    pub(crate) frames: Vec<Frame>,
     /// Gravity in the base frame (m/s²).
-    pub gravity: Vector3<f64>,
+    pub(crate) gravity: Vector3<f64>,
     /// Joints locked at load time, with their values.
-    pub locked: Vec<(String, f64)>,
+    pub(crate) locked: Vec<(String, f64)>,
 }
 
 impl Model {
