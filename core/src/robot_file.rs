@@ -39,7 +39,7 @@
 
 use crate::error::{Error, Result};
 use crate::friction::{Friction, SignModel, Stribeck};
-use crate::model::{Drive, Model};
+use crate::model::{Drive, Joint};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -111,16 +111,16 @@ impl RobotFile {
         })
     }
 
-    /// Applies the drive data to a model's joints; a joint name the model has no movable joint for is an
-    /// error.
-    pub fn apply(&self, model: &mut Model) -> Result<()> {
+    /// The loading step that sets the drive data and friction of the chain's joints (before the model is
+    /// assembled and its mass matrix checked, so the check sees the armature); a joint name the chain has no
+    /// movable joint for is an error. Give the file to the loader in
+    /// [`LoadOptions::robot_file`](crate::LoadOptions::robot_file).
+    pub(crate) fn apply_to_joints(&self, joints: &mut [Joint]) -> Result<()> {
         for (name, spec) in &self.joints {
-            let idx =
-                model.joints().iter().position(|j| j.name() == name.as_str()).ok_or_else(|| Error::UnknownJoint {
-                    joint: name.clone(),
-                    hint: " in robot file (not a movable joint of the chain)".to_string(),
-                })?;
-            let joint = &mut model.joints[idx];
+            let joint = joints.iter_mut().find(|j| j.name == *name).ok_or_else(|| Error::UnknownJoint {
+                joint: name.clone(),
+                hint: " in robot file (not a movable joint of the chain)".to_string(),
+            })?;
             let field = |key: &str| format!("joints.{name}.{key}");
             let nonneg = |key: &str, v: Option<f64>| -> Result<Option<f64>> {
                 match v {

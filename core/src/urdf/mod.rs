@@ -42,7 +42,8 @@ pub struct LoadOptions {
     pub locks: Vec<(String, f64)>,
     /// Gravity in the base frame (m/s²).
     pub gravity: Vector3<f64>,
-    /// Drive data.
+    /// Drive data and friction per joint, applied while loading (after the bodies are merged, before the
+    /// final mass-matrix check, so that check sees the armature).
     pub robot_file: Option<RobotFile>,
     /// Refuse a moving link whose principal moments violate the triangle inequality (default `false`: load
     /// it and report a [`LoadWarning::TriangleInequality`]).
@@ -162,7 +163,7 @@ impl Model {
     /// The steps, each refusing what it checks (so the first problem in this order is the one reported):
     /// `tree::names` (duplicate names), `finite_gravity`, `tree::tree` (parent and child links, one
     /// root), `locks::locks`, `chain::chain` (base, tip, the movable joints between them),
-    /// `merge::merged_bodies` (bodies, joints and frames), the robot file's drive data, and
+    /// `merge::merged_bodies` (bodies, joints and frames), the robot file's drive data (`RobotFile::apply_to_joints`), and
     /// `mass_matrix::check_mass_matrix`.
     pub fn from_urdf_with_warnings(robot: &urdf_rs::Robot, opts: &LoadOptions) -> Result<(Model, Vec<LoadWarning>)> {
         let names = tree::names(robot)?;
@@ -170,9 +171,12 @@ impl Model {
         let tree = tree::tree(robot, names)?;
         let locks = locks::locks(robot, &tree, opts)?;
         let chain = chain::chain(robot, &tree, &locks, opts)?;
-        let merge::Merged { joints, bodies, body_links, frames, warnings } =
+        let merge::Merged { mut joints, bodies, body_links, frames, warnings } =
             merge::merged_bodies(robot, &tree, &chain, &locks, opts)?;
-        let mut model = Model {
+        if let Some(rf) = &opts.robot_file {
+            rf.apply_to_joints(&mut joints)?;
+        }
+        let model = Model {
             name: robot.name.clone(),
             base_link: chain.base_name,
             tip_link: chain.tip_name,
@@ -183,9 +187,6 @@ impl Model {
             gravity: opts.gravity,
             locked: opts.locks.clone(),
         };
-        if let Some(rf) = &opts.robot_file {
-            rf.apply(&mut model)?;
-        }
         mass_matrix::check_mass_matrix(&model, &robot.links[chain.end_link].name)?;
         Ok((model, warnings))
     }
