@@ -40,7 +40,7 @@ impl Model {
     /// # use nalgebra::{Matrix3, Vector3};
     /// # let model = ModelBuilder::new("arm")
     /// #     .joint("j1", JointKind::Revolute, Vector3::z(), Se3::identity(),
-    /// #         Inertia::new(1.0, Vector3::new(0.1, 0.0, 0.0), Matrix3::identity() * 0.01)).unwrap()
+    /// #         Inertia::from_com(1.0, Vector3::new(0.1, 0.0, 0.0), Matrix3::identity() * 0.01)).unwrap()
     /// #     .build().unwrap();
     /// let mut edit = model.edit();
     /// for i in 0..model.nv() {
