@@ -7,17 +7,7 @@
 //! axes and their derived alignment, and the bodies stay those of the loaded model (a payload:
 //! [`Model::with_payload`]; estimated parameters: [`model_with_params`](crate::model_with_params)).
 //!
-//! [`ModelEdit::finish`] refuses, in this order (the first problem is the one reported):
-//! - gravity with a component that is not finite ([`Error::InvalidParameter`] `gravity`, as the loader);
-//! - per joint, base to tip, a value outside the range the robot file accepts ([`Error::InvalidParameter`]
-//!   named `joints.NAME.KEY` with the robot file's key, see [`robot_file`](crate::robot_file)): gear ratio,
-//!   joint stiffness and Stribeck or smooth-sign velocity finite and > 0; rotor inertia, armature, torque
-//!   constant, joint damping, backlash, viscous and Coulomb friction and Stribeck torque finite and ≥ 0;
-//!   joint damping or backlash on a rigid joint; an elastic joint without armature;
-//! - per joint, limits that are NaN, an empty range `lower ≥ upper`, or a velocity or effort limit not > 0
-//!   (`joints.NAME.limits.KEY`; ±∞ is allowed, as the loader gives it for "none");
-//! - `M(q) + diag(armature)` not positive definite ([`Error::SingularMassMatrix`] or
-//!   [`Error::MissingInertial`], the loader's final check, same configurations).
+//! What [`ModelEdit::finish`] checks is listed there.
 
 use super::{Drive, JointLimits, Model};
 use crate::error::{Error, Result};
@@ -26,6 +16,11 @@ use nalgebra::Vector3;
 
 /// A modified copy of a model being prepared; [`finish`](ModelEdit::finish) checks it and returns the new
 /// [`Model`]. Made by [`Model::edit`].
+///
+/// It may differ from the original in what the robot file and the load options supply: per-joint [`Drive`],
+/// [`Friction`] and [`JointLimits`], and gravity. Geometry, axes (and their derived alignment) and bodies stay
+/// those of the original (a payload: [`Model::with_payload`]; estimated parameters:
+/// [`model_with_params`](crate::model_with_params)).
 #[derive(Clone, Debug)]
 #[must_use = "a ModelEdit does nothing until `finish` returns the checked model"]
 pub struct ModelEdit {
@@ -87,8 +82,19 @@ impl ModelEdit {
         self
     }
 
-    /// The checked model, or the first check it fails (see the [module](self) doc for the list and order).
-    /// Allocates (a workspace for the mass-matrix check).
+    /// The checked model, or the first check it fails. Allocates (a workspace for the mass-matrix check).
+    ///
+    /// Refuses, in this order (the first problem is the one reported):
+    /// - gravity with a component that is not finite ([`Error::InvalidParameter`] `gravity`, as the loader);
+    /// - per joint, base to tip, a value outside the range the robot file accepts ([`Error::InvalidParameter`]
+    ///   named `joints.NAME.KEY` with the robot file's key, see [`robot_file`](crate::robot_file)): gear ratio,
+    ///   joint stiffness and Stribeck or smooth-sign velocity finite and > 0; rotor inertia, armature, torque
+    ///   constant, joint damping, backlash, viscous and Coulomb friction and Stribeck torque finite and ≥ 0;
+    ///   joint damping or backlash on a rigid joint; an elastic joint without armature;
+    /// - per joint, limits that are NaN, an empty range `lower ≥ upper`, or a velocity or effort limit not > 0
+    ///   (`joints.NAME.limits.KEY`; ±∞ is allowed, as the loader gives it for "none");
+    /// - `M(q) + diag(armature)` not positive definite ([`Error::SingularMassMatrix`] or
+    ///   [`Error::MissingInertial`], the loader's final check, same configurations).
     pub fn finish(self) -> Result<Model> {
         let model = self.model;
         crate::urdf::finite_gravity(&model.gravity)?;
