@@ -4,56 +4,67 @@
 //!   pre-operational; start / stop / enter pre-operational / reset node / reset communication.
 //!   SDOs are served in pre-operational and operational, PDOs only in operational. EMCYs are
 //!   sent in pre-operational and operational (one raised during boot-up goes out right after the
-//!   boot-up frame; in stopped they are not sent).
-//! * **SDO server**: the object dictionary of [`ObjectDictionary::cia402_drive`] plus 0x603F
-//!   error code. Writes with side effects: 0x6040 controlword (the state machine steps at once),
-//!   0x6060 modes of operation (0x6061 display echoes it, also at every SYNC), 0x605A quick stop
-//!   option, 0x1017 producer heartbeat time (timer restarts), 0x1016:1 consumer heartbeat
-//!   (monitoring restarts, a lost-heartbeat condition clears), 0x6076 rated torque (the unit
-//!   of the per-mille torques), 0x6072 max torque (clamps the target torque).
-//! * **SYNC cycle** (synchronous PDOs, transmission type 1): a received RPDO1 only updates
-//!   0x6040/0x6071; at the next SYNC the state machine steps with that controlword, the target
-//!   torque is latched and applied over the following period (the one-cycle latency of a CST
-//!   drive), and TPDO1 (statusword, torque actual) and TPDO2 (position, velocity actual) report
-//!   the state sampled at that SYNC.
-//! * **Power state machine**: [`DriveStateMachine`] (fault reset on the rising edge of bit 7).
-//!   The fault reaction lasts one cycle (fault reaction active is reported in one TPDO1); a quick
-//!   stop ends (with quick stop option 0–4, the default 2) when the joint has stopped
-//!   (|q̇| < [`STOPPED_VELOCITY`]) and at least [`QUICK_STOP_MIN_NS`] have passed.
-//! * **Torque and brake**: torque is produced only in operation enabled with mode 10 (CST);
-//!   in every other state or mode the holding brake is applied.
-//! * **Heartbeats**: producer every 0x1017 ms; consumer 0x1016:1 = `node << 16 | ms`, monitoring
-//!   from the first heartbeat received. When it stops for longer than `ms`: EMCY 0x8130, error
-//!   register bit 4, and a quick stop (operation enabled → quick stop active; ready to switch on
-//!   / switched on → switch on disabled). Until the heartbeat returns the drive refuses to leave
-//!   switch on disabled; when it returns: EMCY 0x0000. Leaving NMT operational while enabled
-//!   causes the same quick stop (without EMCY).
+//!   boot-up frame; in stopped they are not sent). Reset node restores every object; reset
+//!   communication the communication objects 0x1000–0x1FFF (but the error register). A reboot
+//!   (fault) resets the node and keeps it silent — deaf and mute — for its offline time first.
+//! * **SDO server**: the dictionary and write rules of [`crate::cia402_od`] (every writable
+//!   object declares its range; PDO re-mapping by the CiA 301 procedure). Writes with side
+//!   effects: 0x6040 controlword (the state machine steps at once), 0x6060 (0x6061 echoes it,
+//!   also at every SYNC), 0x605A (quick stop behaviour), 0x1017 (timer restarts), 0x1016:n
+//!   (that entry's monitoring restarts, a lost-heartbeat condition of it clears), 0x6076 (the
+//!   unit of the per-mille torques), 0x6072 (clamps the target torque).
+//! * **SYNC cycle**: a received RPDO only updates its mapped objects; at the next SYNC the
+//!   state machine steps with the controlword, the target torque is latched and applied over
+//!   the following period (the one-cycle latency of a CST drive), and TPDO1/TPDO2 (every n-th
+//!   SYNC per their transmission type, with their COB-IDs and mappings) report the state sampled
+//!   at that SYNC.
+//! * **Power state machine**: [`DriveStateMachine`] (fault reset on the rising edge of bit 7),
+//!   with the stop reactions of [`crate::stop`]: 0x605A in quick stop active, 0x605E in fault
+//!   reaction active, 0x605C / 0x605B on disable operation / shutdown from operation enabled
+//!   (with code 1 the transition completes once the ramp stopped the joint and the brake holds;
+//!   the statusword says operation enabled until then), coast on disable voltage. Quick stop
+//!   active ends (0x605A 0–4) when the reaction finished and at least [`QUICK_STOP_MIN_NS`]
+//!   passed; fault reaction active when it finished and at least one cycle passed.
+//! * **Torque and brake**: the set-point torque is produced only in operation enabled with mode
+//!   10 (CST); the brake is released [`SimOptions::brake_release_ms`](crate::SimOptions) after
+//!   entering operation enabled and applied (holding after the engage delay) when the drive
+//!   leaves it or ends a stop.
+//! * **Heartbeats**: producer every 0x1017 ms; consumer 0x1016:n = `node << 16 | ms`, each entry
+//!   monitoring from the first heartbeat of its node. When one stops for longer than its time:
+//!   EMCY 0x8130, error register bit 4, then 0x6007 abort connection (0 nothing, 1 fault per
+//!   0x605E, 2 disable voltage: coast, 3 quick stop per 0x605A; ready to switch on / switched
+//!   on → switch on disabled) and 0x1029:1 error behaviour (0 NMT pre-operational, 1 no
+//!   change, 2 NMT stopped). Until the heartbeat returns the drive refuses to leave switch on
+//!   disabled; when it returns: EMCY 0x0000. Leaving NMT operational while enabled or in quick
+//!   stop runs the same 0x6007 reaction (without EMCY).
 //!
 //! Time is simulated time ([`Clock`]); nothing here reads a clock. The node never panics on
-//! any frame: frames that do not decode are ignored.
+//! any frame: frames that do not decode are ignored (and counted by the simulator).
 
 use embedded_can::Frame;
 
+use crate::arm::Actuation;
+use crate::cia402_od::{self as cod, CONSUMER_ENTRIES, RPDO1, TPDO1, TPDO2};
 use crate::clock::{Clock, NS_PER_MS};
 use crate::event::EventKind;
 use crate::node::{JointSample, NodeOut};
-use rmc_can::cia402::drive_dictionary::{Access, DataType};
+use crate::stop::{BrakeCtl, RampStop, StopCause, StopGains, StopReaction};
 use rmc_can::cia402::{
-    objects as obj, sdo, Cia402Scaling, Controlword, DriveEvents, DriveState, DriveStateMachine, Emcy, Heartbeat,
-    ModeOfOperation, NmtCommand, NodeState, ObjectDictionary, QuickStopOption, Rpdo1, SdoRequest, SdoResponse,
-    Statusword,
+    objects as obj, sdo, Cia402Scaling, DriveEvents, DriveState, DriveStateMachine, Emcy, Heartbeat, ModeOfOperation,
+    NmtCommand, NodeState, ObjectDictionary, QuickStopOption, SdoRequest, SdoResponse, Statusword,
 };
 use rmc_can::CodecError;
 
-/// Shortest quick stop, ns of simulated time (the brake's engagement time): 10 ms.
+/// Shortest quick stop, ns of simulated time: 10 ms.
 pub const QUICK_STOP_MIN_NS: u64 = 10 * NS_PER_MS;
-/// A joint slower than this has stopped (ends a quick stop), rad/s.
+/// A joint slower than this has stopped (ends a ramp stop), rad/s.
 pub const STOPPED_VELOCITY: f64 = 0.01;
 
 /// Error register bit 4: communication error.
 const REG_COMMUNICATION: u8 = 0x10;
 /// Error register bit 0: generic error.
 const REG_GENERIC: u8 = 0x01;
+const ENTRIES: usize = CONSUMER_ENTRIES as usize;
 
 /// Error register (0x1001) bits for an EMCY error code: bit 0 always, plus current (0x2xxx →
 /// bit 1), voltage (0x3xxx → 2), temperature (0x4xxx → 3), communication (0x8xxx → 4), device
@@ -72,10 +83,26 @@ pub fn error_register_bits(code: u16) -> u8 {
     REG_GENERIC | class
 }
 
-fn dictionary(node_id: u8, scaling: &Cia402Scaling) -> ObjectDictionary {
-    let mut od = ObjectDictionary::cia402_drive(node_id, scaling);
-    od.add(obj::ERROR_CODE, 0, "error code", DataType::U16, Access::ReadOnly, 0);
-    od
+/// What the power stage does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Power {
+    /// Switched off: no torque.
+    Off,
+    /// Produces the latched set-point torque (operation enabled).
+    Follow,
+    /// Runs a ramp stop.
+    Stop(RampStop),
+}
+
+/// Per-drive settings from the simulator options and the arm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct DriveParams {
+    /// Brake release delay, ns.
+    pub(crate) brake_release_ns: u64,
+    /// Brake engage delay, ns.
+    pub(crate) brake_engage_ns: u64,
+    /// The joint inertia the drive's stop controller is tuned for, kg·m².
+    pub(crate) inertia: f64,
 }
 
 /// The drive.
@@ -89,31 +116,54 @@ pub(crate) struct Cia402Node {
     entered: Clock,
     fault_cause: Option<u16>,
     emcy_pending: Option<u16>,
-    comm_lost: bool,
+    /// The 0x1016 sub-index whose heartbeat is lost.
+    comm_lost: Option<u8>,
     hb_elapsed_ns: u64,
-    consumer_last_ns: Option<u64>,
+    consumer_last_ns: [Option<u64>; ENTRIES],
     torque_cmd: f64,
-    qd: f64,
+    joint: JointSample,
+    now_ns: u64,
+    period_ns: u64,
+    power: Power,
+    /// A transition from operation enabled waiting for its slow-down reaction.
+    deferred: Option<DriveState>,
+    /// The cause to report for the reaction of the next transition (else from the transition).
+    cause: Option<StopCause>,
+    brake: BrakeCtl,
+    gains: StopGains,
+    inertia: f64,
+    offline_until_ns: Option<u64>,
+    syncs: u32,
 }
 
 impl Cia402Node {
     /// A drive that has just powered on (NMT boot-up; its state machine initialised to switch
-    /// on disabled). Call [`Cia402Node::boot`] to send the boot-up frame.
-    pub(crate) fn new(node_id: u8, base: Cia402Scaling) -> Self {
+    /// on disabled, brake applied). Call [`Cia402Node::boot`] to send the boot-up frame.
+    pub(crate) fn new(node_id: u8, base: Cia402Scaling, p: DriveParams) -> Self {
         let mut n = Self {
             node_id,
             base,
-            od: dictionary(node_id, &base),
+            od: cod::dictionary(node_id, &base),
             nmt: NodeState::BootUp,
             sm: DriveStateMachine::default(),
             entered: Clock::default(),
             fault_cause: None,
             emcy_pending: None,
-            comm_lost: false,
+            comm_lost: None,
             hb_elapsed_ns: 0,
-            consumer_last_ns: None,
+            consumer_last_ns: [None; ENTRIES],
             torque_cmd: 0.0,
-            qd: 0.0,
+            joint: JointSample::default(),
+            now_ns: 0,
+            period_ns: 1,
+            power: Power::Off,
+            deferred: None,
+            cause: None,
+            brake: BrakeCtl::new(p.brake_release_ns, p.brake_engage_ns),
+            gains: StopGains::for_inertia(p.inertia),
+            inertia: p.inertia,
+            offline_until_ns: None,
+            syncs: 0,
         };
         n.init_state_machine();
         n
@@ -122,7 +172,7 @@ impl Cia402Node {
     fn init_state_machine(&mut self) {
         self.sm = DriveStateMachine::default();
         let init = DriveEvents { initialised: true, ..DriveEvents::default() };
-        self.sm.step(Controlword(0), init);
+        self.sm.step(rmc_can::cia402::Controlword(0), init);
         self.od.set_statusword(Statusword::typical(self.sm.state));
     }
 
@@ -141,9 +191,14 @@ impl Cia402Node {
         &self.od
     }
 
-    /// Whether the master's heartbeat is currently lost.
+    /// Whether a consumed heartbeat is currently lost.
     pub(crate) fn heartbeat_lost(&self) -> bool {
-        self.comm_lost
+        self.comm_lost.is_some()
+    }
+
+    /// Whether the node is off line (rebooting).
+    pub(crate) fn offline(&self) -> bool {
+        self.offline_until_ns.is_some()
     }
 
     /// The scaling with the current rated torque (0x6076).
@@ -168,23 +223,38 @@ impl Cia402Node {
         self.od.mode_of_operation().ok() == Some(ModeOfOperation::CyclicSyncTorque)
     }
 
-    /// Whether the power stage produces the commanded torque (operation enabled in CST).
+    fn code(&self, index: u16) -> i64 {
+        self.od.get(index, 0).unwrap_or(0)
+    }
+
+    /// Whether the power stage produces the set-point torque (operation enabled in CST).
     pub(crate) fn torque_enabled(&self) -> bool {
-        self.sm.state == DriveState::OperationEnabled && self.cst()
+        self.sm.state == DriveState::OperationEnabled && self.cst() && self.power == Power::Follow
     }
 
-    /// Whether the holding brake is applied.
+    /// Whether the holding brake holds.
     pub(crate) fn braked(&self) -> bool {
-        !self.torque_enabled()
+        self.brake.engaged()
     }
 
-    /// The latched motor torque, joint side, N·m.
-    pub(crate) fn torque_command(&self) -> f64 {
-        self.torque_cmd
+    /// The joint's torque limit: 0x6072 and `max_torque_nm`, N·m.
+    fn torque_limit(&self) -> f64 {
+        let s = self.scaling();
+        let pm = i16::try_from(self.code(obj::MAX_TORQUE)).unwrap_or(i16::MAX);
+        s.permille_to_torque(pm).abs().min(s.max_torque_nm)
     }
 
-    fn consumer(&self) -> (u8, u16) {
-        let v = self.od.get(obj::CONSUMER_HEARTBEAT, 1).unwrap_or(0);
+    /// What the power stage applies over the next period (joint side).
+    pub(crate) fn actuation(&self) -> Actuation {
+        match self.power {
+            Power::Off => Actuation::Torque(0.0),
+            Power::Follow => Actuation::Torque(self.torque_cmd),
+            Power::Stop(s) => s.actuation(self.now_ns, self.period_ns, self.gains, self.torque_limit()),
+        }
+    }
+
+    fn consumer(&self, sub: u8) -> (u8, u16) {
+        let v = self.od.get(obj::CONSUMER_HEARTBEAT, sub).unwrap_or(0);
         u32::try_from(v).ok().and_then(|v| sdo::parse_heartbeat_consumer_entry(v).ok()).unwrap_or((0, 0))
     }
 
@@ -206,6 +276,34 @@ impl Cia402Node {
         }
     }
 
+    fn brake_command<F: Frame>(&mut self, release: bool, o: &mut NodeOut<F>) {
+        if let Some(engaged) = self.brake.command(release, self.now_ns) {
+            o.ev.push(EventKind::Brake { engaged });
+        }
+    }
+
+    /// Starts a stop reaction (a ramp only while the power stage is on).
+    fn react<F: Frame>(&mut self, cause: StopCause, reaction: StopReaction, then_disable: bool, o: &mut NodeOut<F>) {
+        if self.power == Power::Off {
+            self.brake_command(false, o);
+            return;
+        }
+        o.ev.push(EventKind::StopReaction { cause, reaction });
+        let s = self.scaling();
+        let decel = match reaction {
+            StopReaction::Coast => {
+                self.power = Power::Off;
+                self.torque_cmd = 0.0;
+                self.brake_command(false, o);
+                return;
+            }
+            StopReaction::SlowDownRamp => cod::decel_rad_s2(&s, self.code(obj::PROFILE_DECELERATION)),
+            StopReaction::QuickStopRamp => cod::decel_rad_s2(&s, self.code(obj::QUICK_STOP_DECELERATION)),
+            StopReaction::TorqueLimitRamp => self.torque_limit() / self.inertia.max(f64::MIN_POSITIVE),
+        };
+        self.power = Power::Stop(RampStop::new(self.joint, self.now_ns, decel, then_disable));
+    }
+
     /// Sends the boot-up frame and enters pre-operational.
     pub(crate) fn boot<F: Frame>(&mut self, o: &mut NodeOut<F>) {
         o.send(Heartbeat { node_id: self.node_id, state: NodeState::BootUp }.encode());
@@ -218,33 +316,38 @@ impl Cia402Node {
         }
     }
 
-    fn set_nmt<F: Frame>(&mut self, to: NodeState, clock: Clock, o: &mut NodeOut<F>) {
+    /// Enters NMT state `to`; leaving operational runs the abort connection reaction if `react`.
+    fn set_nmt<F: Frame>(&mut self, to: NodeState, react: bool, clock: Clock, o: &mut NodeOut<F>) {
         let from = self.nmt;
         if from == to {
             return;
         }
         self.nmt = to;
         o.ev.push(EventKind::Nmt { from, to });
-        if from == NodeState::Operational {
-            self.quick_stop_reaction(clock, o);
+        if to == NodeState::Operational {
+            self.syncs = 0;
+        }
+        if from == NodeState::Operational && react {
+            self.connection_abort(clock, o);
         }
     }
 
     /// Handles an NMT command addressed to this node.
     pub(crate) fn on_nmt<F: Frame>(&mut self, cmd: NmtCommand, clock: Clock, o: &mut NodeOut<F>) {
+        if self.offline() {
+            return;
+        }
         match cmd {
-            NmtCommand::Start => self.set_nmt(NodeState::Operational, clock, o),
-            NmtCommand::Stop => self.set_nmt(NodeState::Stopped, clock, o),
-            NmtCommand::EnterPreOperational => self.set_nmt(NodeState::PreOperational, clock, o),
+            NmtCommand::Start => self.set_nmt(NodeState::Operational, true, clock, o),
+            NmtCommand::Stop => self.set_nmt(NodeState::Stopped, true, clock, o),
+            NmtCommand::EnterPreOperational => self.set_nmt(NodeState::PreOperational, true, clock, o),
             NmtCommand::ResetNode => {
-                let before = self.sm.state;
-                self.reset_application();
-                self.log_state(before, o);
+                self.reset_application(o);
                 self.boot(o);
             }
             NmtCommand::ResetCommunication => {
                 if self.nmt == NodeState::Operational {
-                    self.quick_stop_reaction(clock, o);
+                    self.connection_abort(clock, o);
                 }
                 self.reset_communication();
                 self.boot(o);
@@ -252,38 +355,44 @@ impl Cia402Node {
         }
     }
 
-    fn log_state<F: Frame>(&self, before: DriveState, o: &mut NodeOut<F>) {
-        if before != self.sm.state {
-            o.ev.push(EventKind::DriveState { from: before, to: self.sm.state });
-        }
-    }
-
-    /// Application reset (NMT reset node, reboot): a fresh dictionary (the feedback values
-    /// kept: the encoder does not forget), state machine, errors, timers; NMT boot-up.
-    fn reset_application(&mut self) {
+    /// Application reset (NMT reset node, reboot): the power stage off (brake applied), a fresh
+    /// dictionary (the feedback values kept: the encoder does not forget), state machine,
+    /// errors, timers; NMT boot-up.
+    fn reset_application<F: Frame>(&mut self, o: &mut NodeOut<F>) {
+        self.react(StopCause::PowerLoss, StopReaction::Coast, true, o);
+        let before = self.sm.state;
         let keep = [obj::POSITION_ACTUAL, obj::VELOCITY_ACTUAL, obj::TORQUE_ACTUAL]
             .map(|i| (i, self.od.get(i, 0).unwrap_or(0)));
-        self.od = dictionary(self.node_id, &self.base);
+        self.od = cod::dictionary(self.node_id, &self.base);
         for (i, v) in keep {
             self.od.set(i, 0, v);
         }
         self.init_state_machine();
+        if before != self.sm.state {
+            o.ev.push(EventKind::DriveState { from: before, to: self.sm.state });
+        }
         self.fault_cause = None;
         self.emcy_pending = None;
-        self.comm_lost = false;
+        self.comm_lost = None;
         self.hb_elapsed_ns = 0;
-        self.consumer_last_ns = None;
+        self.consumer_last_ns = [None; ENTRIES];
         self.torque_cmd = 0.0;
+        self.deferred = None;
         self.nmt = NodeState::BootUp;
     }
 
-    /// Communication reset: heartbeat objects back to 0, NMT boot-up.
+    /// Communication reset: the communication objects (0x1000–0x1FFF but 0x1001) back to their
+    /// power-on values, NMT boot-up.
     fn reset_communication(&mut self) {
-        self.od.set(obj::CONSUMER_HEARTBEAT, 1, 0);
-        self.od.set(obj::PRODUCER_HEARTBEAT, 0, 0);
-        self.consumer_last_ns = None;
-        if self.comm_lost {
-            self.comm_lost = false;
+        let fresh = cod::dictionary(self.node_id, &self.base);
+        for e in fresh.entries() {
+            let i = e.address.index;
+            if (0x1000..=0x1FFF).contains(&i) && i != obj::ERROR_REGISTER {
+                self.od.set(i, e.address.subindex, e.value);
+            }
+        }
+        self.consumer_last_ns = [None; ENTRIES];
+        if self.comm_lost.take().is_some() {
             let reg = self.error_register() & !REG_COMMUNICATION;
             let reg = if reg & !REG_GENERIC == 0 && self.sm.state != DriveState::Fault { 0 } else { reg };
             self.od.set(obj::ERROR_REGISTER, 0, i64::from(reg));
@@ -292,13 +401,17 @@ impl Cia402Node {
         self.nmt = NodeState::BootUp;
     }
 
-    /// The reboot fault: application reset, boot-up frame, pre-operational.
-    pub(crate) fn reboot<F: Frame>(&mut self, o: &mut NodeOut<F>) {
-        let before = self.sm.state;
-        self.reset_application();
-        o.ev.push(EventKind::Rebooted);
-        self.log_state(before, o);
-        self.boot(o);
+    /// The reboot fault: application reset, silent for `offline_ns`, then the boot-up frame and
+    /// pre-operational.
+    pub(crate) fn reboot<F: Frame>(&mut self, offline_ns: u64, clock: Clock, o: &mut NodeOut<F>) {
+        self.now_ns = clock.now_ns;
+        self.reset_application(o);
+        o.ev.push(EventKind::Rebooted { offline_ms: offline_ns / NS_PER_MS });
+        if offline_ns == 0 {
+            self.boot(o);
+        } else {
+            self.offline_until_ns = Some(clock.now_ns.saturating_add(offline_ns));
+        }
     }
 
     fn force_state<F: Frame>(&mut self, to: DriveState, clock: Clock, o: &mut NodeOut<F>) {
@@ -309,52 +422,120 @@ impl Cia402Node {
         }
     }
 
-    /// Reaction to a communication loss: a quick stop from operation enabled, disable voltage
-    /// from ready to switch on / switched on.
-    fn quick_stop_reaction<F: Frame>(&mut self, clock: Clock, o: &mut NodeOut<F>) {
-        let to = match self.sm.state {
-            DriveState::OperationEnabled => DriveState::QuickStopActive,
-            DriveState::ReadyToSwitchOn | DriveState::SwitchedOn => DriveState::SwitchOnDisabled,
-            s => s,
-        };
-        self.force_state(to, clock, o);
-        self.torque_cmd = 0.0;
+    /// 0x6007 abort connection (communication lost, NMT operational left) from operation
+    /// enabled / quick stop active; ready to switch on / switched on fall back to switch on
+    /// disabled with codes 2 and 3.
+    fn connection_abort<F: Frame>(&mut self, clock: Clock, o: &mut NodeOut<F>) {
+        use DriveState as S;
+        let moving = matches!(self.sm.state, S::OperationEnabled | S::QuickStopActive);
+        self.cause = Some(StopCause::ConnectionAbort);
+        match self.code(obj::ABORT_CONNECTION_OPTION) {
+            1 if moving => {
+                self.fault_cause = Some(Emcy::HEARTBEAT);
+                self.force_state(S::FaultReactionActive, clock, o);
+            }
+            2 if moving || matches!(self.sm.state, S::ReadyToSwitchOn | S::SwitchedOn) => {
+                self.force_state(S::SwitchOnDisabled, clock, o)
+            }
+            3 => {
+                let to = match self.sm.state {
+                    S::OperationEnabled => S::QuickStopActive,
+                    S::ReadyToSwitchOn | S::SwitchedOn => S::SwitchOnDisabled,
+                    s => s,
+                };
+                self.force_state(to, clock, o);
+            }
+            _ => {}
+        }
+        self.cause = None;
     }
 
     /// One step of the power state machine with the controlword in 0x6040.
     fn step<F: Frame>(&mut self, clock: Clock, o: &mut NodeOut<F>) {
+        use DriveState as S;
         let before = self.sm.state;
         let cw = self.od.controlword();
-        if self.comm_lost && before == DriveState::SwitchOnDisabled && self.fault_cause.is_none() {
+        if self.comm_lost.is_some() && before == S::SwitchOnDisabled && self.fault_cause.is_none() {
             self.sm.previous = cw; // commands refused until the heartbeat returns
             return;
         }
+        let finished = self.power == Power::Off;
         let events = DriveEvents {
             fault: self.fault_cause.is_some(),
             initialised: true,
-            fault_reaction_done: before == DriveState::FaultReactionActive && clock.cycle > self.entered.cycle,
-            quick_stop_done: before == DriveState::QuickStopActive
+            fault_reaction_done: before == S::FaultReactionActive && clock.cycle > self.entered.cycle && finished,
+            quick_stop_done: before == S::QuickStopActive
                 && clock.now_ns >= self.entered.now_ns.saturating_add(QUICK_STOP_MIN_NS)
-                && self.qd.abs() < STOPPED_VELOCITY,
+                && finished,
         };
         let after = self.sm.step(cw, events);
+        if before == S::OperationEnabled && matches!(after, S::SwitchedOn | S::ReadyToSwitchOn) {
+            let (index, cause) = if after == S::SwitchedOn {
+                (obj::DISABLE_OPERATION_OPTION, StopCause::DisableOperation)
+            } else {
+                (obj::SHUTDOWN_OPTION, StopCause::Shutdown)
+            };
+            let reaction = StopReaction::of_disable_code(self.code(index));
+            if reaction != StopReaction::Coast && !finished {
+                // Slow down first; the transition completes once stopped and braked.
+                if self.deferred != Some(after) {
+                    self.deferred = Some(after);
+                    self.react(cause, reaction, true, o);
+                }
+                self.sm.state = before;
+                return;
+            }
+        }
+        if before == S::OperationEnabled && after == S::OperationEnabled && self.deferred.take().is_some() {
+            self.power = Power::Follow; // enabled again before the slow-down ended
+            self.brake_command(true, o);
+        }
         if after != before {
             self.after_transition(before, after, clock, o);
         }
     }
 
     fn after_transition<F: Frame>(&mut self, before: DriveState, after: DriveState, clock: Clock, o: &mut NodeOut<F>) {
+        use DriveState as S;
         self.entered = clock;
-        if after == DriveState::Fault {
+        self.deferred = None;
+        if after == S::Fault {
             self.fault_cause = None; // the reaction is done; a fault reset may follow
         }
         self.od.set_statusword(Statusword::typical(after));
+        o.ev.push(EventKind::DriveState { from: before, to: after });
+        let cause = self.cause.take();
+        match after {
+            S::OperationEnabled => {
+                self.power = Power::Follow;
+                let cst = self.cst(); // no torque, brake kept applied, in any other mode
+                self.brake_command(cst, o);
+            }
+            S::QuickStopActive if before == S::OperationEnabled => {
+                let code = self.code(obj::QUICK_STOP_OPTION);
+                let stay = QuickStopOption::from_code(code as i16) == QuickStopOption::StayInQuickStop;
+                self.react(cause.unwrap_or(StopCause::QuickStop), StopReaction::of_quick_stop_code(code), !stay, o);
+            }
+            S::FaultReactionActive => {
+                let r = StopReaction::of_fault_code(self.code(obj::FAULT_REACTION_OPTION));
+                self.react(cause.unwrap_or(StopCause::Fault), r, true, o);
+            }
+            S::QuickStopActive => {}
+            _ => {
+                let c = match after {
+                    S::ReadyToSwitchOn => StopCause::Shutdown,
+                    S::SwitchedOn => StopCause::DisableOperation,
+                    S::Fault => StopCause::Fault,
+                    _ => StopCause::DisableVoltage,
+                };
+                self.react(cause.unwrap_or(c), StopReaction::Coast, true, o);
+            }
+        }
         if !self.torque_enabled() {
             self.torque_cmd = 0.0;
         }
-        o.ev.push(EventKind::DriveState { from: before, to: after });
-        if before == DriveState::Fault && after == DriveState::SwitchOnDisabled {
-            let (reg, code) = if self.comm_lost {
+        if before == S::Fault && after == S::SwitchOnDisabled {
+            let (reg, code) = if self.comm_lost.is_some() {
                 (REG_GENERIC | REG_COMMUNICATION, Emcy::HEARTBEAT)
             } else {
                 (0, Emcy::ERROR_RESET)
@@ -365,8 +546,12 @@ impl Cia402Node {
     }
 
     /// Injects an EMCY fault: the EMCY frame, error register and 0x603F, then the fault
-    /// reaction (fault reaction active now, fault one cycle later; a fault reset is needed).
+    /// reaction (fault reaction active now, fault once the 0x605E reaction ended; a fault reset
+    /// is needed).
     pub(crate) fn inject_emcy<F: Frame>(&mut self, code: u16, clock: Clock, o: &mut NodeOut<F>) {
+        if self.offline() {
+            return;
+        }
         self.fault_cause = Some(code);
         let reg = self.error_register() | error_register_bits(code);
         self.set_error(reg, code);
@@ -376,7 +561,7 @@ impl Cia402Node {
 
     /// Stores the sampled joint state into 0x6064 / 0x606C / 0x6077 (unless `frozen`).
     pub(crate) fn update_feedback(&mut self, sample: JointSample, frozen: bool) {
-        self.qd = sample.qd;
+        self.joint = sample;
         if frozen {
             return;
         }
@@ -406,48 +591,74 @@ impl Cia402Node {
     }
 
     /// A SYNC on this node's bus: state machine step, torque latch, TPDO1 + TPDO2 (in
-    /// operational).
+    /// operational, per their transmission types).
     pub(crate) fn on_sync<F: Frame>(&mut self, clock: Clock, o: &mut NodeOut<F>) {
+        if self.offline() {
+            return;
+        }
         self.step(clock, o);
         self.latch_torque();
         self.echo_mode();
         if self.nmt.pdo_active() {
-            o.feedback(self.od.tpdo1().encode(self.node_id));
-            o.feedback(self.od.tpdo2().encode(self.node_id));
-        }
-    }
-
-    /// An RPDO1 frame for this node (applied at the next SYNC).
-    pub(crate) fn on_rpdo<F: Frame>(&mut self, frame: &F) {
-        if !self.nmt.pdo_active() {
-            return;
-        }
-        if let Ok(p) = Rpdo1::decode(self.node_id, frame) {
-            self.od.apply_rpdo1(&p);
-        }
-    }
-
-    /// An SDO request frame for this node.
-    pub(crate) fn on_sdo<F: Frame>(&mut self, frame: &F, clock: Clock, o: &mut NodeOut<F>) {
-        if !self.nmt.sdo_active() {
-            return;
-        }
-        match SdoRequest::decode(self.node_id, frame) {
-            Ok(req) => {
-                if let Some(resp) = self.od.handle(&req) {
-                    let written = matches!(resp, SdoResponse::WriteAck { .. });
-                    o.send(resp.encode(self.node_id));
-                    if written {
-                        self.after_write(req.address().index, req.address().subindex, clock, o);
+            self.syncs = self.syncs.wrapping_add(1);
+            for slot in [TPDO1, TPDO2] {
+                #[allow(clippy::manual_is_multiple_of)] // `is_multiple_of` needs Rust 1.87; MSRV is 1.85
+                let due = self.syncs % u32::from(cod::transmission_type(&self.od, slot)) == 0;
+                if due {
+                    if let Some(f) = cod::encode_tpdo(&self.od, slot) {
+                        o.feedback(f);
                     }
                 }
+            }
+        }
+    }
+
+    /// The COB-ID this node receives its RPDO1 on (`None` while invalid or off line).
+    pub(crate) fn rpdo_cob_id(&self) -> Option<u16> {
+        if self.offline() {
+            return None;
+        }
+        cod::cob_id(&self.od, RPDO1)
+    }
+
+    /// An RPDO1 frame for this node (applied at the next SYNC); `false` if not used (not
+    /// operational, or not the mapped length).
+    pub(crate) fn on_rpdo<F: Frame>(&mut self, frame: &F) -> bool {
+        self.nmt.pdo_active() && !self.offline() && cod::decode_rpdo(&mut self.od, RPDO1, frame.data())
+    }
+
+    /// An SDO request frame for this node; `false` if not used.
+    pub(crate) fn on_sdo<F: Frame>(&mut self, frame: &F, clock: Clock, o: &mut NodeOut<F>) -> bool {
+        if !self.nmt.sdo_active() || self.offline() {
+            return false;
+        }
+        match SdoRequest::decode(self.node_id, frame) {
+            Ok(SdoRequest::Write { address, data }) => {
+                let max_pm = self.scaling().max_torque_permille();
+                let r = cod::check_write(&self.od, address, &data, max_pm).and_then(|()| self.od.write(address, data));
+                let resp = match r {
+                    Ok(()) => SdoResponse::WriteAck { address },
+                    Err(code) => SdoResponse::Abort { address, code },
+                };
+                o.send(resp.encode(self.node_id));
+                if r.is_ok() {
+                    self.after_write(address.index, address.subindex, clock, o);
+                }
+                true
+            }
+            Ok(req) => {
+                if let Some(resp) = self.od.handle(&req) {
+                    o.send(resp.encode(self.node_id));
+                }
+                true
             }
             Err(CodecError::UnknownCommand { .. }) => {
                 if let Ok(Some(f)) = self.od.serve(self.node_id, frame) {
                     o.send(Ok(f));
                 }
+                true
             }
-            Err(_) => {}
+            Err(_) => false,
         }
     }
 
@@ -456,53 +667,58 @@ impl Cia402Node {
             (obj::CONTROLWORD, 0) => self.step(clock, o),
             (obj::MODES_OF_OPERATION, 0) => {
                 self.echo_mode();
-                if !self.torque_enabled() {
-                    self.torque_cmd = 0.0;
+                if self.power == Power::Follow {
+                    let cst = self.cst();
+                    self.brake_command(cst, o);
                 }
             }
             (obj::QUICK_STOP_OPTION, 0) => {
-                let code = self.od.get(obj::QUICK_STOP_OPTION, 0).unwrap_or(2) as i16;
-                self.sm.quick_stop = QuickStopOption::from_code(code);
+                self.sm.quick_stop = QuickStopOption::from_code(self.code(obj::QUICK_STOP_OPTION) as i16);
             }
             (obj::PRODUCER_HEARTBEAT, 0) => self.hb_elapsed_ns = 0,
-            (obj::CONSUMER_HEARTBEAT, 1) => {
-                self.consumer_last_ns = None;
-                if self.comm_lost {
-                    self.comm_restored(o);
+            (obj::CONSUMER_HEARTBEAT, s) if (1..=CONSUMER_ENTRIES).contains(&s) => {
+                self.consumer_last_ns[usize::from(s - 1)] = None;
+                if self.comm_lost == Some(s) {
+                    self.comm_restored(s, o);
                 }
             }
             _ => {}
         }
     }
 
-    fn comm_restored<F: Frame>(&mut self, o: &mut NodeOut<F>) {
-        self.comm_lost = false;
+    fn comm_restored<F: Frame>(&mut self, sub: u8, o: &mut NodeOut<F>) {
+        self.comm_lost = None;
         let mut reg = self.error_register() & !REG_COMMUNICATION;
         if reg & !REG_GENERIC == 0 && self.sm.state != DriveState::Fault {
             reg = 0;
         }
         let code = if reg == 0 { Emcy::ERROR_RESET } else { self.od.get(obj::ERROR_CODE, 0).unwrap_or(0) as u16 };
         self.set_error(reg, code);
-        let (master, _) = self.consumer();
+        let (master, _) = self.consumer(sub);
         o.ev.push(EventKind::HeartbeatResumed { master });
         self.send_emcy(Emcy::ERROR_RESET, reg, o);
     }
 
     /// A heartbeat (or boot-up) of node `from` on this node's bus.
     pub(crate) fn on_heartbeat<F: Frame>(&mut self, from: u8, clock: Clock, o: &mut NodeOut<F>) {
-        let (node, ms) = self.consumer();
-        if ms == 0 || node != from {
+        if self.offline() {
             return;
         }
-        self.consumer_last_ns = Some(clock.now_ns);
-        if self.comm_lost {
-            self.comm_restored(o);
+        for sub in 1..=CONSUMER_ENTRIES {
+            let (node, ms) = self.consumer(sub);
+            if ms == 0 || node != from {
+                continue;
+            }
+            self.consumer_last_ns[usize::from(sub - 1)] = Some(clock.now_ns);
+            if self.comm_lost == Some(sub) {
+                self.comm_restored(sub, o);
+            }
         }
     }
 
     fn produce_heartbeat<F: Frame>(&mut self, elapsed_ns: u64, o: &mut NodeOut<F>) {
         let ms = self.od.heartbeat_producer_ms();
-        if ms == 0 {
+        if ms == 0 || self.offline() {
             self.hb_elapsed_ns = 0;
             return;
         }
@@ -517,23 +733,63 @@ impl Cia402Node {
         }
     }
 
-    /// One control cycle of `period_ns` passed: heartbeat producer and consumer.
-    pub(crate) fn on_cycle<F: Frame>(&mut self, clock: Clock, period_ns: u64, o: &mut NodeOut<F>) {
-        self.produce_heartbeat(period_ns, o);
-        let (master, ms) = self.consumer();
-        if ms == 0 || self.comm_lost {
-            return;
-        }
-        let Some(last) = self.consumer_last_ns else {
+    /// The running stop: its integral term, and its end (standstill, then brake applied and
+    /// holding, then power off) for the reactions that end disabled.
+    fn run_stop<F: Frame>(&mut self, o: &mut NodeOut<F>) {
+        let Power::Stop(mut s) = self.power else {
             return;
         };
-        if clock.now_ns.saturating_sub(last) > u64::from(ms) * NS_PER_MS {
-            self.comm_lost = true;
+        let limit = self.torque_limit();
+        s.integrate(self.joint.q, self.now_ns, self.period_ns as f64 * 1e-9, self.gains, limit);
+        self.power = Power::Stop(s);
+        if s.then_disable && s.ramp_done(self.now_ns) && self.joint.qd.abs() < STOPPED_VELOCITY {
+            self.brake_command(false, o);
+            if self.brake.applied_and_holding() {
+                self.power = Power::Off;
+            }
+        }
+    }
+
+    /// One control cycle of `period_ns` passed: brake, stop controller, reboot, heartbeat
+    /// producer and consumers.
+    pub(crate) fn on_cycle<F: Frame>(&mut self, clock: Clock, period_ns: u64, o: &mut NodeOut<F>) {
+        self.now_ns = clock.now_ns;
+        self.period_ns = period_ns.max(1);
+        if let Some(engaged) = self.brake.update(clock.now_ns) {
+            o.ev.push(EventKind::Brake { engaged });
+        }
+        if let Some(until) = self.offline_until_ns {
+            if clock.now_ns < until {
+                return;
+            }
+            self.offline_until_ns = None;
+            self.boot(o);
+        }
+        self.run_stop(o);
+        self.produce_heartbeat(period_ns, o);
+        if self.comm_lost.is_some() {
+            return;
+        }
+        for sub in 1..=CONSUMER_ENTRIES {
+            let (master, ms) = self.consumer(sub);
+            let Some(last) = self.consumer_last_ns[usize::from(sub - 1)] else {
+                continue;
+            };
+            if ms == 0 || clock.now_ns.saturating_sub(last) <= u64::from(ms) * NS_PER_MS {
+                continue;
+            }
+            self.comm_lost = Some(sub);
             let reg = self.error_register() | REG_GENERIC | REG_COMMUNICATION;
             self.set_error(reg, Emcy::HEARTBEAT);
             o.ev.push(EventKind::HeartbeatLost { master, timeout_ms: ms });
             self.send_emcy(Emcy::HEARTBEAT, reg, o);
-            self.quick_stop_reaction(clock, o);
+            self.connection_abort(clock, o);
+            match self.od.get(obj::ERROR_BEHAVIOUR, 1).unwrap_or(1) {
+                0 if self.nmt == NodeState::Operational => self.set_nmt(NodeState::PreOperational, false, clock, o),
+                2 => self.set_nmt(NodeState::Stopped, false, clock, o),
+                _ => {}
+            }
+            return;
         }
     }
 

@@ -3,6 +3,7 @@
 use std::fmt;
 
 use crate::fault::FaultSpec;
+use crate::stop::{StopCause, StopReaction};
 use rmc_can::cia402::{DriveState, Emcy, NodeState};
 
 /// Something that happened to one simulated drive.
@@ -86,8 +87,23 @@ pub enum EventKind {
     },
     /// MIT commands arrive again after a timeout.
     CommandsResumed,
-    /// The node rebooted (fault injection).
-    Rebooted,
+    /// The node rebooted (fault injection); silent for `offline_ms` before its boot-up.
+    Rebooted {
+        /// Time off line, ms (simulated).
+        offline_ms: u64,
+    },
+    /// A CiA 402 stop reaction started ([`crate::stop`]).
+    StopReaction {
+        /// Why.
+        cause: StopCause,
+        /// What the power stage does.
+        reaction: StopReaction,
+    },
+    /// The holding brake engaged (holds) or released, after its delay.
+    Brake {
+        /// Now holding.
+        engaged: bool,
+    },
 }
 
 /// A lower-case name of a CiA 402 state.
@@ -140,7 +156,10 @@ impl fmt::Display for EventKind {
                 write!(f, "no MIT command for {cycles} cycles: torque zeroed")
             }
             Self::CommandsResumed => f.write_str("MIT commands resumed"),
-            Self::Rebooted => f.write_str("rebooted"),
+            Self::Rebooted { offline_ms } => write!(f, "rebooted (off line for {offline_ms} ms)"),
+            Self::StopReaction { cause, reaction } => write!(f, "{}: {}", cause.name(), reaction.name()),
+            Self::Brake { engaged: true } => f.write_str("brake engaged"),
+            Self::Brake { engaged: false } => f.write_str("brake released"),
         }
     }
 }

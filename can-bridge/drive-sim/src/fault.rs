@@ -23,13 +23,16 @@
 //! | `wrong-dlc` | DLC 0..=8, default one less than correct | the next feedback frame (TPDO1, MIT reply) is sent with DLC ARG, truncated or zero-padded | transmit side |
 //! | `frozen`    | ms, default for ever | the feedback values (position, velocity, torque) stop changing; the statusword stays live | transmit side |
 //! | `emcy`      | error code, required (0x2310 over-current, 0x4200 temperature, ...) | EMCY with this code, the drive enters fault (CiA 402 only) | the node ([`crate::cia402_node`]) |
-//! | `reboot`    | none | reset: boot-up frame, NMT pre-operational, the state machine starts over (MIT: out of motor mode, zero offset back to the configured one) | the node ([`crate::cia402_node`], [`crate::mit_node`]) |
+//! | `reboot`    | ms off line, default [`DEFAULT_REBOOT_OFFLINE_MS`] | power lost: torque off (the brake applies after its engage delay), every object back to its default; the node is deaf and mute for ARG ms, then sends its boot-up frame and is NMT pre-operational, state machine from the start (MIT: out of motor mode, zero offset back to the configured one, no replies while off line) | the node ([`crate::cia402_node`], [`crate::mit_node`]) |
 
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+
+/// Default time a rebooting node stays silent before its boot-up frame, ms.
+pub const DEFAULT_REBOOT_OFFLINE_MS: u32 = 200;
 
 /// Kind names as written in TOML and on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -98,8 +101,12 @@ pub enum FaultKind {
         /// CiA 301/402 error code.
         code: u16,
     },
-    /// Reboot: boot-up frame, pre-operational, state machine from the start.
-    Reboot,
+    /// Reboot: silent for `offline_ms` (`None` = [`DEFAULT_REBOOT_OFFLINE_MS`]), then boot-up
+    /// frame, pre-operational, state machine from the start.
+    Reboot {
+        /// Time off line, ms.
+        offline_ms: Option<u32>,
+    },
     /// Send the next feedback frame with DLC `dlc` (`None` = one less than correct).
     WrongDlc {
         /// DLC to use.
@@ -121,7 +128,7 @@ impl FaultKind {
             Self::Delay { .. } => FaultKindName::Delay,
             Self::Silent { .. } => FaultKindName::Silent,
             Self::Emcy { .. } => FaultKindName::Emcy,
-            Self::Reboot => FaultKindName::Reboot,
+            Self::Reboot { .. } => FaultKindName::Reboot,
             Self::WrongDlc { .. } => FaultKindName::WrongDlc,
             Self::Frozen { .. } => FaultKindName::Frozen,
         }
@@ -134,8 +141,8 @@ impl FaultKind {
             Self::Drop { count } => Some(i64::from(count)),
             Self::Delay { delay_ms } => Some(i64::from(delay_ms)),
             Self::Silent { duration_ms } | Self::Frozen { duration_ms } => duration_ms.map(i64::from),
+            Self::Reboot { offline_ms } => offline_ms.map(i64::from),
             Self::Emcy { code } => Some(i64::from(code)),
-            Self::Reboot => None,
             Self::WrongDlc { dlc } => dlc.map(i64::from),
         }
     }
@@ -214,12 +221,7 @@ impl FaultSpec {
                 let code = u16::try_from(a).map_err(|_| bad(&shown, "error code must be in 0..=0xFFFF"))?;
                 FaultKind::Emcy { code }
             }
-            FaultKindName::Reboot => {
-                if arg.is_some() {
-                    return Err(bad(&shown, "reboot takes no ARG"));
-                }
-                FaultKind::Reboot
-            }
+            FaultKindName::Reboot => FaultKind::Reboot { offline_ms: u32_arg("time off line")? },
             FaultKindName::WrongDlc => FaultKind::WrongDlc {
                 dlc: match arg {
                     None => None,
@@ -311,7 +313,8 @@ mod tests {
         assert_eq!(FaultSpec::parse("2:drop@1:10").unwrap().kind, FaultKind::Drop { count: 10 });
         assert_eq!(FaultSpec::parse("1:silent@500ms").unwrap().at_s, 0.5);
         assert_eq!(FaultSpec::parse("1:silent@2s:300").unwrap().kind, FaultKind::Silent { duration_ms: Some(300) });
-        assert_eq!(FaultSpec::parse("1:reboot@0").unwrap().kind, FaultKind::Reboot);
+        assert_eq!(FaultSpec::parse("1:reboot@0").unwrap().kind, FaultKind::Reboot { offline_ms: None });
+        assert_eq!(FaultSpec::parse("1:reboot@0:50").unwrap().kind, FaultKind::Reboot { offline_ms: Some(50) });
         assert_eq!(FaultSpec::parse("1:wrong-dlc@1:3").unwrap().kind, FaultKind::WrongDlc { dlc: Some(3) });
         assert_eq!(FaultSpec::parse("1:frozen@1").unwrap().kind, FaultKind::Frozen { duration_ms: None });
         assert_eq!(FaultSpec::parse("4:delay@1:5").unwrap().kind, FaultKind::Delay { delay_ms: 5 });
@@ -326,7 +329,7 @@ mod tests {
             ("3:emcy@2", "needs ARG"),
             ("3:emcy@x:1", "not a time"),
             ("3:emcy@1:0x10000", "0..=0xFFFF"),
-            ("3:reboot@1:1", "no ARG"),
+            ("3:reboot@1:-1", "time off line"),
             ("3:delay@1", "delay"),
             ("3:wrong-dlc@1:9", "DLC"),
             ("0:reboot@1", "1..=127"),

@@ -61,6 +61,7 @@
 
 pub mod arm;
 pub mod cia402_node;
+pub mod cia402_od;
 mod clock;
 mod config;
 mod error;
@@ -72,16 +73,24 @@ mod options;
 mod output;
 pub mod runner;
 mod sim;
+pub mod stop;
 mod tx_faults;
 
 pub use arm::{Actuation, Arm, Brake, BRAKE_OMEGA_STEP};
 pub use cia402_node::{error_register_bits, QUICK_STOP_MIN_NS, STOPPED_VELOCITY};
+pub use cia402_od::{
+    CONSUMER_ENTRIES, DEFAULT_QUICK_STOP_RAD_S2, DEFAULT_SLOW_DOWN_RAD_S2, MAX_MAPPED, PARAMETER_INCOMPATIBLE,
+};
 pub use clock::Clock;
 pub use config::SimConfig;
 pub use error::{Error, Result};
 pub use event::{drive_state_name, nmt_state_name, EventKind, SimEvent};
-pub use fault::{FaultKind, FaultKindName, FaultSpec};
+pub use fault::{FaultKind, FaultKindName, FaultSpec, DEFAULT_REBOOT_OFFLINE_MS};
 pub use node::JointSample;
-pub use options::{SimOptions, DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_MAX_STEP_S, DEFAULT_TORQUE_LAG_S};
+pub use options::{
+    SimOptions, DEFAULT_BRAKE_ENGAGE_MS, DEFAULT_BRAKE_RELEASE_MS, DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_MAX_STEP_S,
+    DEFAULT_TORQUE_LAG_S,
+};
 pub use output::{Outgoing, Output};
 pub use sim::{DriveInfo, DriveSim, DriveView};
+pub use stop::{StopCause, StopReaction, STOP_BANDWIDTH};

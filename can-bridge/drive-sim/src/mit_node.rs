@@ -15,7 +15,8 @@
 //! * Command timeout: after more than `timeout` control cycles in motor mode without an
 //!   impedance command the command becomes zero (p = v = kp = kd = τ = 0: no torque, no brake
 //!   — the motor is limp, as a real one is), until the next command.
-//! * Reboot: out of motor mode, zero offset back to the configured one.
+//! * Reboot: out of motor mode, zero offset back to the configured one; no reply to anything
+//!   while off line (the reboot fault's time).
 
 use embedded_can::Frame;
 
@@ -36,6 +37,7 @@ pub(crate) struct MitNode {
     since_cmd: u32,
     timed_out: bool,
     fb: JointSample,
+    offline_ns: u64,
 }
 
 impl MitNode {
@@ -51,6 +53,7 @@ impl MitNode {
             since_cmd: 0,
             timed_out: false,
             fb: JointSample::default(),
+            offline_ns: 0,
         }
     }
 
@@ -102,6 +105,9 @@ impl MitNode {
 
     /// A frame to this motor: mode change or command, then the reply.
     pub(crate) fn on_frame<F: Frame>(&mut self, frame: &F, o: &mut NodeOut<F>) {
+        if self.offline_ns > 0 {
+            return;
+        }
         let Ok(m) = MitCommandFrame::decode(self.node_id, frame, &self.scaling.ranges) else {
             return;
         };
@@ -146,8 +152,10 @@ impl MitNode {
         }
     }
 
-    /// One control cycle passed: the command timeout (`timeout` cycles).
-    pub(crate) fn on_cycle<F: Frame>(&mut self, timeout: u32, o: &mut NodeOut<F>) {
+    /// One control cycle of `period_ns` passed: the reboot's time off line, the command timeout
+    /// (`timeout` cycles).
+    pub(crate) fn on_cycle<F: Frame>(&mut self, timeout: u32, period_ns: u64, o: &mut NodeOut<F>) {
+        self.offline_ns = self.offline_ns.saturating_sub(period_ns);
         if !self.motor_mode {
             return;
         }
@@ -159,13 +167,14 @@ impl MitNode {
         }
     }
 
-    /// The reboot fault.
-    pub(crate) fn reboot<F: Frame>(&mut self, o: &mut NodeOut<F>) {
+    /// The reboot fault: off line for `offline_ns`.
+    pub(crate) fn reboot<F: Frame>(&mut self, offline_ns: u64, o: &mut NodeOut<F>) {
+        self.offline_ns = offline_ns;
         self.motor_mode = false;
         self.scaling = self.base;
         self.cmd = MitCommand::default();
         self.since_cmd = 0;
         self.timed_out = false;
-        o.ev.push(EventKind::Rebooted);
+        o.ev.push(EventKind::Rebooted { offline_ms: offline_ns / 1_000_000 });
     }
 }

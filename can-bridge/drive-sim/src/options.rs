@@ -14,6 +14,11 @@ pub const DEFAULT_TORQUE_LAG_S: f64 = 0.5e-3;
 pub const DEFAULT_MAX_STEP_S: f64 = 0.25e-3;
 /// Default brake holding torque, as a multiple of the joint's `max_torque_nm`.
 pub const DEFAULT_BRAKE_TORQUE_RATIO: f64 = 1.0;
+/// Default delay between a CiA 402 drive commanding its brake released (on entering operation
+/// enabled) and the brake letting go, ms.
+pub const DEFAULT_BRAKE_RELEASE_MS: f64 = 50.0;
+/// Default delay between a CiA 402 drive applying its brake and the brake holding, ms.
+pub const DEFAULT_BRAKE_ENGAGE_MS: f64 = 30.0;
 
 /// Settings of a [`DriveSim`](crate::DriveSim) beyond the bridge configuration.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +33,11 @@ pub struct SimOptions {
     /// Brake holding torque of each joint as a multiple of its `max_torque_nm` (> 0). Default
     /// [`DEFAULT_BRAKE_TORQUE_RATIO`].
     pub brake_torque_ratio: f64,
+    /// Brake release delay of the CiA 402 drives, ms (≥ 0; simulated time, whole periods:
+    /// the brake lets go at the first cycle at or after it). Default [`DEFAULT_BRAKE_RELEASE_MS`].
+    pub brake_release_ms: f64,
+    /// Brake engage delay of the CiA 402 drives, ms (≥ 0). Default [`DEFAULT_BRAKE_ENGAGE_MS`].
+    pub brake_engage_ms: f64,
     /// MIT command timeout, control cycles without an impedance command after which a motor
     /// in motor mode zeroes its torque; `None` = the configuration's
     /// `[safety] feedback_timeout_cycles`.
@@ -47,6 +57,8 @@ impl Default for SimOptions {
             torque_lag_s: DEFAULT_TORQUE_LAG_S,
             substeps: None,
             brake_torque_ratio: DEFAULT_BRAKE_TORQUE_RATIO,
+            brake_release_ms: DEFAULT_BRAKE_RELEASE_MS,
+            brake_engage_ms: DEFAULT_BRAKE_ENGAGE_MS,
             mit_timeout_cycles: None,
             q0: None,
             integrator: Integrator::Rk4,
@@ -74,6 +86,11 @@ impl SimOptions {
                 value: self.brake_torque_ratio,
                 reason: "must be finite and > 0",
             });
+        }
+        for (name, v) in [("brake-release-ms", self.brake_release_ms), ("brake-engage-ms", self.brake_engage_ms)] {
+            if !(v.is_finite() && (0.0..=60_000.0).contains(&v)) {
+                return Err(Error::InvalidOption { name, value: v, reason: "must be in 0..=60000 ms" });
+            }
         }
         if let Some(0) = self.mit_timeout_cycles {
             return Err(Error::InvalidOption { name: "mit-timeout-cycles", value: 0.0, reason: "must be at least 1" });

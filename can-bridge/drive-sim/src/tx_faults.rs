@@ -68,7 +68,7 @@ impl TxFaults {
                 self.frozen = Some(Until::from_ms(now, duration_ms));
             }
             FaultKind::WrongDlc { dlc } => self.wrong_dlc = Some(dlc),
-            FaultKind::Emcy { .. } | FaultKind::Reboot => return false,
+            FaultKind::Emcy { .. } | FaultKind::Reboot { .. } => return false,
         }
         true
     }
@@ -140,7 +140,7 @@ mod tests {
         assert_eq!(t.suppressed, 3);
         t.apply(FaultKind::Frozen { duration_ms: None }, 7);
         assert!(t.frozen(u64::MAX));
-        assert!(!t.apply(FaultKind::Reboot, 0));
+        assert!(!t.apply(FaultKind::Reboot { offline_ms: None }, 0));
         t.clear();
         assert_eq!(t, TxFaults::default());
     }

@@ -138,7 +138,8 @@ fn torque_lag_is_first_order() {
 
 #[test]
 fn positions_follow_an_independent_plant_with_one_cycle_latency() {
-    let opts = SimOptions { torque_lag_s: 0.0, ..SimOptions::default() };
+    // No brake delay: the brake lets go as the drive enables (the reference plant has none).
+    let opts = SimOptions { torque_lag_s: 0.0, brake_release_ms: 0.0, ..SimOptions::default() };
     let cfg = BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
     let s = [cfg.joints[0].cia402_scaling().unwrap(), cfg.joints[1].cia402_scaling().unwrap()];
     let model = planar2();
@@ -223,7 +224,9 @@ fn simulated_time_does_not_depend_on_wall_clock() {
 fn a_brake_on_a_moving_joint_slips_at_its_holding_torque_then_holds() {
     let cfg = BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
     let model = planar2();
-    let mut b = Bench::from_config(&model, &cfg, SimOptions::default());
+    // The arm's brake model alone: no release / engage delay (tests/sim_brake.rs has those).
+    let opts = SimOptions { brake_release_ms: 0.0, brake_engage_ms: 0.0, ..SimOptions::default() };
+    let mut b = Bench::from_config(&model, &cfg, opts);
     b.enable(0, &[1]);
     for _ in 0..60 {
         b.cycle(0, &[(1, 0x0F, 1200), (2, 0x00, 0)]); // 60 N·m, joint 2 stays braked

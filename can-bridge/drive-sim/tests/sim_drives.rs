@@ -101,34 +101,41 @@ fn enable_sequence_brake_and_quick_stop() {
     let mut b = cia();
     assert!(b.braked("joint1") && b.braked("joint2"), "brakes applied at power-on");
     assert_eq!(b.enable(0, &[1, 2]), 4, "SOD, ready, switched on, enabled: one cycle each");
-    assert!(!b.braked("joint1") && !b.braked("joint2"));
+    let enabled_at = b.sim.cycles();
+    // The brakes let go 50 ms (the default release delay) after operation enabled.
+    while b.sim.cycles() < enabled_at + 49 {
+        b.cycle(0, &[(1, 0x0F, 0), (2, 0x0F, 0)]);
+        assert!(b.braked("joint1") && b.braked("joint2"), "cycle {}", b.sim.cycles());
+    }
     let f = b.cycle(0, &[(1, 0x0F, 0), (2, 0x0F, 0)]);
+    assert!(!b.braked("joint1") && !b.braked("joint2"), "released after 50 ms");
     assert_eq!(f.tpdo1(1).unwrap().statusword.0, 0x1237);
     match b.view("joint1") {
         DriveView::Cia402 { od, .. } => assert_eq!(od.get(0x6061, 0), Some(10)),
         v => panic!("{v:?}"),
     }
-    // Quick stop (controlword 0x02): reported, brake applied, then switch on disabled once the
-    // joint stopped and 10 ms passed (quick stop option 2).
+    // Quick stop (controlword 0x02, option 2): the drive's quick stop ramp brings the joint to
+    // rest with the brake released, then applies the brake, holds 30 ms (the engage delay)
+    // with the motor, and only then switches off: switch on disabled with the brake holding.
     let mut in_qs = 0;
     loop {
         let f = b.cycle(0, &[(1, 0x02, 0), (2, 0x0F, 0)]);
         match seen(f.tpdo1(1).unwrap().statusword) {
-            Seen::QuickStop => {
-                in_qs += 1;
-                assert!(b.braked("joint1"));
-            }
+            Seen::QuickStop => in_qs += 1,
             Seen::SwitchOnDisabled => break,
             s => panic!("{s:?}"),
         }
-        assert!(in_qs <= 12, "quick stop never ended");
+        assert!(in_qs <= 200, "quick stop never ended");
     }
-    assert!((10..=12).contains(&in_qs), "{in_qs} cycles in quick stop");
+    assert!(b.braked("joint1"), "the brake holds when the quick stop ends");
+    assert!(in_qs >= 30, "{in_qs} cycles in quick stop: at least the engage delay");
     assert!(b.sim.drive("joint1").unwrap().sample.qd.abs() < 0.01);
     assert_eq!(seen(b.cycle(0, &[(2, 0x0F, 0)]).tpdo1(2).unwrap().statusword), Seen::Enabled);
-    // A mode other than CST: enabled but braked, no torque.
-    b.sdo_write(0, 2, 0x6060, 0, SdoData::i8(8)).unwrap();
-    assert!(b.braked("joint2"));
+    // Only CST (10) is accepted as mode of operation.
+    let e = b.sdo_write(0, 2, 0x6060, 0, SdoData::i8(8)).unwrap_err();
+    assert!(e.contains("0x06090030"), "{e}");
+    let log = b.events_text().join("\n");
+    assert!(log.contains("node 1 (joint1): quick stop (0x605A): quick stop ramp"), "{log}");
 }
 
 #[test]
@@ -221,6 +228,7 @@ fn lost_master_heartbeat_quick_stops_and_blocks_until_it_returns() {
     // consumer) does not.
     let mut lost_at = None;
     let (mut cw1, mut qs_seen) = (0x0Fu16, false);
+    let mut sod_at = None;
     for _ in 0..80 {
         let f = b.cycle(0, &[(1, cw1, 0), (2, 0x0F, 0)]);
         let s1 = seen(f.tpdo1(1).unwrap().statusword);
@@ -233,7 +241,12 @@ fn lost_master_heartbeat_quick_stops_and_blocks_until_it_returns() {
         qs_seen |= s1 == Seen::QuickStop;
         if lost_at.is_some() && s1 != Seen::QuickStop {
             assert_eq!(s1, Seen::SwitchOnDisabled, "refuses to be enabled");
-            assert!(b.braked("joint1"));
+            // The test master's 0x00 in quick stop active disables voltage: coast, the brake
+            // holds after its 30 ms engage delay.
+            let sod_at = *sod_at.get_or_insert(b.sim.cycles());
+            if b.sim.cycles() >= sod_at + 30 {
+                assert!(b.braked("joint1"));
+            }
         }
         cw1 = toward_enabled(s1, cw1);
         assert_eq!(seen(f.tpdo1(2).unwrap().statusword), Seen::Enabled);
@@ -258,7 +271,7 @@ fn leaving_operational_quick_stops_an_enabled_drive() {
     b.enable(0, &[1]);
     b.nmt(0, NmtCommand::EnterPreOperational, 1);
     assert!(matches!(b.view("joint1"), DriveView::Cia402 { state: rmc_can::cia402::DriveState::QuickStopActive, .. }));
-    assert!(b.braked("joint1"));
+    assert!(b.braked("joint1"), "enabled 0 ms ago: the brake had not let go yet");
     for _ in 0..12 {
         b.sync(0);
     }

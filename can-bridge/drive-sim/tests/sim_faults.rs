@@ -11,9 +11,13 @@ use rmc_drive_sim::{FaultSpec, SimConfig, SimOptions};
 
 /// The planar CiA 402 bench with faults in the CLI form.
 fn bench(faults: &[&str]) -> Bench {
+    bench_with(faults, SimOptions::default())
+}
+
+/// The same with other options.
+fn bench_with(faults: &[&str], opts: SimOptions) -> Bench {
     let cfg = BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
-    let opts =
-        SimOptions { faults: faults.iter().map(|f| FaultSpec::parse(f).unwrap()).collect(), ..SimOptions::default() };
+    let opts = SimOptions { faults: faults.iter().map(|f| FaultSpec::parse(f).unwrap()).collect(), ..opts };
     let mut b = Bench::from_config(&planar2(), &cfg, opts);
     b.recv(0);
     b
@@ -135,18 +139,33 @@ fn reboot_sends_boot_up_and_starts_over() {
     b.enable(0, &[1, 2]);
     b.sdo_write(0, 1, 0x1017, 0, SdoData::u16(5)).unwrap();
     run_to(&mut b, 9);
+    // Off line for the default 200 ms: deaf (no SDO answer) and mute (no PDO, no heartbeat).
+    while b.sim.cycles() < 209 {
+        let f = b.cycle(0, &[(1, 0x0F, 0), (2, 0x0F, 0)]);
+        assert!(f.with_id(0x181).is_empty() && f.with_id(0x701).is_empty(), "cycle {}", b.sim.cycles());
+        assert!(f.tpdo1(2).is_some(), "node 2 unaffected");
+    }
+    assert!(b.sdo_read(0, 1, 0x6041, 0).unwrap_err().contains("no SDO response"));
+    assert!(b.braked("joint1"), "power lost: the brake holds after its engage delay");
     let f = b.cycle(0, &[(1, 0x0F, 0), (2, 0x0F, 0)]);
-    assert_eq!(f.heartbeats(1), vec![NodeState::BootUp]);
+    assert_eq!(b.sim.cycles(), 210);
+    assert_eq!(f.heartbeats(1), vec![NodeState::BootUp], "boot-up 200 ms after the reboot");
     assert!(f.tpdo1(1).is_none(), "pre-operational after the reboot");
-    assert!(b.braked("joint1"));
     assert_eq!(b.sdo_read(0, 1, 0x1017, 0).unwrap().to_u16().unwrap(), 0);
     assert_eq!(b.sdo_read(0, 1, 0x6060, 0).unwrap().to_i8().unwrap(), 0);
     assert_eq!(
         seen(rmc_can::cia402::Statusword(b.sdo_read(0, 1, 0x6041, 0).unwrap().to_u16().unwrap())),
         Seen::SwitchOnDisabled
     );
-    assert!(b.events_text().iter().any(|e| e.contains("node 1 (joint1): rebooted")));
+    let log = b.events_text().join("\n");
+    assert!(log.contains("node 1 (joint1): rebooted (off line for 200 ms)"), "{log}");
+    assert!(log.contains("node 1 (joint1): power loss: coast"), "{log}");
     assert!(b.enable(0, &[1]) <= 4);
+    // With ARG 0 the boot-up comes at once.
+    let mut b = bench(&["2:reboot@0.005:0"]);
+    b.enable(0, &[1, 2]);
+    let f = b.cycle(0, &[(1, 0x0F, 0), (2, 0x0F, 0)]);
+    assert_eq!((b.sim.cycles(), f.heartbeats(2)), (5, vec![NodeState::BootUp]));
 }
 
 #[test]
@@ -175,7 +194,9 @@ fn wrong_dlc_hits_the_next_feedback_frame_once() {
 
 #[test]
 fn frozen_feedback_stops_changing_while_the_statusword_lives() {
-    let mut b = bench(&["1:frozen@0.010:20"]);
+    // No brake delays: the joint moves from the first enabled cycle.
+    let no_delay = SimOptions { brake_release_ms: 0.0, brake_engage_ms: 0.0, ..SimOptions::default() };
+    let mut b = bench_with(&["1:frozen@0.010:20"], no_delay);
     b.enable(0, &[1, 2]);
     run_to(&mut b, 9);
     let mut frozen = None;

@@ -5,10 +5,10 @@
 use embedded_can::Frame;
 
 use super::{Delayed, DriveSim, Node};
-use crate::clock::Clock;
+use crate::clock::{Clock, NS_PER_MS};
 use crate::error::Error;
 use crate::event::{EventKind, SimEvent};
-use crate::fault::{FaultKind, FaultSpec};
+use crate::fault::{FaultKind, FaultSpec, DEFAULT_REBOOT_OFFLINE_MS};
 use crate::output::{Outgoing, Output};
 use crate::tx_faults::{with_dlc, Route};
 
@@ -46,7 +46,7 @@ impl<F: Frame + Clone> DriveSim<F> {
         for k in 0..self.drives.len() {
             match &mut self.drives[k].node {
                 Node::Cia402(c) => c.on_cycle(clock, self.period_ns, &mut self.scratch),
-                Node::Mit(m) => m.on_cycle(self.mit_timeout, &mut self.scratch),
+                Node::Mit(m) => m.on_cycle(self.mit_timeout, self.period_ns, &mut self.scratch),
             }
             self.route(k, out);
         }
@@ -85,13 +85,13 @@ impl<F: Frame + Clone> DriveSim<F> {
             (FaultKind::Emcy { .. }, Node::Mit(_)) => {
                 o.ev.push(EventKind::FaultIgnored { spec, reason: "EMCY needs a CiA 402 node" })
             }
-            (FaultKind::Reboot, Node::Cia402(c)) => {
+            (FaultKind::Reboot { offline_ms }, node) => {
                 o.ev.push(EventKind::FaultInjected { spec });
-                c.reboot(o);
-            }
-            (FaultKind::Reboot, Node::Mit(m)) => {
-                o.ev.push(EventKind::FaultInjected { spec });
-                m.reboot(o);
+                let ns = u64::from(offline_ms.unwrap_or(DEFAULT_REBOOT_OFFLINE_MS)) * NS_PER_MS;
+                match node {
+                    Node::Cia402(c) => c.reboot(ns, clock, o),
+                    Node::Mit(m) => m.reboot(ns, o),
+                }
             }
             _ => {}
         }

@@ -106,7 +106,7 @@ impl Node {
 
     fn actuation(&self) -> Actuation {
         match self {
-            Self::Cia402(c) => Actuation::Torque(c.torque_command()),
+            Self::Cia402(c) => c.actuation(),
             Self::Mit(m) => m.actuation(),
         }
     }

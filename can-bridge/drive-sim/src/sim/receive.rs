@@ -1,10 +1,10 @@
-//! Frames in: NMT, SYNC (which may end a cycle), RPDO1, SDO requests, heartbeats, MIT frames
+//! Frames in: NMT, SYNC (which may end a cycle), RPDO1 (on whatever COB-ID a drive has), SDO requests, heartbeats, MIT frames
 //! (whose rounds end a cycle while no SYNC runs), and wall-clock idle time.
 
 use std::time::Duration;
 
 use embedded_can::Frame;
-use rmc_can::cia402::{nmt, pdo, sdo, Nmt, Sync};
+use rmc_can::cia402::{nmt, sdo, Nmt, Sync};
 use rmc_can::frame::standard_id;
 
 use super::{DriveSim, Node};
@@ -59,15 +59,12 @@ impl<F: Frame + Clone> DriveSim<F> {
                     self.lookup[bus][usize::from(node)].filter(|&k| matches!(self.drives[k].node, Node::Cia402(_)));
                 let clock = self.clock();
                 match (base, cia) {
-                    (pdo::RPDO1_BASE, Some(k)) => {
-                        if let Node::Cia402(c) = &mut self.drives[k].node {
-                            c.on_rpdo(frame);
-                        }
-                    }
                     (sdo::REQUEST_BASE, Some(k)) => {
-                        if let Node::Cia402(c) = &mut self.drives[k].node {
-                            c.on_sdo(frame, clock, &mut self.scratch);
-                        }
+                        let used = match &mut self.drives[k].node {
+                            Node::Cia402(c) => c.on_sdo(frame, clock, &mut self.scratch),
+                            Node::Mit(_) => false,
+                        };
+                        self.ignored += u64::from(!used);
                         self.route(k, out);
                     }
                     (nmt::HEARTBEAT_BASE, _) if node != 0 && frame.data().len() == 1 => {
@@ -79,7 +76,7 @@ impl<F: Frame + Clone> DriveSim<F> {
                             self.route(k, out);
                         }
                     }
-                    _ => self.ignored += 1,
+                    _ => self.on_rpdo(bus, id, frame),
                 }
             }
         }
@@ -97,6 +94,21 @@ impl<F: Frame + Clone> DriveSim<F> {
             }
             self.route(k, out);
         }
+    }
+
+    /// A frame on a COB-ID some drive of `bus` receives its RPDO1 on (counted as ignored if
+    /// none does, or the drive does not use it: not operational, wrong length).
+    fn on_rpdo(&mut self, bus: usize, id: u16, frame: &F) {
+        let mut used = false;
+        for i in 0..self.on_bus[bus].len() {
+            let k = self.on_bus[bus][i];
+            if let Node::Cia402(c) = &mut self.drives[k].node {
+                if c.rpdo_cob_id() == Some(id) {
+                    used |= c.on_rpdo(frame);
+                }
+            }
+        }
+        self.ignored += u64::from(!used);
     }
 
     fn on_nmt(&mut self, bus: usize, frame: &F, out: &mut Output<F>) {

@@ -4,11 +4,11 @@
 
 use embedded_can::Frame;
 use rmc_can::config::{BridgeConfig, JointConfig, JointProtocol, Protocol};
-use rmc_core::Model;
+use rmc_core::{crba, Model, Workspace};
 
 use super::{Drive, DriveSim, Node, Scheduled};
 use crate::arm::{Actuation, Arm};
-use crate::cia402_node::Cia402Node;
+use crate::cia402_node::{Cia402Node, DriveParams};
 use crate::error::Error;
 use crate::fault::{FaultKind, FaultSpec};
 use crate::mit_node::MitNode;
@@ -30,7 +30,9 @@ impl<F: Frame + Clone> DriveSim<F> {
         let dt = period_ns as f64 * 1e-9;
         let q0 = initial_positions(model, opts)?;
         let interfaces: Vec<String> = cfg.buses.iter().map(|b| b.interface.clone()).collect();
-        let drives = cfg.joints.iter().map(|j| drive(j, &names, &interfaces)).collect::<Result<Vec<_>, _>>()?;
+        let inertia = joint_inertias(model, &q0)?;
+        let drives =
+            cfg.joints.iter().map(|j| drive(j, &names, &interfaces, opts, &inertia)).collect::<Result<Vec<_>, _>>()?;
         let mut hold = vec![0.0; n];
         for (j, d) in cfg.joints.iter().zip(&drives) {
             hold[d.joint] = opts.brake_torque_ratio * j.max_torque_nm;
@@ -101,7 +103,13 @@ fn initial_positions(model: &Model, opts: &SimOptions) -> Result<Vec<f64>, Error
 
 /// The simulated drive of joint `j`: the model joint of its name (`names`), its bus index in
 /// `interfaces`, its protocol node.
-fn drive(j: &JointConfig, names: &[String], interfaces: &[String]) -> Result<Drive, Error> {
+fn drive(
+    j: &JointConfig,
+    names: &[String],
+    interfaces: &[String],
+    opts: &SimOptions,
+    inertia: &[f64],
+) -> Result<Drive, Error> {
     let joint = names
         .iter()
         .position(|m| m == &j.name)
@@ -115,7 +123,12 @@ fn drive(j: &JointConfig, names: &[String], interfaces: &[String]) -> Result<Dri
             let s = j
                 .cia402_scaling()
                 .ok_or_else(|| Error::Joint { joint: j.name.clone(), reason: "no CiA 402 scaling".into() })?;
-            Node::Cia402(Cia402Node::new(j.node_id, s))
+            let p = DriveParams {
+                brake_release_ns: (opts.brake_release_ms * 1e6).round() as u64,
+                brake_engage_ns: (opts.brake_engage_ms * 1e6).round() as u64,
+                inertia: inertia[joint],
+            };
+            Node::Cia402(Cia402Node::new(j.node_id, s, p))
         }
         JointProtocol::Mit(p) => {
             let s = j
@@ -125,6 +138,14 @@ fn drive(j: &JointConfig, names: &[String], interfaces: &[String]) -> Result<Dri
         }
     };
     Ok(Drive { name: j.name.clone(), bus, joint, node, tx: TxFaults::default() })
+}
+
+/// Each joint's inertia at `q0` with the other joints held (the diagonal of the inertia matrix
+/// plus armature), kg·m²: what a CiA 402 drive's stop controller is tuned for.
+fn joint_inertias(model: &Model, q0: &[f64]) -> Result<Vec<f64>, Error> {
+    let mut ws = Workspace::new(model);
+    let m = crba(model, &mut ws, q0)?;
+    Ok((0..model.nv()).map(|i| m[(i, i)] + model.joint(i).drive().armature).collect())
 }
 
 /// Per bus: the drive of each node id (`lookup[bus][node]`), and the drives on it in order.

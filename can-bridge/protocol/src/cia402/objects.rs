@@ -142,6 +142,34 @@ impl ModeOfOperation {
     }
 }
 
+// ---- drive-sim: objects of the simulated drive's stop behaviour, timing and PDO procedure
+// (appended by the drive simulator; keep this block together) ----
+
+/// 0x1006 communication cycle period (u32, µs; 0 = not used).
+pub const COMMUNICATION_CYCLE_PERIOD: u16 = 0x1006;
+/// 0x1029 error behaviour (array of u8; sub 1 = communication error: 0 pre-operational, 1 no
+/// state change, 2 stopped).
+pub const ERROR_BEHAVIOUR: u16 = 0x1029;
+/// 0x6007 abort connection option code (i16: 0 no action, 1 fault signal, 2 disable voltage,
+/// 3 quick stop).
+pub const ABORT_CONNECTION_OPTION: u16 = 0x6007;
+/// 0x605B shutdown option code (i16: 0 disable drive function, 1 slow down ramp then disable).
+pub const SHUTDOWN_OPTION: u16 = 0x605B;
+/// 0x605C disable operation option code (i16: 0 disable drive function, 1 slow down ramp then
+/// disable).
+pub const DISABLE_OPERATION_OPTION: u16 = 0x605C;
+/// 0x605E fault reaction option code (i16: 0 disable drive function, 1 slow down ramp, 2 quick
+/// stop ramp, 3 current limit, 4 voltage limit).
+pub const FAULT_REACTION_OPTION: u16 = 0x605E;
+/// 0x6084 profile deceleration (u32, velocity units/s: counts/s²), the slow down ramp.
+pub const PROFILE_DECELERATION: u16 = 0x6084;
+/// 0x6085 quick stop deceleration (u32, counts/s²), the quick stop ramp.
+pub const QUICK_STOP_DECELERATION: u16 = 0x6085;
+/// 0x60C2 interpolation time period (sub 1 value u8, sub 2 index i8: period = value · 10^index s).
+pub const INTERPOLATION_TIME_PERIOD: u16 = 0x60C2;
+/// 0x1400 RPDO1 / 0x1800 TPDO1 communication parameter sub 1: COB-ID bit 31 = PDO not valid.
+pub const PDO_COB_ID_INVALID: u32 = 1 << 31;
+
 #[cfg(test)]
 mod tests {
     use super::*;
