@@ -37,7 +37,8 @@ pub(crate) struct MitNode {
     since_cmd: u32,
     timed_out: bool,
     fb: JointSample,
-    offline_ns: u64,
+    now_ns: u64,
+    offline_until_ns: u64,
 }
 
 impl MitNode {
@@ -53,7 +54,8 @@ impl MitNode {
             since_cmd: 0,
             timed_out: false,
             fb: JointSample::default(),
-            offline_ns: 0,
+            now_ns: 0,
+            offline_until_ns: 0,
         }
     }
 
@@ -105,7 +107,7 @@ impl MitNode {
 
     /// A frame to this motor: mode change or command, then the reply.
     pub(crate) fn on_frame<F: Frame>(&mut self, frame: &F, o: &mut NodeOut<F>) {
-        if self.offline_ns > 0 {
+        if self.now_ns < self.offline_until_ns {
             return;
         }
         let Ok(m) = MitCommandFrame::decode(self.node_id, frame, &self.scaling.ranges) else {
@@ -152,10 +154,9 @@ impl MitNode {
         }
     }
 
-    /// One control cycle of `period_ns` passed: the reboot's time off line, the command timeout
-    /// (`timeout` cycles).
-    pub(crate) fn on_cycle<F: Frame>(&mut self, timeout: u32, period_ns: u64, o: &mut NodeOut<F>) {
-        self.offline_ns = self.offline_ns.saturating_sub(period_ns);
+    /// One control cycle passed, now `now_ns`: the command timeout (`timeout` cycles).
+    pub(crate) fn on_cycle<F: Frame>(&mut self, timeout: u32, now_ns: u64, o: &mut NodeOut<F>) {
+        self.now_ns = now_ns;
         if !self.motor_mode {
             return;
         }
@@ -167,9 +168,10 @@ impl MitNode {
         }
     }
 
-    /// The reboot fault: off line for `offline_ns`.
-    pub(crate) fn reboot<F: Frame>(&mut self, offline_ns: u64, o: &mut NodeOut<F>) {
-        self.offline_ns = offline_ns;
+    /// The reboot fault at `now_ns`: off line for `offline_ns`.
+    pub(crate) fn reboot<F: Frame>(&mut self, now_ns: u64, offline_ns: u64, o: &mut NodeOut<F>) {
+        self.now_ns = now_ns;
+        self.offline_until_ns = now_ns.saturating_add(offline_ns);
         self.motor_mode = false;
         self.scaling = self.base;
         self.cmd = MitCommand::default();
