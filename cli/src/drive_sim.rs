@@ -7,7 +7,10 @@
 use crate::arm::ArmArgs;
 use crate::CliError;
 use clap::Args;
-use rmc_drive_sim::{DriveSim, FaultSpec, SimConfig, SimOptions, DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_TORQUE_LAG_S};
+use rmc_drive_sim::{
+    DriveSim, FaultSpec, SimConfig, SimOptions, DEFAULT_BRAKE_ENGAGE_MS, DEFAULT_BRAKE_RELEASE_MS,
+    DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_TORQUE_LAG_S,
+};
 use std::path::PathBuf;
 
 /// Arguments of `rmc drive-sim`.
@@ -33,6 +36,12 @@ pub struct DriveSimArgs {
     /// Brake holding torque as a multiple of each joint's max_torque_nm.
     #[arg(long, value_name = "RATIO", default_value_t = DEFAULT_BRAKE_TORQUE_RATIO)]
     brake_torque_ratio: f64,
+    /// CiA 402 brake release delay, ms (simulated): the brake lets go this long after operation enabled.
+    #[arg(long, value_name = "MS", default_value_t = DEFAULT_BRAKE_RELEASE_MS)]
+    brake_release_ms: f64,
+    /// CiA 402 brake engage delay, ms (simulated): the brake holds this long after it is applied.
+    #[arg(long, value_name = "MS", default_value_t = DEFAULT_BRAKE_ENGAGE_MS)]
+    brake_engage_ms: f64,
     /// MIT command timeout in control cycles; default [safety] feedback_timeout_cycles.
     #[arg(long, value_name = "CYCLES")]
     mit_timeout_cycles: Option<u32>,
@@ -75,6 +84,8 @@ fn build<F: embedded_can::Frame + Clone>(args: &DriveSimArgs) -> Result<DriveSim
         torque_lag_s: args.torque_lag_ms * 1e-3,
         substeps: args.substeps,
         brake_torque_ratio: args.brake_torque_ratio,
+        brake_release_ms: args.brake_release_ms,
+        brake_engage_ms: args.brake_engage_ms,
         mit_timeout_cycles: args.mit_timeout_cycles,
         q0: args.q0.as_ref().map(|p| p.0.clone()),
         faults,
@@ -142,12 +153,14 @@ mod imp {
         }
         install_signal_handlers()?;
         eprintln!(
-            "drive-sim: {} drives on {} ({:.0} Hz, {} sub-steps per period, MIT timeout {} cycles); time advances one period per SYNC",
+            "drive-sim: {} drives on {} ({:.0} Hz, {} sub-steps per period, MIT timeout {} cycles, brake release {} ms / engage {} ms); time advances one period per SYNC",
             sim.drives().count(),
             sim.interfaces().join(", "),
             1.0 / sim.period_s(),
             sim.arm().substeps(),
-            sim.mit_timeout_cycles()
+            sim.mit_timeout_cycles(),
+            args.brake_release_ms,
+            args.brake_engage_ms
         );
         for d in sim.drives() {
             let kind = match d.view {
@@ -252,6 +265,10 @@ mod tests {
         assert!(e.contains("2 values given, the arm has 7 joints"), "{e}");
         let args = parse(&["--brake-torque-ratio", "0"]).unwrap();
         assert!(build::<rmc_can::ClassicFrame>(&args).is_err());
+        let args = parse(&["--brake-release-ms=-1"]).unwrap();
+        let e = build::<rmc_can::ClassicFrame>(&args).err().unwrap().to_string();
+        assert!(e.contains("brake-release-ms"), "{e}");
+        assert!(build::<rmc_can::ClassicFrame>(&parse(&["--brake-engage-ms", "0"]).unwrap()).is_ok());
         // The fingers not locked: a movable joint without a [[joint]] entry.
         let config = format!("{}/bridge.toml", rmc_can_fixtures::EXAMPLES_DIR);
         let urdf = root("core/robots/panda.urdf");
