@@ -117,6 +117,9 @@ impl DriveSim {
         // 2 sub-steps of 0.5 ms instead of 4: the debug-built physics costs ~0.5 ms a cycle on
         // the host and ~25 times that in the TCG guest.
         cmd.args(["--substeps", "2"]);
+        // No brake delays: the phases below time the brake model itself (the delays and the
+        // stop reactions are tested on the in-memory bus, can-bridge/drive-sim/tests/).
+        cmd.args(["--brake-release-ms", "0", "--brake-engage-ms", "0"]);
         for f in faults {
             cmd.arg("--fault").arg(f);
         }
@@ -391,6 +394,11 @@ fn drive_sim_answers_a_master_like_real_drives() {
     assert_eq!(m.sdo_read(0x6061, 0).to_i8().unwrap(), 10, "0x6061 echoes 0x6060");
     let e = m.sdo_write(0x6041, 0, SdoData::u16(0)).unwrap_err();
     assert!(e.contains("0x06010002"), "{e}");
+    let e = m.sdo_write(0x605A, 0, SdoData::i16(9)).unwrap_err();
+    assert!(e.contains("0x06090030"), "quick stop option 9 refused: {e}");
+    // Fault reaction "disable drive function": the fault below comes one cycle after the EMCY
+    // and the brake alone stops the joint (the ramp reactions are tested in memory).
+    m.sdo_write(0x605E, 0, SdoData::i16(0)).unwrap();
     let entry = sdo::heartbeat_consumer_entry(MASTER_NODE, 150);
     m.sdo_write(0x1016, 1, SdoData::u32(entry)).unwrap();
     let start = Nmt { command: NmtCommand::Start, node_id: NODE };
