@@ -41,8 +41,8 @@
 //! Mappable into RPDO1: 0x6040 (16 bits), 0x6071 (16), 0x6072 (16). Into TPDO1/2: 0x6041 (16),
 //! 0x6077 (16), 0x6064 (32), 0x606C (32), 0x6061 (8), 0x603F (16), 0x1001 (8). The procedure:
 //! COB-ID with bit 31 set, sub 0 = 0, the entries, sub 0 = count, COB-ID with bit 31 clear.
-//! The drive then sends and receives its PDOs with those COB-IDs and layouts ([`encode_tpdo`],
-//! [`decode_rpdo`]); the default mapping gives exactly the frames of `rmc_can::cia402::pdo`.
+//! The drive then sends and receives its PDOs with those COB-IDs and layouts (`encode_tpdo`,
+//! `decode_rpdo`); the default mapping gives exactly the frames of `rmc_can::cia402::pdo`.
 
 use embedded_can::Frame;
 use rmc_can::cia402::drive_dictionary::{Access, DataType, Entry};

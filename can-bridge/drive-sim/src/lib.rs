@@ -33,23 +33,42 @@
 //!
 //! # One cycle
 //!
-//! 1. Each drive's actuation (CiA 402: the torque latched at the previous SYNC; MIT: the
-//!    impedance law of its last command) and brake state are handed to the [`Arm`], which
+//! 1. Each drive's actuation (CiA 402: the torque latched at the previous SYNC, or its stop
+//!    controller during a stop reaction; MIT: the impedance law of its last command) and brake
+//!    state are handed to the [`Arm`], which
 //!    advances `Δt` (torque lag, brake, plant; see [`arm`](Arm)).
 //! 2. Frames whose delay fault expires are sent; each drive samples its joint (position,
 //!    velocity, lagged motor torque) unless its feedback is frozen; faults due at `t` fire;
-//!    heartbeat producers/consumers and MIT command timeouts run.
+//!    brakes follow their commands after their delays, stop controllers integrate, rebooting
+//!    nodes come back, heartbeat producers/consumers and MIT command timeouts run.
 //! 3. (SYNC) every CiA 402 drive on that bus steps its state machine, latches its target
-//!    torque for the next period and sends TPDO1 + TPDO2 with the sampled values.
+//!    torque for the next period and sends TPDO1 + TPDO2 (with their COB-IDs, mappings and
+//!    transmission types) with the sampled values.
 //!
 //! The drives: [`cia402_node`] (CiA 301/402 CST drive) and [`mit_node`] (MIT motor); the faults:
 //! [`fault`] (what can be injected, one table) and `tx_faults.rs` (their transmit side).
+//!
+//! # What the CiA 402 drive does, as a real CiA 301/402 drive would
+//!
+//! | capability | objects / behaviour | where | tests |
+//! |---|---|---|---|
+//! | NMT, boot-up, resets | boot-up 0x700 + id data 0x00, pre-operational; reset node (all objects), reset communication (0x1000–0x1FFF); PDOs only in operational | [`cia402_node`] | `sim_drives.rs`, `sim_reboot.rs` |
+//! | SDO server with ranges | every writable object declares its range: 0x06090030 / 31 / 32, 0x06010002, 0x06070010, 0x06020000, 0x06090011 | [`cia402_od`] | `sim_sdo_ranges.rs` |
+//! | configured objects | 0x6060 (10 only) → 0x6061, 0x6072, 0x6076, 0x1017, 0x1016:1..=2 (monitoring from the first heartbeat), 0x60C2, 0x1006, 0x6084, 0x6085 | [`cia402_od`] | `sim_sdo_ranges.rs` |
+//! | PDO re-mapping | 0x1400/0x1600, 0x1800/0x1A00, 0x1801/0x1A01 by the CiA 301 procedure (0x06040043, 0x06040041, 0x06040042); new COB-IDs, layouts, transmission types in use | [`cia402_od`] | `sim_pdo_mapping.rs` |
+//! | stop reactions | 0x605A 0–8, 0x605B 0/1, 0x605C 0/1, 0x605E 0–4: coast or velocity-ramp stop of the drive's own controller, then brake, then off | [`stop`] | `sim_options.rs` |
+//! | communication loss | 0x6007 0–3 on heartbeat loss or NMT leaving operational; 0x1029:1 0/1/2 | [`cia402_node`] | `sim_options.rs`, `sim_drives.rs` |
+//! | holding brake | released `brake_release_ms` (default 50) after operation enabled, holding `brake_engage_ms` (default 30) after being applied | [`stop`], [`arm`] | `sim_brake.rs`, `sim_arm.rs` |
+//! | faults | EMCY → fault reaction, reboot (off line, then boot-up with defaults), transmit faults | [`fault`] | `sim_faults.rs`, `sim_reboot.rs` |
+//! | robustness | malformed frames (wrong DLC, unknown COB-IDs) ignored and counted ([`DriveSim::ignored_frames`]), never a panic | `sim/receive.rs` | `sim_pdo_mapping.rs`, `sim_drives.rs` |
 //!
 //! | file | what |
 //! |---|---|
 //! | `sim/` | [`DriveSim`]: `mod.rs` the state and inspection, `setup.rs` building it, `receive.rs` frames in, `cycle.rs` one period and the routing of frames out |
 //! | `arm.rs` | the arm behind the drives: plant, torque lags, brakes |
-//! | `cia402_node.rs`, `mit_node.rs` | one simulated drive of each protocol |
+//! | `cia402_node/`, `mit_node.rs` | one simulated drive of each protocol; the CiA 402 drive in `mod.rs` (state, SDO, PDO, feedback), `power.rs` (state machine and stop reactions), `comm.rs` (NMT, resets, heartbeats, per-cycle timers) |
+//! | `cia402_od.rs` | the CiA 402 drive's object dictionary: every writable object's range and abort code, PDO mapping procedure, PDO encode/decode |
+//! | `stop.rs` | the CiA 402 stop reactions (option codes → coast / ramps) and the brake's release/engage delays |
 //! | `node.rs`, `output.rs`, `clock.rs`, `event.rs` | what passes between them: joint samples and node output, frames and events out, simulated time |
 //! | `fault.rs`, `tx_faults.rs`, `config.rs` | faults: their vocabulary and `[[fault]]` tables, their transmit side, the file as the simulator reads it |
 //! | `options.rs`, `error.rs`, `runner.rs` | settings beyond the configuration, errors, the I/O loop |

@@ -38,7 +38,7 @@
 //!
 //! # Brake
 //!
-//! [`BrakeCtl`]: the drive commands its brake released when it enters operation enabled and
+//! `BrakeCtl`: the drive commands its brake released when it enters operation enabled and
 //! applied when it leaves it (or at the end of a stop as above); the brake follows its command
 //! after the release delay / engage delay (whole periods: the first cycle at or after it). A
 //! torque commanded before the brake is released acts against the brake (the arm's brake
