@@ -146,7 +146,7 @@ impl fmt::Display for EventKind {
                 write!(f, "EMCY 0x{code:04X} ({}), error register 0x{register:02X}", Emcy::description(*code))
             }
             Self::HeartbeatLost { master, timeout_ms } => {
-                write!(f, "heartbeat of node {master} lost (> {timeout_ms} ms simulated): quick stop")
+                write!(f, "heartbeat of node {master} lost (> {timeout_ms} ms simulated): EMCY 0x8130, 0x6007 / 0x1029 reactions")
             }
             Self::HeartbeatResumed { master } => write!(f, "heartbeat of node {master} back"),
             Self::MotorMode { on: true } => f.write_str("MIT motor mode on"),
