@@ -155,3 +155,44 @@ fn malformed_and_unknown_frames_are_ignored_and_counted() {
     assert_eq!(seen(f.tpdo1(1).unwrap().statusword), Seen::Enabled, "the short RPDO did not disable node 1");
     assert!(f.0.iter().all(|fr| raw_id(fr.id()) != 0x581), "no SDO answer to the malformed request");
 }
+
+/// One SDO download to node 1: an object of the PDO / configuration set, any sub-index 0..=9,
+/// any value, 1, 2 or 4 bytes.
+fn write_strategy() -> impl proptest::strategy::Strategy<Value = (u16, u8, u32, usize)> {
+    use proptest::prelude::*;
+    let index = prop::sample::select(vec![
+        0x1400u16, 0x1600, 0x1800, 0x1A00, 0x1801, 0x1A01, 0x1016, 0x6060, 0x605A, 0x6072, 0x60C2,
+    ]);
+    (index, 0u8..10, any::<u32>(), prop::sample::select(vec![1usize, 2, 4]))
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 64, ..Default::default() })]
+
+    /// Whatever sequence of SDO writes (most refused) the drive gets: every write is answered,
+    /// the PDOs it sends are at most 8 bytes on a valid COB-ID, and a refused write changed
+    /// nothing it reads back.
+    #[test]
+    fn arbitrary_sdo_writes_keep_the_pdos_consistent(writes in proptest::collection::vec(write_strategy(), 1..60)) {
+        let mut b = bench();
+        b.sdo_write(0, 1, 0x6060, 0, SdoData::i8(10)).unwrap();
+        b.nmt(0, NmtCommand::Start, 1);
+        for (index, sub, v, len) in writes {
+            let d = SdoData::new(len, v.to_le_bytes()).unwrap();
+            let before = b.sdo_read(0, 1, index, sub).ok();
+            match b.sdo_write(0, 1, index, sub, d) {
+                Ok(()) => {}
+                Err(e) => {
+                    proptest::prop_assert!(e.contains("0x0"), "an abort code: {}", e);
+                    proptest::prop_assert_eq!(b.sdo_read(0, 1, index, sub).ok(), before);
+                }
+            }
+            b.sync(0);
+            for f in b.recv(0).0 {
+                let id = raw_id(f.id());
+                proptest::prop_assert!(f.data().len() <= 8);
+                proptest::prop_assert!(id != 0 && id <= 0x7FF);
+            }
+        }
+    }
+}
