@@ -8,7 +8,7 @@ use crate::arm::ArmArgs;
 use crate::CliError;
 use clap::Args;
 use rmc_drive_sim::{
-    DriveSim, FaultSpec, SimConfig, SimOptions, DEFAULT_BRAKE_ENGAGE_MS, DEFAULT_BRAKE_RELEASE_MS,
+    CstStop, DriveSim, FaultSpec, SimConfig, SimOptions, DEFAULT_BRAKE_ENGAGE_MS, DEFAULT_BRAKE_RELEASE_MS,
     DEFAULT_BRAKE_TORQUE_RATIO, DEFAULT_TORQUE_LAG_S,
 };
 use std::path::PathBuf;
@@ -42,9 +42,20 @@ pub struct DriveSimArgs {
     /// CiA 402 brake engage delay, ms (simulated): the brake holds this long after it is applied.
     #[arg(long, value_name = "MS", default_value_t = DEFAULT_BRAKE_ENGAGE_MS)]
     brake_engage_ms: f64,
+    /// How the CiA 402 drives ramp in a stop: velocity-ramp (their own speed controller to standstill) or torque-ramp (torque to zero at 0x6087, a bare CST stop under which a loaded joint falls until the brake holds).
+    #[arg(long, value_name = "MODEL", default_value = "velocity-ramp", value_parser = parse_cst_stop)]
+    cst_stop: CstStop,
     /// MIT command timeout in control cycles; default [safety] feedback_timeout_cycles.
     #[arg(long, value_name = "CYCLES")]
     mit_timeout_cycles: Option<u32>,
+}
+
+fn parse_cst_stop(s: &str) -> Result<CstStop, String> {
+    match s {
+        "velocity-ramp" => Ok(CstStop::VelocityRamp),
+        "torque-ramp" => Ok(CstStop::TorqueRamp),
+        _ => Err(format!("`{s}`: expected velocity-ramp or torque-ramp")),
+    }
 }
 
 fn parse_fault(s: &str) -> Result<FaultSpec, String> {
@@ -86,6 +97,7 @@ fn build<F: embedded_can::Frame + Clone>(args: &DriveSimArgs) -> Result<DriveSim
         brake_torque_ratio: args.brake_torque_ratio,
         brake_release_ms: args.brake_release_ms,
         brake_engage_ms: args.brake_engage_ms,
+        cst_stop: args.cst_stop,
         mit_timeout_cycles: args.mit_timeout_cycles,
         q0: args.q0.as_ref().map(|p| p.0.clone()),
         faults,
@@ -269,6 +281,8 @@ mod tests {
         let e = build::<rmc_can::ClassicFrame>(&args).err().unwrap().to_string();
         assert!(e.contains("brake-release-ms"), "{e}");
         assert!(build::<rmc_can::ClassicFrame>(&parse(&["--brake-engage-ms", "0"]).unwrap()).is_ok());
+        assert_eq!(parse(&["--cst-stop", "torque-ramp"]).unwrap().cst_stop, CstStop::TorqueRamp);
+        assert!(parse(&["--cst-stop", "brake"]).err().unwrap().to_string().contains("velocity-ramp or torque-ramp"));
         // The fingers not locked: a movable joint without a [[joint]] entry.
         let config = format!("{}/bridge.toml", rmc_can_fixtures::EXAMPLES_DIR);
         let urdf = root("core/robots/panda.urdf");

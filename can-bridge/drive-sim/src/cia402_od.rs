@@ -30,6 +30,7 @@
 //! | 0x6076 rated torque, mN·m | u32 | the configuration's | ≥ 1 | 0x06090032 |
 //! | 0x6084 profile deceleration, counts/s² | u32 | 5 rad/s² at the joint | ≥ 1 | 0x06090032 |
 //! | 0x6085 quick stop deceleration, counts/s² | u32 | 20 rad/s² at the joint | ≥ 1 | 0x06090032 |
+//! | 0x6087 torque slope, ‰/s (used by the `torque-ramp` stop option only) | u32 | 10 000 | ≥ 1 | 0x06090032 |
 //! | 0x60C2:1 interpolation period value | u8 | 1 | 0..=255 | — |
 //! | 0x60C2:2 interpolation period index (10^index s) | i8 | −3 | −6..=0 | 0x06090031 / 0x06090032 |
 //!
@@ -60,6 +61,9 @@ pub const MAX_MAPPED: u8 = 8;
 pub const DEFAULT_SLOW_DOWN_RAD_S2: f64 = 5.0;
 /// Default quick stop ramp (0x6085) at the joint, rad/s².
 pub const DEFAULT_QUICK_STOP_RAD_S2: f64 = 20.0;
+
+/// Default torque slope (0x6087), ‰ of rated torque per s: rated torque in 100 ms.
+pub const DEFAULT_TORQUE_SLOPE_PM_S: i64 = 10_000;
 
 /// 0x06040042 the number and length of the objects to be mapped exceeds the PDO length.
 const PDO_LENGTH_EXCEEDED: AbortCode = AbortCode(0x0604_0042);
@@ -133,6 +137,7 @@ pub(crate) fn dictionary(node_id: u8, s: &Cia402Scaling) -> ObjectDictionary {
             Rw,
             decel_counts(s, DEFAULT_QUICK_STOP_RAD_S2),
         )
+        .add(obj::TORQUE_SLOPE, 0, "torque slope", U32, Rw, DEFAULT_TORQUE_SLOPE_PM_S)
         .add(obj::INTERPOLATION_TIME_PERIOD, 0, "interpolation time period entries", U8, Const, 2)
         .add(obj::INTERPOLATION_TIME_PERIOD, 1, "interpolation time period value", U8, Rw, 1)
         .add(obj::INTERPOLATION_TIME_PERIOD, 2, "interpolation time index", I8, Rw, -3);
@@ -219,7 +224,7 @@ pub(crate) fn check_write(
         obj::ABORT_CONNECTION_OPTION => one_of(v, &[0, 1, 2, 3]),
         obj::ERROR_BEHAVIOUR => one_of(v, &[0, 1, 2]),
         obj::MAX_TORQUE => within(v, 0, i64::from(max_torque_pm)),
-        obj::RATED_TORQUE | obj::PROFILE_DECELERATION | obj::QUICK_STOP_DECELERATION => {
+        obj::RATED_TORQUE | obj::PROFILE_DECELERATION | obj::QUICK_STOP_DECELERATION | obj::TORQUE_SLOPE => {
             within(v, 1, i64::from(u32::MAX))
         }
         obj::COMMUNICATION_CYCLE_PERIOD => within(v, 0, 1_000_000),

@@ -98,7 +98,8 @@ mod tx_faults;
 pub use arm::{Actuation, Arm, Brake, BRAKE_OMEGA_STEP};
 pub use cia402_node::{error_register_bits, QUICK_STOP_MIN_NS, STOPPED_VELOCITY};
 pub use cia402_od::{
-    CONSUMER_ENTRIES, DEFAULT_QUICK_STOP_RAD_S2, DEFAULT_SLOW_DOWN_RAD_S2, MAX_MAPPED, PARAMETER_INCOMPATIBLE,
+    CONSUMER_ENTRIES, DEFAULT_QUICK_STOP_RAD_S2, DEFAULT_SLOW_DOWN_RAD_S2, DEFAULT_TORQUE_SLOPE_PM_S, MAX_MAPPED,
+    PARAMETER_INCOMPATIBLE,
 };
 pub use clock::Clock;
 pub use config::SimConfig;
@@ -112,4 +113,4 @@ pub use options::{
 };
 pub use output::{Outgoing, Output};
 pub use sim::{DriveInfo, DriveSim, DriveView};
-pub use stop::{StopCause, StopReaction, STOP_BANDWIDTH};
+pub use stop::{CstStop, StopCause, StopReaction, STOP_BANDWIDTH};

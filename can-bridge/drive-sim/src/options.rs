@@ -4,6 +4,7 @@ use rmc_core::plant::Integrator;
 
 use crate::error::Error;
 use crate::fault::FaultSpec;
+use crate::stop::CstStop;
 
 /// Default time constant of the torque lag (the drive's closed current loop), s: 0.5 ms, a
 /// current-loop bandwidth of about 1 / (2π · 0.5 ms) ≈ 320 Hz.
@@ -38,6 +39,9 @@ pub struct SimOptions {
     pub brake_release_ms: f64,
     /// Brake engage delay of the CiA 402 drives, ms (≥ 0). Default [`DEFAULT_BRAKE_ENGAGE_MS`].
     pub brake_engage_ms: f64,
+    /// How the CiA 402 drives implement a ramp stop (quick stop, slow down, fault reaction).
+    /// Default [`CstStop::VelocityRamp`].
+    pub cst_stop: CstStop,
     /// MIT command timeout, control cycles without an impedance command after which a motor
     /// in motor mode zeroes its torque; `None` = the configuration's
     /// `[safety] feedback_timeout_cycles`.
@@ -59,6 +63,7 @@ impl Default for SimOptions {
             brake_torque_ratio: DEFAULT_BRAKE_TORQUE_RATIO,
             brake_release_ms: DEFAULT_BRAKE_RELEASE_MS,
             brake_engage_ms: DEFAULT_BRAKE_ENGAGE_MS,
+            cst_stop: CstStop::VelocityRamp,
             mit_timeout_cycles: None,
             q0: None,
             integrator: Integrator::Rk4,

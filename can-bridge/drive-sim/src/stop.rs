@@ -33,6 +33,10 @@
 //! quick stop active and keeps holding with the motor (brake released) until the master
 //! disables voltage or enables operation again.
 //!
+//! With [`CstStop::TorqueRamp`] (an option) a ramp is instead the torque going from `τ₀` to
+//! zero at 0x6087 torque slope, with no regard to the motion: a gravity-loaded joint falls
+//! until its brake holds (the "bare CST quick stop" a master must not rely on).
+//!
 //! The stop distance from `v₀` is `v₀² / (2a)` plus the tracking error of the loop; a stop from
 //! rest on a gravity-loaded joint whose `τ₀` is its gravity torque holds it in place.
 //!
@@ -50,6 +54,18 @@ use crate::node::JointSample;
 /// Bandwidth `ω` of the drive's own stop controller, rad/s (≈ 5 Hz: robust at every control
 /// rate the simulator runs, 100 Hz to 1 kHz).
 pub const STOP_BANDWIDTH: f64 = 30.0;
+
+/// How a CST drive implements a ramp stop ([`crate::SimOptions::cst_stop`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum CstStop {
+    /// The drive's own speed controller ramps the velocity to zero (the default; see the
+    /// module documentation).
+    #[default]
+    VelocityRamp,
+    /// The torque ramps from `τ₀` to zero at 0x6087 torque slope (the decelerations are not
+    /// used): a "bare" CST stop, under which a gravity-loaded joint falls until its brake holds.
+    TorqueRamp,
+}
 
 /// What the power stage does when it leaves "follow the set-point".
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -167,6 +183,8 @@ impl StopGains {
 /// A running ramp stop (then holding at standstill).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct RampStop {
+    /// `Some(slope)`, N·m/s: a torque ramp ([`CstStop::TorqueRamp`]) instead of the velocity ramp.
+    torque_slope: Option<f64>,
     t0_ns: u64,
     q0: f64,
     v0: f64,
@@ -181,6 +199,7 @@ impl RampStop {
     /// A stop from `joint` at `now_ns` with deceleration `decel` (rad/s², > 0).
     pub(crate) fn new(joint: JointSample, now_ns: u64, decel: f64, then_disable: bool) -> Self {
         Self {
+            torque_slope: None,
             t0_ns: now_ns,
             q0: joint.q,
             v0: joint.qd,
@@ -189,6 +208,24 @@ impl RampStop {
             tau_i: 0.0,
             then_disable,
         }
+    }
+
+    /// A torque ramp from the joint's torque to zero at `slope` (N·m/s, > 0).
+    pub(crate) fn torque_ramp(joint: JointSample, now_ns: u64, slope: f64, then_disable: bool) -> Self {
+        let s = Self::new(joint, now_ns, 1.0, then_disable);
+        Self { torque_slope: Some(if slope.is_finite() && slope > 0.0 { slope } else { 1.0 }), ..s }
+    }
+
+    /// Whether the stop needs the joint at rest before it ends (the velocity ramp does).
+    pub(crate) fn needs_standstill(&self) -> bool {
+        self.torque_slope.is_none()
+    }
+
+    /// The torque of a torque ramp at `t_ns`, and whether it reached zero.
+    fn ramp_torque(&self, slope: f64, t_ns: u64) -> (f64, bool) {
+        let t = t_ns.saturating_sub(self.t0_ns) as f64 * 1e-9;
+        let left = self.tau0.abs() - slope * t;
+        (left.max(0.0).copysign(self.tau0), left <= 0.0)
     }
 
     /// The reference `(q_r, v_r)` at `t_ns`, and whether the ramp is over.
@@ -205,11 +242,17 @@ impl RampStop {
 
     /// Whether the ramp is over at `now_ns`.
     pub(crate) fn ramp_done(&self, now_ns: u64) -> bool {
-        self.reference(now_ns).2
+        match self.torque_slope {
+            Some(slope) => self.ramp_torque(slope, now_ns).1,
+            None => self.reference(now_ns).2,
+        }
     }
 
     /// The actuation for the period `[now, now + period)` (reference at mid-period).
     pub(crate) fn actuation(&self, now_ns: u64, period_ns: u64, g: StopGains, limit: f64) -> Actuation {
+        if let Some(slope) = self.torque_slope {
+            return Actuation::Torque(self.ramp_torque(slope, now_ns + period_ns / 2).0.clamp(-limit, limit));
+        }
         let (q_r, v_r, _) = self.reference(now_ns + period_ns / 2);
         Actuation::Impedance {
             q_ref: q_r,

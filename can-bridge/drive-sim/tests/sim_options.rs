@@ -9,7 +9,7 @@ use common::*;
 use rmc_can::cia402::{sdo, NmtCommand, NodeState, SdoData};
 use rmc_can::BridgeConfig;
 use rmc_core::{gravity, Workspace};
-use rmc_drive_sim::{EventKind, FaultSpec, SimOptions, StopCause, StopReaction};
+use rmc_drive_sim::{CstStop, EventKind, FaultSpec, SimOptions, StopCause, StopReaction};
 
 /// The planar arm (both joints CiA 402, joint 2 braked) with `faults`; joint 1 enabled at
 /// cycle 4, its brake released at cycle 54, then accelerated by 40 N·m (800 ‰) until cycle 80.
@@ -224,11 +224,12 @@ fn leaving_operational_runs_the_abort_connection_reaction() {
 
 /// The Panda (fingers locked) at rest under gravity compensation computed from the reported
 /// positions; then joint 2 (the one gravity loads most) gets a quick stop.
-fn panda_quick_stop(code: i16) -> (f64, f64) {
+fn panda_quick_stop(code: i16, cst_stop: CstStop) -> (f64, f64) {
     const Q0: [f64; 7] = [0.0, 0.5, 0.0, -1.5, 0.0, 1.8, 0.8];
     let cfg = BridgeConfig::from_toml_str(rmc_can_fixtures::PANDA_BRIDGE).unwrap();
     let model = panda();
-    let mut b = Bench::from_config(&model, &cfg, SimOptions { q0: Some(Q0.to_vec()), ..SimOptions::default() });
+    let mut b =
+        Bench::from_config(&model, &cfg, SimOptions { q0: Some(Q0.to_vec()), cst_stop, ..SimOptions::default() });
     let mut ws = Workspace::new(&model);
     let cia: Vec<_> = (0..4).map(|i| cfg.joints[i].cia402_scaling().unwrap()).collect();
     b.sdo_write(0, 2, 0x605A, 0, SdoData::i16(code)).unwrap();
@@ -262,12 +263,19 @@ fn panda_quick_stop(code: i16) -> (f64, f64) {
 
 #[test]
 fn quick_stop_of_a_gravity_loaded_panda_joint() {
-    let (ramp, g2) = panda_quick_stop(2);
-    let (coast, _) = panda_quick_stop(0);
-    eprintln!("Panda joint 2 ({g2:.1} N·m gravity), quick stop from rest: code 2 moved {ramp:.2e} rad, code 0 {coast:.2e} rad");
+    let (ramp, g2) = panda_quick_stop(2, CstStop::VelocityRamp);
+    let (coast, _) = panda_quick_stop(0, CstStop::VelocityRamp);
+    let (bare, _) = panda_quick_stop(2, CstStop::TorqueRamp);
+    eprintln!(
+        "Panda joint 2 ({g2:.1} N·m gravity), quick stop from rest: code 2 moved {ramp:.2e} rad, code 0 {coast:.2e} rad, \
+         code 2 as a torque ramp {bare:.2e} rad"
+    );
     // Code 2: the drive's stop controller starts from the gravity torque it was producing and
     // holds the joint until the brake holds: it moves less than 1 mrad.
     assert!(ramp < 1e-3, "code 2: joint 2 moved {ramp} rad (gravity {g2} N·m)");
     // Code 0 coasts: the joint falls freely for the 30 ms engage delay, ≈ ½·(g/J)·t².
     assert!(coast > 5.0 * ramp && coast > 2e-3, "code 0: joint 2 fell {coast} rad, code 2: {ramp} rad");
+    // A bare CST quick stop (torque ramp to zero in ≈ 100 ms at 0x6087 = 10 000 ‰/s, then the
+    // brake): the joint falls more than if it coasted.
+    assert!(bare > coast, "torque ramp: joint 2 fell {bare} rad, coast {coast} rad");
 }

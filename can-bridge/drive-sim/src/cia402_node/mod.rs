@@ -51,7 +51,7 @@ use crate::cia402_od::{self as cod, CONSUMER_ENTRIES, RPDO1, TPDO1, TPDO2};
 use crate::clock::{Clock, NS_PER_MS};
 use crate::event::EventKind;
 use crate::node::{JointSample, NodeOut};
-use crate::stop::{BrakeCtl, RampStop, StopCause, StopGains};
+use crate::stop::{BrakeCtl, CstStop, RampStop, StopCause, StopGains};
 use rmc_can::cia402::{
     objects as obj, sdo, Cia402Scaling, DriveEvents, DriveState, DriveStateMachine, Emcy, ModeOfOperation, NodeState,
     ObjectDictionary, QuickStopOption, SdoRequest, SdoResponse, Statusword,
@@ -106,6 +106,8 @@ pub(crate) struct DriveParams {
     pub(crate) brake_engage_ns: u64,
     /// The joint inertia the drive's stop controller is tuned for, kg·m².
     pub(crate) inertia: f64,
+    /// How a ramp stop is done.
+    pub(crate) cst_stop: CstStop,
 }
 
 /// The drive.
@@ -135,6 +137,7 @@ pub(crate) struct Cia402Node {
     brake: BrakeCtl,
     gains: StopGains,
     inertia: f64,
+    cst_stop: CstStop,
     offline_until_ns: Option<u64>,
     syncs: u32,
 }
@@ -165,6 +168,7 @@ impl Cia402Node {
             brake: BrakeCtl::new(p.brake_release_ns, p.brake_engage_ns),
             gains: StopGains::for_inertia(p.inertia),
             inertia: p.inertia,
+            cst_stop: p.cst_stop,
             offline_until_ns: None,
             syncs: 0,
         };

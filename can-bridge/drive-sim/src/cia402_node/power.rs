@@ -11,7 +11,7 @@ use crate::cia402_od as cod;
 use crate::clock::Clock;
 use crate::event::EventKind;
 use crate::node::NodeOut;
-use crate::stop::{RampStop, StopCause, StopReaction};
+use crate::stop::{CstStop, RampStop, StopCause, StopReaction};
 use rmc_can::cia402::{objects as obj, DriveEvents, DriveState, Emcy, QuickStopOption, Statusword};
 
 impl Cia402Node {
@@ -46,7 +46,13 @@ impl Cia402Node {
             StopReaction::QuickStopRamp => cod::decel_rad_s2(&s, self.code(obj::QUICK_STOP_DECELERATION)),
             StopReaction::TorqueLimitRamp => self.torque_limit() / self.inertia.max(f64::MIN_POSITIVE),
         };
-        self.power = Power::Stop(RampStop::new(self.joint, self.now_ns, decel, then_disable));
+        self.power = Power::Stop(match self.cst_stop {
+            CstStop::VelocityRamp => RampStop::new(self.joint, self.now_ns, decel, then_disable),
+            CstStop::TorqueRamp => {
+                let slope = s.permille_to_torque(1).abs() * self.code(obj::TORQUE_SLOPE) as f64;
+                RampStop::torque_ramp(self.joint, self.now_ns, slope, then_disable)
+            }
+        });
     }
 
     pub(super) fn force_state<F: Frame>(&mut self, to: DriveState, clock: Clock, o: &mut NodeOut<F>) {
@@ -209,7 +215,8 @@ impl Cia402Node {
         let limit = self.torque_limit();
         s.integrate(self.joint.q, self.now_ns, self.period_ns as f64 * 1e-9, self.gains, limit);
         self.power = Power::Stop(s);
-        if s.then_disable && s.ramp_done(self.now_ns) && self.joint.qd.abs() < STOPPED_VELOCITY {
+        let standing = !s.needs_standstill() || self.joint.qd.abs() < STOPPED_VELOCITY;
+        if s.then_disable && s.ramp_done(self.now_ns) && standing {
             self.brake_command(false, o);
             if self.brake.applied_and_holding() {
                 self.power = Power::Off;

@@ -127,6 +127,7 @@ fn drive(
                 brake_release_ns: (opts.brake_release_ms * 1e6).round() as u64,
                 brake_engage_ns: (opts.brake_engage_ms * 1e6).round() as u64,
                 inertia: inertia[joint],
+                cst_stop: opts.cst_stop,
             };
             Node::Cia402(Cia402Node::new(j.node_id, s, p))
         }

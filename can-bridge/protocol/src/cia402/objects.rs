@@ -165,6 +165,8 @@ pub const FAULT_REACTION_OPTION: u16 = 0x605E;
 pub const PROFILE_DECELERATION: u16 = 0x6084;
 /// 0x6085 quick stop deceleration (u32, counts/s²), the quick stop ramp.
 pub const QUICK_STOP_DECELERATION: u16 = 0x6085;
+/// 0x6087 torque slope (u32, ‰ of rated torque per s), the torque ramp of a torque-mode stop.
+pub const TORQUE_SLOPE: u16 = 0x6087;
 /// 0x60C2 interpolation time period (sub 1 value u8, sub 2 index i8: period = value · 10^index s).
 pub const INTERPOLATION_TIME_PERIOD: u16 = 0x60C2;
 /// 0x1400 RPDO1 / 0x1800 TPDO1 communication parameter sub 1: COB-ID bit 31 = PDO not valid.
