@@ -279,3 +279,35 @@ fn quick_stop_of_a_gravity_loaded_panda_joint() {
     // brake): the joint falls more than if it coasted.
     assert!(bare > coast, "torque ramp: joint 2 fell {bare} rad, coast {coast} rad");
 }
+
+/// The quick stop ramp at the control rates the simulator runs (the vcan guest runs 100–250
+/// Hz): the joint, moving at v₀, stops after about v₀²/(2a) (a = 20 rad/s², 0x6085 default)
+/// and ends at rest with the brake holding.
+#[test]
+fn quick_stop_distance_at_every_rate() {
+    for rate in [100u32, 250, 500, 1000] {
+        let mut cfg = BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
+        cfg.master.rate_hz = rate;
+        let mut b = Bench::from_config(&planar2(), &cfg, SimOptions::default());
+        b.recv(0);
+        b.enable(0, &[1]);
+        let per_s = u64::from(rate);
+        let until = b.sim.cycles() + per_s / 10; // 100 ms at 40 N·m (brake released after 50)
+        while b.sim.cycles() < until {
+            b.cycle(0, &[(1, 0x0F, 800)]);
+        }
+        let (q0, v0) = (b.q("joint1"), qd1(&b));
+        assert!(v0 > 0.2, "{rate} Hz: {v0}");
+        let mut n = 0;
+        while seen(b.cycle(0, &[(1, 0x02, 0)]).tpdo1(1).unwrap().statusword) != Seen::SwitchOnDisabled {
+            n += 1;
+            assert!(n < per_s, "{rate} Hz: the quick stop lasts over 1 s");
+        }
+        let d = b.q("joint1") - q0;
+        let want = v0 * v0 / (2.0 * 20.0);
+        eprintln!("{rate} Hz: from {v0:.3} rad/s stopped after {d:.4} rad (v0²/2a = {want:.4}) in {n} cycles");
+        // The loop lags its reference by about 3/ω (ω = 30 rad/s) at v₀: at most v₀·0.1 s more.
+        assert!(d > 0.8 * want && d < want + 0.1 * v0, "{rate} Hz: {d} rad vs {want}");
+        assert!(b.braked("joint1") && qd1(&b).abs() < 0.01, "{rate} Hz");
+    }
+}
