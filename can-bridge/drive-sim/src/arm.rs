@@ -137,7 +137,7 @@ impl Arm {
             PlantConfig { integrator, substeps: 1, saturate: true, counts_per_rad: None, ..PlantConfig::default() };
         let plant = Plant::new(model, cfg, q0)?;
         let ws = Workspace::new(plant.model());
-        let armature = plant.model().joints.iter().map(|j| j.drive.armature).collect();
+        let armature = plant.model().joints().iter().map(|j| j.drive().armature).collect();
         Ok(Self {
             plant,
             ws,

@@ -45,7 +45,7 @@ fn brakes_hold_the_panda_and_it_falls_without_them() {
     let g = gravity(&model, &mut ws, &PANDA_Q0).unwrap().clone();
     let mut m = rmc_core::crba(&model, &mut ws, &PANDA_Q0).unwrap().clone();
     for i in 0..7 {
-        m[(i, i)] += model.joints[i].drive.armature;
+        m[(i, i)] += model.joint(i).drive().armature;
     }
     let omega = rmc_drive_sim::BRAKE_OMEGA_STEP / DEFAULT_MAX_STEP_S;
     let e = -(m.try_inverse().unwrap() * g) / (omega * omega);

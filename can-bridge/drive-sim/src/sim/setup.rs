@@ -87,10 +87,10 @@ fn initial_positions(model: &Model, opts: &SimOptions) -> Result<Vec<f64>, Error
         Some(q0) if q0.len() != n => return Err(Error::InitialPositions { expected: n, actual: q0.len() }),
         Some(q0) => q0.clone(),
         None => model
-            .joints
+            .joints()
             .iter()
             .map(|j| {
-                let (lo, hi) = (j.limits.lower, j.limits.upper);
+                let (lo, hi) = (j.limits().lower, j.limits().upper);
                 if lo.is_finite() && hi.is_finite() && lo <= hi {
                     0.0f64.clamp(lo, hi)
                 } else {
