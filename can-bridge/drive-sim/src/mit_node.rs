@@ -15,7 +15,8 @@
 //! * Command timeout: after more than `timeout` control cycles in motor mode without an
 //!   impedance command the command becomes zero (p = v = kp = kd = τ = 0: no torque, no brake
 //!   — the motor is limp, as a real one is), until the next command.
-//! * Reboot: out of motor mode, zero offset back to the configured one.
+//! * Reboot: out of motor mode, zero offset back to the configured one; no reply to anything
+//!   while off line (the reboot fault's time).
 
 use embedded_can::Frame;
 
@@ -36,6 +37,8 @@ pub(crate) struct MitNode {
     since_cmd: u32,
     timed_out: bool,
     fb: JointSample,
+    now_ns: u64,
+    offline_until_ns: u64,
 }
 
 impl MitNode {
@@ -51,6 +54,8 @@ impl MitNode {
             since_cmd: 0,
             timed_out: false,
             fb: JointSample::default(),
+            now_ns: 0,
+            offline_until_ns: 0,
         }
     }
 
@@ -102,6 +107,9 @@ impl MitNode {
 
     /// A frame to this motor: mode change or command, then the reply.
     pub(crate) fn on_frame<F: Frame>(&mut self, frame: &F, o: &mut NodeOut<F>) {
+        if self.now_ns < self.offline_until_ns {
+            return;
+        }
         let Ok(m) = MitCommandFrame::decode(self.node_id, frame, &self.scaling.ranges) else {
             return;
         };
@@ -146,8 +154,9 @@ impl MitNode {
         }
     }
 
-    /// One control cycle passed: the command timeout (`timeout` cycles).
-    pub(crate) fn on_cycle<F: Frame>(&mut self, timeout: u32, o: &mut NodeOut<F>) {
+    /// One control cycle passed, now `now_ns`: the command timeout (`timeout` cycles).
+    pub(crate) fn on_cycle<F: Frame>(&mut self, timeout: u32, now_ns: u64, o: &mut NodeOut<F>) {
+        self.now_ns = now_ns;
         if !self.motor_mode {
             return;
         }
@@ -159,13 +168,15 @@ impl MitNode {
         }
     }
 
-    /// The reboot fault.
-    pub(crate) fn reboot<F: Frame>(&mut self, o: &mut NodeOut<F>) {
+    /// The reboot fault at `now_ns`: off line for `offline_ns`.
+    pub(crate) fn reboot<F: Frame>(&mut self, now_ns: u64, offline_ns: u64, o: &mut NodeOut<F>) {
+        self.now_ns = now_ns;
+        self.offline_until_ns = now_ns.saturating_add(offline_ns);
         self.motor_mode = false;
         self.scaling = self.base;
         self.cmd = MitCommand::default();
         self.since_cmd = 0;
         self.timed_out = false;
-        o.ev.push(EventKind::Rebooted);
+        o.ev.push(EventKind::Rebooted { offline_ms: offline_ns / 1_000_000 });
     }
 }
