@@ -1,5 +1,13 @@
 //! rmc-fmu: the FMI 2.0 co-simulation FMUs of the rmc controller and arm plant.
 //!
-//! Not built yet: this crate is reserved by the workspace layout and filled by the FMU issue, on top of
-//! `rmc-core` (the controller laws and `plant::Plant`, whose state serializes with serde for
-//! `fmi2GetFMUstate`/`fmi2SerializeFMUstate`). It exports no FMI functions today.
+//! The description side: [`variables`] (the one table of FMU variables), [`settings`] (the settings file
+//! in `resources/`), [`guid`], [`description`] (`modelDescription.xml`) and [`package`] (the `.fmu`).
+#![warn(missing_docs)]
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+
+pub mod error;
+pub mod guid;
+pub mod settings;
+pub mod variables;
+
+pub use error::{FmuError, Result};
