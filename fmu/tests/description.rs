@@ -26,9 +26,11 @@ fn smoke() {
     let t = std::time::Instant::now();
     let c = VariableTable::controller(&m, &panda_settings(FmuKind::Controller), None).unwrap();
     eprintln!("controller {} vars in {:?} guid {}", c.vars().len(), t.elapsed(), c.guid());
-    for v in c.vars().iter().take(400) {
+    for v in c.vars().iter().take(0) {
         eprintln!("{} {:?} {:?} {:?} {:?}", v.name, v.ty, v.start, v.unit, v.declared_type);
     }
     let p = VariableTable::plant(&m, &panda_settings(FmuKind::Plant)).unwrap();
     eprintln!("plant {} vars guid {}", p.vars().len(), p.guid());
+    std::fs::write("/tmp/rmc_controller.xml", rmc_fmu::description::model_description(&c).unwrap()).unwrap();
+    std::fs::write("/tmp/rmc_plant.xml", rmc_fmu::description::model_description(&p).unwrap()).unwrap();
 }
