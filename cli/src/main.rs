@@ -7,6 +7,7 @@ mod bench;
 mod dbc;
 mod drive_sim;
 mod dynamics;
+mod fmu;
 mod info;
 mod plot;
 mod sim;
@@ -26,6 +27,9 @@ pub enum CliError {
     /// From the CAN protocol layer (configuration, DBC, transports).
     #[error(transparent)]
     Can(#[from] rmc_can::Error),
+    /// From the FMU description and packaging.
+    #[error(transparent)]
+    Fmu(#[from] rmc_fmu::FmuError),
     /// From the drive simulator.
     #[error(transparent)]
     DriveSim(#[from] rmc_drive_sim::Error),
@@ -90,6 +94,8 @@ enum Command {
     DriveSim(drive_sim::DriveSimArgs),
     /// The DBC database of a bridge configuration (stdout by default).
     Dbc(dbc::DbcArgs),
+    /// FMI 2.0 co-simulation FMUs of the controller and of the arm, for fmpy and other FMI tools.
+    Fmu(fmu::FmuArgs),
 }
 
 fn main() -> ExitCode {
@@ -101,6 +107,7 @@ fn main() -> ExitCode {
         Command::Info(a) => info::run(a),
         Command::DriveSim(a) => drive_sim::run(a),
         Command::Dbc(a) => dbc::run(a),
+        Command::Fmu(a) => fmu::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

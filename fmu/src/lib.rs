@@ -8,6 +8,7 @@
 pub mod description;
 pub mod error;
 pub mod guid;
+pub mod package;
 pub mod settings;
 pub mod variables;
 

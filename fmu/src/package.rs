@@ -1,0 +1,146 @@
+//! The `.fmu` archive (FMI 2.0 §2.4, "FMU Distribution"): a zip file with
+//!
+//! ```text
+//! modelDescription.xml
+//! binaries/<platform>/<modelIdentifier>.<ext>   the rmc-fmu cdylib (one library serves both FMUs)
+//! resources/settings.toml                       what the runtime reads at fmi2Instantiate
+//! resources/<urdf>, [<robot>.toml], [<gains>.toml]
+//! ```
+//!
+//! Entries are deflated, in that order, with a fixed timestamp (1980-01-01) and permissions, so the same
+//! inputs give the same bytes. `<platform>` is the build's (`linux64` on x86-64 Linux, `darwin64`,
+//! `win64`): the archive holds the library of the machine that ran `rmc fmu`; build on each target
+//! platform to get its binary.
+//!
+//! [`find_library`] finds the compiled cdylib beside the running executable, as cargo lays out
+//! `target/<profile>/` (`rmc` and `librmc_fmu.so` side by side, the test binaries in `deps/`).
+
+use crate::description::model_description;
+use crate::error::{FmuError, Result};
+use crate::settings::SETTINGS_FILE;
+use crate::variables::VariableTable;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+/// The FMI platform folder of this build (`binaries/<platform>/`).
+pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_pointer_width = "64")) {
+    "linux64"
+} else if cfg!(all(target_os = "linux", target_pointer_width = "32")) {
+    "linux32"
+} else if cfg!(target_os = "macos") {
+    "darwin64"
+} else if cfg!(all(target_os = "windows", target_pointer_width = "64")) {
+    "win64"
+} else {
+    "win32"
+};
+
+/// The shared-library extension of this platform (`so`, `dylib`, `dll`).
+pub const LIBRARY_EXTENSION: &str = std::env::consts::DLL_EXTENSION;
+
+/// The file name cargo gives the rmc-fmu cdylib on this platform (`librmc_fmu.so`).
+pub fn library_file_name() -> String {
+    format!("{}rmc_fmu{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX)
+}
+
+/// The command that builds the library.
+pub const BUILD_COMMAND: &str = "cargo build --release -p rmc-fmu";
+
+/// The compiled cdylib: `explicit` if given (it must exist), else the first of `<exe dir>/`,
+/// `<exe dir>/../`, `<exe dir>/deps/` that holds [`library_file_name`]; the error lists where it looked
+/// and gives [`BUILD_COMMAND`].
+pub fn find_library(explicit: Option<&Path>) -> Result<PathBuf> {
+    if let Some(p) = explicit {
+        return if p.is_file() {
+            Ok(p.to_path_buf())
+        } else {
+            Err(FmuError::Package {
+                path: p.display().to_string(),
+                message: "the FMU library given with --lib does not exist".into(),
+            })
+        };
+    }
+    let exe = std::env::current_exe().map_err(|e| FmuError::Package {
+        path: library_file_name(),
+        message: format!("cannot locate the running executable: {e}"),
+    })?;
+    let dir = exe.parent().map(Path::to_path_buf).unwrap_or_default();
+    let candidates: Vec<PathBuf> = [Some(dir.clone()), dir.parent().map(Path::to_path_buf), Some(dir.join("deps"))]
+        .into_iter()
+        .flatten()
+        .map(|d| d.join(library_file_name()))
+        .collect();
+    candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| FmuError::Package {
+        path: library_file_name(),
+        message: format!(
+            "the FMU library was not found (looked in {}); build it with `{BUILD_COMMAND}` (it lands beside `rmc` in target/release/), or pass --lib PATH",
+            candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+        ),
+    })
+}
+
+/// A file for `resources/`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Resource {
+    /// Plain file name inside `resources/`.
+    pub name: String,
+    /// Contents.
+    pub bytes: Vec<u8>,
+}
+
+/// The archive's entries: path inside the zip, contents, Unix mode.
+pub fn entries(table: &VariableTable, library: &[u8], resources: &[Resource]) -> Result<Vec<(String, Vec<u8>, u32)>> {
+    let mut out = vec![
+        ("modelDescription.xml".to_string(), model_description(table)?.into_bytes(), 0o644),
+        (
+            format!("binaries/{PLATFORM}/{}.{LIBRARY_EXTENSION}", table.kind().model_identifier()),
+            library.to_vec(),
+            0o755,
+        ),
+        (format!("resources/{SETTINGS_FILE}"), table.settings().to_toml()?.into_bytes(), 0o644),
+    ];
+    for r in resources {
+        if r.name == SETTINGS_FILE || r.name.contains('/') || r.name.contains('\\') || r.name.is_empty() {
+            return Err(FmuError::Package {
+                path: r.name.clone(),
+                message: "a resource must have a plain file name other than settings.toml".into(),
+            });
+        }
+        if out.iter().any(|(p, _, _)| *p == format!("resources/{}", r.name)) {
+            return Err(FmuError::Package { path: r.name.clone(), message: "two resources of this name".into() });
+        }
+        out.push((format!("resources/{}", r.name), r.bytes.clone(), 0o644));
+    }
+    Ok(out)
+}
+
+/// Writes the `.fmu` for `table` to `path`: its description, `library` (the cdylib's bytes) and the
+/// settings and `resources`.
+pub fn write_fmu(path: &Path, table: &VariableTable, library: &[u8], resources: &[Resource]) -> Result<()> {
+    let err =
+        |e: &dyn std::fmt::Display| FmuError::Package { path: path.display().to_string(), message: e.to_string() };
+    let file = std::fs::File::create(path).map_err(|e| err(&e))?;
+    let mut zip = ZipWriter::new(std::io::BufWriter::new(file));
+    for (name, bytes, mode) in entries(table, library, resources)? {
+        let options = SimpleFileOptions::default()
+            .compression_method(CompressionMethod::Deflated)
+            .last_modified_time(DateTime::default())
+            .unix_permissions(mode);
+        zip.start_file(name, options).map_err(|e| err(&e))?;
+        zip.write_all(&bytes).map_err(|e| err(&e))?;
+    }
+    let mut inner = zip.finish().map_err(|e| err(&e))?;
+    inner.flush().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// Writes only `modelDescription.xml` of `table` into `dir` (created if needed) as `<file_name>`;
+/// returns the path.
+pub fn write_description(dir: &Path, file_name: &str, table: &VariableTable) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir).map_err(|e| FmuError::io(dir, e))?;
+    let path = dir.join(file_name);
+    std::fs::write(&path, model_description(table)?).map_err(|e| FmuError::io(&path, e))?;
+    Ok(path)
+}
