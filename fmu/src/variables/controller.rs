@@ -110,7 +110,8 @@ fn outputs(b: &mut TableBuilder, model: &Model) {
         Decl::output(
             VarType::Real,
             Variability::Continuous,
-            "Lyapunov function value where the law's theory gives one (J); NaN elsewhere".into(),
+            "Lyapunov function value where the law's theory gives one (its unit depends on the law); NaN elsewhere"
+                .into(),
             Binding::Lyapunov,
         ),
     );
