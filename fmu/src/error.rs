@@ -36,6 +36,13 @@ pub enum FmuError {
         /// What the XML writer said.
         message: String,
     },
+    /// The compiled rmc-fmu library was not found (the message says where `rmc fmu` looked and how to
+    /// build it).
+    #[error("FMU library: {message}")]
+    Library {
+        /// Where it looked, and the build command.
+        message: String,
+    },
     /// Writing the `.fmu` archive failed.
     #[error("writing {path}: {message}")]
     Package {

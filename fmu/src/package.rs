@@ -48,23 +48,19 @@ pub fn library_file_name() -> String {
 /// The command that builds the library.
 pub const BUILD_COMMAND: &str = "cargo build --release -p rmc-fmu";
 
-/// The compiled cdylib: `explicit` if given (it must exist), else the first of `<exe dir>/`,
-/// `<exe dir>/../`, `<exe dir>/deps/` that holds [`library_file_name`]; the error lists where it looked
-/// and gives [`BUILD_COMMAND`].
+/// The compiled cdylib: `explicit` if given (it must exist), else the most recently modified
+/// [`library_file_name`] in `<exe dir>/`, `<exe dir>/../` and `<exe dir>/deps/`; the error lists where it
+/// looked and gives [`BUILD_COMMAND`].
 pub fn find_library(explicit: Option<&Path>) -> Result<PathBuf> {
     if let Some(p) = explicit {
         return if p.is_file() {
             Ok(p.to_path_buf())
         } else {
-            Err(FmuError::Package {
-                path: p.display().to_string(),
-                message: "the FMU library given with --lib does not exist".into(),
-            })
+            Err(FmuError::Library { message: format!("{} (given with --lib) does not exist", p.display()) })
         };
     }
-    let exe = std::env::current_exe().map_err(|e| FmuError::Package {
-        path: library_file_name(),
-        message: format!("cannot locate the running executable: {e}"),
+    let exe = std::env::current_exe().map_err(|e| FmuError::Library {
+        message: format!("cannot locate the running executable ({e}); pass --lib PATH"),
     })?;
     let dir = exe.parent().map(Path::to_path_buf).unwrap_or_default();
     let candidates: Vec<PathBuf> = [Some(dir.clone()), dir.parent().map(Path::to_path_buf), Some(dir.join("deps"))]
@@ -72,10 +68,12 @@ pub fn find_library(explicit: Option<&Path>) -> Result<PathBuf> {
         .flatten()
         .map(|d| d.join(library_file_name()))
         .collect();
-    candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| FmuError::Package {
-        path: library_file_name(),
+    // the newest: cargo rebuilds deps/ with every build of `rmc`, the uplifted copy only with `-p rmc-fmu`
+    let modified = |p: &PathBuf| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    candidates.iter().filter(|p| p.is_file()).max_by_key(|p| modified(p)).cloned().ok_or_else(|| FmuError::Library {
         message: format!(
-            "the FMU library was not found (looked in {}); build it with `{BUILD_COMMAND}` (it lands beside `rmc` in target/release/), or pass --lib PATH",
+            "{} was not found (looked in {}); build it with `{BUILD_COMMAND}` (it lands beside `rmc` in target/release/), or pass --lib PATH",
+            library_file_name(),
             candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
         ),
     })
