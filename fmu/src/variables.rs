@@ -46,7 +46,8 @@
 //! `rmc sim` from the `trajectory.*` parameters, and the reference inputs are then ignored.
 
 use crate::error::{FmuError, Result};
-use crate::settings::{FmuKind, Settings, TrajectorySource};
+pub use crate::settings::FmuKind;
+use crate::settings::{Settings, TrajectorySource};
 use rmc_core::control::adaptive::ParamLayout;
 use rmc_core::control::common::{COMMON_PARAMS, COMMON_TABLE};
 use rmc_core::control::params::{Constraint, GainsFile, Kind, ParamSpec, Shape};
@@ -803,4 +804,53 @@ pub(crate) fn push_common(
 /// The source names, for the `trajectory.source` enumeration.
 pub(crate) fn source_names() -> Vec<&'static str> {
     TrajectorySource::ALL.iter().map(|s| s.name()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn enumeration_values_are_one_based() {
+        for k in 0..5 {
+            assert_eq!(enum_index(enum_value(k), 5), Some(k));
+        }
+        assert_eq!(enum_index(0, 5), None);
+        assert_eq!(enum_index(6, 5), None);
+        assert_eq!(enum_index(i32::MIN, 5), None);
+    }
+
+    #[test]
+    fn pi_hat_maps_the_full_layout_onto_the_configured_one() {
+        let n = 3;
+        let body = rmc_core::workspace::PARAMS_PER_BODY * n;
+        let full = ParamLayout { n, friction: true, armature: true };
+        // the full layout maps onto itself
+        assert!((0..full.len()).all(|j| pi_hat_index(j, &full) == Some(j)));
+        assert_eq!(pi_hat_index(full.len(), &full), None);
+        // without friction: body entries stay, friction entries vanish, armatures move down by 2n
+        let no_friction = ParamLayout { n, friction: false, armature: true };
+        assert_eq!(pi_hat_index(body - 1, &no_friction), Some(body - 1));
+        assert_eq!(pi_hat_index(body, &no_friction), None);
+        assert_eq!(pi_hat_index(body + 2 * n, &no_friction), Some(body));
+        let bodies_only = ParamLayout { n, friction: false, armature: false };
+        assert_eq!((0..full.len()).filter(|j| pi_hat_index(*j, &bodies_only).is_some()).count(), body);
+    }
+
+    #[test]
+    fn placeholders_satisfy_their_constraint_and_bounds() {
+        for c in [Constraint::Positive, Constraint::NonNegative, Constraint::Finite, Constraint::Range(1.0, 2.0)] {
+            let v = placeholder(c);
+            let (lo, hi) = constraint_bounds(c);
+            assert!(lo.is_none_or(|lo| v >= lo) && hi.is_none_or(|hi| v <= hi), "{c:?}: {v}");
+            let ok = match c {
+                Constraint::Positive => v > 0.0,
+                Constraint::NonNegative => v >= 0.0,
+                Constraint::Finite => v.is_finite(),
+                Constraint::Range(lo, hi) => (lo..=hi).contains(&v),
+            };
+            assert!(ok, "{c:?}: {v}");
+        }
+    }
+    }
 }

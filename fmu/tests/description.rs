@@ -382,3 +382,43 @@ fn the_archive_has_the_fmi_layout_and_is_reproducible() {
     let missing = find_library(Some(Path::new("/nonexistent/librmc_fmu.so"))).unwrap_err().to_string();
     assert!(missing.contains("--lib"), "{missing}");
 }
+
+/// A revolute joint then a prismatic one (vertical slider on a rotating arm).
+const RP_URDF: &str = r#"<robot name="rp">
+  <link name="base"/>
+  <link name="arm"><inertial><origin xyz="0.2 0 0"/><mass value="2"/><inertia ixx="0.01" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="slider"><inertial><origin xyz="0 0 0"/><mass value="1"/><inertia ixx="0.005" iyy="0.005" izz="0.005" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-2" upper="2" effort="50" velocity="2"/></joint>
+  <joint name="lift" type="prismatic"><parent link="arm"/><child link="slider"/><origin xyz="0.4 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-0.3" upper="0.3" effort="100" velocity="0.5"/></joint>
+</robot>"#;
+
+#[test]
+fn a_prismatic_joint_reads_in_newtons_and_metres() {
+    let model = Model::from_urdf_str(RP_URDF, &LoadOptions::default()).unwrap();
+    let s = Settings::new(FmuKind::Controller, "rp.urdf", RP_URDF.as_bytes());
+    let c = VariableTable::controller(&model, &s, None).unwrap();
+    let ty = |name: &str| c.by_name(name).unwrap_or_else(|| panic!("{name}")).declared_type;
+    let unit = |name: &str| c.by_name(name).unwrap_or_else(|| panic!("{name}")).unit.clone();
+    assert_eq!((ty("tau[1]"), ty("tau[2]")), (Some("Torque"), Some("Force")));
+    assert_eq!(
+        (ty("q[1]"), ty("q[2]"), ty("qd[2]"), ty("qdd_ref[2]")),
+        (Some("Angle"), Some("Length"), Some("Velocity"), Some("Acceleration"))
+    );
+    assert_eq!(unit("pd_gravity.Kp[1]").as_deref(), Some("N.m/rad"));
+    assert_eq!(unit("pd_gravity.Kp[2]").as_deref(), Some("N/m"));
+    assert_eq!(unit("pd_gravity.Kd[2]").as_deref(), Some("N.s/m"));
+    assert_eq!(unit("common.torque_limit[2]").as_deref(), Some("N"));
+    // a natural frequency stays a frequency
+    assert_eq!(unit("pd_gravity.omega_n[2]").as_deref(), Some("rad/s"));
+    let xml = model_description(&c).unwrap();
+    assert!(!xml.contains("cannot be configured"), "every law configures on this arm");
+    assert!(xml.contains("<Unit name=\"N/m\">") && xml.contains("<SimpleType name=\"Force\">"));
+    for v in c.vars() {
+        assert!(structured(&v.name), "{}", v.name);
+    }
+    let p = VariableTable::plant(&model, &Settings::new(FmuKind::Plant, "rp.urdf", RP_URDF.as_bytes())).unwrap();
+    assert_eq!(p.by_name("tau[2]").unwrap().declared_type, Some("Force"));
+    assert_eq!(p.by_name("q0[2]").unwrap().declared_type, Some("Length"));
+}
