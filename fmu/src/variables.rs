@@ -852,5 +852,4 @@ mod tests {
             assert!(ok, "{c:?}: {v}");
         }
     }
-    }
 }
