@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rmc_controller_panda" guid="{4204dd94-88fa-360c-41f1-85a520fa1732}" description="rmc controller for the arm `panda` (7 joints): every rmc control law (parameter `controller`, default computed-torque) at T_c, tau direct feedthrough of the measured state and the reference" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rmc_controller_panda" guid="{4c749186-e2f1-d4de-55c6-62f02434e0f4}" description="rmc controller for the arm `panda` (7 joints): every rmc control law (parameter `controller`, default computed-torque) at T_c, tau direct feedthrough of the measured state and the reference" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rmc_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1/(rad.s2)">
@@ -1564,31 +1564,31 @@
       <Real unit="1/s" min="0.0" start="8.282002507125748"/>
     </ScalarVariable>
     <!-- index 350 -->
-    <ScalarVariable name="pid_cascade.Tp[1]" valueReference="349" description="T_P of C_P (pi, pi-pi-pi); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tp[1]" valueReference="349" description="T_P of C_P (pi, pi-pi-pi) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 351 -->
-    <ScalarVariable name="pid_cascade.Tp[2]" valueReference="350" description="T_P of C_P (pi, pi-pi-pi); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tp[2]" valueReference="350" description="T_P of C_P (pi, pi-pi-pi) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 352 -->
-    <ScalarVariable name="pid_cascade.Tp[3]" valueReference="351" description="T_P of C_P (pi, pi-pi-pi); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tp[3]" valueReference="351" description="T_P of C_P (pi, pi-pi-pi) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 353 -->
-    <ScalarVariable name="pid_cascade.Tp[4]" valueReference="352" description="T_P of C_P (pi, pi-pi-pi); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tp[4]" valueReference="352" description="T_P of C_P (pi, pi-pi-pi) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 354 -->
-    <ScalarVariable name="pid_cascade.Tp[5]" valueReference="353" description="T_P of C_P (pi, pi-pi-pi); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tp[5]" valueReference="353" description="T_P of C_P (pi, pi-pi-pi) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 355 -->
-    <ScalarVariable name="pid_cascade.Tp[6]" valueReference="354" description="T_P of C_P (pi, pi-pi-pi); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tp[6]" valueReference="354" description="T_P of C_P (pi, pi-pi-pi) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 356 -->
-    <ScalarVariable name="pid_cascade.Tp[7]" valueReference="355" description="T_P of C_P (pi, pi-pi-pi); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tp[7]" valueReference="355" description="T_P of C_P (pi, pi-pi-pi) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 357 -->
@@ -1648,115 +1648,115 @@
       <Real unit="s" min="0.0" start="0.12074374514371501"/>
     </ScalarVariable>
     <!-- index 371 -->
-    <ScalarVariable name="pid_cascade.Ka[1]" valueReference="370" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ka[1]" valueReference="370" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 372 -->
-    <ScalarVariable name="pid_cascade.Ka[2]" valueReference="371" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ka[2]" valueReference="371" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 373 -->
-    <ScalarVariable name="pid_cascade.Ka[3]" valueReference="372" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ka[3]" valueReference="372" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 374 -->
-    <ScalarVariable name="pid_cascade.Ka[4]" valueReference="373" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ka[4]" valueReference="373" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 375 -->
-    <ScalarVariable name="pid_cascade.Ka[5]" valueReference="374" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ka[5]" valueReference="374" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 376 -->
-    <ScalarVariable name="pid_cascade.Ka[6]" valueReference="375" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ka[6]" valueReference="375" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 377 -->
-    <ScalarVariable name="pid_cascade.Ka[7]" valueReference="376" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ka[7]" valueReference="376" description="K_A of C_A (p-p-pi, pi-pi-pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 378 -->
-    <ScalarVariable name="pid_cascade.Ta[1]" valueReference="377" description="T_A of C_A (default T_f: the zero cancels the filter pole); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ta[1]" valueReference="377" description="T_A of C_A (default T_f: the zero cancels the filter pole) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 379 -->
-    <ScalarVariable name="pid_cascade.Ta[2]" valueReference="378" description="T_A of C_A (default T_f: the zero cancels the filter pole); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ta[2]" valueReference="378" description="T_A of C_A (default T_f: the zero cancels the filter pole) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 380 -->
-    <ScalarVariable name="pid_cascade.Ta[3]" valueReference="379" description="T_A of C_A (default T_f: the zero cancels the filter pole); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ta[3]" valueReference="379" description="T_A of C_A (default T_f: the zero cancels the filter pole) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 381 -->
-    <ScalarVariable name="pid_cascade.Ta[4]" valueReference="380" description="T_A of C_A (default T_f: the zero cancels the filter pole); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ta[4]" valueReference="380" description="T_A of C_A (default T_f: the zero cancels the filter pole) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 382 -->
-    <ScalarVariable name="pid_cascade.Ta[5]" valueReference="381" description="T_A of C_A (default T_f: the zero cancels the filter pole); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ta[5]" valueReference="381" description="T_A of C_A (default T_f: the zero cancels the filter pole) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 383 -->
-    <ScalarVariable name="pid_cascade.Ta[6]" valueReference="382" description="T_A of C_A (default T_f: the zero cancels the filter pole); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ta[6]" valueReference="382" description="T_A of C_A (default T_f: the zero cancels the filter pole) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 384 -->
-    <ScalarVariable name="pid_cascade.Ta[7]" valueReference="383" description="T_A of C_A (default T_f: the zero cancels the filter pole); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Ta[7]" valueReference="383" description="T_A of C_A (default T_f: the zero cancels the filter pole) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 385 -->
-    <ScalarVariable name="pid_cascade.Fe[1]" valueReference="384" description="emulated back-EMF damping F_e (pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Fe[1]" valueReference="384" description="emulated back-EMF damping F_e (pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 386 -->
-    <ScalarVariable name="pid_cascade.Fe[2]" valueReference="385" description="emulated back-EMF damping F_e (pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Fe[2]" valueReference="385" description="emulated back-EMF damping F_e (pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 387 -->
-    <ScalarVariable name="pid_cascade.Fe[3]" valueReference="386" description="emulated back-EMF damping F_e (pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Fe[3]" valueReference="386" description="emulated back-EMF damping F_e (pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 388 -->
-    <ScalarVariable name="pid_cascade.Fe[4]" valueReference="387" description="emulated back-EMF damping F_e (pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Fe[4]" valueReference="387" description="emulated back-EMF damping F_e (pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 389 -->
-    <ScalarVariable name="pid_cascade.Fe[5]" valueReference="388" description="emulated back-EMF damping F_e (pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Fe[5]" valueReference="388" description="emulated back-EMF damping F_e (pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 390 -->
-    <ScalarVariable name="pid_cascade.Fe[6]" valueReference="389" description="emulated back-EMF damping F_e (pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Fe[6]" valueReference="389" description="emulated back-EMF damping F_e (pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 391 -->
-    <ScalarVariable name="pid_cascade.Fe[7]" valueReference="390" description="emulated back-EMF damping F_e (pi; motor side); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Fe[7]" valueReference="390" description="emulated back-EMF damping F_e (pi; motor side) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 392 -->
-    <ScalarVariable name="pid_cascade.Tf[1]" valueReference="391" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tf[1]" valueReference="391" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 393 -->
-    <ScalarVariable name="pid_cascade.Tf[2]" valueReference="392" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tf[2]" valueReference="392" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 394 -->
-    <ScalarVariable name="pid_cascade.Tf[3]" valueReference="393" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tf[3]" valueReference="393" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 395 -->
-    <ScalarVariable name="pid_cascade.Tf[4]" valueReference="394" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tf[4]" valueReference="394" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 396 -->
-    <ScalarVariable name="pid_cascade.Tf[5]" valueReference="395" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tf[5]" valueReference="395" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 397 -->
-    <ScalarVariable name="pid_cascade.Tf[6]" valueReference="396" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tf[6]" valueReference="396" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 398 -->
-    <ScalarVariable name="pid_cascade.Tf[7]" valueReference="397" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.Tf[7]" valueReference="397" description="velocity filter time constant for the acceleration estimate (default 1/(5ω)) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 399 -->
@@ -1820,7 +1820,7 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 414 -->
-    <ScalarVariable name="pid_cascade.acceleration_feedforward" valueReference="413" description="add q̈_md to the acceleration command (default true); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_cascade.acceleration_feedforward" valueReference="413" description="add q̈_md to the acceleration command (default true) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 415 -->
@@ -2088,11 +2088,11 @@
       <Real unit="N.s/m" min="0.0" start="250.64753352336942"/>
     </ScalarVariable>
     <!-- index 481 -->
-    <ScalarVariable name="task_space_pd.Kp_o" valueReference="480" description="orientation stiffness (default λ̄_o ω²); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="task_space_pd.Kp_o" valueReference="480" description="orientation stiffness (default λ̄_o ω²) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 482 -->
-    <ScalarVariable name="task_space_pd.Kd_o" valueReference="481" description="orientation damping (default 2 ζ ω λ̄_o); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="task_space_pd.Kd_o" valueReference="481" description="orientation damping (default 2 ζ ω λ̄_o) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 483 -->
@@ -2512,7 +2512,7 @@
       <Real unit="1/J" min="0.0" start="0.011112395508579636"/>
     </ScalarVariable>
     <!-- index 587 -->
-    <ScalarVariable name="adaptive.K_pi" valueReference="586" description="uniform K_π = K_pi I instead of the scaled default (mixed units); not read with the generation-time settings: the start is a placeholder [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="adaptive.K_pi" valueReference="586" description="uniform K_π = K_pi I instead of the scaled default (mixed units) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 588 -->

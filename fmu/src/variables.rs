@@ -703,10 +703,7 @@ pub(crate) fn push_specs(
             };
             let value = resolved.and_then(|v| v.get(index.unwrap_or(0)).copied());
             let mut description = spec.description.to_string();
-            if value.is_none() {
-                description.push_str("; not read with the generation-time settings: the start is a placeholder");
-            }
-            description.push_str(note);
+            description.push_str(if value.is_none() && note == DERIVED_NOTE { PLACEHOLDER_NOTE } else { note });
             let v = value.unwrap_or_else(|| placeholder(spec.constraint));
             if !v.is_finite() {
                 return Err(FmuError::Describe { message: format!("{name}: non-finite default {v}") });
@@ -736,6 +733,10 @@ pub(crate) fn push_specs(
 /// Gains note appended to every gain's description.
 pub(crate) const DERIVED_NOTE: &str =
     " [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]";
+
+/// Note of a parameter the law did not read with the generation-time settings.
+pub(crate) const PLACEHOLDER_NOTE: &str =
+    " [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]";
 
 /// The values in use of a configured controller's law and common tables.
 pub(crate) fn resolved_values(set: &rmc_core::control::params::ParamSet) -> BTreeMap<&'static str, Vec<f64>> {
