@@ -11,7 +11,7 @@ use crate::CliError;
 use clap::{Args, Subcommand};
 use rmc_core::control::params::GainsFile;
 use rmc_core::control::{check_gains_file, LawKind};
-use rmc_fmu::package::{find_library, write_description, write_fmu, Resource};
+use rmc_fmu::package::{check_resources, find_library, write_description, write_fmu, Resource};
 use rmc_fmu::settings::{FmuKind, Lock, Settings, TrajectorySource};
 use rmc_fmu::variables::{VariableTable, INTEGRATOR_NAMES};
 use std::path::{Path, PathBuf};
@@ -181,6 +181,7 @@ fn plant(a: &PlantArgs) -> Result<(), CliError> {
 /// Builds the table from the resources as the runtime will, then writes the FMU or the description.
 fn emit(settings: Settings, resources: &[Resource], out: &Output) -> Result<(), CliError> {
     settings.check()?;
+    check_resources(resources)?;
     let table = table_from_resources(&settings, resources)?;
     let id = settings.kind.model_identifier();
     if let Some(dir) = &out.describe {

@@ -88,6 +88,26 @@ pub struct Resource {
     pub bytes: Vec<u8>,
 }
 
+/// Checks that every resource has a plain file name, none is `settings.toml` and no two share a name.
+pub fn check_resources(resources: &[Resource]) -> Result<()> {
+    for (k, r) in resources.iter().enumerate() {
+        if r.name == SETTINGS_FILE || r.name.contains('/') || r.name.contains('\\') || r.name.is_empty() {
+            return Err(FmuError::Package {
+                path: r.name.clone(),
+                message: "a resource must have a plain file name other than settings.toml".into(),
+            });
+        }
+        if resources[..k].iter().any(|o| o.name == r.name) {
+            return Err(FmuError::Package {
+                path: r.name.clone(),
+                message: "two resource files of this name (the URDF, robot and gains files must have different names)"
+                    .into(),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The archive's entries: path inside the zip, contents, Unix mode.
 pub fn entries(table: &VariableTable, library: &[u8], resources: &[Resource]) -> Result<Vec<(String, Vec<u8>, u32)>> {
     let mut out = vec![
@@ -99,18 +119,8 @@ pub fn entries(table: &VariableTable, library: &[u8], resources: &[Resource]) ->
         ),
         (format!("resources/{SETTINGS_FILE}"), table.settings().to_toml()?.into_bytes(), 0o644),
     ];
-    for r in resources {
-        if r.name == SETTINGS_FILE || r.name.contains('/') || r.name.contains('\\') || r.name.is_empty() {
-            return Err(FmuError::Package {
-                path: r.name.clone(),
-                message: "a resource must have a plain file name other than settings.toml".into(),
-            });
-        }
-        if out.iter().any(|(p, _, _)| *p == format!("resources/{}", r.name)) {
-            return Err(FmuError::Package { path: r.name.clone(), message: "two resources of this name".into() });
-        }
-        out.push((format!("resources/{}", r.name), r.bytes.clone(), 0o644));
-    }
+    check_resources(resources)?;
+    out.extend(resources.iter().map(|r| (format!("resources/{}", r.name), r.bytes.clone(), 0o644)));
     Ok(out)
 }
 

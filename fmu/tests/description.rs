@@ -379,6 +379,7 @@ fn the_archive_has_the_fmi_layout_and_is_reproducible() {
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap(), "same inputs, same bytes");
     let bad = Resource { name: "settings.toml".into(), bytes: vec![] };
     assert!(entries(&c, b"ELF", &[bad]).is_err(), "settings.toml is reserved");
+    assert!(entries(&c, b"ELF", &[urdf.clone(), urdf.clone()]).is_err(), "two resources of one name");
     let missing = find_library(Some(Path::new("/nonexistent/librmc_fmu.so"))).unwrap_err().to_string();
     assert!(missing.contains("--lib"), "{missing}");
 }
