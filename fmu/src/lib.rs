@@ -15,6 +15,27 @@
 //! The one library serves both FMUs (`binaries/linux64/rmc_controller.so` and `rmc_plant.so` are copies
 //! of it); `resources/settings.toml` says which one an instance is. `fmi2Instantiate` rebuilds the
 //! variable table from `resources/` and refuses a GUID other than the one it computes.
+//!
+//! # Conventions of the runtime
+//! - **Steps and ticks.** `fmi2DoStep(t, h)` accepts any `h > 0`; the controller runs its ticks on the
+//!   grid `t0 + k·T_c` that falls in `[t, t + h)`, each with the inputs set before the step (zero-order
+//!   hold). Time is `t0 + k·T_c` on the grid, never accumulated ([`clock`]). With `h = T_c` the closed
+//!   loop equals `rmc sim` bit for bit (`fmu/tests/closed_loop.rs`).
+//! - **Feedthrough.** `tau` is [`Controller::output`](rmc_core::control::Controller::output) of the tick
+//!   due at the FMU's time for the current inputs (cached, changes nothing); between grid points the last
+//!   tick's command is held. `fmi2DoStep` commits.
+//! - **Directional derivatives** (`providesDirectionalDerivative="true"` for the controller, `"false"`
+//!   for the plant): numerical, a central difference of the pure `output` along the requested direction
+//!   with the step `∛ε_f64 · max(1, ‖u‖∞) / ‖d‖∞`
+//!   ([`ControllerInstance::directional_derivative`](controller_instance::ControllerInstance::directional_derivative)).
+//!   Tested against computed torque's exact Jacobian in `q̈_d`, `q_d`, `q̇_d` (within 1e-7 of
+//!   `‖M̂‖ max K_P`; measured 4e-13) and against an independent finite difference through
+//!   `fmi2SetReal`/`fmi2GetReal` for `∂τ/∂q` (within 1e-5 relative; measured 4e-8). Where the command is
+//!   not differentiable (a saturated joint, a soft stop, Coulomb friction's sign at `q̇_d = 0`) it is the
+//!   mean slope over `±ε`.
+//! - **Discard.** `fmi2SetReal` of a NaN or infinite input answers `fmi2Discard` and keeps the old
+//!   value; the plant's `fmi2DoStep` answers `fmi2Discard` when its state leaves its limits or goes
+//!   non-finite ([`plant_instance`]).
 #![warn(missing_docs)]
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 

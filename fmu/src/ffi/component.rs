@@ -332,15 +332,41 @@ impl Component {
         Ok(())
     }
 
-    /// `fmi2GetDirectionalDerivative`.
+    /// `fmi2GetDirectionalDerivative` of the controller's Real outputs with respect to its Real inputs
+    /// ([`ControllerInstance::directional_derivative`]); the plant provides none.
     pub fn directional_derivative(
         &mut self,
-        _unknown: &[Fmi2ValueReference],
-        _known: &[Fmi2ValueReference],
-        _dv_known: &[f64],
-        _dv_unknown: &mut [f64],
+        unknown: &[Fmi2ValueReference],
+        known: &[Fmi2ValueReference],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
     ) -> Answer {
-        Err(Refusal::error("fmi2GetDirectionalDerivative: not provided by this FMU"))
+        let f = Function::GetDirectionalDerivative;
+        let lookup = |vrs: &[Fmi2ValueReference]| -> Answer<Vec<Variable>> {
+            vrs.iter()
+                .map(|vr| {
+                    let v = self.variable(*vr, f)?;
+                    Self::check_type(&v, "Real", f)?;
+                    Ok(v)
+                })
+                .collect()
+        };
+        let (u, k) = (lookup(unknown)?, lookup(known)?);
+        let named = |r: Refusal| Refusal { message: format!("{}: {}", f.name(), r.message), ..r };
+        match &mut self.model {
+            Model::Controller(c) => c
+                .directional_derivative(
+                    &u.iter().collect::<Vec<_>>(),
+                    &k.iter().collect::<Vec<_>>(),
+                    dv_known,
+                    dv_unknown,
+                )
+                .map_err(named),
+            Model::Plant(_) => Err(Refusal::error(format!(
+                "{}: the plant FMU provides no directional derivatives (providesDirectionalDerivative=\"false\")",
+                f.name()
+            ))),
+        }
     }
 
     /// Restores an FMU state from bytes (checked: magic, version, kind, GUID, length, hash, payload).

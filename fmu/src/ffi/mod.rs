@@ -1,7 +1,7 @@
 //! The FMI 2.0 C ABI: every common and co-simulation function (FMI 2.0.2 §2.1 and §4.2), exported
 //! `#[no_mangle] extern "C"`, and nothing else.
 //!
-//! Every entry point, in this order ([`entry`]):
+//! Every entry point, in this order (the private `entry`):
 //! 1. runs inside `catch_unwind`: a panic becomes `fmi2Fatal` (logged, the instance goes to `Fatal`),
 //!    it never unwinds into the importer;
 //! 2. checks the component pointer (non-null, and a live instance of this library by its magic word);
