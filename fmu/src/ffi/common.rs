@@ -240,17 +240,18 @@ pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
     }
 }
 
-/// Runs `each` for every (value reference, value) pair: stops at the first error, goes on after a
-/// discard (logged) and returns the worst status.
-fn for_each<T>(
+/// Runs `each` for every index `0..n` (one value reference each): stops at the first error, goes on
+/// after a discard (logged) and returns the worst status.
+///
+/// Real-time: allocation-free (except when logging).
+fn for_each(
     comp: &mut Component,
-    vr: &[Fmi2ValueReference],
-    values: &mut [T],
-    mut each: impl FnMut(&mut Component, Fmi2ValueReference, &mut T) -> Answer,
+    n: usize,
+    mut each: impl FnMut(&mut Component, usize) -> Answer,
 ) -> Answer<Fmi2Status> {
     let mut worst = Fmi2Status::Ok;
-    for (r, v) in vr.iter().zip(values.iter_mut()) {
-        match each(comp, *r, v) {
+    for k in 0..n {
+        match each(comp, k) {
             Ok(()) => {}
             Err(refusal) if refusal.status == Fmi2Status::Discard => {
                 comp.logger.log(Fmi2Status::Discard, &refusal.message);
@@ -279,8 +280,9 @@ macro_rules! getter {
                 entry(c, $function, |comp| {
                     let vr = slice(vr, nvr, "vr", $function)?;
                     let out = slice_mut(value, nvr, "value", $function)?;
-                    for_each(comp, vr, out, |$comp, $r, v| {
-                        *v = $get?;
+                    for_each(comp, nvr, |$comp, k| {
+                        let $r = vr[k];
+                        out[k] = $get?;
                         Ok(())
                     })
                 })
@@ -306,8 +308,10 @@ macro_rules! setter {
                 entry(c, $function, |comp| {
                     let vr = slice(vr, nvr, "vr", $function)?;
                     let values = slice(value, nvr, "value", $function)?;
-                    let mut copy: Vec<$ty> = values.to_vec();
-                    for_each(comp, vr, &mut copy, |$comp, $r, $v| $set)
+                    for_each(comp, nvr, |$comp, k| {
+                        let ($r, $v) = (vr[k], &values[k]);
+                        $set
+                    })
                 })
             }
         }

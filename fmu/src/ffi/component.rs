@@ -96,14 +96,8 @@ impl Component {
         self.logger.log_in(Category::Events, Fmi2Status::Ok, message);
     }
 
-    fn variable(&self, vr: Fmi2ValueReference, function: Function) -> Answer<Variable> {
-        self.table.by_vr(vr).cloned().ok_or_else(|| {
-            Refusal::error(format!(
-                "{}: unknown value reference {vr} (this FMU has 0..{})",
-                function.name(),
-                self.table.vars().len()
-            ))
-        })
+    fn variable(&self, vr: Fmi2ValueReference, function: Function) -> Answer<&Variable> {
+        variable(&self.table, vr, function)
     }
 
     fn check_type(var: &Variable, wanted: &str, function: Function) -> Answer {
@@ -124,7 +118,7 @@ impl Component {
         }
     }
 
-    fn check_settable(&self, var: &Variable, function: Function) -> Answer {
+    fn check_settable(state: State, var: &Variable, function: Function) -> Answer {
         match var.causality {
             Causality::Parameter | Causality::Input => {}
             other => {
@@ -136,13 +130,13 @@ impl Component {
                 )))
             }
         }
-        let before_init = matches!(self.state, State::Instantiated | State::InitializationMode);
+        let before_init = matches!(state, State::Instantiated | State::InitializationMode);
         if var.causality == Causality::Parameter && var.variability == Variability::Fixed && !before_init {
             return Err(Refusal::error(format!(
                 "{}: `{}` is a fixed parameter: it can be set only before fmi2ExitInitializationMode (now {})",
                 function.name(),
                 var.name,
-                self.state.name()
+                state.name()
             )));
         }
         if var.variability == Variability::Constant {
@@ -153,20 +147,20 @@ impl Component {
 
     /// `fmi2GetReal` of one value reference.
     pub fn get_real(&mut self, vr: Fmi2ValueReference) -> Answer<f64> {
-        let var = self.variable(vr, Function::GetReal)?;
-        Self::check_type(&var, "Real", Function::GetReal)?;
+        let var = variable(&self.table, vr, Function::GetReal)?;
+        Self::check_type(var, "Real", Function::GetReal)?;
         let named = |r: Refusal| Refusal { message: format!("fmi2GetReal: `{}`: {}", var.name, r.message), ..r };
         match &mut self.model {
-            Model::Controller(c) => c.get_real(&var).map_err(named),
-            Model::Plant(p) => plant_get_real(p, &var).map_err(named),
+            Model::Controller(c) => c.get_real(var).map_err(named),
+            Model::Plant(p) => plant_get_real(p, var).map_err(named),
         }
     }
 
     /// `fmi2SetReal` of one value reference.
     pub fn set_real(&mut self, vr: Fmi2ValueReference, value: f64) -> Answer {
-        let var = self.variable(vr, Function::SetReal)?;
-        Self::check_type(&var, "Real", Function::SetReal)?;
-        self.check_settable(&var, Function::SetReal)?;
+        let var = variable(&self.table, vr, Function::SetReal)?;
+        Self::check_type(var, "Real", Function::SetReal)?;
+        Self::check_settable(self.state, var, Function::SetReal)?;
         if !value.is_finite() {
             let msg = format!("fmi2SetReal: `{}` = {value}: a non-finite value is refused (not taken)", var.name);
             return Err(if var.causality == Causality::Input { Refusal::discard(msg) } else { Refusal::error(msg) });
@@ -181,27 +175,27 @@ impl Component {
         }
         let named = |r: Refusal| Refusal { message: format!("fmi2SetReal: {}", r.message), ..r };
         match &mut self.model {
-            Model::Controller(c) => c.set_real(&var, value).map_err(named),
-            Model::Plant(p) => plant_set_real(p, &var, value).map_err(named),
+            Model::Controller(c) => c.set_real(var, value).map_err(named),
+            Model::Plant(p) => plant_set_real(p, var, value).map_err(named),
         }
     }
 
     /// `fmi2GetInteger` of one value reference (Integers and Enumerations).
     pub fn get_integer(&mut self, vr: Fmi2ValueReference) -> Answer<i32> {
-        let var = self.variable(vr, Function::GetInteger)?;
-        Self::check_type(&var, "Integer", Function::GetInteger)?;
+        let var = variable(&self.table, vr, Function::GetInteger)?;
+        Self::check_type(var, "Integer", Function::GetInteger)?;
         let named = |r: Refusal| Refusal { message: format!("fmi2GetInteger: `{}`: {}", var.name, r.message), ..r };
         match &mut self.model {
-            Model::Controller(c) => c.get_integer(&var).map_err(named),
-            Model::Plant(p) => plant_get_integer(p, &var).map_err(named),
+            Model::Controller(c) => c.get_integer(var).map_err(named),
+            Model::Plant(p) => plant_get_integer(p, var).map_err(named),
         }
     }
 
     /// `fmi2SetInteger` of one value reference.
     pub fn set_integer(&mut self, vr: Fmi2ValueReference, value: i32) -> Answer {
-        let var = self.variable(vr, Function::SetInteger)?;
-        Self::check_type(&var, "Integer", Function::SetInteger)?;
-        self.check_settable(&var, Function::SetInteger)?;
+        let var = variable(&self.table, vr, Function::SetInteger)?;
+        Self::check_type(var, "Integer", Function::SetInteger)?;
+        Self::check_settable(self.state, var, Function::SetInteger)?;
         if let VarType::Enumeration(t) = var.ty {
             let items = self.table.enum_types().get(t).map_or(0, |t| t.items.len());
             if enum_index(value, items).is_none() {
@@ -215,28 +209,28 @@ impl Component {
         }
         let named = |r: Refusal| Refusal { message: format!("fmi2SetInteger: {}", r.message), ..r };
         match &mut self.model {
-            Model::Controller(c) => c.set_integer(&var, value).map_err(named),
-            Model::Plant(p) => plant_set_integer(p, &var, value).map_err(named),
+            Model::Controller(c) => c.set_integer(var, value).map_err(named),
+            Model::Plant(p) => plant_set_integer(p, var, value).map_err(named),
         }
     }
 
     /// `fmi2GetBoolean` of one value reference.
     pub fn get_boolean(&mut self, vr: Fmi2ValueReference) -> Answer<bool> {
-        let var = self.variable(vr, Function::GetBoolean)?;
-        Self::check_type(&var, "Boolean", Function::GetBoolean)?;
+        let var = variable(&self.table, vr, Function::GetBoolean)?;
+        Self::check_type(var, "Boolean", Function::GetBoolean)?;
         match &mut self.model {
-            Model::Controller(c) => c.get_boolean(&var),
+            Model::Controller(c) => c.get_boolean(var),
             Model::Plant(_) => Err(Refusal::error(format!("`{}`: not a Boolean of the plant", var.name))),
         }
     }
 
     /// `fmi2SetBoolean` of one value reference.
     pub fn set_boolean(&mut self, vr: Fmi2ValueReference, value: bool) -> Answer {
-        let var = self.variable(vr, Function::SetBoolean)?;
-        Self::check_type(&var, "Boolean", Function::SetBoolean)?;
-        self.check_settable(&var, Function::SetBoolean)?;
+        let var = variable(&self.table, vr, Function::SetBoolean)?;
+        Self::check_type(var, "Boolean", Function::SetBoolean)?;
+        Self::check_settable(self.state, var, Function::SetBoolean)?;
         match &mut self.model {
-            Model::Controller(c) => c.set_boolean(&var, value),
+            Model::Controller(c) => c.set_boolean(var, value),
             Model::Plant(_) => Err(Refusal::error(format!("`{}`: not a Boolean of the plant", var.name))),
         }
     }
@@ -244,7 +238,7 @@ impl Component {
     /// `fmi2GetString`/`fmi2SetString`: this FMU has no String variable; the answer names what `vr` is.
     pub fn string(&self, vr: Fmi2ValueReference, function: Function) -> Refusal {
         match self.variable(vr, function) {
-            Ok(var) => match Self::check_type(&var, "String", function) {
+            Ok(var) => match Self::check_type(var, "String", function) {
                 Err(r) => r,
                 Ok(()) => Refusal::error(format!("{}: `{}` is not bound", function.name(), var.name)),
             },
@@ -346,8 +340,8 @@ impl Component {
             vrs.iter()
                 .map(|vr| {
                     let v = self.variable(*vr, f)?;
-                    Self::check_type(&v, "Real", f)?;
-                    Ok(v)
+                    Self::check_type(v, "Real", f)?;
+                    Ok(v.clone())
                 })
                 .collect()
         };
@@ -386,6 +380,17 @@ impl Component {
         self.state = state;
         Ok(())
     }
+}
+
+/// The variable with value reference `vr`, or an error naming it.
+fn variable(table: &VariableTable, vr: Fmi2ValueReference, function: Function) -> Answer<&Variable> {
+    table.by_vr(vr).ok_or_else(|| {
+        Refusal::error(format!(
+            "{}: unknown value reference {vr} (this FMU has 0..{})",
+            function.name(),
+            table.vars().len()
+        ))
+    })
 }
 
 fn type_name(t: VarType) -> &'static str {
