@@ -46,7 +46,8 @@
 //! `rmc sim` from the `trajectory.*` parameters, and the reference inputs are then ignored.
 
 use crate::error::{FmuError, Result};
-use crate::settings::{FmuKind, Settings, TrajectorySource};
+pub use crate::settings::FmuKind;
+use crate::settings::{Settings, TrajectorySource};
 use rmc_core::control::adaptive::ParamLayout;
 use rmc_core::control::common::{COMMON_PARAMS, COMMON_TABLE};
 use rmc_core::control::params::{Constraint, GainsFile, Kind, ParamSpec, Shape};
@@ -702,10 +703,7 @@ pub(crate) fn push_specs(
             };
             let value = resolved.and_then(|v| v.get(index.unwrap_or(0)).copied());
             let mut description = spec.description.to_string();
-            if value.is_none() {
-                description.push_str("; not read with the generation-time settings: the start is a placeholder");
-            }
-            description.push_str(note);
+            description.push_str(if value.is_none() && note == DERIVED_NOTE { PLACEHOLDER_NOTE } else { note });
             let v = value.unwrap_or_else(|| placeholder(spec.constraint));
             if !v.is_finite() {
                 return Err(FmuError::Describe { message: format!("{name}: non-finite default {v}") });
@@ -735,6 +733,10 @@ pub(crate) fn push_specs(
 /// Gains note appended to every gain's description.
 pub(crate) const DERIVED_NOTE: &str =
     " [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]";
+
+/// Note of a parameter the law did not read with the generation-time settings.
+pub(crate) const PLACEHOLDER_NOTE: &str =
+    " [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]";
 
 /// The values in use of a configured controller's law and common tables.
 pub(crate) fn resolved_values(set: &rmc_core::control::params::ParamSet) -> BTreeMap<&'static str, Vec<f64>> {
@@ -803,4 +805,52 @@ pub(crate) fn push_common(
 /// The source names, for the `trajectory.source` enumeration.
 pub(crate) fn source_names() -> Vec<&'static str> {
     TrajectorySource::ALL.iter().map(|s| s.name()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn enumeration_values_are_one_based() {
+        for k in 0..5 {
+            assert_eq!(enum_index(enum_value(k), 5), Some(k));
+        }
+        assert_eq!(enum_index(0, 5), None);
+        assert_eq!(enum_index(6, 5), None);
+        assert_eq!(enum_index(i32::MIN, 5), None);
+    }
+
+    #[test]
+    fn pi_hat_maps_the_full_layout_onto_the_configured_one() {
+        let n = 3;
+        let body = rmc_core::workspace::PARAMS_PER_BODY * n;
+        let full = ParamLayout { n, friction: true, armature: true };
+        // the full layout maps onto itself
+        assert!((0..full.len()).all(|j| pi_hat_index(j, &full) == Some(j)));
+        assert_eq!(pi_hat_index(full.len(), &full), None);
+        // without friction: body entries stay, friction entries vanish, armatures move down by 2n
+        let no_friction = ParamLayout { n, friction: false, armature: true };
+        assert_eq!(pi_hat_index(body - 1, &no_friction), Some(body - 1));
+        assert_eq!(pi_hat_index(body, &no_friction), None);
+        assert_eq!(pi_hat_index(body + 2 * n, &no_friction), Some(body));
+        let bodies_only = ParamLayout { n, friction: false, armature: false };
+        assert_eq!((0..full.len()).filter(|j| pi_hat_index(*j, &bodies_only).is_some()).count(), body);
+    }
+
+    #[test]
+    fn placeholders_satisfy_their_constraint_and_bounds() {
+        for c in [Constraint::Positive, Constraint::NonNegative, Constraint::Finite, Constraint::Range(1.0, 2.0)] {
+            let v = placeholder(c);
+            let (lo, hi) = constraint_bounds(c);
+            assert!(lo.is_none_or(|lo| v >= lo) && hi.is_none_or(|hi| v <= hi), "{c:?}: {v}");
+            let ok = match c {
+                Constraint::Positive => v > 0.0,
+                Constraint::NonNegative => v >= 0.0,
+                Constraint::Finite => v.is_finite(),
+                Constraint::Range(lo, hi) => (lo..=hi).contains(&v),
+            };
+            assert!(ok, "{c:?}: {v}");
+        }
+    }
 }
