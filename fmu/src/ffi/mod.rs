@@ -118,3 +118,60 @@ pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str, functio
     }
     Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::logger::Logger;
+    use crate::settings::{FmuKind, Settings};
+    use crate::variables::VariableTable;
+    use std::ffi::{c_char, c_void, CStr};
+    use std::sync::Mutex;
+
+    static LOGGED: Mutex<Vec<(Fmi2Status, String)>> = Mutex::new(Vec::new());
+
+    /// Non-variadic stand-in for the importer's logger (the first six integer arguments of a variadic
+    /// call arrive in the same registers on x86-64 and AArch64 Linux).
+    unsafe extern "C" fn logger(
+        _env: *mut c_void,
+        _name: *const c_char,
+        status: Fmi2Status,
+        _category: *const c_char,
+        _format: *const c_char,
+        message: *const c_char,
+    ) {
+        let m = unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned();
+        LOGGED.lock().unwrap().push((status, m));
+    }
+
+    #[test]
+    fn a_panic_becomes_fatal_and_only_free_is_allowed_afterwards() {
+        let dir = std::env::temp_dir().join(format!("rmc-fmu-panic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let urdf = rmc_core::robots::PLANAR2_URDF;
+        std::fs::write(dir.join("planar2.urdf"), urdf).unwrap();
+        let settings = Settings::new(FmuKind::Plant, "planar2.urdf", urdf.as_bytes());
+        std::fs::write(dir.join("settings.toml"), settings.to_toml().unwrap()).unwrap();
+        let guid = VariableTable::from_resources(&settings, &dir).unwrap().1.guid();
+        type Fixed =
+            unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char, *const c_char);
+        // SAFETY: see `logger`.
+        let cb = unsafe {
+            std::mem::transmute::<
+                Fixed,
+                unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char, ...),
+            >(logger)
+        };
+        let comp = Component::new(Logger::new(Some(cb), std::ptr::null_mut(), "p", true), &guid, &dir).unwrap();
+        let c: Fmi2Component = Box::into_raw(Box::new(comp)).cast();
+        let status = unsafe { entry(c, Function::SetReal, |_| panic!("boom {}", 42)) };
+        assert_eq!(status, Fmi2Status::Fatal);
+        assert_eq!(unsafe { component(c) }.map(|k| k.state), Some(State::Fatal));
+        assert!(LOGGED.lock().unwrap().iter().any(|(s, m)| *s == Fmi2Status::Fatal && m.contains("boom 42")));
+        // Fatal: everything but fmi2FreeInstance is refused
+        assert_eq!(unsafe { common::fmi2Reset(c) }, Fmi2Status::Error);
+        assert_eq!(unsafe { cosim::fmi2DoStep(c, 0.0, 1e-3, 0) }, Fmi2Status::Error);
+        unsafe { common::fmi2FreeInstance(c) };
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
