@@ -788,8 +788,8 @@ impl ControllerInstance {
         }
     }
 
-    /// The adaptive law's estimate, entry `j` of the full layout (0 where the configured layout lacks it
-    /// or the law is not adaptive).
+    /// The adaptive law's estimate, entry `j` of the full layout (0 where the configured layout lacks it,
+    /// when the law is not adaptive, and before the first tick: the estimate starts at activation).
     fn pi_hat(&self, j: usize) -> f64 {
         let Some(c) = &self.controller else { return 0.0 };
         let Some(LawState::Adaptive(s)) = c.state().law.as_ref() else { return 0.0 };

@@ -187,3 +187,54 @@ fn plant_parameters_apply_at_initialization() {
     }
     assert_eq!(f.set_reals(&res.vrs("q0", n), &q0), Fmi2Status::Error, "q0 is fixed after initialization");
 }
+
+/// `pi_hat[j]` is the adaptive law's estimate in the full layout: after one tick the body masses are
+/// still within 1 % of the controller's model (20 % heavier than the arm), and other laws read 0.
+#[test]
+fn pi_hat_reads_the_adaptive_estimate_in_the_full_layout() {
+    for (law, adaptive) in [("adaptive", true), ("pid", false)] {
+        let res = Resources::new(FmuKind::Controller, Arm::Planar2, |s| {
+            s.controller.law = law.into();
+            s.controller.model_error = 0.2;
+            s.controller.trajectory = TrajectorySource::Quintic;
+        });
+        let f = Fmu::new(&res, "a");
+        f.init(0.0, None);
+        assert_eq!(f.step(0.0, 1e-3), Fmi2Status::Ok);
+        let model = res.settings.load_model(&res.dir).unwrap();
+        let n = model.nv();
+        let pi = f.reals(&res.vrs("pi_hat", 13 * n));
+        for (b, body) in model.bodies().iter().enumerate() {
+            let m = pi[10 * b];
+            if adaptive {
+                let want = 1.2 * body.mass;
+                assert!((m - want).abs() <= 0.01 * want, "body {b}: {m} vs {want}");
+            } else {
+                assert_eq!(m, 0.0);
+            }
+        }
+    }
+}
+
+/// With `use_x_ref` a task-space law follows the `x_ref` inputs (feedthrough); without it they are
+/// ignored (the reference is the forward kinematics of the joint reference).
+#[test]
+fn task_space_laws_follow_x_ref_only_when_selected() {
+    for use_x_ref in [false, true] {
+        let res = Resources::new(FmuKind::Controller, Arm::Panda, |s| {
+            s.controller.law = "task-space-id".into();
+            s.controller.trajectory = TrajectorySource::External;
+        });
+        let f = Fmu::new(&res, "x");
+        assert_eq!(f.set_boolean(res.vr("use_x_ref"), use_x_ref), Fmi2Status::Ok);
+        f.init(0.0, None);
+        let n = res.table.n();
+        let tau = res.vrs("tau", n);
+        let before = f.reals(&tau);
+        let x = res.vrs("x_ref", 3);
+        let moved: Vec<f64> = f.reals(&x).iter().map(|v| v + 0.01).collect();
+        assert_eq!(f.set_reals(&x, &moved), Fmi2Status::Ok);
+        let after = f.reals(&tau);
+        assert_eq!(bits(&before) != bits(&after), use_x_ref, "use_x_ref = {use_x_ref}");
+    }
+}
