@@ -1,7 +1,7 @@
 //! The controller FMU's instance: the control core of `rmc sim` behind FMI 2.0 co-simulation.
 //!
 //! The controller is built as `rmc sim` builds it ([`ControllerSetup::config`] with the gains file from
-//! `resources/`, then every gain parameter the importer set through [`ParamSet::set_entry`], then
+//! `resources/`, then every gain parameter the importer set through [`ParamSet::set_entry`](rmc_core::control::params::ParamSet::set_entry), then
 //! [`Controller::configure`] on [`controller_model`]), at `fmi2ExitInitializationMode`. Each control tick
 //! runs [`ClosedLoop::tick`](rmc_core::simulation::ClosedLoop::tick)'s sequence: the measured `q`, `q̇`
 //! (inputs), the reference at `t_k` (inputs, or the built-in trajectory sampled at `t_k − t0`), for
@@ -18,17 +18,21 @@
 //! tick computed, held as a drive holds it. Before the first tick the controller is activated for the
 //! preview and put back inactive, so the first tick activates from the inputs it runs with.
 
+mod bindings;
+mod derivative;
+
+pub use derivative::FD_STEP;
+
 use crate::clock::Clock;
 use crate::ffi::refusal::{Answer, Refusal};
 use crate::settings::TrajectorySource;
-use crate::variables::{enum_index, enum_value, pi_hat_index, Binding, Start, VarType, Variable, VariableTable};
+use crate::variables::{enum_index, Binding, Start, VariableTable};
 use nalgebra::Vector3;
-use rmc_core::control::adaptive::ParamLayout;
-use rmc_core::control::common::{COMMON_PARAMS, COMMON_TABLE};
-use rmc_core::control::params::{GainsFile, ParamSet};
+use rmc_core::control::common::COMMON_TABLE;
+use rmc_core::control::params::GainsFile;
 use rmc_core::control::setup::{controller_model, ControllerSetup};
 use rmc_core::control::task::task_reference_from_joints;
-use rmc_core::control::{Controller, ControllerState, Input, LawKind, LawState, Space, TaskReference};
+use rmc_core::control::{Controller, ControllerState, Input, LawKind, Space, TaskReference};
 use rmc_core::trajectory::{Hold, JointTrajectory, Quintic, Sequence, Sine};
 use rmc_core::{Model, Workspace};
 use serde::{Deserialize, Serialize};
@@ -330,7 +334,7 @@ impl ControllerInstance {
 
     /// `fmi2ExitInitializationMode`: configures the controller from the parameters (may allocate):
     /// [`ControllerSetup::config`] (defaults, then the gains file), the gain entries set through
-    /// [`ParamSet::set_entry`], then [`Controller::configure`] on [`controller_model`], as
+    /// [`ParamSet::set_entry`](rmc_core::control::params::ParamSet::set_entry), then [`Controller::configure`] on [`controller_model`], as
     /// [`ControllerSetup::build`] does.
     pub fn exit_initialization(&mut self) -> Answer {
         let n = self.n();
@@ -535,289 +539,6 @@ impl ControllerInstance {
         self.preview_valid = false;
         Ok(())
     }
-
-    /// `fmi2GetDirectionalDerivative`: `dv_unknown = (∂y/∂u) dv_known` for Real outputs `y` (`tau`,
-    /// `e_norm`, `V`) and Real inputs `u`, by a central difference of the pure [`Controller::output`]
-    /// along the direction: `(y(u + ε d) − y(u − ε d)) / (2ε)` with
-    /// `ε = `[`FD_STEP`]` · max(1, ‖u‖∞) / ‖d‖∞` over the known inputs. The error is `O(ε²)` where the
-    /// output is smooth (roundoff `≈ 1e-16 |y| / ε`); where it is not (the torque limit, soft stops,
-    /// sliding mode's boundary layer, Coulomb friction's sign at `q̇_d = 0`) it is the mean slope over
-    /// `[u − ε d, u + ε d]`. Between grid points the held command does not depend on the inputs: 0.
-    /// Nothing changes: the inputs are put back, the state is untouched.
-    pub fn directional_derivative(
-        &mut self,
-        unknown: &[&Variable],
-        known: &[&Variable],
-        dv_known: &[f64],
-        dv_unknown: &mut [f64],
-    ) -> Answer {
-        for v in unknown {
-            if !matches!(v.binding, Binding::Tau(_) | Binding::ENorm | Binding::Lyapunov) {
-                return Err(Refusal::error(format!("`{}` is not a Real output (tau, e_norm, V)", v.name)));
-            }
-        }
-        let slots: Vec<(usize, usize)> = known
-            .iter()
-            .map(|v| signal_of(v.binding).ok_or_else(|| Refusal::error(format!("`{}` is not a Real input", v.name))))
-            .collect::<Answer<_>>()?;
-        if let Some(d) = dv_known.iter().find(|d| !d.is_finite()) {
-            return Err(Refusal::error(format!("dvKnown holds {d}")));
-        }
-        self.outputs()?;
-        let d_inf = dv_known.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-        if d_inf == 0.0 || !self.clock.on_grid() {
-            dv_unknown.fill(0.0);
-            return Ok(());
-        }
-        let saved = self.inputs.clone();
-        let u_inf = slots.iter().fold(0.0f64, |m, &(s, i)| m.max(saved[s][i].abs()));
-        let eps = FD_STEP * u_inf.max(1.0) / d_inf;
-        let mut sides = [vec![0.0; unknown.len()], vec![0.0; unknown.len()]];
-        let mut result = Ok(());
-        for (side, sign) in sides.iter_mut().zip([1.0, -1.0]) {
-            for (&(s, i), d) in slots.iter().zip(dv_known) {
-                self.inputs[s][i] = saved[s][i] + sign * eps * d;
-            }
-            self.preview_valid = false;
-            match self.outputs() {
-                Ok(o) => {
-                    for (y, v) in side.iter_mut().zip(unknown) {
-                        *y = match v.binding {
-                            Binding::Tau(i) => o.tau[i],
-                            Binding::ENorm => o.e_norm,
-                            _ => o.lyapunov,
-                        };
-                    }
-                }
-                Err(e) => {
-                    result = Err(e);
-                    break;
-                }
-            }
-            self.inputs.clone_from(&saved);
-        }
-        self.inputs = saved;
-        self.preview_valid = false;
-        result?;
-        for (out, (p, m)) in dv_unknown.iter_mut().zip(sides[0].iter().zip(&sides[1])) {
-            *out = (p - m) / (2.0 * eps);
-        }
-        Ok(())
-    }
-
-    // ---- get and set by binding (the FFI layer has checked type, causality, variability and state)
-
-    /// The Real value of `var`.
-    pub fn get_real(&mut self, var: &Variable) -> Answer<f64> {
-        let t = &self.params.trajectory;
-        Ok(match var.binding {
-            Binding::Q(i) => self.input(Signal::Q, i),
-            Binding::Qd(i) => self.input(Signal::Qd, i),
-            Binding::QRef(i) => self.input(Signal::QRef, i),
-            Binding::QdRef(i) => self.input(Signal::QdRef, i),
-            Binding::QddRef(i) => self.input(Signal::QddRef, i),
-            Binding::XRef(k) => self.input(Signal::XRef, k),
-            Binding::XdRef(k) => self.input(Signal::XdRef, k),
-            Binding::XddRef(k) => self.input(Signal::XddRef, k),
-            Binding::Tau(i) => self.outputs()?.tau.get(i).copied().unwrap_or(f64::NAN),
-            Binding::ENorm => self.outputs()?.e_norm,
-            Binding::Lyapunov => self.outputs()?.lyapunov,
-            Binding::PiHat(j) => self.pi_hat(j),
-            Binding::ControlPeriod => self.params.period,
-            Binding::ModelError => self.params.model_error,
-            Binding::PayloadEstimate => self.params.payload_estimate,
-            Binding::TrajectoryQStart(i) => t.q_start[i],
-            Binding::TrajectoryQGoal(i) => t.q_goal[i],
-            Binding::TrajectoryMotionTime => t.motion_time,
-            Binding::TrajectoryHoldTime => t.hold_time,
-            Binding::TrajectoryAmplitude(i) => t.amplitude[i],
-            Binding::TrajectoryFrequency => t.frequency,
-            Binding::TrajectoryDuration => t.duration,
-            Binding::Gain { .. } | Binding::Common { .. } => self.gain(var),
-            _ => return Err(not_bound(var)),
-        })
-    }
-
-    /// Sets the Real `var` to `value` (finite: the FFI layer answered NaN and infinity).
-    pub fn set_real(&mut self, var: &Variable, value: f64) -> Answer {
-        let t = &mut self.params.trajectory;
-        match var.binding {
-            Binding::Q(i) => self.set_input(Signal::Q, i, value),
-            Binding::Qd(i) => self.set_input(Signal::Qd, i, value),
-            Binding::QRef(i) => self.set_input(Signal::QRef, i, value),
-            Binding::QdRef(i) => self.set_input(Signal::QdRef, i, value),
-            Binding::QddRef(i) => self.set_input(Signal::QddRef, i, value),
-            Binding::XRef(k) => self.set_input(Signal::XRef, k, value),
-            Binding::XdRef(k) => self.set_input(Signal::XdRef, k, value),
-            Binding::XddRef(k) => self.set_input(Signal::XddRef, k, value),
-            Binding::ControlPeriod if value > 0.0 => self.params.period = value,
-            Binding::ControlPeriod => return Err(bad_value(var, value, "must be > 0 s")),
-            Binding::ModelError if value > -1.0 => self.params.model_error = value,
-            Binding::ModelError => return Err(bad_value(var, value, "must be > -1")),
-            Binding::PayloadEstimate => self.params.payload_estimate = value,
-            Binding::TrajectoryQStart(i) => t.q_start[i] = value,
-            Binding::TrajectoryQGoal(i) => t.q_goal[i] = value,
-            Binding::TrajectoryMotionTime if value > 0.0 => t.motion_time = value,
-            Binding::TrajectoryHoldTime => t.hold_time = value,
-            Binding::TrajectoryAmplitude(i) => t.amplitude[i] = value,
-            Binding::TrajectoryFrequency if value > 0.0 => t.frequency = value,
-            Binding::TrajectoryDuration if value > 0.0 => t.duration = value,
-            Binding::TrajectoryMotionTime | Binding::TrajectoryFrequency | Binding::TrajectoryDuration => {
-                return Err(bad_value(var, value, "must be > 0"))
-            }
-            Binding::Gain { .. } | Binding::Common { .. } => self.set_gain(var, value)?,
-            _ => return Err(not_bound(var)),
-        }
-        Ok(())
-    }
-
-    /// The Integer (or Enumeration) value of `var`.
-    pub fn get_integer(&mut self, var: &Variable) -> Answer<i32> {
-        Ok(match var.binding {
-            Binding::Controller => enum_value(LawKind::ALL.iter().position(|k| *k == self.params.law).unwrap_or(0)),
-            Binding::TrajectorySource => {
-                enum_value(TrajectorySource::ALL.iter().position(|s| *s == self.params.trajectory.source).unwrap_or(0))
-            }
-            Binding::Saturated => self.outputs()?.saturated as i32,
-            Binding::Gain { .. } | Binding::Common { .. } => {
-                let v = self.gain(var);
-                match var.ty {
-                    VarType::Enumeration(_) => enum_value(v as usize),
-                    _ => v as i32,
-                }
-            }
-            _ => return Err(not_bound(var)),
-        })
-    }
-
-    /// Sets the Integer (or Enumeration) `var`.
-    pub fn set_integer(&mut self, var: &Variable, value: i32) -> Answer {
-        match var.binding {
-            Binding::Controller => {
-                self.params.law = law_of(value).ok_or_else(|| bad_value(var, value as f64, "not an item"))?
-            }
-            Binding::TrajectorySource => {
-                self.params.trajectory.source =
-                    source_of(value).ok_or_else(|| bad_value(var, value as f64, "not an item"))?
-            }
-            Binding::Gain { .. } | Binding::Common { .. } => {
-                let v = match (var.ty, &var.start) {
-                    (VarType::Enumeration(_), _) => {
-                        (value as i64 - 1) as f64 // item index; ParamSet checks the range
-                    }
-                    _ => value as f64,
-                };
-                self.set_gain(var, v)?;
-            }
-            _ => return Err(not_bound(var)),
-        }
-        Ok(())
-    }
-
-    /// The Boolean value of `var`.
-    pub fn get_boolean(&mut self, var: &Variable) -> Answer<bool> {
-        Ok(match var.binding {
-            Binding::UseXRef => self.params.use_x_ref,
-            Binding::Gain { .. } | Binding::Common { .. } => self.gain(var) != 0.0,
-            _ => return Err(not_bound(var)),
-        })
-    }
-
-    /// Sets the Boolean `var`.
-    pub fn set_boolean(&mut self, var: &Variable, value: bool) -> Answer {
-        match var.binding {
-            Binding::UseXRef => self.params.use_x_ref = value,
-            Binding::Gain { .. } | Binding::Common { .. } => self.set_gain(var, if value { 1.0 } else { 0.0 })?,
-            _ => return Err(not_bound(var)),
-        }
-        Ok(())
-    }
-
-    fn input(&self, signal: Signal, index: usize) -> f64 {
-        self.inputs.get(signal.slot()).and_then(|v| v.get(index)).copied().unwrap_or(f64::NAN)
-    }
-
-    fn set_input(&mut self, signal: Signal, index: usize, value: f64) {
-        if let Some(slot) = self.inputs.get_mut(signal.slot()).and_then(|v| v.get_mut(index)) {
-            if slot.to_bits() != value.to_bits() {
-                *slot = value;
-                self.preview_valid = false;
-            }
-        }
-    }
-
-    /// Sets a gain entry: explicit when its bits differ from the start (checked against the table's
-    /// declaration: range, integer, choice), else back to "derived" (see [`crate::variables`]).
-    fn set_gain(&mut self, var: &Variable, value: f64) -> Answer {
-        let (table, key, index) = gain_of(var).ok_or_else(|| not_bound(var))?;
-        let entry = GainEntry { table: table.to_string(), key: key.to_string(), index };
-        if start_real(var).is_some_and(|s| s.to_bits() == value.to_bits()) {
-            self.params.gains.remove(&entry);
-            return Ok(());
-        }
-        let mut scratch = scratch_params(table, self.n()).ok_or_else(|| not_bound(var))?;
-        scratch.set_entry(key, index, value).map_err(|e| Refusal::error(format!("{}: {e}", var.name)))?;
-        self.params.gains.insert(entry, value);
-        Ok(())
-    }
-
-    /// A gain entry's value: the one set; else, once configured for this table's law, the value in use;
-    /// else the start (the value in use with the generation-time settings).
-    fn gain(&self, var: &Variable) -> f64 {
-        let Some((table, key, index)) = gain_of(var) else { return f64::NAN };
-        let entry = GainEntry { table: table.to_string(), key: key.to_string(), index };
-        if let Some(v) = self.params.gains.get(&entry) {
-            return *v;
-        }
-        if let Some(c) = &self.controller {
-            let set = if table == COMMON_TABLE {
-                Some(c.common_params())
-            } else if table == c.kind().table() {
-                Some(c.params())
-            } else {
-                None
-            };
-            if let Some(v) = set.and_then(|p| resolved(p, key, index)) {
-                return v;
-            }
-        }
-        match (var.ty, start_real(var)) {
-            (VarType::Enumeration(_), Some(s)) => s - 1.0,
-            (_, Some(s)) => s,
-            (_, None) => f64::NAN,
-        }
-    }
-
-    /// The adaptive law's estimate, entry `j` of the full layout (0 where the configured layout lacks it,
-    /// when the law is not adaptive, and before the first tick: the estimate starts at activation).
-    fn pi_hat(&self, j: usize) -> f64 {
-        let Some(c) = &self.controller else { return 0.0 };
-        let Some(LawState::Adaptive(s)) = c.state().law.as_ref() else { return 0.0 };
-        let flag = |key: &str| resolved(c.params(), key, 0).is_some_and(|v| v != 0.0);
-        let layout =
-            ParamLayout { n: self.n(), friction: flag("friction_columns"), armature: flag("armature_columns") };
-        pi_hat_index(j, &layout).and_then(|k| s.pi_hat().get(k).copied()).unwrap_or(0.0)
-    }
-}
-
-/// The relative step of [`ControllerInstance::directional_derivative`]: `∛ε_f64`, which balances the
-/// central difference's `O(ε²)` truncation against its `O(ε_f64/ε)` roundoff.
-pub const FD_STEP: f64 = 6.055_454_452_393_343e-6;
-
-/// The input slot and entry of an input variable.
-fn signal_of(b: Binding) -> Option<(usize, usize)> {
-    let (s, i) = match b {
-        Binding::Q(i) => (Signal::Q, i),
-        Binding::Qd(i) => (Signal::Qd, i),
-        Binding::QRef(i) => (Signal::QRef, i),
-        Binding::QdRef(i) => (Signal::QdRef, i),
-        Binding::QddRef(i) => (Signal::QddRef, i),
-        Binding::XRef(k) => (Signal::XRef, k),
-        Binding::XdRef(k) => (Signal::XdRef, k),
-        Binding::XddRef(k) => (Signal::XddRef, k),
-        _ => return None,
-    };
-    Some((s.slot(), i))
 }
 
 fn law_of(value: i32) -> Option<LawKind> {
@@ -830,44 +551,4 @@ fn source_of(value: i32) -> Option<TrajectorySource> {
 
 fn bad_start(name: &str) -> Refusal {
     Refusal::error(format!("{name}: the start value is not an item of its enumeration"))
-}
-
-fn not_bound(var: &Variable) -> Refusal {
-    Refusal::error(format!("{}: not a variable of this type in the controller FMU", var.name))
-}
-
-fn bad_value(var: &Variable, value: f64, rule: &str) -> Refusal {
-    Refusal::error(format!("{} = {value}: {rule}", var.name))
-}
-
-/// The start value as a real (an enumeration's item value, a boolean's 0/1).
-fn start_real(var: &Variable) -> Option<f64> {
-    match var.start.as_ref()? {
-        Start::Real(x) => Some(*x),
-        Start::Integer(i) => Some(*i as f64),
-        Start::Boolean(b) => Some(if *b { 1.0 } else { 0.0 }),
-        Start::String(_) => None,
-    }
-}
-
-/// Table, key and entry of a gain variable.
-fn gain_of(var: &Variable) -> Option<(&'static str, &'static str, usize)> {
-    match var.binding {
-        Binding::Gain { law, key, index } => Some((law.table(), key, index.unwrap_or(0))),
-        Binding::Common { key, index } => Some((COMMON_TABLE, key, index.unwrap_or(0))),
-        _ => None,
-    }
-}
-
-/// A fresh parameter table for `table` (a law's or `common`) on `n` joints.
-fn scratch_params(table: &str, n: usize) -> Option<ParamSet> {
-    if table == COMMON_TABLE {
-        return Some(ParamSet::new(COMMON_TABLE, COMMON_PARAMS, n));
-    }
-    LawKind::ALL.iter().find(|k| k.table() == table).map(|k| ParamSet::new(k.table(), k.params(), n))
-}
-
-/// The value in use of `key[index]` in a configured table.
-fn resolved(p: &ParamSet, key: &str, index: usize) -> Option<f64> {
-    p.resolved().find(|(s, _)| s.key == key).and_then(|(_, v)| v).and_then(|v| v.get(index).copied())
 }

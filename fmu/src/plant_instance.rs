@@ -17,6 +17,7 @@
 
 use crate::clock::Clock;
 use crate::ffi::refusal::{Answer, Refusal};
+use crate::variables::{enum_index, Binding, Variable};
 use rmc_core::control::setup::tip_payload;
 use rmc_core::plant::{Integrator, Plant, PlantConfig, PlantState};
 use rmc_core::{dynamic_params, forward_kinematics, model_with_params, FrictionColumns, Model, Workspace};
@@ -388,6 +389,73 @@ impl PlantInstance {
         }
         Ok(())
     }
+}
+
+// ---- get and set by binding (the FFI layer has checked type, causality, variability and state)
+
+impl PlantInstance {
+    /// The Real value of `var`.
+    pub fn get_real(&self, var: &Variable) -> Answer<f64> {
+        let params = &self.params;
+        Ok(match var.binding {
+            Binding::PlantTau(i) => self.tau(i),
+            Binding::PlantQ(i) => self.q(i),
+            Binding::PlantQd(i) => self.qd(i),
+            Binding::Tip(k) => self.tip(k),
+            Binding::Q0(i) => params.q0[i],
+            Binding::Qd0(i) => params.qd0[i],
+            Binding::Payload => params.payload,
+            Binding::Friction => params.friction,
+            _ => return Err(not_bound(var)),
+        })
+    }
+
+    /// Sets the Real `var` (finite: the FFI layer answered NaN and infinity for parameters).
+    pub fn set_real(&mut self, var: &Variable, value: f64) -> Answer {
+        if let Binding::PlantTau(i) = var.binding {
+            return self.set_tau(i, value, &var.name);
+        }
+        let params = &mut self.params;
+        match var.binding {
+            Binding::Q0(i) => params.q0[i] = value,
+            Binding::Qd0(i) => params.qd0[i] = value,
+            Binding::Payload => params.payload = value,
+            Binding::Friction => params.friction = value,
+            _ => return Err(not_bound(var)),
+        }
+        Ok(())
+    }
+
+    /// The Integer (or Enumeration) value of `var`.
+    pub fn get_integer(&self, var: &Variable) -> Answer<i32> {
+        let params = &self.params;
+        Ok(match var.binding {
+            Binding::CountsPerRev => params.counts_per_rev,
+            Binding::Substeps => params.substeps,
+            Binding::Integrator => INTEGRATORS.iter().position(|i| *i == params.integrator).unwrap_or(0) as i32 + 1,
+            _ => return Err(not_bound(var)),
+        })
+    }
+
+    /// Sets the Integer (or Enumeration) `var`.
+    pub fn set_integer(&mut self, var: &Variable, value: i32) -> Answer {
+        let params = &mut self.params;
+        match var.binding {
+            Binding::CountsPerRev => params.counts_per_rev = value,
+            Binding::Substeps => params.substeps = value,
+            Binding::Integrator => {
+                params.integrator = enum_index(value, INTEGRATORS.len())
+                    .map(|k| INTEGRATORS[k])
+                    .ok_or_else(|| Refusal::error(format!("`{}` = {value} is not an item", var.name)))?
+            }
+            _ => return Err(not_bound(var)),
+        }
+        Ok(())
+    }
+}
+
+fn not_bound(var: &Variable) -> Refusal {
+    Refusal::error(format!("`{}`: not a variable of this type in the plant FMU", var.name))
 }
 
 /// `dst = src` without allocating (same sizes).

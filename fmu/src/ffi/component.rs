@@ -152,7 +152,7 @@ impl Component {
         let named = |r: Refusal| Refusal { message: format!("fmi2GetReal: `{}`: {}", var.name, r.message), ..r };
         match &mut self.model {
             Model::Controller(c) => c.get_real(var).map_err(named),
-            Model::Plant(p) => plant_get_real(p, var).map_err(named),
+            Model::Plant(p) => p.get_real(var).map_err(named),
         }
     }
 
@@ -176,7 +176,7 @@ impl Component {
         let named = |r: Refusal| Refusal { message: format!("fmi2SetReal: {}", r.message), ..r };
         match &mut self.model {
             Model::Controller(c) => c.set_real(var, value).map_err(named),
-            Model::Plant(p) => plant_set_real(p, var, value).map_err(named),
+            Model::Plant(p) => p.set_real(var, value).map_err(named),
         }
     }
 
@@ -187,7 +187,7 @@ impl Component {
         let named = |r: Refusal| Refusal { message: format!("fmi2GetInteger: `{}`: {}", var.name, r.message), ..r };
         match &mut self.model {
             Model::Controller(c) => c.get_integer(var).map_err(named),
-            Model::Plant(p) => plant_get_integer(p, var).map_err(named),
+            Model::Plant(p) => p.get_integer(var).map_err(named),
         }
     }
 
@@ -210,7 +210,7 @@ impl Component {
         let named = |r: Refusal| Refusal { message: format!("fmi2SetInteger: {}", r.message), ..r };
         match &mut self.model {
             Model::Controller(c) => c.set_integer(var, value).map_err(named),
-            Model::Plant(p) => plant_set_integer(p, var, value).map_err(named),
+            Model::Plant(p) => p.set_integer(var, value).map_err(named),
         }
     }
 
@@ -443,61 +443,4 @@ fn plant_start(table: &VariableTable) -> Result<PlantParameters, String> {
         }
     }
     Ok(p)
-}
-
-fn plant_not_bound(var: &Variable) -> Refusal {
-    Refusal::error(format!("`{}`: not a variable of this type in the plant FMU", var.name))
-}
-
-fn plant_get_real(p: &mut PlantInstance, var: &Variable) -> Answer<f64> {
-    let params = p.params();
-    Ok(match var.binding {
-        Binding::PlantTau(i) => p.tau(i),
-        Binding::PlantQ(i) => p.q(i),
-        Binding::PlantQd(i) => p.qd(i),
-        Binding::Tip(k) => p.tip(k),
-        Binding::Q0(i) => params.q0[i],
-        Binding::Qd0(i) => params.qd0[i],
-        Binding::Payload => params.payload,
-        Binding::Friction => params.friction,
-        _ => return Err(plant_not_bound(var)),
-    })
-}
-
-fn plant_set_real(p: &mut PlantInstance, var: &Variable, value: f64) -> Answer {
-    let params = p.params_mut();
-    match var.binding {
-        Binding::PlantTau(i) => return p.set_tau(i, value, &var.name),
-        Binding::Q0(i) => params.q0[i] = value,
-        Binding::Qd0(i) => params.qd0[i] = value,
-        Binding::Payload => params.payload = value,
-        Binding::Friction => params.friction = value,
-        _ => return Err(plant_not_bound(var)),
-    }
-    Ok(())
-}
-
-fn plant_get_integer(p: &mut PlantInstance, var: &Variable) -> Answer<i32> {
-    let params = p.params();
-    Ok(match var.binding {
-        Binding::CountsPerRev => params.counts_per_rev,
-        Binding::Substeps => params.substeps,
-        Binding::Integrator => INTEGRATORS.iter().position(|i| *i == params.integrator).unwrap_or(0) as i32 + 1,
-        _ => return Err(plant_not_bound(var)),
-    })
-}
-
-fn plant_set_integer(p: &mut PlantInstance, var: &Variable, value: i32) -> Answer {
-    let params = p.params_mut();
-    match var.binding {
-        Binding::CountsPerRev => params.counts_per_rev = value,
-        Binding::Substeps => params.substeps = value,
-        Binding::Integrator => {
-            params.integrator = enum_index(value, INTEGRATORS.len())
-                .map(|k| INTEGRATORS[k])
-                .ok_or_else(|| Refusal::error(format!("`{}` = {value} is not an item", var.name)))?
-        }
-        _ => return Err(plant_not_bound(var)),
-    }
-    Ok(())
 }
