@@ -8,7 +8,7 @@ use crate::variables::{Binding, Variable};
 
 impl ControllerInstance {
     /// `fmi2GetDirectionalDerivative`: `dv_unknown = (∂y/∂u) dv_known` for Real outputs `y` (`tau`,
-    /// `e_norm`, `V`) and Real inputs `u`, by a central difference of the pure [`Controller::output`]
+    /// `e_norm`, `V`) and Real inputs `u`, by a central difference of the pure `Controller::output`
     /// along the direction: `(y(u + ε d) − y(u − ε d)) / (2ε)` with
     /// `ε = `[`FD_STEP`]` · max(1, ‖u‖∞) / ‖d‖∞` over the known inputs. The error is `O(ε²)` where the
     /// output is smooth (roundoff `≈ 1e-16 |y| / ε`); where it is not (the torque limit, soft stops,
