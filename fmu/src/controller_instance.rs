@@ -199,6 +199,8 @@ pub struct ControllerInstance {
     preview: Outputs,
     held: Outputs,
     started: bool,
+    /// The parameters changed since the controller was configured (or it never was).
+    stale: bool,
 }
 
 fn zero_outputs(n: usize) -> Outputs {
@@ -289,6 +291,7 @@ impl ControllerInstance {
             preview: zero_outputs(n),
             held: zero_outputs(n),
             started: false,
+            stale: true,
             model,
         })
     }
@@ -337,6 +340,16 @@ impl ControllerInstance {
     /// [`ParamSet::set_entry`](rmc_core::control::params::ParamSet::set_entry), then [`Controller::configure`] on [`controller_model`], as
     /// [`ControllerSetup::build`] does.
     pub fn exit_initialization(&mut self) -> Answer {
+        if self.stale || self.controller.is_none() {
+            self.configure()?;
+        }
+        Ok(())
+    }
+
+    /// Configures the controller from the current parameters (see
+    /// [`exit_initialization`](Self::exit_initialization)); also run when an output is read in
+    /// Initialization Mode, so that `tau` is there for an importer that asks before leaving it.
+    fn configure(&mut self) -> Answer {
         let n = self.n();
         let p = &self.params;
         let mut setup = ControllerSetup::new(p.law, self.rate_hz());
@@ -375,6 +388,7 @@ impl ControllerInstance {
         }
         self.preview_valid = false;
         self.started = false;
+        self.stale = false;
         Ok(())
     }
 
@@ -451,8 +465,8 @@ impl ControllerInstance {
     /// The outputs at the FMU's time: the tick due now (computed once per input change), or the held
     /// command between grid points.
     pub fn outputs(&mut self) -> Answer<&Outputs> {
-        if self.controller.is_none() {
-            return Err(Refusal::error("the outputs are computed from fmi2ExitInitializationMode on"));
+        if self.stale || self.controller.is_none() {
+            self.configure()?;
         }
         if !self.clock.on_grid() {
             return Ok(&self.held);
@@ -486,6 +500,7 @@ impl ControllerInstance {
 
     /// `fmi2Reset`: the start values, no controller.
     pub fn reset(&mut self) {
+        self.stale = true;
         self.params = self.start.clone();
         self.inputs = self.start_inputs.clone();
         self.clock = Clock::new(self.start.period);
@@ -518,16 +533,18 @@ impl ControllerInstance {
         {
             return Err(Refusal::error("FMU state of another arm (sizes differ)"));
         }
-        let reconfigure = s.configured && (self.controller.is_none() || s.params != self.params);
+        let reconfigure = s.configured && (self.controller.is_none() || self.stale || s.params != self.params);
         let old = std::mem::replace(&mut self.params, s.params);
         if reconfigure {
-            if let Err(e) = self.exit_initialization() {
+            if let Err(e) = self.configure() {
                 self.params = old;
+                self.stale = true;
                 return Err(e);
             }
         } else if !s.configured {
             self.controller = None;
             self.trajectory = None;
+            self.stale = true;
         }
         if let (Some(c), Some(state)) = (self.controller.as_mut(), s.controller) {
             c.restore(state)?;

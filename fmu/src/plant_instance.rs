@@ -186,8 +186,16 @@ impl PlantInstance {
         self.qd_meas.get(index).copied().unwrap_or(f64::NAN)
     }
 
-    /// Tip position coordinate `axis` (0..3) of the true state, world frame (m).
+    /// Tip position coordinate `axis` (0..3) of the true state, world frame (m); before initialization,
+    /// of `q0`.
     pub fn tip(&self, axis: usize) -> f64 {
+        if self.plant.is_none() {
+            let mut ws = Workspace::new(&self.model);
+            return match forward_kinematics(&self.model, &mut ws, &self.params.q0) {
+                Ok(()) => ws.o_m_f[self.model.tip_frame()].translation.get(axis).copied().unwrap_or(f64::NAN),
+                Err(_) => f64::NAN,
+            };
+        }
         self.tip.get(axis).copied().unwrap_or(f64::NAN)
     }
 

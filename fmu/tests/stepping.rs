@@ -238,3 +238,36 @@ fn task_space_laws_follow_x_ref_only_when_selected() {
         assert_eq!(bits(&before) != bits(&after), use_x_ref, "use_x_ref = {use_x_ref}");
     }
 }
+
+/// Outputs can be read in Initialization Mode (an importer solving its initial values asks there):
+/// `tau` then equals what it is after fmi2ExitInitializationMode, and a parameter set after that read
+/// still takes effect.
+#[test]
+fn outputs_are_readable_in_initialization_mode() {
+    let (res, f) = controller("computed-torque");
+    let tau = res.vrs("tau", 2);
+    assert_eq!(f.setup(0.0, None), Fmi2Status::Ok);
+    assert_eq!(f.enter_init(), Fmi2Status::Ok);
+    let in_init = f.reals(&tau);
+    assert_eq!(f.exit_init(), Fmi2Status::Ok);
+    assert_eq!(bits(&f.reals(&tau)), bits(&in_init));
+    // read, then change the law: the law set last is the one configured
+    let (res2, g) = controller("computed-torque");
+    assert_eq!(g.setup(0.0, None), Fmi2Status::Ok);
+    assert_eq!(g.enter_init(), Fmi2Status::Ok);
+    let _ = g.reals(&tau);
+    assert_eq!(g.set_integer(res2.vr("controller"), 1), Fmi2Status::Ok, "pd-gravity");
+    assert_eq!(g.set_reals(&res2.vrs("q", 2), &[0.2, 0.1]), Fmi2Status::Ok);
+    assert_eq!(g.exit_init(), Fmi2Status::Ok);
+    let (_, pd) = controller("pd-gravity");
+    pd.init(0.0, None);
+    assert_eq!(pd.set_reals(&res2.vrs("q", 2), &[0.2, 0.1]), Fmi2Status::Ok);
+    assert_eq!(bits(&g.reals(&tau)), bits(&pd.reals(&tau)));
+    // the plant's tip in Initialization Mode is that of q0
+    let (pres, p) = plant(|_| {});
+    assert_eq!(p.setup(0.0, None), Fmi2Status::Ok);
+    assert_eq!(p.enter_init(), Fmi2Status::Ok);
+    let x0 = p.reals(&pres.vrs("x_tip", 3));
+    assert_eq!(p.exit_init(), Fmi2Status::Ok);
+    assert_eq!(bits(&p.reals(&pres.vrs("x_tip", 3))), bits(&x0));
+}

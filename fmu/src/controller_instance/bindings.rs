@@ -2,6 +2,7 @@
 //! causality, variability and state), and the gains' "unset means derived" rule of
 //! [`crate::variables`]: a gain is explicit only when set to a value whose bits differ from its start.
 
+use super::derivative::signal_of;
 use super::{law_of, source_of, ControllerInstance, GainEntry, Signal};
 use crate::ffi::refusal::{Answer, Refusal};
 use crate::settings::TrajectorySource;
@@ -45,6 +46,9 @@ impl ControllerInstance {
 
     /// Sets the Real `var` to `value` (finite: the FFI layer answered NaN and infinity).
     pub fn set_real(&mut self, var: &Variable, value: f64) -> Answer {
+        if signal_of(var.binding).is_none() {
+            self.stale = true;
+        }
         let t = &mut self.params.trajectory;
         match var.binding {
             Binding::Q(i) => self.set_input(Signal::Q, i, value),
@@ -97,6 +101,7 @@ impl ControllerInstance {
 
     /// Sets the Integer (or Enumeration) `var`.
     pub fn set_integer(&mut self, var: &Variable, value: i32) -> Answer {
+        self.stale = true;
         match var.binding {
             Binding::Controller => {
                 self.params.law = law_of(value).ok_or_else(|| bad_value(var, value as f64, "not an item"))?
@@ -130,6 +135,7 @@ impl ControllerInstance {
 
     /// Sets the Boolean `var`.
     pub fn set_boolean(&mut self, var: &Variable, value: bool) -> Answer {
+        self.stale = true;
         match var.binding {
             Binding::UseXRef => self.params.use_x_ref = value,
             Binding::Gain { .. } | Binding::Common { .. } => self.set_gain(var, if value { 1.0 } else { 0.0 })?,
@@ -174,7 +180,7 @@ impl ControllerInstance {
         if let Some(v) = self.params.gains.get(&entry) {
             return *v;
         }
-        if let Some(c) = &self.controller {
+        if let Some(c) = self.controller.as_ref().filter(|_| !self.stale) {
             let set = if table == COMMON_TABLE {
                 Some(c.common_params())
             } else if table == c.kind().table() {

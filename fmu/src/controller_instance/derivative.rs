@@ -82,7 +82,7 @@ impl ControllerInstance {
 pub const FD_STEP: f64 = 6.055_454_452_393_343e-6;
 
 /// The input slot and entry of an input variable.
-fn signal_of(b: Binding) -> Option<(usize, usize)> {
+pub(super) fn signal_of(b: Binding) -> Option<(usize, usize)> {
     let (s, i) = match b {
         Binding::Q(i) => (Signal::Q, i),
         Binding::Qd(i) => (Signal::Qd, i),
