@@ -2,7 +2,8 @@
 //!
 //! The controller is built as `rmc sim` builds it ([`ControllerSetup::config`] with the gains file from
 //! `resources/`, then every gain parameter the importer set through [`ParamSet::set_entry`](rmc_core::control::params::ParamSet::set_entry), then
-//! [`Controller::configure`] on [`controller_model`]), at `fmi2ExitInitializationMode`. Each control tick
+//! [`Controller::configure`] on [`controller_model`]), at `fmi2ExitInitializationMode` (or at the first
+//! output read in Initialization Mode, and again if a parameter changes after it). Each control tick
 //! runs [`ClosedLoop::tick`](rmc_core::simulation::ClosedLoop::tick)'s sequence: the measured `q`, `q̇`
 //! (inputs), the reference at `t_k` (inputs, or the built-in trajectory sampled at `t_k − t0`), for
 //! task-space laws the task reference ([`task_reference_from_joints`] of the joint reference unless

@@ -230,7 +230,8 @@ impl PlantInstance {
         })
     }
 
-    /// The arm with its friction scaled by `friction` (the model itself when 1).
+    /// The arm with its viscous and Coulomb friction scaled by `friction` (the model itself when 1;
+    /// a Stribeck term, where the robot file gives one, is not scaled).
     fn plant_model(&self) -> Answer<Model> {
         let f = self.params.friction;
         if !(f >= 0.0 && f.is_finite()) {

@@ -224,3 +224,22 @@ fn instances_are_independent() {
     assert_eq!(results[0], alone_a);
     assert_eq!(results[1], alone_b);
 }
+
+/// After an fmi2Error the instance is in Error: stepping is refused, but restoring an FMU state saved
+/// before brings it back to stepping, and the run goes on as if the error had not happened.
+#[test]
+fn restoring_a_state_recovers_from_an_error() {
+    let mut l = Loop::new(LawKind::Pid, Arm::Planar2);
+    l.init();
+    l.run(20);
+    let cs = l.ctrl.get_state();
+    let (ps, t_saved) = (l.plant.get_state(), l.t);
+    let want = l.run(20);
+    // an unknown value reference: fmi2Error, the instance is in Error
+    assert_eq!(l.ctrl.get_reals(&[u32::MAX]).0, Fmi2Status::Error);
+    assert_eq!(l.ctrl.step(l.t, H), Fmi2Status::Error, "no step in Error");
+    assert_eq!(l.ctrl.set_state(cs), Fmi2Status::Ok, "{:?}", l.ctrl.log.all());
+    assert_eq!(l.plant.set_state(ps), Fmi2Status::Ok);
+    l.t = t_saved;
+    assert_eq!(l.run(20), want);
+}
