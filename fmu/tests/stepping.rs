@@ -271,3 +271,43 @@ fn outputs_are_readable_in_initialization_mode() {
     assert_eq!(p.exit_init(), Fmi2Status::Ok);
     assert_eq!(bits(&p.reals(&pres.vrs("x_tip", 3))), bits(&x0));
 }
+
+/// A choice parameter set through fmi2SetInteger (`common.velocity_estimator` = differentiator) configures
+/// the controller as the same choice in a gains file does (bits), and differs from the default.
+#[test]
+fn enumeration_gains_set_by_the_importer_equal_the_gains_file() {
+    let run = |f: &Fmu, res: &Resources| -> Vec<u64> {
+        f.init(0.0, None);
+        let (q, tau) = (res.vrs("q", 2), res.vrs("tau", 2));
+        let mut out = Vec::new();
+        let mut t = 0.0;
+        for k in 0..50 {
+            let x = 0.01 * k as f64;
+            assert_eq!(f.set_reals(&q, &[0.1 + x * x, -0.2 + x]), Fmi2Status::Ok);
+            out.extend(bits(&f.reals(&tau)));
+            assert_eq!(f.step(t, 1e-3), Fmi2Status::Ok);
+            t += 1e-3;
+        }
+        out
+    };
+    let edit = |s: &mut rmc_fmu::settings::Settings| {
+        s.controller.law = "pd-gravity".into();
+        s.controller.trajectory = TrajectorySource::Quintic;
+    };
+    let plain = Resources::new(FmuKind::Controller, Arm::Planar2, edit);
+    let set = Fmu::new(&plain, "set");
+    let vr = plain.vr("common.velocity_estimator");
+    assert_eq!(set.set_integer(vr, 2), Fmi2Status::Ok);
+    let by_set = run(&set, &plain);
+    assert_eq!(set.get_integer(vr), (Fmi2Status::Ok, 2));
+    let filed = Resources::with_gains(
+        FmuKind::Controller,
+        Arm::Planar2,
+        Some("[common]\nvelocity_estimator = \"differentiator\"\n"),
+        edit,
+    );
+    let by_file = run(&Fmu::new(&filed, "file"), &filed);
+    assert_eq!(by_set, by_file);
+    let default = run(&Fmu::new(&plain, "default"), &plain);
+    assert_ne!(by_set, default);
+}

@@ -162,7 +162,12 @@ impl ControllerInstance {
     fn set_gain(&mut self, var: &Variable, value: f64) -> Answer {
         let (table, key, index) = gain_of(var).ok_or_else(|| not_bound(var))?;
         let entry = GainEntry { table: table.to_string(), key: key.to_string(), index };
-        if start_real(var).is_some_and(|s| s.to_bits() == value.to_bits()) {
+        // `value` is in ParamSet's terms (an enumeration's item index, a switch's 0/1): so is the start
+        let start = match var.ty {
+            VarType::Enumeration(_) => start_real(var).map(|s| s - 1.0),
+            _ => start_real(var),
+        };
+        if start.is_some_and(|s| s.to_bits() == value.to_bits()) {
             self.params.gains.remove(&entry);
             return Ok(());
         }

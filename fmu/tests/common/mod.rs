@@ -39,6 +39,11 @@ static COUNTER: AtomicUsize = AtomicUsize::new(0);
 impl Resources {
     /// Resources for `kind` on `arm`, with the settings changed by `edit`.
     pub fn new(kind: FmuKind, arm: Arm, edit: impl FnOnce(&mut Settings)) -> Self {
+        Self::with_gains(kind, arm, None, edit)
+    }
+
+    /// As [`Resources::new`], with a gains file `gains.toml` of this text.
+    pub fn with_gains(kind: FmuKind, arm: Arm, gains: Option<&str>, edit: impl FnOnce(&mut Settings)) -> Self {
         let dir = std::env::temp_dir().join(format!(
             "rmc-fmu-test-{}-{} dir",
             std::process::id(),
@@ -56,6 +61,10 @@ impl Resources {
                 Lock { joint: "panda_finger_joint1".into(), value: 0.0 },
                 Lock { joint: "panda_finger_joint2".into(), value: 0.0 },
             ];
+        }
+        if let Some(text) = gains {
+            std::fs::write(dir.join("gains.toml"), text).unwrap();
+            settings = settings.with_gains("gains.toml", text.as_bytes());
         }
         edit(&mut settings);
         std::fs::write(dir.join("settings.toml"), settings.to_toml().unwrap()).unwrap();
