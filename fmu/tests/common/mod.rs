@@ -350,6 +350,18 @@ impl Fmu {
         t
     }
 
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`, or `default` when the call is refused (before
+    /// initialization, in Error).
+    pub fn last_successful_time_or(&self, default: f64) -> f64 {
+        let mut t = f64::NAN;
+        let s = unsafe { fmi2GetRealStatus(self.c, Fmi2StatusKind::LastSuccessfulTime as i32, &mut t) };
+        if s == Fmi2Status::Ok {
+            t
+        } else {
+            default
+        }
+    }
+
     /// `fmi2GetBooleanStatus(fmi2Terminated)`.
     pub fn terminated(&self) -> bool {
         let mut b = -1;
