@@ -49,8 +49,6 @@ pub struct Component {
     pub table: VariableTable,
     /// Controller or plant.
     pub model: Model,
-    /// The status of the last `fmi2DoStep`.
-    pub last_step: Fmi2Status,
 }
 
 impl Component {
@@ -80,15 +78,7 @@ impl Component {
                 Model::Plant(Box::new(p))
             }
         };
-        Ok(Self {
-            magic: COMPONENT_MAGIC,
-            logger,
-            state: State::Instantiated,
-            guid: own,
-            table,
-            model: instance,
-            last_step: Fmi2Status::Ok,
-        })
+        Ok(Self { magic: COMPONENT_MAGIC, logger, state: State::Instantiated, guid: own, table, model: instance })
     }
 
     /// Logs `message` in the events category.
@@ -277,7 +267,6 @@ impl Component {
             Model::Plant(p) => p.reset(),
         }
         self.state = State::Instantiated;
-        self.last_step = Fmi2Status::Ok;
     }
 
     /// The FMU's time (s).

@@ -63,12 +63,8 @@ pub unsafe extern "C" fn fmi2DoStep(
 ) -> Fmi2Status {
     unsafe {
         entry(c, Function::DoStep, |comp| match comp.do_step(currentCommunicationPoint, communicationStepSize) {
-            Ok(()) => {
-                comp.last_step = Fmi2Status::Ok;
-                Ok(Fmi2Status::Ok)
-            }
+            Ok(()) => Ok(Fmi2Status::Ok),
             Err(r) => {
-                comp.last_step = r.status;
                 if r.status == Fmi2Status::Discard {
                     comp.state = State::StepFailed;
                 }
