@@ -15,7 +15,9 @@
 //! `fmi2SetDebugLogging(on, n, categories)` switches the named categories (`logAll`: all of them).
 //!
 //! The logger is variadic with a printf format: it is always called with the format `"%s"` and the message
-//! as the argument, so a `%` in a variable name or a path cannot be read as a conversion.
+//! as the argument, so a `%` in a variable name or a path cannot be read as a conversion. The message
+//! starts with the instance name (`ctrl: fmi2DoStep: ...`), which is also passed as `instanceName`:
+//! importers that print only the message (fmpy) still say which instance spoke.
 
 use crate::ffi::types::{Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status};
 use std::ffi::CString;
@@ -147,7 +149,8 @@ impl Logger {
         }
         let Some(cb) = self.callback else { return };
         let cat = c_string(category.name());
-        let msg = c_string(message);
+        // the instance name leads the message too: importers such as fmpy print only the message
+        let msg = c_string(&format!("{}: {message}", self.instance_name()));
         // SAFETY: the importer's logger, called with valid NUL-terminated strings that outlive the call and
         // a "%s" format consuming exactly the one string argument.
         unsafe {

@@ -206,7 +206,11 @@ fn logging_honours_set_debug_logging_and_always_passes_a_percent_s_format() {
     let f = Fmu::new(&res, "log%s%n");
     f.init(0.0, None);
     assert!(f.log.all().iter().any(|m| m.category == "logEvents"), "loggingOn: events are logged");
-    assert!(f.log.all().iter().all(|m| m.format == "%s" && m.instance == "log%s%n"));
+    assert!(f
+        .log
+        .all()
+        .iter()
+        .all(|m| m.format == "%s" && m.instance == "log%s%n" && m.message.starts_with("log%s%n: ")));
     let cats = [CString::new("logEvents").unwrap()];
     let ptrs: Vec<Fmi2String> = cats.iter().map(|c| c.as_ptr()).collect();
     unsafe {
