@@ -141,11 +141,11 @@ fn external_reference_and_repeated_reads_are_bit_identical() {
     }
 }
 
-/// The bundled Panda with computed torque, PID and the adaptive law (the demo's arm).
+/// The bundled Panda (the demo's arm) with every law, the task-space ones included.
 #[test]
 fn panda_equals_rmc_sim_bit_for_bit() {
-    for law in [LawKind::ComputedTorque, LawKind::Pid, LawKind::Adaptive] {
-        let ticks = 500;
+    for &law in LawKind::ALL {
+        let ticks = 300;
         let sim = sim_torques(Arm::Panda, law, ticks).unwrap();
         let fmu = fmu_torques(Arm::Panda, law, ticks, false, 1);
         assert_bits(&sim, &fmu, law.name());
