@@ -17,6 +17,7 @@
 
 use crate::clock::Clock;
 use crate::ffi::refusal::{Answer, Refusal};
+use crate::variables::{enum_index, Binding, Variable};
 use rmc_core::control::setup::tip_payload;
 use rmc_core::plant::{Integrator, Plant, PlantConfig, PlantState};
 use rmc_core::{dynamic_params, forward_kinematics, model_with_params, FrictionColumns, Model, Workspace};
@@ -185,8 +186,16 @@ impl PlantInstance {
         self.qd_meas.get(index).copied().unwrap_or(f64::NAN)
     }
 
-    /// Tip position coordinate `axis` (0..3) of the true state, world frame (m).
+    /// Tip position coordinate `axis` (0..3) of the true state, world frame (m); before initialization,
+    /// of `q0`.
     pub fn tip(&self, axis: usize) -> f64 {
+        if self.plant.is_none() {
+            let mut ws = Workspace::new(&self.model);
+            return match forward_kinematics(&self.model, &mut ws, &self.params.q0) {
+                Ok(()) => ws.o_m_f[self.model.tip_frame()].translation.get(axis).copied().unwrap_or(f64::NAN),
+                Err(_) => f64::NAN,
+            };
+        }
         self.tip.get(axis).copied().unwrap_or(f64::NAN)
     }
 
@@ -221,7 +230,8 @@ impl PlantInstance {
         })
     }
 
-    /// The arm with its friction scaled by `friction` (the model itself when 1).
+    /// The arm with its viscous and Coulomb friction scaled by `friction` (the model itself when 1;
+    /// a Stribeck term, where the robot file gives one, is not scaled).
     fn plant_model(&self) -> Answer<Model> {
         let f = self.params.friction;
         if !(f >= 0.0 && f.is_finite()) {
@@ -388,6 +398,73 @@ impl PlantInstance {
         }
         Ok(())
     }
+}
+
+// ---- get and set by binding (the FFI layer has checked type, causality, variability and state)
+
+impl PlantInstance {
+    /// The Real value of `var`.
+    pub fn get_real(&self, var: &Variable) -> Answer<f64> {
+        let params = &self.params;
+        Ok(match var.binding {
+            Binding::PlantTau(i) => self.tau(i),
+            Binding::PlantQ(i) => self.q(i),
+            Binding::PlantQd(i) => self.qd(i),
+            Binding::Tip(k) => self.tip(k),
+            Binding::Q0(i) => params.q0[i],
+            Binding::Qd0(i) => params.qd0[i],
+            Binding::Payload => params.payload,
+            Binding::Friction => params.friction,
+            _ => return Err(not_bound(var)),
+        })
+    }
+
+    /// Sets the Real `var` (finite: the FFI layer answered NaN and infinity for parameters).
+    pub fn set_real(&mut self, var: &Variable, value: f64) -> Answer {
+        if let Binding::PlantTau(i) = var.binding {
+            return self.set_tau(i, value, &var.name);
+        }
+        let params = &mut self.params;
+        match var.binding {
+            Binding::Q0(i) => params.q0[i] = value,
+            Binding::Qd0(i) => params.qd0[i] = value,
+            Binding::Payload => params.payload = value,
+            Binding::Friction => params.friction = value,
+            _ => return Err(not_bound(var)),
+        }
+        Ok(())
+    }
+
+    /// The Integer (or Enumeration) value of `var`.
+    pub fn get_integer(&self, var: &Variable) -> Answer<i32> {
+        let params = &self.params;
+        Ok(match var.binding {
+            Binding::CountsPerRev => params.counts_per_rev,
+            Binding::Substeps => params.substeps,
+            Binding::Integrator => INTEGRATORS.iter().position(|i| *i == params.integrator).unwrap_or(0) as i32 + 1,
+            _ => return Err(not_bound(var)),
+        })
+    }
+
+    /// Sets the Integer (or Enumeration) `var`.
+    pub fn set_integer(&mut self, var: &Variable, value: i32) -> Answer {
+        let params = &mut self.params;
+        match var.binding {
+            Binding::CountsPerRev => params.counts_per_rev = value,
+            Binding::Substeps => params.substeps = value,
+            Binding::Integrator => {
+                params.integrator = enum_index(value, INTEGRATORS.len())
+                    .map(|k| INTEGRATORS[k])
+                    .ok_or_else(|| Refusal::error(format!("`{}` = {value} is not an item", var.name)))?
+            }
+            _ => return Err(not_bound(var)),
+        }
+        Ok(())
+    }
+}
+
+fn not_bound(var: &Variable) -> Refusal {
+    Refusal::error(format!("`{}`: not a variable of this type in the plant FMU", var.name))
 }
 
 /// `dst = src` without allocating (same sizes).

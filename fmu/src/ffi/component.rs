@@ -49,8 +49,6 @@ pub struct Component {
     pub table: VariableTable,
     /// Controller or plant.
     pub model: Model,
-    /// The status of the last `fmi2DoStep`.
-    pub last_step: Fmi2Status,
 }
 
 impl Component {
@@ -80,15 +78,7 @@ impl Component {
                 Model::Plant(Box::new(p))
             }
         };
-        Ok(Self {
-            magic: COMPONENT_MAGIC,
-            logger,
-            state: State::Instantiated,
-            guid: own,
-            table,
-            model: instance,
-            last_step: Fmi2Status::Ok,
-        })
+        Ok(Self { magic: COMPONENT_MAGIC, logger, state: State::Instantiated, guid: own, table, model: instance })
     }
 
     /// Logs `message` in the events category.
@@ -96,14 +86,8 @@ impl Component {
         self.logger.log_in(Category::Events, Fmi2Status::Ok, message);
     }
 
-    fn variable(&self, vr: Fmi2ValueReference, function: Function) -> Answer<Variable> {
-        self.table.by_vr(vr).cloned().ok_or_else(|| {
-            Refusal::error(format!(
-                "{}: unknown value reference {vr} (this FMU has 0..{})",
-                function.name(),
-                self.table.vars().len()
-            ))
-        })
+    fn variable(&self, vr: Fmi2ValueReference, function: Function) -> Answer<&Variable> {
+        variable(&self.table, vr, function)
     }
 
     fn check_type(var: &Variable, wanted: &str, function: Function) -> Answer {
@@ -124,7 +108,7 @@ impl Component {
         }
     }
 
-    fn check_settable(&self, var: &Variable, function: Function) -> Answer {
+    fn check_settable(state: State, var: &Variable, function: Function) -> Answer {
         match var.causality {
             Causality::Parameter | Causality::Input => {}
             other => {
@@ -136,13 +120,13 @@ impl Component {
                 )))
             }
         }
-        let before_init = matches!(self.state, State::Instantiated | State::InitializationMode);
+        let before_init = matches!(state, State::Instantiated | State::InitializationMode);
         if var.causality == Causality::Parameter && var.variability == Variability::Fixed && !before_init {
             return Err(Refusal::error(format!(
                 "{}: `{}` is a fixed parameter: it can be set only before fmi2ExitInitializationMode (now {})",
                 function.name(),
                 var.name,
-                self.state.name()
+                state.name()
             )));
         }
         if var.variability == Variability::Constant {
@@ -153,20 +137,20 @@ impl Component {
 
     /// `fmi2GetReal` of one value reference.
     pub fn get_real(&mut self, vr: Fmi2ValueReference) -> Answer<f64> {
-        let var = self.variable(vr, Function::GetReal)?;
-        Self::check_type(&var, "Real", Function::GetReal)?;
+        let var = variable(&self.table, vr, Function::GetReal)?;
+        Self::check_type(var, "Real", Function::GetReal)?;
         let named = |r: Refusal| Refusal { message: format!("fmi2GetReal: `{}`: {}", var.name, r.message), ..r };
         match &mut self.model {
-            Model::Controller(c) => c.get_real(&var).map_err(named),
-            Model::Plant(p) => plant_get_real(p, &var).map_err(named),
+            Model::Controller(c) => c.get_real(var).map_err(named),
+            Model::Plant(p) => p.get_real(var).map_err(named),
         }
     }
 
     /// `fmi2SetReal` of one value reference.
     pub fn set_real(&mut self, vr: Fmi2ValueReference, value: f64) -> Answer {
-        let var = self.variable(vr, Function::SetReal)?;
-        Self::check_type(&var, "Real", Function::SetReal)?;
-        self.check_settable(&var, Function::SetReal)?;
+        let var = variable(&self.table, vr, Function::SetReal)?;
+        Self::check_type(var, "Real", Function::SetReal)?;
+        Self::check_settable(self.state, var, Function::SetReal)?;
         if !value.is_finite() {
             let msg = format!("fmi2SetReal: `{}` = {value}: a non-finite value is refused (not taken)", var.name);
             return Err(if var.causality == Causality::Input { Refusal::discard(msg) } else { Refusal::error(msg) });
@@ -181,27 +165,27 @@ impl Component {
         }
         let named = |r: Refusal| Refusal { message: format!("fmi2SetReal: {}", r.message), ..r };
         match &mut self.model {
-            Model::Controller(c) => c.set_real(&var, value).map_err(named),
-            Model::Plant(p) => plant_set_real(p, &var, value).map_err(named),
+            Model::Controller(c) => c.set_real(var, value).map_err(named),
+            Model::Plant(p) => p.set_real(var, value).map_err(named),
         }
     }
 
     /// `fmi2GetInteger` of one value reference (Integers and Enumerations).
     pub fn get_integer(&mut self, vr: Fmi2ValueReference) -> Answer<i32> {
-        let var = self.variable(vr, Function::GetInteger)?;
-        Self::check_type(&var, "Integer", Function::GetInteger)?;
+        let var = variable(&self.table, vr, Function::GetInteger)?;
+        Self::check_type(var, "Integer", Function::GetInteger)?;
         let named = |r: Refusal| Refusal { message: format!("fmi2GetInteger: `{}`: {}", var.name, r.message), ..r };
         match &mut self.model {
-            Model::Controller(c) => c.get_integer(&var).map_err(named),
-            Model::Plant(p) => plant_get_integer(p, &var).map_err(named),
+            Model::Controller(c) => c.get_integer(var).map_err(named),
+            Model::Plant(p) => p.get_integer(var).map_err(named),
         }
     }
 
     /// `fmi2SetInteger` of one value reference.
     pub fn set_integer(&mut self, vr: Fmi2ValueReference, value: i32) -> Answer {
-        let var = self.variable(vr, Function::SetInteger)?;
-        Self::check_type(&var, "Integer", Function::SetInteger)?;
-        self.check_settable(&var, Function::SetInteger)?;
+        let var = variable(&self.table, vr, Function::SetInteger)?;
+        Self::check_type(var, "Integer", Function::SetInteger)?;
+        Self::check_settable(self.state, var, Function::SetInteger)?;
         if let VarType::Enumeration(t) = var.ty {
             let items = self.table.enum_types().get(t).map_or(0, |t| t.items.len());
             if enum_index(value, items).is_none() {
@@ -215,28 +199,28 @@ impl Component {
         }
         let named = |r: Refusal| Refusal { message: format!("fmi2SetInteger: {}", r.message), ..r };
         match &mut self.model {
-            Model::Controller(c) => c.set_integer(&var, value).map_err(named),
-            Model::Plant(p) => plant_set_integer(p, &var, value).map_err(named),
+            Model::Controller(c) => c.set_integer(var, value).map_err(named),
+            Model::Plant(p) => p.set_integer(var, value).map_err(named),
         }
     }
 
     /// `fmi2GetBoolean` of one value reference.
     pub fn get_boolean(&mut self, vr: Fmi2ValueReference) -> Answer<bool> {
-        let var = self.variable(vr, Function::GetBoolean)?;
-        Self::check_type(&var, "Boolean", Function::GetBoolean)?;
+        let var = variable(&self.table, vr, Function::GetBoolean)?;
+        Self::check_type(var, "Boolean", Function::GetBoolean)?;
         match &mut self.model {
-            Model::Controller(c) => c.get_boolean(&var),
+            Model::Controller(c) => c.get_boolean(var),
             Model::Plant(_) => Err(Refusal::error(format!("`{}`: not a Boolean of the plant", var.name))),
         }
     }
 
     /// `fmi2SetBoolean` of one value reference.
     pub fn set_boolean(&mut self, vr: Fmi2ValueReference, value: bool) -> Answer {
-        let var = self.variable(vr, Function::SetBoolean)?;
-        Self::check_type(&var, "Boolean", Function::SetBoolean)?;
-        self.check_settable(&var, Function::SetBoolean)?;
+        let var = variable(&self.table, vr, Function::SetBoolean)?;
+        Self::check_type(var, "Boolean", Function::SetBoolean)?;
+        Self::check_settable(self.state, var, Function::SetBoolean)?;
         match &mut self.model {
-            Model::Controller(c) => c.set_boolean(&var, value),
+            Model::Controller(c) => c.set_boolean(var, value),
             Model::Plant(_) => Err(Refusal::error(format!("`{}`: not a Boolean of the plant", var.name))),
         }
     }
@@ -244,7 +228,7 @@ impl Component {
     /// `fmi2GetString`/`fmi2SetString`: this FMU has no String variable; the answer names what `vr` is.
     pub fn string(&self, vr: Fmi2ValueReference, function: Function) -> Refusal {
         match self.variable(vr, function) {
-            Ok(var) => match Self::check_type(&var, "String", function) {
+            Ok(var) => match Self::check_type(var, "String", function) {
                 Err(r) => r,
                 Ok(()) => Refusal::error(format!("{}: `{}` is not bound", function.name(), var.name)),
             },
@@ -283,7 +267,6 @@ impl Component {
             Model::Plant(p) => p.reset(),
         }
         self.state = State::Instantiated;
-        self.last_step = Fmi2Status::Ok;
     }
 
     /// The FMU's time (s).
@@ -332,15 +315,41 @@ impl Component {
         Ok(())
     }
 
-    /// `fmi2GetDirectionalDerivative`.
+    /// `fmi2GetDirectionalDerivative` of the controller's Real outputs with respect to its Real inputs
+    /// ([`ControllerInstance::directional_derivative`]); the plant provides none.
     pub fn directional_derivative(
         &mut self,
-        _unknown: &[Fmi2ValueReference],
-        _known: &[Fmi2ValueReference],
-        _dv_known: &[f64],
-        _dv_unknown: &mut [f64],
+        unknown: &[Fmi2ValueReference],
+        known: &[Fmi2ValueReference],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
     ) -> Answer {
-        Err(Refusal::error("fmi2GetDirectionalDerivative: not provided by this FMU"))
+        let f = Function::GetDirectionalDerivative;
+        let lookup = |vrs: &[Fmi2ValueReference]| -> Answer<Vec<Variable>> {
+            vrs.iter()
+                .map(|vr| {
+                    let v = self.variable(*vr, f)?;
+                    Self::check_type(v, "Real", f)?;
+                    Ok(v.clone())
+                })
+                .collect()
+        };
+        let (u, k) = (lookup(unknown)?, lookup(known)?);
+        let named = |r: Refusal| Refusal { message: format!("{}: {}", f.name(), r.message), ..r };
+        match &mut self.model {
+            Model::Controller(c) => c
+                .directional_derivative(
+                    &u.iter().collect::<Vec<_>>(),
+                    &k.iter().collect::<Vec<_>>(),
+                    dv_known,
+                    dv_unknown,
+                )
+                .map_err(named),
+            Model::Plant(_) => Err(Refusal::error(format!(
+                "{}: the plant FMU provides no directional derivatives (providesDirectionalDerivative=\"false\")",
+                f.name()
+            ))),
+        }
     }
 
     /// Restores an FMU state from bytes (checked: magic, version, kind, GUID, length, hash, payload).
@@ -360,6 +369,17 @@ impl Component {
         self.state = state;
         Ok(())
     }
+}
+
+/// The variable with value reference `vr`, or an error naming it.
+fn variable(table: &VariableTable, vr: Fmi2ValueReference, function: Function) -> Answer<&Variable> {
+    table.by_vr(vr).ok_or_else(|| {
+        Refusal::error(format!(
+            "{}: unknown value reference {vr} (this FMU has 0..{})",
+            function.name(),
+            table.vars().len()
+        ))
+    })
 }
 
 fn type_name(t: VarType) -> &'static str {
@@ -412,61 +432,4 @@ fn plant_start(table: &VariableTable) -> Result<PlantParameters, String> {
         }
     }
     Ok(p)
-}
-
-fn plant_not_bound(var: &Variable) -> Refusal {
-    Refusal::error(format!("`{}`: not a variable of this type in the plant FMU", var.name))
-}
-
-fn plant_get_real(p: &mut PlantInstance, var: &Variable) -> Answer<f64> {
-    let params = p.params();
-    Ok(match var.binding {
-        Binding::PlantTau(i) => p.tau(i),
-        Binding::PlantQ(i) => p.q(i),
-        Binding::PlantQd(i) => p.qd(i),
-        Binding::Tip(k) => p.tip(k),
-        Binding::Q0(i) => params.q0[i],
-        Binding::Qd0(i) => params.qd0[i],
-        Binding::Payload => params.payload,
-        Binding::Friction => params.friction,
-        _ => return Err(plant_not_bound(var)),
-    })
-}
-
-fn plant_set_real(p: &mut PlantInstance, var: &Variable, value: f64) -> Answer {
-    let params = p.params_mut();
-    match var.binding {
-        Binding::PlantTau(i) => return p.set_tau(i, value, &var.name),
-        Binding::Q0(i) => params.q0[i] = value,
-        Binding::Qd0(i) => params.qd0[i] = value,
-        Binding::Payload => params.payload = value,
-        Binding::Friction => params.friction = value,
-        _ => return Err(plant_not_bound(var)),
-    }
-    Ok(())
-}
-
-fn plant_get_integer(p: &mut PlantInstance, var: &Variable) -> Answer<i32> {
-    let params = p.params();
-    Ok(match var.binding {
-        Binding::CountsPerRev => params.counts_per_rev,
-        Binding::Substeps => params.substeps,
-        Binding::Integrator => INTEGRATORS.iter().position(|i| *i == params.integrator).unwrap_or(0) as i32 + 1,
-        _ => return Err(plant_not_bound(var)),
-    })
-}
-
-fn plant_set_integer(p: &mut PlantInstance, var: &Variable, value: i32) -> Answer {
-    let params = p.params_mut();
-    match var.binding {
-        Binding::CountsPerRev => params.counts_per_rev = value,
-        Binding::Substeps => params.substeps = value,
-        Binding::Integrator => {
-            params.integrator = enum_index(value, INTEGRATORS.len())
-                .map(|k| INTEGRATORS[k])
-                .ok_or_else(|| Refusal::error(format!("`{}` = {value} is not an item", var.name)))?
-        }
-        _ => return Err(plant_not_bound(var)),
-    }
-    Ok(())
 }
