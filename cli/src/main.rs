@@ -8,6 +8,7 @@ mod dbc;
 mod drive_sim;
 mod dynamics;
 mod info;
+mod log;
 mod plot;
 mod sim;
 
@@ -29,6 +30,9 @@ pub enum CliError {
     /// From the drive simulator.
     #[error(transparent)]
     DriveSim(#[from] rmc_drive_sim::Error),
+    /// From the bridge's telemetry files (cycle log, candump log).
+    #[error(transparent)]
+    Telemetry(#[from] rmc_bridge::telemetry::TelemetryError),
     /// An error about one input file: the file, then the error.
     #[error("{}: {source}", path.display())]
     InFile {
@@ -90,6 +94,8 @@ enum Command {
     DriveSim(drive_sim::DriveSimArgs),
     /// The DBC database of a bridge configuration (stdout by default).
     Dbc(dbc::DbcArgs),
+    /// Read the telemetry of `rmc bridge --log DIR`: a summary, CSV or a PNG plot of the cycle log; a summary of the frame log.
+    Log(log::LogArgs),
 }
 
 fn main() -> ExitCode {
@@ -101,6 +107,7 @@ fn main() -> ExitCode {
         Command::Info(a) => info::run(a),
         Command::DriveSim(a) => drive_sim::run(a),
         Command::Dbc(a) => dbc::run(a),
+        Command::Log(a) => log::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
