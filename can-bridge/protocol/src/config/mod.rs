@@ -3,7 +3,10 @@
 //! ```toml
 //! [master]                       # optional; defaults shown
 //! node_id = 127                  # CANopen node id of the bridge (heartbeat 0x700 + id)
-//! heartbeat_ms = 100             # heartbeat period of master and drives (0x1017), ms
+//! heartbeat_ms = 100             # the master's heartbeat period (0x700 + node_id), ms
+//! drive_heartbeat_ms = 100       # the drives' producer heartbeat (0x1017), ms; default heartbeat_ms
+//! heartbeat_timeout_ms = 300     # the drives' consumer time of the master's heartbeat (0x1016:1), ms;
+//!                                # default and minimum 3 x heartbeat_ms
 //! rate_hz = 1000                 # control / SYNC rate, Hz
 //!
 //! [safety]                       # optional; defaults shown
@@ -12,6 +15,11 @@
 //! hold_ms = 200                  # how long "hold" keeps the position before disabling, ms
 //! max_velocity = 2.0             # joint velocity limit, rad/s
 //! soft_limit_margin = 0.05       # margin inside the URDF position limits, rad
+//! quick_stop_option = 2          # 0x605A, 1..=8 (0 coasts: refused)
+//! disable_operation_option = 1   # 0x605C, 1 (0 coasts: refused)
+//! fault_reaction_option = 2      # 0x605E, 1..=4 (0 coasts: refused)
+//! abort_connection_option = 3    # 0x6007, 1 fault | 3 quick stop (0 no action, 2 coasts: refused)
+//! error_behaviour = 0            # 0x1029:1, 0 pre-operational | 1 no change | 2 stopped
 //!
 //! [[bus]]
 //! interface = "can0"
@@ -50,5 +58,7 @@ mod validate;
 pub use parse::{DEFAULT_KD_MAX, DEFAULT_KP_MAX};
 pub use types::{
     BridgeConfig, BusConfig, Cia402Params, Direction, JointConfig, JointProtocol, MasterConfig, MitParams, Protocol,
-    SafetyConfig, StopMode, DEFAULT_BITRATE, DEFAULT_HEARTBEAT_MS, DEFAULT_MASTER_NODE_ID, DEFAULT_RATE_HZ,
+    SafetyConfig, StopMode, DEFAULT_ABORT_CONNECTION_OPTION, DEFAULT_BITRATE, DEFAULT_DISABLE_OPERATION_OPTION,
+    DEFAULT_ERROR_BEHAVIOUR, DEFAULT_FAULT_REACTION_OPTION, DEFAULT_HEARTBEAT_MS, DEFAULT_MASTER_NODE_ID,
+    DEFAULT_QUICK_STOP_OPTION, DEFAULT_RATE_HZ, MIN_CONSUMER_PERIODS,
 };

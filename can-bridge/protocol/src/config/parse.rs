@@ -58,6 +58,7 @@ struct RawJoint {
     kp_max: Option<f64>,
     kd_max: Option<f64>,
     master_id: Option<u16>,
+    command_timeout_ms: Option<u32>,
 }
 
 impl RawJoint {
@@ -81,6 +82,7 @@ impl RawJoint {
                 forbid("kp_max", self.kp_max.is_some())?;
                 forbid("kd_max", self.kd_max.is_some())?;
                 forbid("master_id", self.master_id.is_some())?;
+                forbid("command_timeout_ms", self.command_timeout_ms.is_some())?;
                 let counts_per_rad = self.counts_per_rad.ok_or_else(|| missing("counts_per_rad"))?;
                 JointProtocol::Cia402(Cia402Params {
                     rated_torque_mnm: self.rated_torque_mnm.ok_or_else(|| missing("rated_torque_mnm"))?,
@@ -101,6 +103,7 @@ impl RawJoint {
                     kp_max: self.kp_max.unwrap_or(DEFAULT_KP_MAX),
                     kd_max: self.kd_max.unwrap_or(DEFAULT_KD_MAX),
                     master_id: self.master_id.unwrap_or(0),
+                    command_timeout_ms: self.command_timeout_ms,
                 })
             }
         };

@@ -16,6 +16,9 @@ pub const DEFAULT_BITRATE: u32 = 1_000_000;
 pub const DEFAULT_MASTER_NODE_ID: u8 = 127;
 /// Default heartbeat period, ms.
 pub const DEFAULT_HEARTBEAT_MS: u16 = 100;
+/// The drives' consumer time of the master's heartbeat (0x1016) must be at least this many master
+/// heartbeat periods (a single late heartbeat must not stop the arm).
+pub const MIN_CONSUMER_PERIODS: u32 = 3;
 /// Default control rate, Hz.
 pub const DEFAULT_RATE_HZ: u32 = 1000;
 
@@ -40,16 +43,54 @@ fn default_bitrate() -> u32 {
 pub struct MasterConfig {
     /// CANopen node id of the master (1..=127); its heartbeat is 0x700 + id. Default 127.
     pub node_id: u8,
-    /// Heartbeat period of the master, and producer time configured in the drives, ms.
-    /// Default 100.
+    /// The master's own heartbeat (producer) period, ms: the bridge sends 0x700 + `node_id` every
+    /// `heartbeat_ms`, counted in control cycles. Default 100.
     pub heartbeat_ms: u16,
+    /// The drives' producer heartbeat period written to their 0x1017, ms; `None` (key absent) =
+    /// `heartbeat_ms`. Read it with [`MasterConfig::drive_heartbeat_ms`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drive_heartbeat_ms: Option<u16>,
+    /// The drives' consumer time of the master's heartbeat written to their 0x1016:1, ms: a drive
+    /// that hears no master heartbeat for this long stops by itself. `None` =
+    /// [`MIN_CONSUMER_PERIODS`] × `heartbeat_ms`; at least that. Read it with
+    /// [`MasterConfig::heartbeat_consumer_ms`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub heartbeat_timeout_ms: Option<u16>,
     /// Control cycle / SYNC rate, Hz. Default 1000.
     pub rate_hz: u32,
 }
 
 impl Default for MasterConfig {
     fn default() -> Self {
-        Self { node_id: DEFAULT_MASTER_NODE_ID, heartbeat_ms: DEFAULT_HEARTBEAT_MS, rate_hz: DEFAULT_RATE_HZ }
+        Self {
+            node_id: DEFAULT_MASTER_NODE_ID,
+            heartbeat_ms: DEFAULT_HEARTBEAT_MS,
+            drive_heartbeat_ms: None,
+            heartbeat_timeout_ms: None,
+            rate_hz: DEFAULT_RATE_HZ,
+        }
+    }
+}
+
+impl MasterConfig {
+    /// The drives' producer heartbeat period (0x1017), ms.
+    #[must_use]
+    pub fn drive_heartbeat_ms(&self) -> u16 {
+        self.drive_heartbeat_ms.unwrap_or(self.heartbeat_ms)
+    }
+
+    /// The drives' consumer time of the master's heartbeat (0x1016:1), ms (saturating at
+    /// `u16::MAX`).
+    #[must_use]
+    pub fn heartbeat_consumer_ms(&self) -> u16 {
+        self.heartbeat_timeout_ms
+            .unwrap_or_else(|| u16::try_from(MIN_CONSUMER_PERIODS * u32::from(self.heartbeat_ms)).unwrap_or(u16::MAX))
+    }
+
+    /// The control period, ns (`round(1e9 / rate_hz)`, at least 1).
+    #[must_use]
+    pub fn period_ns(&self) -> u64 {
+        (1e9 / f64::from(self.rate_hz.max(1))).round().max(1.0) as u64
     }
 }
 
@@ -57,12 +98,25 @@ impl Default for MasterConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum StopMode {
-    /// CiA 402 quick stop (controlword 0x02); MIT: zero torque with damping.
+    /// CiA 402 quick stop (controlword 0x02, the drive's 0x605A reaction); MIT: kp = 0, kd > 0
+    /// and the gravity torque (never a limp zero).
     #[default]
     QuickStop,
-    /// Hold the current position for `hold_ms`, then disable.
+    /// Keep commanding gravity compensation from the last good state, with damping, for
+    /// `hold_ms`, then disable (the holding brakes engage).
     Hold,
 }
+
+/// Default quick stop option code 0x605A: 2 (quick stop ramp, then switch on disabled).
+pub const DEFAULT_QUICK_STOP_OPTION: i16 = 2;
+/// Default disable operation option code 0x605C: 1 (slow down, then disable).
+pub const DEFAULT_DISABLE_OPERATION_OPTION: i16 = 1;
+/// Default fault reaction option code 0x605E: 2 (quick stop ramp).
+pub const DEFAULT_FAULT_REACTION_OPTION: i16 = 2;
+/// Default abort connection option code 0x6007: 3 (quick stop command).
+pub const DEFAULT_ABORT_CONNECTION_OPTION: i16 = 3;
+/// Default error behaviour 0x1029:1 (communication error): 0 (enter pre-operational).
+pub const DEFAULT_ERROR_BEHAVIOUR: u8 = 0;
 
 /// Safety supervision.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -78,6 +132,21 @@ pub struct SafetyConfig {
     pub max_velocity: f64,
     /// Distance kept from the URDF position limits, rad. Default 0.05.
     pub soft_limit_margin: f64,
+    /// CiA 402 quick stop option code (0x605A) written to every drive: 1..=8 (0, "disable drive
+    /// function", lets the axis coast and is refused). Default 2.
+    pub quick_stop_option: i16,
+    /// Disable operation option code (0x605C): 1 (0, "disable drive function", coasts: refused).
+    /// Default 1.
+    pub disable_operation_option: i16,
+    /// Fault reaction option code (0x605E): 1..=4 (0 coasts: refused). Default 2.
+    pub fault_reaction_option: i16,
+    /// Abort connection option code (0x6007), the reaction to a lost heartbeat or bus-off: 1
+    /// (fault) or 3 (quick stop); 0 (no action) does not stop and 2 (disable voltage) coasts.
+    /// Default 3.
+    pub abort_connection_option: i16,
+    /// Error behaviour on a communication error (0x1029:1): 0 pre-operational, 1 no state change,
+    /// 2 stopped (the motion reaction is 0x6007's). Default 0.
+    pub error_behaviour: u8,
 }
 
 impl Default for SafetyConfig {
@@ -88,6 +157,11 @@ impl Default for SafetyConfig {
             hold_ms: 200,
             max_velocity: 2.0,
             soft_limit_margin: 0.05,
+            quick_stop_option: DEFAULT_QUICK_STOP_OPTION,
+            disable_operation_option: DEFAULT_DISABLE_OPERATION_OPTION,
+            fault_reaction_option: DEFAULT_FAULT_REACTION_OPTION,
+            abort_connection_option: DEFAULT_ABORT_CONNECTION_OPTION,
+            error_behaviour: DEFAULT_ERROR_BEHAVIOUR,
         }
     }
 }
@@ -139,6 +213,10 @@ pub struct MitParams {
     pub v_max: f64,
     /// Command torque range ±t_max, N·m.
     pub t_max: f64,
+    /// The motor's own command timeout, ms, as set in the motor (MIT has no heartbeat consumer:
+    /// the motor stops by itself when commands stop). Optional in the file; the bridge refuses an
+    /// MIT joint without it.
+    pub command_timeout_ms: Option<u32>,
     /// Reply torque range ±t_max_reply, N·m.
     pub t_max_reply: f64,
     /// Kp range 0..kp_max, N·m/rad.

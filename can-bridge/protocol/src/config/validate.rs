@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::fmt;
 
-use super::types::{BridgeConfig, JointConfig, JointProtocol, Protocol};
+use super::types::{BridgeConfig, JointConfig, JointProtocol, Protocol, MIN_CONSUMER_PERIODS};
 use crate::busload::{self, BusLoad, Stuffing};
 use crate::cia402;
 use crate::error::ConfigError;
@@ -80,7 +80,8 @@ impl BridgeConfig {
     #[must_use]
     pub fn bus_loads(&self) -> Vec<BusLoad> {
         let rate = self.master.rate_hz;
-        let hb = self.master.heartbeat_ms;
+        // the faster of the two heartbeats bounds the traffic (the plan counts one period for both)
+        let hb = self.master.heartbeat_ms.min(self.master.drive_heartbeat_ms()).max(1);
         self.buses
             .iter()
             .map(|b| {
@@ -118,6 +119,19 @@ impl BridgeConfig {
         if !(1..=100_000).contains(&self.master.rate_hz) {
             out.push(invalid("[master]".into(), "rate_hz", self.master.rate_hz, "must be in 1..=100000 Hz"));
         }
+        if self.master.drive_heartbeat_ms == Some(0) {
+            out.push(invalid("[master]".into(), "drive_heartbeat_ms", 0, "must be at least 1 ms"));
+        }
+        let consumer = u32::from(self.master.heartbeat_consumer_ms());
+        if self.master.heartbeat_ms > 0 && consumer < MIN_CONSUMER_PERIODS * u32::from(self.master.heartbeat_ms) {
+            out.push(invalid(
+                "[master]".into(),
+                "heartbeat_timeout_ms",
+                consumer,
+                "must be at least 3 x heartbeat_ms (the drives' consumer time of the master's heartbeat)",
+            ));
+        }
+        self.stop_option_problems(out);
         let s = &self.safety;
         if s.feedback_timeout_cycles == 0 {
             out.push(invalid("[safety]".into(), "feedback_timeout_cycles", 0, "must be at least 1"));
@@ -125,6 +139,73 @@ impl BridgeConfig {
         positive(out, "[safety]", "max_velocity", s.max_velocity);
         if !(s.soft_limit_margin.is_finite() && s.soft_limit_margin >= 0.0) {
             out.push(invalid("[safety]".into(), "soft_limit_margin", s.soft_limit_margin, "must be finite and >= 0"));
+        }
+    }
+
+    /// The `[safety]` option codes written to the CiA 402 drives: every code that lets an axis
+    /// coast (power stage off without a controlled stop) is refused (CiA 402 §8.4.1–8.4.5,
+    /// CiA 301 0x1029).
+    fn stop_option_problems(&self, out: &mut Vec<ConfigError>) {
+        let s = &self.safety;
+        let ctx = || "[safety]".to_string();
+        match s.quick_stop_option {
+            1..=8 => {}
+            0 => out.push(invalid(
+                ctx(),
+                "quick_stop_option",
+                0,
+                "0 (disable drive function) lets the axis coast; use 1..=8 (e.g. 2, quick stop ramp)",
+            )),
+            v => out.push(invalid(
+                ctx(),
+                "quick_stop_option",
+                v,
+                "must be 1..=8 (manufacturer codes are refused: their reaction is unknown)",
+            )),
+        }
+        match s.disable_operation_option {
+            1 => {}
+            0 => out.push(invalid(
+                ctx(),
+                "disable_operation_option",
+                0,
+                "0 (disable drive function) lets the axis coast; use 1 (slow down, then disable)",
+            )),
+            v => out.push(invalid(ctx(), "disable_operation_option", v, "must be 1 (slow down, then disable)")),
+        }
+        match s.fault_reaction_option {
+            1..=4 => {}
+            0 => out.push(invalid(
+                ctx(),
+                "fault_reaction_option",
+                0,
+                "0 (disable drive, motor free to rotate) lets the axis coast; use 1..=4 (e.g. 2, quick stop ramp)",
+            )),
+            v => out.push(invalid(ctx(), "fault_reaction_option", v, "must be 1..=4")),
+        }
+        match s.abort_connection_option {
+            1 | 3 => {}
+            0 => out.push(invalid(
+                ctx(),
+                "abort_connection_option",
+                0,
+                "0 (no action) keeps the last torque when the master is lost; use 3 (quick stop) or 1 (fault)",
+            )),
+            2 => out.push(invalid(
+                ctx(),
+                "abort_connection_option",
+                2,
+                "2 (disable voltage) lets the axis coast; use 3 (quick stop) or 1 (fault)",
+            )),
+            v => out.push(invalid(ctx(), "abort_connection_option", v, "must be 1 (fault) or 3 (quick stop)")),
+        }
+        if s.error_behaviour > 2 {
+            out.push(invalid(
+                ctx(),
+                "error_behaviour",
+                s.error_behaviour,
+                "must be 0 (pre-operational), 1 (no state change) or 2 (stopped)",
+            ));
         }
     }
 
@@ -199,6 +280,9 @@ fn joint_value_problems(j: &JointConfig, out: &mut Vec<ConfigError>) {
                 ("kd_max", p.kd_max),
             ] {
                 positive(out, &ctx, key, v);
+            }
+            if p.command_timeout_ms == Some(0) {
+                out.push(invalid(ctx.clone(), "command_timeout_ms", 0, "must be at least 1 ms"));
             }
             if p.master_id > MAX_STANDARD_ID {
                 out.push(invalid(ctx, "master_id", p.master_id, "must be an 11-bit CAN id (0..=0x7FF)"));
@@ -348,6 +432,55 @@ mod tests {
         let t = format!("{BASE}\n[[bus]]\ninterface = \"can0\"\n");
         let c = BridgeConfig::from_toml_str(&t).unwrap();
         assert!(matches!(c.validate(&names(&["a", "b"])), Err(ConfigError::DuplicateBus { .. })));
+    }
+
+    #[test]
+    fn coasting_stop_codes_are_refused() {
+        // every code of each object: allowed exactly when it stops the axis under control
+        let cases: [(&str, i32, &[i32]); 5] = [
+            ("quick_stop_option", 9, &[1, 2, 3, 4, 5, 6, 7, 8]),
+            ("disable_operation_option", 2, &[1]),
+            ("fault_reaction_option", 5, &[1, 2, 3, 4]),
+            ("abort_connection_option", 4, &[1, 3]),
+            ("error_behaviour", 3, &[0, 1, 2]),
+        ];
+        for (key, max, allowed) in cases {
+            for v in -1..=max {
+                if key == "error_behaviour" && v < 0 {
+                    continue;
+                }
+                let t = format!("{BASE}\n[safety]\n{key} = {v}\n");
+                let c = BridgeConfig::from_toml_str(&t).unwrap();
+                let p = c.structural_problems();
+                let refused = p.iter().any(|e| e.to_string().contains(key));
+                assert_eq!(refused, !allowed.contains(&v), "{key} = {v}: {p:?}");
+                if v == 0 && refused {
+                    let m = p[0].to_string();
+                    assert!(m.contains("coast") || m.contains("no action"), "{m}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn heartbeat_keys() {
+        let c = BridgeConfig::from_toml_str(BASE).unwrap();
+        assert_eq!((c.master.drive_heartbeat_ms(), c.master.heartbeat_consumer_ms()), (100, 300));
+        let t = format!("{BASE}\n[master]\nheartbeat_ms = 50\ndrive_heartbeat_ms = 20\nheartbeat_timeout_ms = 149\n");
+        let c = BridgeConfig::from_toml_str(&t).unwrap();
+        assert_eq!(c.master.drive_heartbeat_ms(), 20);
+        let e = c.validate(&names(&["a", "b"])).unwrap_err();
+        assert!(e.to_string().contains("heartbeat_timeout_ms") && e.to_string().contains("3 x"), "{e}");
+        let c = BridgeConfig::from_toml_str(&t.replace("149", "150")).unwrap();
+        c.validate(&names(&["a", "b"])).unwrap();
+        let t = BASE.replace("master_id = 0x7F", "master_id = 0x7F\ncommand_timeout_ms = 0");
+        let e = BridgeConfig::from_toml_str(&t).unwrap().validate(&names(&["a", "b"])).unwrap_err();
+        assert!(e.to_string().contains("command_timeout_ms"), "{e}");
+        let t = BASE.replace("rated_torque_mnm = 1000", "rated_torque_mnm = 1000\ncommand_timeout_ms = 5");
+        assert!(matches!(
+            BridgeConfig::from_toml_str(&t),
+            Err(ConfigError::ForbiddenKey { key: "command_timeout_ms", .. })
+        ));
     }
 
     #[test]
