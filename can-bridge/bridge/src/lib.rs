@@ -1,20 +1,56 @@
-//! `rmc-bridge`: the real-time CAN master of the bridge — the process that sits between the
-//! control core (`rmc-core`) and the servo drives, sending each cycle's torques and reading back
-//! the joints' positions, velocities and torques.
+//! `rmc-bridge`: the CAN master of the bridge — the process between the control core
+//! (`rmc-core`) and the servo drives, sending each cycle's torques and reading back the joints'
+//! positions, velocities and torques, safely under faults.
 //!
-//! **Nothing is implemented yet**: this crate holds the module plan the bridge issue fills in.
-//! It sits on `rmc-can` (codecs, transports, the bridge configuration) as the drive simulator
-//! (`rmc-drive-sim`) does, and is tested against that simulator.
+//! [`Master`] is a pure state machine, written as `rmc_drive_sim::DriveSim` is on the other side
+//! of the bus: received frames ([`Master::on_frame`]) and the time ([`Master::poll`]) in, frames
+//! to send out (into a caller's [`FrameSink`]), no I/O, no clock, no allocation in the cycle. The
+//! controller is the very `rmc_core::control::Controller` of `rmc sim` and the FMU, stepped as
+//! `ClosedLoop::tick` steps it, so a recorded run replays through the core bit for bit. A thin
+//! real-time runner (threads, sockets, `clock_nanosleep`, telemetry) drives it.
 //!
-//! # Module plan
+//! ```text
+//! Booting ──► Configuring ──► Enabling ──► Running ──► Stopping ──► Stopped
+//!    └──────────────┴─────────────┴─────► Failed (start-up error: nothing enabled)
+//! ```
 //!
-//! | module      | what it will hold |
-//! |-------------|-------------------|
-//! | `master`    | the pure state machine of the master: received frames and the time (`n · Δt`) in, frames to send out, with no I/O, no clock and no allocation in the cycle — as `rmc_drive_sim::DriveSim` on the other side of the bus |
-//! | `startup`   | bringing the buses up: NMT reset and boot-up wait, SDO configuration of every CiA 402 drive (mode 10 CST, heartbeat producer 0x1017 and consumer 0x1016, rated/max torque check), MIT enter-motor-mode and zero; the CiA 402 enable sequence (shutdown → switch on → enable operation) from the statusword |
-//! | `cycle`     | the cyclic loop: per cycle SYNC, RPDO1 (controlword, target torque ‰) or MIT command per joint, the TPDO1/TPDO2 or MIT reply decoded into joint units; one frame set per bus |
-//! | `watchdog`  | supervision: feedback timeouts (`[safety] feedback_timeout_cycles`), heartbeats of the drives, EMCY, velocity and soft position limits, bus-off |
-//! | `safe_stop` | the stop on any watchdog event: CiA 402 quick stop or hold-then-disable (`[safety] stop`), MIT damping, and the return to a safe state |
-//! | `runner`    | the thin I/O loop: one `rmc_can::transport::Transport` per bus, waited on together with `rmc_can::transport::PollSet`, feeding the state machine and sending what it returns |
+//! | file | what |
+//! |---|---|
+//! | `master.rs` | [`Master`]: construction, the public calls, frames in |
+//! | `startup.rs`, `sdo_script.rs` | NMT reset and boot-up, MIT presence, the SDO configuration of each CiA 402 drive (each write read back; PDO mapping verified / rewritten) |
+//! | `enable.rs`, `reference.rs` | NMT start, SYNC, fault reset, 0x06 → 0x07 → 0x0F with the gravity torque, MIT motor mode; the reference from the measured position |
+//! | `cycle.rs` | the control cycle: SYNC, feedback, controller, commands |
+//! | `limits.rs` | the safety layer: torque clamp, velocity limit, soft and hard position limits, non-finite torques |
+//! | `watchdog.rs` | feedback timeouts, statuswords, warnings |
+//! | `safe_stop.rs` | hold / quick stop, disable, NMT pre-operational, the exit report |
+//! | `commands.rs` | frames out, the gravity hold torque |
+//! | `drive.rs` | one drive as the master sees it |
+//! | `options.rs`, `report.rs`, `record.rs`, `sink.rs`, `error.rs` | what passes in and out |
 
 #![warn(missing_docs)]
+
+mod commands;
+mod cycle;
+mod drive;
+mod enable;
+mod error;
+mod limits;
+pub mod master;
+mod options;
+mod record;
+mod reference;
+mod report;
+mod safe_stop;
+pub mod sdo_script;
+mod sink;
+mod startup;
+mod watchdog;
+
+pub use error::BridgeError;
+pub use master::{Master, MAX_NOTICES};
+pub use options::{MasterOptions, MitCommandMode, Reference};
+pub use record::CycleRecord;
+pub use report::{
+    BusEvent, Counters, ExitReport, Notice, NoticeKind, Phase, Refusal, StartupStep, StopCause, StopReason,
+};
+pub use sink::{BusFrames, FrameSink};
