@@ -1,0 +1,166 @@
+//! Start-up against the simulated drives: to operation enabled (2-joint CiA 402 arm, the 7-joint
+//! mixed Panda), the gravity torque on the first 0x0F RPDO, and start-up failures that name the
+//! node and the step with nothing enabled.
+
+mod common;
+
+use common::*;
+use rmc_bridge::{MasterOptions, Phase, Reference, StartupStep, StopCause};
+use rmc_can::cia402::{DriveState, Rpdo1};
+use rmc_drive_sim::DriveView;
+
+fn enabled(rig: &Rig) -> Vec<bool> {
+    rig.sim
+        .drives()
+        .map(|d| match d.view {
+            DriveView::Cia402 { state, .. } => state == DriveState::OperationEnabled,
+            DriveView::Mit { motor_mode, .. } => motor_mode,
+        })
+        .collect()
+}
+
+#[test]
+fn two_joint_cia402_arm_reaches_operation_enabled() {
+    let model = planar2();
+    let mut rig = Rig::new(&model, PLANAR_CIA, Reference::Hold, sim_options(Some(vec![0.3, -0.4])));
+    rig.start();
+    assert_eq!(enabled(&rig), [true, true]);
+    // the whole start-up took few cycles: first feedback, 0x06, 0x07, motor-mode cycle, 0x0F
+    let c = rig.master.counters().cycles;
+    assert!(c <= 8, "{c} cycles to enable");
+    rig.run_cycles(200);
+    assert_eq!(rig.master.phase(), Phase::Running);
+    assert_eq!(rig.master.counters().frames_lost, 0);
+    assert_eq!(rig.master.counters().malformed, 0);
+}
+
+#[test]
+fn panda_mixed_cia402_and_mit_reaches_operation_enabled() {
+    let model = panda();
+    let mut rig = Rig::new(&model, PANDA_BRIDGE, Reference::Hold, sim_options(Some(PANDA_READY.to_vec())));
+    rig.start();
+    assert_eq!(enabled(&rig), [true; 7]);
+    rig.run_cycles(300);
+    assert_eq!(rig.master.phase(), Phase::Running);
+    // holding: no joint moved more than 5 mrad in 0.3 s (gravity compensated from the first period)
+    for d in rig.sim.drives() {
+        let q0 = PANDA_READY[d.joint_index];
+        assert!((d.sample.q - q0).abs() < 5e-3, "{} moved from {q0} to {}", d.joint, d.sample.q);
+    }
+}
+
+#[test]
+fn the_first_enable_rpdo_carries_the_gravity_torque() {
+    let model = panda();
+    let mut rig = Rig::new(&model, PANDA_BRIDGE, Reference::Hold, sim_options(Some(PANDA_READY.to_vec())));
+    rig.start();
+    let mut ws = rmc_core::Workspace::new(&model);
+    let g = rmc_core::gravity(&model, &mut ws, &PANDA_READY).unwrap().clone();
+    for (k, j) in rig.cfg.joints.iter().enumerate().filter(|(_, j)| j.cia402_scaling().is_some()) {
+        let s = j.cia402_scaling().unwrap();
+        let first = rig
+            .sent_with_id(0x200 + u32::from(j.node_id), 0)
+            .into_iter()
+            .filter_map(|x| Rpdo1::decode(j.node_id, &x.frame).ok())
+            .find(|p| p.controlword.0 == 0x0F)
+            .unwrap_or_else(|| panic!("no 0x0F RPDO for {}", j.name));
+        let tau = s.permille_to_torque(first.target_torque);
+        // one torque quantum plus the gravity change of the encoder quantisation
+        let tol = s.torque_step_nm() + 1e-3;
+        assert!((tau - g[k]).abs() <= tol, "{}: sent {tau}, g = {}", j.name, g[k]);
+    }
+    // joint 4 carries a real load in this pose (22 N·m), so the check is not vacuous
+    assert!(g[3].abs() > 10.0, "{g}");
+}
+
+#[test]
+fn a_drive_that_never_boots_fails_naming_node_and_step() {
+    let model = planar2();
+    let cfg = rmc_can::BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
+    // the simulated drives: joint2 silent from t = 0 (never boots, never answers)
+    let sim_opts = rmc_drive_sim::SimOptions {
+        faults: vec!["2:silent@0".parse().unwrap()],
+        ..sim_options(Some(vec![0.3, -0.4]))
+    };
+    let c = controller(&model, &cfg, rmc_core::control::LawKind::ComputedTorque);
+    let mut rig = Rig::with_configs(&model, &cfg, &cfg, c, Reference::Hold, MasterOptions::default(), sim_opts);
+    assert_eq!(rig.finish(), Phase::Failed);
+    let r = rig.master.exit_report().unwrap();
+    assert!(matches!(r.cause, StopCause::Startup { drive: 1, step: StartupStep::BootUp, .. }), "{r}");
+    assert!(r.message.contains("joint2") && r.message.contains("node 2") && r.message.contains("boot-up"), "{r}");
+    assert!(r.message.contains("nothing enabled"), "{r}");
+    assert_ne!(r.exit_code(), 0);
+    assert!(enabled(&rig).iter().all(|e| !e));
+    // no RPDO, no SYNC ever went out
+    assert!(rig.sent.iter().all(|s| s.frame.raw_id() != 0x80 && !(0x201..=0x27F).contains(&s.frame.raw_id())));
+}
+
+#[test]
+fn a_wrong_rated_torque_is_refused_by_the_read_back() {
+    let model = planar2();
+    let cfg = rmc_can::BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
+    let sim_cfg = rmc_can::BridgeConfig::from_toml_str(&PLANAR_CIA.replace("rated_torque_mnm = 500", "rated_torque_mnm = 400"))
+        .unwrap();
+    let c = controller(&model, &cfg, rmc_core::control::LawKind::ComputedTorque);
+    let mut rig = Rig::with_configs(
+        &model,
+        &cfg,
+        &sim_cfg,
+        c,
+        Reference::Hold,
+        MasterOptions::default(),
+        sim_options(Some(vec![0.3, -0.4])),
+    );
+    assert_eq!(rig.finish(), Phase::Failed);
+    let r = rig.master.exit_report().unwrap();
+    assert!(r.message.contains("0x6076") && r.message.contains("expected 500, read 400"), "{r}");
+    assert!(r.message.contains("joint2"), "{r}");
+    assert!(enabled(&rig).iter().all(|e| !e));
+}
+
+#[test]
+fn a_drive_found_in_fault_is_reset_first() {
+    let model = planar2();
+    let cfg = rmc_can::BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
+    let sim_opts = rmc_drive_sim::SimOptions {
+        faults: vec!["1:emcy@0:0x2310".parse().unwrap()],
+        ..sim_options(Some(vec![0.3, -0.4]))
+    };
+    let c = controller(&model, &cfg, rmc_core::control::LawKind::ComputedTorque);
+    let mut rig = Rig::with_configs(&model, &cfg, &cfg, c, Reference::Hold, MasterOptions::default(), sim_opts);
+    rig.start();
+    assert_eq!(enabled(&rig), [true, true]);
+    // controlwords to node 1: 0x00 then 0x80 before the first 0x06
+    let cws: Vec<u16> = rig
+        .sent_with_id(0x201, 0)
+        .iter()
+        .filter_map(|s| Rpdo1::decode(1, &s.frame).ok())
+        .map(|p| p.controlword.0)
+        .collect();
+    let first_06 = cws.iter().position(|&c| c == 0x06).unwrap();
+    let first_80 = cws.iter().position(|&c| c == 0x80).unwrap();
+    assert!(first_80 < first_06 && first_80 > 0 && cws[first_80 - 1] == 0x00, "{cws:x?}");
+    assert!(rig.master.notices().iter().any(|n| n.kind == rmc_bridge::NoticeKind::FaultReset));
+}
+
+#[test]
+fn a_trajectory_starting_far_away_is_refused_with_nothing_enabled() {
+    let model = planar2();
+    let far = rmc_core::trajectory::Hold::new(&[1.0, 1.0], 1.0).unwrap();
+    let reference = Reference::Trajectory { trajectory: far.into(), tolerance: 0.05 };
+    let mut rig = Rig::new(&model, PLANAR_CIA, reference, sim_options(Some(vec![0.3, -0.4])));
+    assert_eq!(rig.finish(), Phase::Failed);
+    let r = rig.master.exit_report().unwrap();
+    assert!(r.message.contains("trajectory start") && r.message.contains("nothing enabled"), "{r}");
+    assert!(enabled(&rig).iter().all(|e| !e));
+}
+
+#[test]
+fn an_mit_joint_without_command_timeout_is_refused() {
+    let model = panda();
+    let text = PANDA_BRIDGE.replace("command_timeout_ms = 20", "");
+    let cfg = rmc_can::BridgeConfig::from_toml_str(&text).unwrap();
+    let c = controller(&model, &cfg, rmc_core::control::LawKind::ComputedTorque);
+    let e = rmc_bridge::Master::new(&cfg, &model, c, Reference::Hold, MasterOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("panda_joint5") && e.to_string().contains("command_timeout_ms"), "{e}");
+}
