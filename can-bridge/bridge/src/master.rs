@@ -445,6 +445,9 @@ impl Master {
         match self.phase {
             Phase::Booting => self.drives[k].booted = true,
             Phase::Configuring | Phase::Enabling | Phase::Running | Phase::Stopping => {
+                if self.cause.is_some() {
+                    self.notice(k, NoticeKind::BootUp);
+                }
                 self.raise(StopCause::Rebooted { drive: k });
             }
             Phase::Stopped | Phase::Failed => {}

@@ -305,6 +305,8 @@ pub enum NoticeKind {
     },
     /// Statusword warning bit 7 cleared.
     WarningCleared,
+    /// A boot-up frame (the drive rebooted) after the stop had begun for another cause.
+    BootUp,
     /// A frame for this drive did not decode (wrong length); ignored.
     Malformed {
         /// CAN id.
