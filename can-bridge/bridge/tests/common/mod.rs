@@ -77,8 +77,11 @@ pub struct Rig {
     pub events: Vec<SimEvent>,
     /// Whether to log frames and events.
     pub log: bool,
-    /// Called after every poll+pump with the rig (e.g. to record cycles).
+    /// Steps so far.
     pub steps: u64,
+    /// Allocations made inside the master's calls (`poll`, `on_frame`, `next_deadline_ns`), counted
+    /// when the test binary installs `rmc_test_support::Counting`.
+    pub master_allocs: usize,
 }
 
 impl Rig {
@@ -111,6 +114,7 @@ impl Rig {
             events: Vec::new(),
             log: true,
             steps: 0,
+            master_allocs: 0,
         }
     }
 
@@ -150,14 +154,15 @@ impl Rig {
             }
             for b in 0..self.m_ep.len() {
                 while let Some(ev) = self.m_ep[b].receive(Duration::ZERO).unwrap() {
-                    match ev {
-                        Event::Frame { frame, .. } => self.master.on_frame(b, &frame, self.now),
-                        Event::BusError { report, .. } => self.master.bus_event(b, BusEvent::from_report(&report)),
-                    }
+                    let (master, now) = (&mut self.master, self.now);
+                    self.master_allocs += rmc_test_support::allocations(|| match ev {
+                        Event::Frame { frame, .. } => master.on_frame(b, &frame, now),
+                        Event::BusError { report, .. } => master.bus_event(b, BusEvent::from_report(&report)),
+                    });
                     moved = true;
                 }
             }
-            self.master.poll(self.now, &mut self.out);
+            self.poll_counted();
             if !moved && self.out.is_empty() {
                 return;
             }
@@ -168,10 +173,12 @@ impl Rig {
     /// One step: poll at `now`, pump, then move `now` to the next deadline (the simulator's
     /// idle time while it is not SYNC-driven).
     pub fn step(&mut self) -> Phase {
-        self.master.poll(self.now, &mut self.out);
+        self.poll_counted();
         self.pump();
         self.steps += 1;
-        let next = self.master.next_deadline_ns();
+        let master = &self.master;
+        let mut next = 0;
+        self.master_allocs += rmc_test_support::allocations(|| next = master.next_deadline_ns());
         if next == u64::MAX {
             return self.master.phase();
         }
@@ -181,6 +188,29 @@ impl Rig {
         }
         self.now = next;
         self.master.phase()
+    }
+
+    fn poll_counted(&mut self) {
+        let (master, out, now) = (&mut self.master, &mut self.out, self.now);
+        self.master_allocs += rmc_test_support::allocations(|| master.poll(now, out));
+    }
+
+    /// Runs `n` master cycles, calling `f` once after each (with the master's last cycle record
+    /// and the simulator as they are then).
+    pub fn each_cycle(&mut self, n: u64, mut f: impl FnMut(&Rig)) {
+        let mut last = self.master.counters().cycles;
+        let target = last + n;
+        for _ in 0..(20 * n + 100) {
+            if self.master.phase().is_done() || last >= target {
+                return;
+            }
+            self.step();
+            let c = self.master.counters().cycles;
+            if c != last {
+                last = c;
+                f(self);
+            }
+        }
     }
 
     /// Steps until `until` holds (checked after every step) or the master is done; at most
