@@ -92,8 +92,8 @@ fn max_error(r: &LogRecord) -> f64 {
 }
 
 fn csv_header(joints: &[String]) -> String {
-    let mut cols = vec!["cycle".to_string(), "t".to_string()];
-    for prefix in ["q", "qd", "q_ref", "tau_cmd", "tau_meas", "statusword"] {
+    let mut cols = vec!["cycle".to_string(), "tick".to_string(), "activated".to_string(), "t".to_string()];
+    for prefix in ["q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau_ctrl", "tau_cmd", "tau_meas", "statusword"] {
         cols.extend(joints.iter().map(|j| format!("{prefix}_{j}")));
     }
     cols.extend(["wake_latency_ns", "cycle_time_ns", "phase"].map(String::from));
@@ -101,8 +101,8 @@ fn csv_header(joints: &[String]) -> String {
 }
 
 fn csv_row(r: &LogRecord) -> String {
-    let mut row = vec![r.cycle.to_string(), format!("{}", r.t)];
-    for v in [&r.q, &r.qd, &r.q_ref, &r.tau_cmd, &r.tau_meas] {
+    let mut row = vec![r.cycle.to_string(), r.tick.to_string(), u8::from(r.activated).to_string(), format!("{}", r.t)];
+    for v in [&r.q, &r.qd, &r.q_ref, &r.qd_ref, &r.qdd_ref, &r.tau_ctrl, &r.tau_cmd, &r.tau_meas] {
         row.extend(v.iter().map(|x| format!("{x}")));
     }
     row.extend(r.statusword.iter().map(|s| format!("0x{s:04X}")));
@@ -214,6 +214,11 @@ mod tests {
         let joints = vec!["a".to_string(), "b".to_string()];
         let r = LogRecord {
             cycle: 3,
+            tick: 1,
+            activated: false,
+            qd_ref: vec![0.0; 2],
+            qdd_ref: vec![0.0; 2],
+            tau_ctrl: vec![1.0, -1.0],
             t: 0.012,
             q: vec![0.1, 0.2],
             qd: vec![0.0, 0.0],
@@ -228,7 +233,7 @@ mod tests {
         let h = csv_header(&joints);
         let row = csv_row(&r);
         assert_eq!(h.split(',').count(), row.split(',').count());
-        assert!(h.starts_with("cycle,t,q_a,q_b,qd_a"));
+        assert!(h.starts_with("cycle,tick,activated,t,q_a,q_b,qd_a"));
         assert!(row.contains("0x0237"));
         assert!((max_error(&r) - 0.05).abs() < 1e-15);
     }

@@ -4,6 +4,7 @@
 
 mod arm;
 mod bench;
+mod bridge;
 mod dbc;
 mod drive_sim;
 mod dynamics;
@@ -33,6 +34,17 @@ pub enum CliError {
     /// From the bridge's telemetry files (cycle log, candump log).
     #[error(transparent)]
     Telemetry(#[from] rmc_bridge::telemetry::TelemetryError),
+    /// The bridge's master cannot be built (configuration against the arm, controller, options).
+    #[error(transparent)]
+    Bridge(#[from] rmc_bridge::BridgeError),
+    /// The bridge ran and stopped on a fault or failed to start: its report is printed; `code` is the exit status.
+    #[error("bridge stopped: {message}")]
+    BridgeStopped {
+        /// Process exit status (1: stop on a fault, 2: start-up failed).
+        code: u8,
+        /// The master's one-line summary.
+        message: String,
+    },
     /// An error about one input file: the file, then the error.
     #[error("{}: {source}", path.display())]
     InFile {
@@ -94,6 +106,8 @@ enum Command {
     DriveSim(drive_sim::DriveSimArgs),
     /// The DBC database of a bridge configuration (stdout by default).
     Dbc(dbc::DbcArgs),
+    /// Drive CAN-connected servo drives (CiA 402, MIT) with a controller in real time: the bridge's master.
+    Bridge(bridge::BridgeArgs),
     /// Read the telemetry of `rmc bridge --log DIR`: a summary, CSV or a PNG plot of the cycle log; a summary of the frame log.
     Log(log::LogArgs),
 }
@@ -108,9 +122,14 @@ fn main() -> ExitCode {
         Command::DriveSim(a) => drive_sim::run(a),
         Command::Dbc(a) => dbc::run(a),
         Command::Log(a) => log::run(a),
+        Command::Bridge(a) => bridge::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::BridgeStopped { code, message }) => {
+            eprintln!("error: bridge stopped: {message}");
+            ExitCode::from(code)
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)

@@ -59,14 +59,14 @@ fn csv_plot_and_torn_tail() {
     assert!(ok);
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 1 + 99, "header + every complete record");
-    assert!(lines[0].starts_with("cycle,t,q_joint1,q_joint2,"));
+    assert!(lines[0].starts_with("cycle,tick,activated,t,q_joint1,q_joint2,"));
     // values printed by Rust's shortest round-trip formatting parse back bit for bit
     for (k, line) in lines[1..].iter().enumerate() {
         let cols: Vec<&str> = line.split(',').collect();
         assert_eq!(cols[0], k.to_string());
         let s = sample(k as u64);
-        assert_eq!(cols[2].parse::<f64>().unwrap().to_bits(), s.q[0].to_bits());
-        assert_eq!(cols[3].parse::<f64>().unwrap().to_bits(), s.q[1].to_bits());
+        assert_eq!(cols[4].parse::<f64>().unwrap().to_bits(), s.q[0].to_bits());
+        assert_eq!(cols[5].parse::<f64>().unwrap().to_bits(), s.q[1].to_bits());
     }
 
     let csv = dir.path().join("out.csv");

@@ -56,6 +56,10 @@ pub struct LogHeader {
 pub struct LogRecord {
     /// Cycle number.
     pub cycle: u64,
+    /// Controller tick, −1 when it did not step.
+    pub tick: i64,
+    /// Controller activated this cycle.
+    pub activated: bool,
     /// Controller time, s.
     pub t: f64,
     /// Measured positions, rad.
@@ -64,6 +68,12 @@ pub struct LogRecord {
     pub qd: Vec<f64>,
     /// Reference positions, rad.
     pub q_ref: Vec<f64>,
+    /// Reference velocities, rad/s.
+    pub qd_ref: Vec<f64>,
+    /// Reference accelerations, rad/s².
+    pub qdd_ref: Vec<f64>,
+    /// Controller output before the safety layer, N·m.
+    pub tau_ctrl: Vec<f64>,
     /// Commanded torques, N·m.
     pub tau_cmd: Vec<f64>,
     /// Measured torques, N·m.
@@ -83,10 +93,15 @@ pub struct LogRecord {
 #[derive(Serialize)]
 struct RecordRef<'a> {
     cycle: u64,
+    tick: i64,
+    activated: bool,
     t: f64,
     q: &'a [f64],
     qd: &'a [f64],
     q_ref: &'a [f64],
+    qd_ref: &'a [f64],
+    qdd_ref: &'a [f64],
+    tau_ctrl: &'a [f64],
     tau_cmd: &'a [f64],
     tau_meas: &'a [f64],
     statusword: &'a [u16],
@@ -100,10 +115,15 @@ impl<'a> From<&'a CycleSample> for RecordRef<'a> {
         let n = s.joints();
         Self {
             cycle: s.cycle,
+            tick: s.tick,
+            activated: s.activated,
             t: s.t,
             q: &s.q[..n],
             qd: &s.qd[..n],
             q_ref: &s.q_ref[..n],
+            qd_ref: &s.qd_ref[..n],
+            qdd_ref: &s.qdd_ref[..n],
+            tau_ctrl: &s.tau_ctrl[..n],
             tau_cmd: &s.tau_cmd[..n],
             tau_meas: &s.tau_meas[..n],
             statusword: &s.statusword[..n],
@@ -114,8 +134,8 @@ impl<'a> From<&'a CycleSample> for RecordRef<'a> {
     }
 }
 
-/// Largest encoded record: 6 sequences of [`super::MAX_JOINTS`] values and the scalars, with margin.
-const RECORD_BUF: usize = 6 * (super::MAX_JOINTS * 9 + 9) + 64;
+/// Largest encoded record: 9 sequences of [`super::MAX_JOINTS`] values and the scalars, with margin.
+const RECORD_BUF: usize = 9 * (super::MAX_JOINTS * 9 + 9) + 64;
 
 /// Encodes frames into a writer. Allocation-free after construction.
 #[derive(Debug)]
@@ -347,12 +367,17 @@ mod tests {
     fn sample(k: u64) -> CycleSample {
         let mut s = CycleSample::new(3).unwrap();
         s.cycle = k;
+        s.tick = k as i64 - 2;
+        s.activated = k == 2;
         s.t = k as f64 * 0.004;
         for i in 0..3 {
             let x = (k as f64 + i as f64).sin();
             s.q[i] = x;
             s.qd[i] = -x / 3.0;
             s.q_ref[i] = x + 1e-3;
+            s.qd_ref[i] = x * 0.5;
+            s.qdd_ref[i] = -x;
+            s.tau_ctrl[i] = 1e3 * x + 1.0;
             s.tau_cmd[i] = 1e3 * x;
             s.tau_meas[i] = f64::from_bits(0x7FF0_0000_0000_0001 + k); // a NaN payload survives bit for bit
             s.statusword[i] = 0x0237 + i as u16;
@@ -376,6 +401,10 @@ mod tests {
     fn same(r: &LogRecord, s: &CycleSample) -> bool {
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         r.cycle == s.cycle
+            && (r.tick, r.activated) == (s.tick, s.activated)
+            && bits(&r.qd_ref) == bits(&s.qd_ref[..3])
+            && bits(&r.qdd_ref) == bits(&s.qdd_ref[..3])
+            && bits(&r.tau_ctrl) == bits(&s.tau_ctrl[..3])
             && r.t.to_bits() == s.t.to_bits()
             && bits(&r.q) == bits(&s.q[..3])
             && bits(&r.qd) == bits(&s.qd[..3])

@@ -14,6 +14,10 @@ pub const MAX_JOINTS: usize = 16;
 pub struct CycleSample {
     /// Cycle number since the first SYNC.
     pub cycle: u64,
+    /// The controller's tick (from its activation), −1 when it did not step this cycle.
+    pub tick: i64,
+    /// Whether the controller was activated this cycle (before its first step).
+    pub activated: bool,
     /// The controller's time, s (what the control core was given).
     pub t: f64,
     /// Joints in use (`≤ MAX_JOINTS`).
@@ -24,6 +28,12 @@ pub struct CycleSample {
     pub qd: [f64; MAX_JOINTS],
     /// Reference positions, rad.
     pub q_ref: [f64; MAX_JOINTS],
+    /// Reference velocities, rad/s.
+    pub qd_ref: [f64; MAX_JOINTS],
+    /// Reference accelerations, rad/s².
+    pub qdd_ref: [f64; MAX_JOINTS],
+    /// The controller's output before the safety layer, N·m (zeros when it did not step).
+    pub tau_ctrl: [f64; MAX_JOINTS],
     /// Commanded torques after the limits, N·m (what was sent).
     pub tau_cmd: [f64; MAX_JOINTS],
     /// Measured torques, N·m.
@@ -46,11 +56,16 @@ impl CycleSample {
         }
         Ok(Self {
             cycle: 0,
+            tick: -1,
+            activated: false,
             t: 0.0,
             n: n as u8,
             q: [0.0; MAX_JOINTS],
             qd: [0.0; MAX_JOINTS],
             q_ref: [0.0; MAX_JOINTS],
+            qd_ref: [0.0; MAX_JOINTS],
+            qdd_ref: [0.0; MAX_JOINTS],
+            tau_ctrl: [0.0; MAX_JOINTS],
             tau_cmd: [0.0; MAX_JOINTS],
             tau_meas: [0.0; MAX_JOINTS],
             statusword: [0; MAX_JOINTS],
