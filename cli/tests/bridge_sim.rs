@@ -1,0 +1,245 @@
+//! `rmc bridge --sim` end to end on a host without CAN: the real `rmc` binary runs the master, the
+//! real-time runner and the telemetry writer against `rmc_drive_sim::DriveSim` in-process on in-memory
+//! buses (one per `[[bus]]`), so CI exercises the whole path without vcan.
+//!
+//! The checks count cycles, not milliseconds: the simulated drives advance one period per SYNC, so the
+//! results do not depend on how loaded the host is (an overrun skips a deadline, which only shortens
+//! the run in cycles). Each run is 250 Hz for ≤ 2.5 s.
+
+use rmc_bridge::telemetry::{candump, read_log, LogRecord};
+use rmc_core::control::setup::ControllerSetup;
+use rmc_core::control::{Input, LawKind};
+use rmc_core::{LoadOptions, Model};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn planar2_urdf() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../core/robots/planar2.urdf")
+}
+
+/// The planar 2-link arm on one bus, two CiA 402 drives, 250 Hz.
+const CIA: &str = r#"
+[master]
+node_id = 127
+heartbeat_ms = 100
+rate_hz = 250
+
+[safety]
+feedback_timeout_cycles = 3
+
+[[bus]]
+interface = "can0"
+
+[[joint]]
+name = "joint1"
+bus = "can0"
+protocol = "cia402"
+node_id = 1
+gear_ratio = 50.0
+max_torque_nm = 100.0
+rated_torque_mnm = 1000
+counts_per_rad = 651.8986469044033
+
+[[joint]]
+name = "joint2"
+bus = "can0"
+protocol = "cia402"
+node_id = 2
+gear_ratio = 50.0
+direction = -1
+offset_counts = 1000
+max_torque_nm = 50.0
+rated_torque_mnm = 500
+counts_per_rad = 651.8986469044033
+"#;
+
+/// joint1 CiA 402 on can0, joint2 an MIT motor on can1, 250 Hz.
+const MIXED: &str = r#"
+[master]
+rate_hz = 250
+
+[[bus]]
+interface = "can0"
+
+[[bus]]
+interface = "can1"
+
+[[joint]]
+name = "joint1"
+bus = "can0"
+protocol = "cia402"
+node_id = 1
+gear_ratio = 50.0
+max_torque_nm = 100.0
+rated_torque_mnm = 1000
+counts_per_rad = 651.8986469044033
+
+[[joint]]
+name = "joint2"
+bus = "can1"
+protocol = "mit"
+node_id = 2
+gear_ratio = 2.0
+direction = -1
+max_torque_nm = 50.0
+p_max = 12.5
+v_max = 50.0
+t_max = 30.0
+master_id = 0x7E
+command_timeout_ms = 40
+"#;
+
+struct Run {
+    out: Output,
+    log: tempfile::TempDir,
+}
+
+impl Run {
+    fn stdout(&self) -> String {
+        String::from_utf8_lossy(&self.out.stdout).into_owned()
+    }
+    fn stderr(&self) -> String {
+        String::from_utf8_lossy(&self.out.stderr).into_owned()
+    }
+    fn code(&self) -> Option<i32> {
+        self.out.status.code()
+    }
+    fn records(&self) -> Vec<LogRecord> {
+        let c = read_log(&self.log.path().join("cycles.rmclog")).unwrap();
+        assert_eq!(c.torn_tail, None, "an orderly stop leaves no torn tail");
+        c.records
+    }
+    /// The master's cycle count from its report line `  N cycles, ...`.
+    fn master_cycles(&self) -> u64 {
+        let out = self.stdout();
+        let line = out.lines().find(|l| l.trim_start().split_whitespace().nth(1) == Some("cycles,")).unwrap();
+        line.split_whitespace().next().unwrap().parse().unwrap()
+    }
+}
+
+fn bridge(config: &str, extra: &[&str]) -> Run {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("bridge.toml");
+    std::fs::write(&cfg, config).unwrap();
+    let log = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rmc"))
+        .arg("bridge")
+        .arg("--sim")
+        .arg("--no-rt")
+        .arg("--config")
+        .arg(&cfg)
+        .arg("--urdf")
+        .arg(planar2_urdf())
+        .arg("--log")
+        .arg(log.path())
+        .args(extra)
+        .output()
+        .expect("run rmc bridge");
+    Run { out, log }
+}
+
+fn planar2() -> Model {
+    Model::from_urdf_file(&planar2_urdf(), &LoadOptions::default()).unwrap()
+}
+
+/// Replays the logged controller inputs through a controller built as the bridge builds it
+/// (`ControllerSetup` at the rate, default gains) and returns the number of steps compared; panics
+/// on the first torque that is not bit-identical to the logged controller output.
+fn replay(records: &[LogRecord], law: LawKind, rate: f64) -> usize {
+    let model = planar2();
+    let mut c = ControllerSetup::new(law, rate).build(&model, None).unwrap();
+    let mut steps = 0;
+    for r in records.iter().filter(|r| r.tick >= 0) {
+        let input = Input { q: &r.q, qd: &r.qd, q_ref: &r.q_ref, qd_ref: &r.qd_ref, qdd_ref: &r.qdd_ref, task: None };
+        if r.activated {
+            c.activate(&input).unwrap();
+        }
+        let out = c.step(&input).unwrap();
+        for (i, (a, b)) in out.tau.iter().zip(&r.tau_ctrl).enumerate() {
+            assert_eq!(a.to_bits(), b.to_bits(), "cycle {} joint {i}: replay {a} vs logged {b}", r.cycle);
+        }
+        steps += 1;
+    }
+    steps
+}
+
+#[test]
+fn quintic_run_logs_every_cycle_and_replays_bit_for_bit() {
+    let run = bridge(CIA, &["--controller", "computed-torque", "--trajectory", "quintic", "--duration", "2.5"]);
+    assert_eq!(run.code(), Some(0), "stdout:\n{}\nstderr:\n{}", run.stdout(), run.stderr());
+    let out = run.stdout();
+    assert!(out.contains("orderly stop (end of --duration)"), "{out}");
+    for key in ["wake-up latency", "cycle time", "missed deadlines", "frames lost"] {
+        assert!(out.contains(key), "statistics line `{key}` missing:\n{out}");
+    }
+    assert!(run.stderr().contains("bus load"), "the bus-load plan is printed before start");
+    // one record per master cycle, numbered without gaps
+    let records = run.records();
+    let cycles = run.master_cycles();
+    // (the report is written inside the last cycle, before the master counts it)
+    assert!(records.len() as u64 == cycles + 1, "one record per cycle: {} records, {cycles} cycles", records.len());
+    assert!(records.iter().enumerate().all(|(k, r)| r.cycle == k as u64));
+    // running for 2.5 s at 250 Hz: at least 2 s of controller ticks even with skipped deadlines
+    let ticks = records.iter().filter(|r| r.tick >= 0).count();
+    assert!(ticks >= 500, "{ticks} controller ticks");
+    // the quintic moves +0.5 rad from the measured start; computed torque tracks it within 10 mrad
+    // (the CiA 402 command acts one period late and the encoder has 2^12 counts per motor turn)
+    let running: Vec<&LogRecord> = records.iter().filter(|r| r.tick >= 0).collect();
+    let moved = running.last().unwrap().q_ref[0] - running[0].q_ref[0];
+    assert!((moved - 0.5).abs() < 1e-6, "quintic amplitude {moved}");
+    let err = running.iter().flat_map(|r| r.q.iter().zip(&r.q_ref).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
+    assert!(err < 1e-2, "max tracking error {err} rad");
+    // every logged torque command is finite and within the joints' limits
+    assert!(records.iter().all(|r| r.tau_cmd[0].abs() <= 100.0 && r.tau_cmd[1].abs() <= 50.0));
+    // replay through the core: bit for bit
+    assert_eq!(replay(&records, LawKind::from_name("computed-torque").unwrap(), 250.0), ticks);
+    // the frame log: one SYNC (0x080) per cycle on can0, in time order
+    let frames =
+        candump::read(std::io::BufReader::new(std::fs::File::open(run.log.path().join("frames.log")).unwrap()))
+            .unwrap();
+    let syncs = frames.iter().filter(|e| e.frame.id == 0x080 && !e.frame.extended && e.interface == "can0").count();
+    assert_eq!(syncs, records.len(), "one SYNC per cycle");
+    assert!(
+        frames.windows(2).all(|w| w[0].t_us <= w[1].t_us + 1_000),
+        "frame log in time order (1 ms slack between threads' stamps)"
+    );
+}
+
+#[test]
+fn silent_drive_stops_the_run_with_a_report_naming_it() {
+    let run = bridge(CIA, &["--controller", "pd-gravity", "--duration", "2.5", "--sim-fault", "2:silent@0.5"]);
+    assert_eq!(run.code(), Some(1), "stdout:\n{}\nstderr:\n{}", run.stdout(), run.stderr());
+    let text = format!("{}{}", run.stdout(), run.stderr());
+    assert!(text.contains("joint2") && text.contains("node 2"), "{text}");
+    // stopped well before the 2.5 s of the duration (~125 cycles in at 250 Hz)
+    let records = run.records();
+    assert!((records.len() as u64) < 400, "{} cycles", records.len());
+    assert_eq!(records.len() as u64, run.master_cycles() + 1);
+}
+
+#[test]
+fn mixed_cia402_and_mit_buses_hold_and_stop_in_order() {
+    let run = bridge(MIXED, &["--controller", "pid", "--duration", "1"]);
+    assert_eq!(run.code(), Some(0), "stdout:\n{}\nstderr:\n{}", run.stdout(), run.stderr());
+    let records = run.records();
+    // holding the measured position: within 20 mrad while running (MIT quantization 12.5/2^15 rad, a
+    // gravity-loaded planar arm)
+    let running: Vec<&LogRecord> = records.iter().filter(|r| r.tick >= 0).collect();
+    assert!(running.len() >= 200, "{} ticks", running.len());
+    let err = running.iter().flat_map(|r| r.q.iter().zip(&r.q_ref).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
+    assert!(err < 2e-2, "hold error {err} rad");
+    let frames =
+        candump::read(std::io::BufReader::new(std::fs::File::open(run.log.path().join("frames.log")).unwrap()))
+            .unwrap();
+    assert!(frames.iter().any(|e| e.interface == "can1" && e.frame.id == 0x002), "MIT commands on can1");
+    assert!(frames.iter().any(|e| e.interface == "can0" && e.frame.id == 0x201), "RPDO1 on can0");
+}
+
+#[test]
+fn bad_inputs_fail_before_any_bus() {
+    let run = bridge(CIA, &["--controller", "no-such-law"]);
+    assert_eq!(run.code(), Some(2));
+    let run = bridge(&CIA.replace("joint2", "elbow"), &["--controller", "pid"]);
+    assert_eq!(run.code(), Some(2));
+    assert!(run.stderr().contains("joint2") || run.stderr().contains("elbow"), "{}", run.stderr());
+}
