@@ -112,7 +112,7 @@ impl Run {
     /// The master's cycle count from its report line `  N cycles, ...`.
     fn master_cycles(&self) -> u64 {
         let out = self.stdout();
-        let line = out.lines().find(|l| l.trim_start().split_whitespace().nth(1) == Some("cycles,")).unwrap();
+        let line = out.lines().find(|l| l.split_whitespace().nth(1) == Some("cycles,")).unwrap();
         line.split_whitespace().next().unwrap().parse().unwrap()
     }
 }
