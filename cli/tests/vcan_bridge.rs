@@ -1,0 +1,493 @@
+//! `rmc bridge` against `rmc drive-sim` on real SocketCAN buses (kernel vcan), two processes of the
+//! `rmc` binary: the drives in the loop of the real master, runner and telemetry.
+//!
+//! Ignored by default; `tests/vcan/run-suite.sh` runs it where vcan0..vcan3 are up (a QEMU guest if the
+//! host kernel has no vcan). The guest is slow and its timing not representative: the runs are at
+//! 100 Hz with `feedback_timeout_cycles = 10`, and every check counts cycles (SYNC frames, log
+//! records), never milliseconds. The drive simulator's time advances one period per SYNC.
+//!
+//! The bridge's NMT and SYNC frames are broadcasts, so the tests of this file take a lock and run one at
+//! a time; the buses are `RMC_VCAN_IFACES`' first two (the CiA 402 / MIT smoke test of `vcan_drive_sim`
+//! uses the last two).
+#![cfg(target_os = "linux")]
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use embedded_can::Frame as _;
+use rmc_bridge::telemetry::{candump, read_log, CandumpEntry, LogRecord};
+use rmc_can::frame::raw_id;
+use rmc_can::transport::socketcan::SocketCanTransport;
+use rmc_can::transport::{Event, Filter, Transport};
+use rmc_core::control::setup::ControllerSetup;
+use rmc_core::control::{Input, LawKind};
+use rmc_core::{LoadOptions, Model};
+
+static SERIAL: Mutex<()> = Mutex::new(());
+/// One wait step.
+const POLL: Duration = Duration::from_millis(250);
+/// Wait steps for a process to start, exit or log (≈ 60 s: process starts cost up to 2 s in the guest).
+const POLLS: u32 = 240;
+
+fn buses() -> (String, String) {
+    let list = std::env::var("RMC_VCAN_IFACES").unwrap_or_else(|_| "vcan0 vcan1 vcan2 vcan3".into());
+    let v: Vec<&str> = list.split_whitespace().collect();
+    match v.len() {
+        0 => ("vcan0".into(), "vcan1".into()),
+        1 => (v[0].into(), v[0].into()),
+        _ => (v[0].into(), v[1].into()),
+    }
+}
+
+fn robot(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../core/robots").join(name)
+}
+
+const MASTER: &str = r#"
+[master]
+node_id = 127
+heartbeat_ms = 100
+heartbeat_timeout_ms = 300
+rate_hz = 100
+
+[safety]
+feedback_timeout_cycles = 10
+"#;
+
+/// The planar 2-link arm, two CiA 402 drives on bus A.
+fn planar_cia(a: &str) -> String {
+    format!(
+        r#"{MASTER}
+[[bus]]
+interface = "{a}"
+
+[[joint]]
+name = "joint1"
+bus = "{a}"
+protocol = "cia402"
+node_id = 1
+gear_ratio = 50.0
+max_torque_nm = 100.0
+rated_torque_mnm = 1000
+counts_per_rad = 651.8986469044033
+
+[[joint]]
+name = "joint2"
+bus = "{a}"
+protocol = "cia402"
+node_id = 2
+gear_ratio = 50.0
+direction = -1
+offset_counts = 1000
+max_torque_nm = 50.0
+rated_torque_mnm = 500
+counts_per_rad = 651.8986469044033
+"#
+    )
+}
+
+/// The planar arm: joint1 CiA 402 on bus A, joint2 an MIT motor on bus B.
+fn planar_mixed(a: &str, b: &str) -> String {
+    format!(
+        r#"{MASTER}
+[[bus]]
+interface = "{a}"
+
+[[bus]]
+interface = "{b}"
+
+[[joint]]
+name = "joint1"
+bus = "{a}"
+protocol = "cia402"
+node_id = 1
+gear_ratio = 50.0
+max_torque_nm = 100.0
+rated_torque_mnm = 1000
+counts_per_rad = 651.8986469044033
+
+[[joint]]
+name = "joint2"
+bus = "{b}"
+protocol = "mit"
+node_id = 2
+gear_ratio = 2.0
+direction = -1
+max_torque_nm = 50.0
+p_max = 12.5
+v_max = 50.0
+t_max = 30.0
+master_id = 0x7E
+command_timeout_ms = 200
+"#
+    )
+}
+
+/// The UR5 (6 CiA 402 joints, 3 per bus) of the committed example, at 100 Hz on buses A and B.
+fn ur5(a: &str, b: &str) -> String {
+    let text = rmc_can_fixtures::UR5_BRIDGE
+        .replace("rate_hz = 500", "rate_hz = 100")
+        .replace("feedback_timeout_cycles = 3", "feedback_timeout_cycles = 10")
+        .replace("\"can0\"", &format!("\"{a}\""))
+        .replace("\"can1\"", &format!("\"{b}\""));
+    assert!(text.contains("rate_hz = 100") && text.contains(a), "the UR5 example changed: adapt this test");
+    text
+}
+
+/// A child `rmc` process whose stderr is collected; killed when dropped.
+struct Proc {
+    child: Child,
+    err: Arc<Mutex<Vec<String>>>,
+    out: Arc<Mutex<Vec<String>>>,
+}
+
+fn collect(r: impl std::io::Read + Send + 'static) -> Arc<Mutex<Vec<String>>> {
+    let log = Arc::new(Mutex::new(Vec::new()));
+    let l = Arc::clone(&log);
+    std::thread::spawn(move || {
+        for line in BufReader::new(r).lines().map_while(Result::ok) {
+            if let Ok(mut v) = l.lock() {
+                v.push(line);
+            }
+        }
+    });
+    log
+}
+
+impl Proc {
+    fn spawn(args: &[&str]) -> Self {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_rmc"));
+        cmd.args(args).stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped());
+        let mut child = cmd.spawn().unwrap_or_else(|e| panic!("cannot start rmc {args:?}: {e}"));
+        let err = collect(child.stderr.take().expect("stderr"));
+        let out = collect(child.stdout.take().expect("stdout"));
+        Self { child, err, out }
+    }
+
+    fn text(&self) -> String {
+        let o = self.out.lock().map(|l| l.join("\n")).unwrap_or_default();
+        let e = self.err.lock().map(|l| l.join("\n")).unwrap_or_default();
+        format!("--- stdout ---\n{o}\n--- stderr ---\n{e}")
+    }
+
+    fn wait_for_stderr(&self, needle: &str) -> bool {
+        for _ in 0..POLLS {
+            if self.err.lock().is_ok_and(|l| l.iter().any(|s| s.contains(needle))) {
+                return true;
+            }
+            std::thread::sleep(POLL);
+        }
+        false
+    }
+
+    /// Waits (bounded) for the exit; the exit code.
+    fn wait(&mut self) -> Option<i32> {
+        for _ in 0..POLLS {
+            if let Ok(Some(s)) = self.child.try_wait() {
+                // let the reader threads take the last lines
+                std::thread::sleep(Duration::from_millis(100));
+                return s.code();
+            }
+            std::thread::sleep(POLL);
+        }
+        None
+    }
+
+    fn signal(&self, sig: libc::c_int) {
+        let pid = libc::pid_t::try_from(self.child.id()).expect("pid");
+        // SAFETY: a signal to our own child process.
+        unsafe { libc::kill(pid, sig) };
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        if let Ok(None) = self.child.try_wait() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
+}
+
+/// A bridge run against drive-sim: the configuration, the log directory, both processes.
+struct Rig {
+    dir: tempfile::TempDir,
+    sim: Proc,
+}
+
+impl Rig {
+    /// Writes `config` and starts `rmc drive-sim` with `faults`; returns once its buses are open.
+    fn start(config: &str, urdf: &str, faults: &[&str]) -> Self {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let cfg = dir.path().join("bridge.toml");
+        std::fs::write(&cfg, config).expect("write config");
+        let urdf = robot(urdf);
+        let mut args = vec!["drive-sim", "--config", cfg.to_str().unwrap(), "--urdf", urdf.to_str().unwrap()];
+        args.extend(["--substeps", "2"]);
+        for f in faults {
+            args.extend(["--fault", f]);
+        }
+        let sim = Proc::spawn(&args);
+        assert!(sim.wait_for_stderr("sub-steps per period"), "drive-sim did not start\n{}", sim.text());
+        Self { dir, sim }
+    }
+
+    fn log_dir(&self) -> PathBuf {
+        self.dir.path().join("log")
+    }
+
+    fn bridge(&self, urdf: &str, extra: &[&str]) -> Proc {
+        let cfg = self.dir.path().join("bridge.toml");
+        let urdf = robot(urdf);
+        let log = self.log_dir();
+        let mut args = vec![
+            "bridge",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--urdf",
+            urdf.to_str().unwrap(),
+            "--log",
+            log.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        Proc::spawn(&args)
+    }
+
+    fn records(&self) -> (Vec<LogRecord>, bool) {
+        let c = read_log(&self.log_dir().join("cycles.rmclog")).expect("cycle log");
+        (c.records, c.torn_tail.is_some())
+    }
+
+    fn frames(&self) -> Vec<CandumpEntry> {
+        let f = std::fs::File::open(self.log_dir().join("frames.log")).expect("frame log");
+        candump::read(BufReader::new(f)).expect("candump log parses")
+    }
+}
+
+/// Runs the bridge to its exit; its code and output.
+fn run_bridge(rig: &Rig, urdf: &str, extra: &[&str]) -> (Option<i32>, String) {
+    let mut b = rig.bridge(urdf, extra);
+    let code = b.wait();
+    (code, format!("{}\n--- drive-sim ---\n{}", b.text(), rig.sim.text()))
+}
+
+fn max_tracking_error(records: &[LogRecord]) -> f64 {
+    records
+        .iter()
+        .filter(|r| r.tick >= 0)
+        .flat_map(|r| r.q.iter().zip(&r.q_ref).map(|(a, b)| (a - b).abs()))
+        .fold(0.0, f64::max)
+}
+
+/// The logged controller inputs through a controller built as the bridge builds it: every torque
+/// bit-identical to the logged controller output. Returns the steps compared.
+fn replay(urdf: &str, records: &[LogRecord], law: &str, rate: f64) -> usize {
+    let model = Model::from_urdf_file(&robot(urdf), &LoadOptions::default()).expect("model");
+    let mut c = ControllerSetup::new(LawKind::from_name(law).unwrap(), rate).build(&model, None).unwrap();
+    let mut steps = 0;
+    for r in records.iter().filter(|r| r.tick >= 0) {
+        let input = Input { q: &r.q, qd: &r.qd, q_ref: &r.q_ref, qd_ref: &r.qd_ref, qdd_ref: &r.qdd_ref, task: None };
+        if r.activated {
+            c.activate(&input).unwrap();
+        }
+        let out = c.step(&input).unwrap();
+        for (i, (a, b)) in out.tau.iter().zip(&r.tau_ctrl).enumerate() {
+            assert_eq!(a.to_bits(), b.to_bits(), "cycle {} joint {i}: replay {a}, logged {b}", r.cycle);
+        }
+        steps += 1;
+    }
+    steps
+}
+
+#[test]
+#[ignore = "needs vcan; run by tests/vcan/run-suite.sh"]
+fn planar_quintic_on_vcan_tracks_logs_and_replays_bit_for_bit() {
+    let _g = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let (a, _) = buses();
+    let rig = Rig::start(&planar_cia(&a), "planar2.urdf", &[]);
+    // real-time settings on (root in the guest: SCHED_FIFO and mlockall are granted)
+    let (code, text) = run_bridge(
+        &rig,
+        "planar2.urdf",
+        &["--controller", "computed-torque", "--trajectory", "quintic", "--duration", "2.5"],
+    );
+    assert_eq!(code, Some(0), "{text}");
+    assert!(text.contains("orderly stop"), "{text}");
+    let (records, torn) = rig.records();
+    assert!(!torn, "an orderly stop leaves no torn tail");
+    assert!(records.iter().enumerate().all(|(k, r)| r.cycle == k as u64), "records numbered without gaps");
+    let ticks = records.iter().filter(|r| r.tick >= 0).count();
+    assert!(ticks >= 200, "{ticks} controller ticks (2.5 s at 100 Hz, minus skipped deadlines)\n{text}");
+    // the quintic (+0.5 rad in 2 s) tracked within 20 mrad at 100 Hz with the CiA 402 command one period
+    // late: `rmc sim --rate 100 --delay-cycles 1` shows ~5 mrad with these default gains, the rest is the
+    // 2^12-count encoder and the skipped deadlines of the emulated guest
+    let err = max_tracking_error(&records);
+    assert!(err < 2e-2, "max tracking error {err} rad\n{text}");
+    assert_eq!(replay("planar2.urdf", &records, "computed-torque", 100.0), ticks);
+    // one SYNC per cycle in the frame log, and it replays (can-utils' format)
+    let frames = rig.frames();
+    let syncs = frames.iter().filter(|e| e.frame.id == 0x080 && e.interface == a).count();
+    assert_eq!(syncs, records.len(), "one SYNC per logged cycle");
+    assert!(frames.iter().any(|e| e.frame.id == 0x181) && frames.iter().any(|e| e.frame.id == 0x201));
+}
+
+#[test]
+#[ignore = "needs vcan; run by tests/vcan/run-suite.sh"]
+fn ur5_six_joints_on_two_buses_enable_hold_and_stop() {
+    let _g = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let (a, b) = buses();
+    let rig = Rig::start(&ur5(&a, &b), "ur5.urdf", &[]);
+    let (code, text) = run_bridge(&rig, "ur5.urdf", &["--controller", "pd-gravity", "--duration", "1.5", "--no-rt"]);
+    assert_eq!(code, Some(0), "{text}");
+    let (records, _) = rig.records();
+    let running: Vec<&LogRecord> = records.iter().filter(|r| r.tick >= 0).collect();
+    assert!(running.len() >= 100, "{} ticks\n{text}", running.len());
+    // every drive operation enabled while running (statusword state bits 0x6F = 0x27)
+    assert!(running.iter().all(|r| r.statusword.iter().all(|s| s & 0x6F == 0x27)), "{text}");
+    let err = max_tracking_error(&records);
+    assert!(err < 2e-2, "hold error {err} rad\n{text}");
+    assert_eq!(replay("ur5.urdf", &records, "pd-gravity", 100.0), running.len());
+}
+
+#[test]
+#[ignore = "needs vcan; run by tests/vcan/run-suite.sh"]
+fn mixed_cia402_and_mit_buses_track_the_quintic() {
+    let _g = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let (a, b) = buses();
+    let rig = Rig::start(&planar_mixed(&a, &b), "planar2.urdf", &[]);
+    let (code, text) = run_bridge(
+        &rig,
+        "planar2.urdf",
+        &["--controller", "computed-torque", "--trajectory", "quintic", "--duration", "2.5", "--no-rt"],
+    );
+    assert_eq!(code, Some(0), "{text}");
+    let (records, _) = rig.records();
+    let err = max_tracking_error(&records);
+    assert!(err < 3e-2, "max tracking error {err} rad\n{text}");
+    let frames = rig.frames();
+    assert!(frames.iter().any(|e| e.interface == b && e.frame.id == 0x002), "MIT commands on {b}");
+    assert!(frames.iter().any(|e| e.interface == a && e.frame.id == 0x201), "RPDO1 on {a}");
+}
+
+/// SYNC frames (id 0x080 on `bus`) strictly between two log positions.
+fn syncs_between(frames: &[CandumpEntry], bus: &str, from: usize, to: usize) -> usize {
+    frames[from + 1..to].iter().filter(|e| e.interface == bus && e.frame.id == 0x080).count()
+}
+
+#[test]
+#[ignore = "needs vcan; run by tests/vcan/run-suite.sh"]
+fn silent_drive_is_stopped_within_two_cycles_of_the_timeout() {
+    let _g = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let (a, _) = buses();
+    let rig = Rig::start(&planar_cia(&a), "planar2.urdf", &["2:silent@1"]);
+    let (code, text) = run_bridge(&rig, "planar2.urdf", &["--controller", "pd-gravity", "--duration", "4", "--no-rt"]);
+    assert_eq!(code, Some(1), "{text}");
+    assert!(text.contains("joint2") && text.contains("node 2"), "the report names the drive\n{text}");
+    let frames = rig.frames();
+    // the last TPDO1 of node 2, then the first RPDO1 to it that is not enable operation (0x0F)
+    let last_fb = frames.iter().rposition(|e| e.frame.id == 0x182).expect("node 2 sent TPDO1 before going silent");
+    let stop = frames[last_fb..]
+        .iter()
+        .position(|e| e.frame.id == 0x202 && e.frame.payload().first().is_some_and(|cw| cw & 0x0F != 0x0F))
+        .map(|p| p + last_fb)
+        .expect("a stop command to node 2");
+    let cycles = syncs_between(&frames, &a, last_fb, stop);
+    // timeout of 10 cycles, then at most 2 more
+    assert!(cycles <= 10 + 2, "node 2 stopped {cycles} SYNCs after its last feedback\n{text}");
+    assert!(cycles >= 10, "stopped before the timeout ({cycles} SYNCs)\n{text}");
+}
+
+#[test]
+#[ignore = "needs vcan; run by tests/vcan/run-suite.sh"]
+fn emcy_and_reboot_stop_the_run_with_a_report() {
+    let _g = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let (a, _) = buses();
+    for (fault, words) in [("1:emcy@1:0x2310", ["EMCY", "joint1"]), ("2:reboot@1", ["reboot", "joint2"])] {
+        let rig = Rig::start(&planar_cia(&a), "planar2.urdf", &[fault]);
+        let (code, text) =
+            run_bridge(&rig, "planar2.urdf", &["--controller", "pd-gravity", "--duration", "4", "--no-rt"]);
+        assert_eq!(code, Some(1), "{fault}\n{text}");
+        for w in words {
+            assert!(text.to_lowercase().contains(&w.to_lowercase()), "{fault}: `{w}` not in the report\n{text}");
+        }
+        let (records, torn) = rig.records();
+        assert!(!torn && records.len() < 300, "{fault}: stopped early ({} cycles)", records.len());
+    }
+}
+
+#[test]
+#[ignore = "needs vcan; run by tests/vcan/run-suite.sh"]
+fn malformed_feedback_is_ignored_and_counted() {
+    let _g = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let (a, _) = buses();
+    let rig = Rig::start(&planar_cia(&a), "planar2.urdf", &["1:wrong-dlc@0.5:3", "2:wrong-dlc@0.8:0"]);
+    let (code, text) =
+        run_bridge(&rig, "planar2.urdf", &["--controller", "pd-gravity", "--duration", "1.5", "--no-rt"]);
+    assert_eq!(code, Some(0), "a malformed frame alone does not stop the run\n{text}");
+    let malformed: u64 = text
+        .lines()
+        .find_map(|l| {
+            l.split(", ").find(|p| p.ends_with(" malformed")).and_then(|p| p.split_whitespace().next()?.parse().ok())
+        })
+        .expect("the report counts malformed frames");
+    assert!(malformed >= 2, "{malformed} malformed\n{text}");
+}
+
+#[test]
+#[ignore = "needs vcan; run by tests/vcan/run-suite.sh"]
+fn killed_bridge_leaves_a_readable_log_and_the_drives_stop_on_their_heartbeat_consumer() {
+    let _g = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let (a, _) = buses();
+    let rig = Rig::start(&planar_cia(&a), "planar2.urdf", &[]);
+    let mut bridge = rig.bridge("planar2.urdf", &["--controller", "pd-gravity", "--no-rt"]);
+    // wait until the arm runs and the log holds 100 cycles, then SIGKILL
+    let log = rig.log_dir().join("cycles.rmclog");
+    let mut ready = false;
+    for _ in 0..POLLS {
+        if let Ok(c) = read_log(&log) {
+            if c.records.iter().filter(|r| r.tick >= 0).count() >= 100 {
+                ready = true;
+                break;
+            }
+        }
+        std::thread::sleep(POLL);
+    }
+    assert!(ready, "the bridge did not run 100 cycles\n{}", bridge.text());
+    bridge.signal(libc::SIGKILL);
+    let _ = bridge.wait();
+    // every complete record is readable, numbered without gaps; a torn tail is allowed
+    let (records, _torn) = rig.records();
+    assert!(records.len() >= 100);
+    assert!(records.iter().enumerate().all(|(k, r)| r.cycle == k as u64));
+    // The simulated drives' clock runs on SYNC (real drives have their own): SYNCs from here, without
+    // the master's heartbeat, let their consumer time (300 ms = 30 cycles) run out: they must leave
+    // operation enabled by themselves.
+    let mut bus = SocketCanTransport::open(&a).expect("open bus");
+    bus.set_filters(&[Filter::exact(0x181), Filter::exact(0x182)]).expect("filters");
+    let sync: <SocketCanTransport as Transport>::Frame = rmc_can::frame::build(0x080, &[]).expect("sync frame");
+    let mut left_enabled = [false; 2];
+    for _ in 0..80 {
+        bus.send(&sync).expect("send SYNC");
+        for _ in 0..8 {
+            match bus.receive(Duration::from_millis(100)) {
+                Ok(Some(Event::Frame { frame, .. })) => {
+                    let node = (raw_id(frame.id()) - 0x180) as usize;
+                    let sw = u16::from_le_bytes([frame.data()[0], frame.data()[1]]);
+                    if (1..=2).contains(&node) && sw & 0x6F != 0x27 {
+                        left_enabled[node - 1] = true;
+                    }
+                }
+                Ok(_) => break,
+                Err(e) => panic!("receive: {e}"),
+            }
+        }
+        if left_enabled.iter().all(|&x| x) {
+            break;
+        }
+    }
+    assert!(left_enabled.iter().all(|&x| x), "the drives stayed enabled without the master\n{}", rig.sim.text());
+    assert!(rig.sim.text().contains("heartbeat of node 127 lost"), "{}", rig.sim.text());
+}
