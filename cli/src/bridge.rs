@@ -49,7 +49,7 @@ pub struct BridgeArgs {
     /// Largest distance of a CSV trajectory's first point from the measured position, rad (m).
     #[arg(long, value_name = "RAD", default_value_t = 0.05)]
     start_tolerance: f64,
-    /// Run time once every drive is enabled, s; default until Ctrl-C.
+    /// Run time once every drive is enabled, s, counted in control cycles (cycles × period); default until Ctrl-C.
     #[arg(long, value_name = "S")]
     duration: Option<f64>,
     /// Write the telemetry into this directory: cycles.rmclog (read with `rmc log`) and frames.log (candump format).
@@ -68,6 +68,15 @@ pub struct BridgeArgs {
     /// Pin the loop to this CPU.
     #[arg(long, value_name = "N")]
     cpu: Option<usize>,
+    /// How long one SDO transfer of the start-up may take, ms.
+    #[arg(long, value_name = "MS", default_value_t = MasterOptions::default().sdo_timeout_ms)]
+    sdo_timeout_ms: u32,
+    /// How long to wait for every drive's boot-up after NMT reset communication, ms.
+    #[arg(long, value_name = "MS", default_value_t = MasterOptions::default().boot_timeout_ms)]
+    boot_timeout_ms: u32,
+    /// How long after SYNC the cycle waits for the feedback before computing with what it has, as a fraction of the period (0 < w < 1).
+    #[arg(long, value_name = "W", default_value_t = MasterOptions::default().feedback_window)]
+    feedback_window: f64,
     /// Run against simulated drives in this process (in-memory buses) instead of SocketCAN.
     #[arg(long, hide = true)]
     sim: bool,
@@ -160,6 +169,9 @@ fn prepare(args: &BridgeArgs) -> Result<Prepared, CliError> {
     }
     let options = MasterOptions {
         mit_mode: if args.mit_pd { mit_pd_gains(&model, rate)? } else { MitCommandMode::Torque },
+        sdo_timeout_ms: args.sdo_timeout_ms,
+        boot_timeout_ms: args.boot_timeout_ms,
+        feedback_window: args.feedback_window,
         ..MasterOptions::default()
     };
     let master = Master::new(&config, &model, controller, reference, options)?;

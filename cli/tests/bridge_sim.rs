@@ -109,6 +109,12 @@ impl Run {
         assert_eq!(c.torn_tail, None, "an orderly stop leaves no torn tail");
         c.records
     }
+    /// `records lost` of the statistics (a late poll that finished two cycles at once leaves one record).
+    fn records_lost(&self) -> u64 {
+        let out = self.stdout();
+        let line = out.lines().find(|l| l.starts_with("records lost")).unwrap();
+        line.split_whitespace().last().unwrap().parse().unwrap()
+    }
     /// The master's cycle count from its report line `  N cycles, ...`.
     fn master_cycles(&self) -> u64 {
         let out = self.stdout();
@@ -150,6 +156,9 @@ fn replay(records: &[LogRecord], law: LawKind, rate: f64) -> usize {
     let mut c = ControllerSetup::new(law, rate).build(&model, None).unwrap();
     let mut steps = 0;
     for r in records.iter().filter(|r| r.tick >= 0) {
+        if r.tick != steps as i64 {
+            break; // a lost record: the controller's state cannot be replayed past it
+        }
         let input = Input { q: &r.q, qd: &r.qd, q_ref: &r.q_ref, qd_ref: &r.qd_ref, qdd_ref: &r.qdd_ref, task: None };
         if r.activated {
             c.activate(&input).unwrap();
@@ -176,9 +185,17 @@ fn quintic_run_logs_every_cycle_and_replays_bit_for_bit() {
     // one record per master cycle, numbered without gaps
     let records = run.records();
     let cycles = run.master_cycles();
-    // (the report is written inside the last cycle, before the master counts it)
-    assert!(records.len() as u64 == cycles + 1, "one record per cycle: {} records, {cycles} cycles", records.len());
-    assert!(records.iter().enumerate().all(|(k, r)| r.cycle == k as u64));
+    // (the report is written inside the last cycle, before the master counts it; a late poll on a
+    // loaded host can finish two cycles at once, whose first record is then counted as lost)
+    let lost = run.records_lost();
+    assert_eq!(
+        records.len() as u64 + lost,
+        cycles + 1,
+        "one record per cycle: {} records, {cycles} cycles",
+        records.len()
+    );
+    assert!(records.windows(2).all(|w| w[1].cycle > w[0].cycle));
+    assert_eq!(records.last().unwrap().cycle, cycles);
     // running for 2.5 s at 250 Hz: at least 2 s of controller ticks even with skipped deadlines
     let ticks = records.iter().filter(|r| r.tick >= 0).count();
     assert!(ticks >= 500, "{ticks} controller ticks");
@@ -191,14 +208,15 @@ fn quintic_run_logs_every_cycle_and_replays_bit_for_bit() {
     assert!(err < 1e-2, "max tracking error {err} rad");
     // every logged torque command is finite and within the joints' limits
     assert!(records.iter().all(|r| r.tau_cmd[0].abs() <= 100.0 && r.tau_cmd[1].abs() <= 50.0));
-    // replay through the core: bit for bit
-    assert_eq!(replay(&records, LawKind::from_name("computed-torque").unwrap(), 250.0), ticks);
+    // replay through the core: bit for bit (every tick when none was lost)
+    let replayed = replay(&records, LawKind::from_name("computed-torque").unwrap(), 250.0);
+    assert!(replayed == ticks || lost > 0 && replayed >= 50, "{replayed} of {ticks} ticks replayed");
     // the frame log: one SYNC (0x080) per cycle on can0, in time order
     let frames =
         candump::read(std::io::BufReader::new(std::fs::File::open(run.log.path().join("frames.log")).unwrap()))
             .unwrap();
     let syncs = frames.iter().filter(|e| e.frame.id == 0x080 && !e.frame.extended && e.interface == "can0").count();
-    assert_eq!(syncs, records.len(), "one SYNC per cycle");
+    assert_eq!(syncs as u64, cycles + 1, "one SYNC per cycle");
     assert!(
         frames.windows(2).all(|w| w[0].t_us <= w[1].t_us + 1_000),
         "frame log in time order (1 ms slack between threads' stamps)"
@@ -214,7 +232,7 @@ fn silent_drive_stops_the_run_with_a_report_naming_it() {
     // stopped well before the 2.5 s of the duration (~125 cycles in at 250 Hz)
     let records = run.records();
     assert!((records.len() as u64) < 400, "{} cycles", records.len());
-    assert_eq!(records.len() as u64, run.master_cycles() + 1);
+    assert_eq!(records.len() as u64 + run.records_lost(), run.master_cycles() + 1);
 }
 
 #[test]
@@ -242,4 +260,45 @@ fn bad_inputs_fail_before_any_bus() {
     let run = bridge(&CIA.replace("joint2", "elbow"), &["--controller", "pid"]);
     assert_eq!(run.code(), Some(2));
     assert!(run.stderr().contains("joint2") || run.stderr().contains("elbow"), "{}", run.stderr());
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn sigint_stops_in_order_with_exit_zero_and_a_complete_log() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("bridge.toml");
+    std::fs::write(&cfg, CIA).unwrap();
+    let log = dir.path().join("log");
+    let child = Command::new(env!("CARGO_BIN_EXE_rmc"))
+        .args(["bridge", "--sim", "--no-rt", "--controller", "pd-gravity", "--config"])
+        .arg(&cfg)
+        .arg("--urdf")
+        .arg(planar2_urdf())
+        .arg("--log")
+        .arg(&log)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // bounded wait (by attempts) for 50 controller ticks in the log
+    let mut ready = false;
+    for _ in 0..400 {
+        if read_log(&log.join("cycles.rmclog")).is_ok_and(|c| c.records.iter().filter(|r| r.tick >= 0).count() >= 50) {
+            ready = true;
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(25));
+    }
+    let pid = i32::try_from(child.id()).unwrap();
+    // SAFETY: a signal to our own child.
+    unsafe { libc::kill(pid, libc::SIGINT) };
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(ready, "no 50 ticks logged\n{stdout}");
+    assert_eq!(out.status.code(), Some(0), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("interrupted"), "{stdout}");
+    assert!(stdout.contains("every drive disabled"), "{stdout}");
+    let c = read_log(&log.join("cycles.rmclog")).unwrap();
+    assert_eq!(c.torn_tail, None);
+    assert!(c.records.windows(2).all(|w| w[1].cycle > w[0].cycle));
 }

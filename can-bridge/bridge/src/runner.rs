@@ -46,7 +46,9 @@ use crate::{BusEvent, BusFrames, ExitReport, Master, Phase, StopReason};
 pub struct RunnerOptions {
     /// Real-time settings applied to the loop's thread at the start.
     pub rt: RtOptions,
-    /// Run time once the arm is enabled (phase running), s; `None`: until `stop`.
+    /// Run time once the arm is enabled (phase running), s, counted in control cycles (cycles × period:
+    /// skipped deadlines do not count, so a run is as long in cycles, and in trajectory time, on a loaded
+    /// host); `None`: until `stop`.
     pub duration_s: Option<f64>,
     /// The last stretch before a deadline slept with `clock_nanosleep`, ns. Default 300 µs.
     pub guard_ns: u64,
@@ -197,6 +199,7 @@ struct Loop<'a, T, W> {
     sample: CycleSample,
     t0: u64,
     logged_cycle: Option<u64>,
+    /// The master's cycle count when the phase became running.
     running_since: Option<u64>,
     stop_asked: bool,
     transport_error: Option<String>,
@@ -304,7 +307,7 @@ where
             self.stats.record_cycle(lat, cycle_time, 0);
         }
         if phase == Phase::Running && self.running_since.is_none() {
-            self.running_since = Some(now);
+            self.running_since = Some(self.master.counters().cycles);
         }
         self.log_cycle(wake_latency_ns.unwrap_or(0), cycle_time);
         phase
@@ -319,6 +322,8 @@ where
         if done == 0 || self.logged_cycle == Some(done) {
             return;
         }
+        // the master finished more than one cycle in one poll (it came late): only the last is logged
+        self.stats.records_lost += done - self.logged_cycle.unwrap_or(0) - 1;
         let r = self.master.last_cycle();
         self.logged_cycle = Some(done);
         let s = &mut self.sample;
@@ -351,8 +356,9 @@ where
         let reason = if stop.load(Ordering::SeqCst) {
             Some(StopReason::Interrupted)
         } else {
+            let ran_ns = |since: u64| (self.master.counters().cycles - since).saturating_mul(self.master.period_ns());
             match (duration_ns, self.running_since) {
-                (Some(d), Some(since)) if self.now().saturating_sub(since) >= d => Some(StopReason::DurationElapsed),
+                (Some(d), Some(since)) if ran_ns(since) >= d => Some(StopReason::DurationElapsed),
                 _ => None,
             }
         };
@@ -446,7 +452,7 @@ where
     lp.stats.missed_deadlines = counters.overruns;
     lp.stats.frames_lost += counters.frames_lost + counters.not_sent;
     if let Some(t) = lp.telemetry.as_deref() {
-        lp.stats.records_lost = t.cycles_lost();
+        lp.stats.records_lost += t.cycles_lost();
         lp.stats.frames_lost += t.frames_lost();
     }
     let report = lp.master.exit_report().cloned().ok_or(crate::BridgeError::Option {

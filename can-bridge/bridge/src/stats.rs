@@ -187,7 +187,8 @@ pub struct LoopStats {
     /// Frames lost: not sent (transmit queue full, ENOBUFS), dropped by a receive queue, or not logged
     /// (telemetry ring full).
     pub frames_lost: u64,
-    /// Telemetry records lost (ring full).
+    /// Telemetry records lost: ring full, or a late poll that finished two cycles at once (only the
+    /// last one's record is there to log).
     pub records_lost: u64,
     /// Frames sent.
     pub frames_sent: u64,
