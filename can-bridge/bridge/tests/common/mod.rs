@@ -75,6 +75,8 @@ pub struct Rig {
     pub sent: Vec<Sent>,
     /// The simulator's events.
     pub events: Vec<SimEvent>,
+    /// Every frame the master received (when `log` is on).
+    pub received: Vec<Sent>,
     /// Whether to log frames and events.
     pub log: bool,
     /// Steps so far.
@@ -112,6 +114,7 @@ impl Rig {
             now: 0,
             sent: Vec::new(),
             events: Vec::new(),
+            received: Vec::new(),
             log: true,
             steps: 0,
             master_allocs: 0,
@@ -154,6 +157,9 @@ impl Rig {
             }
             for b in 0..self.m_ep.len() {
                 while let Some(ev) = self.m_ep[b].receive(Duration::ZERO).unwrap() {
+                    if let (true, Event::Frame { frame, .. }) = (self.log, &ev) {
+                        self.received.push(Sent { cycle: self.master.counters().cycles, bus: b, frame: *frame });
+                    }
                     let (master, now) = (&mut self.master, self.now);
                     self.master_allocs += rmc_test_support::allocations(|| match ev {
                         Event::Frame { frame, .. } => master.on_frame(b, &frame, now),
