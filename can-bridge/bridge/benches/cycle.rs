@@ -7,7 +7,7 @@
 //! captured and fed again every iteration (the arm holds still), time advancing one period each.
 
 #[path = "../tests/common/mod.rs"]
-#[allow(dead_code, unused_imports)]
+#[allow(unused_imports)]
 mod common;
 
 use std::hint::black_box;

@@ -56,7 +56,7 @@ impl Master {
     /// when the cycle stops), MIT enter-motor-mode while enabling.
     fn begin_cycle(&mut self, out: &mut impl FrameSink) {
         self.send_sync(out);
-        if self.counters.cycles % self.heartbeat_cycles == 0 {
+        if self.counters.cycles.is_multiple_of(self.heartbeat_cycles) {
             self.send_heartbeat(out);
         }
         self.enable_after_sync(out);

@@ -21,10 +21,13 @@ impl Master {
         let d = self.opts.stop_damping;
         for i in 0..self.n {
             let (q, qd) = (self.q[i], self.qd[i]);
-            if !(qd.abs() <= self.qd_max[i]) {
+            // written so that a NaN fails too
+            let within_velocity = qd.abs() <= self.qd_max[i];
+            if !within_velocity {
                 return Err(StopCause::VelocityLimit { joint: i, qd });
             }
-            if !(q >= self.q_lo[i] && q <= self.q_hi[i]) {
+            let within_limits = q >= self.q_lo[i] && q <= self.q_hi[i];
+            if !within_limits {
                 return Err(StopCause::PositionLimit { joint: i, q });
             }
             let mut tau = self.record.tau_controller[i];

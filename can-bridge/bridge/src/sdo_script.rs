@@ -111,7 +111,7 @@ pub const CYCLE_PERIOD: u16 = 0x1006;
 pub fn interpolation_period(period_ns: u64) -> (u8, i8) {
     for index in [-3i8, -4, -5, -6] {
         let unit_ns = 10u64.pow(u32::from((9 + index) as u8));
-        if period_ns % unit_ns == 0 && period_ns / unit_ns <= 255 && period_ns / unit_ns > 0 {
+        if period_ns.is_multiple_of(unit_ns) && period_ns / unit_ns <= 255 && period_ns / unit_ns > 0 {
             return ((period_ns / unit_ns) as u8, index);
         }
     }
@@ -345,6 +345,156 @@ impl SdoClient {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::collections::BTreeMap;
+
+    /// A server that accepts every write, answers every read from its table, and logs writes.
+    struct Server {
+        od: BTreeMap<(u16, u8), u32>,
+        writes: Vec<(u16, u8, u32)>,
+    }
+
+    impl Server {
+        fn answer(&mut self, req: &SdoRequest) -> SdoResponse {
+            match *req {
+                SdoRequest::Write { address, data } => {
+                    self.od.insert((address.index, address.subindex), data.as_u32());
+                    self.writes.push((address.index, address.subindex, data.as_u32()));
+                    SdoResponse::WriteAck { address }
+                }
+                SdoRequest::Read { address } => {
+                    let v = self.od.get(&(address.index, address.subindex)).copied().unwrap_or(0);
+                    // the reply's length as the object's: 1 byte for counts, the rest by value range
+                    let data = match address.index {
+                        obj::MODES_OF_OPERATION_DISPLAY => SdoData::i8(v as i8),
+                        INTERPOLATION_PERIOD if address.subindex == 2 => SdoData::i8(v as i8),
+                        obj::QUICK_STOP_OPTION
+                        | DISABLE_OPERATION_OPTION
+                        | FAULT_REACTION_OPTION
+                        | ABORT_CONNECTION_OPTION => SdoData::i16(v as i16),
+                        _ => SdoData::u32(v),
+                    };
+                    SdoResponse::ReadReply { address, data }
+                }
+                SdoRequest::Abort { address, code } => SdoResponse::Abort { address, code },
+            }
+        }
+    }
+
+    fn config() -> (BridgeConfig, Cia402Scaling) {
+        let cfg = BridgeConfig::from_toml_str(rmc_can_fixtures::PLANAR_CIA).unwrap();
+        let s = cfg.joints[0].cia402_scaling().unwrap();
+        (cfg, s)
+    }
+
+    fn run(client: &mut SdoClient, server: &mut Server) -> Result<(), (StartupStep, Refusal)> {
+        for _ in 0..1000 {
+            if client.done() {
+                return Ok(());
+            }
+            let req = client.next_request(1).unwrap();
+            let resp = server.answer(&req);
+            assert!(client.on_response(&resp)?, "{req:?} not answered");
+        }
+        panic!("script did not end");
+    }
+
+    fn default_server(node: u8, s: &Cia402Scaling) -> Server {
+        let mut od = BTreeMap::new();
+        od.insert((obj::RATED_TORQUE, 0), s.rated_torque_mnm);
+        for spec in pdo_specs(node) {
+            od.insert((spec.comm, 1), spec.cob);
+            od.insert((spec.comm, 2), 1);
+            od.insert((spec.map, 0), 2);
+            od.insert((spec.map, 1), spec.entries[0]);
+            od.insert((spec.map, 2), spec.entries[1]);
+        }
+        // 0x6060 written, 0x6061 echoes it
+        Server { od, writes: Vec::new() }
+    }
+
+    #[test]
+    fn every_write_is_read_back_and_a_matching_mapping_is_left_alone() {
+        let (cfg, s) = config();
+        let mut client = SdoClient::new(1, &s, &cfg);
+        let mut server = default_server(1, &s);
+        server.od.insert((obj::MODES_OF_OPERATION_DISPLAY, 0), 10);
+        run(&mut client, &mut server).unwrap();
+        assert!(!client.remapped(PdoGroup::Tpdo2));
+        // every write is followed by a read of the same object (0x6060 by 0x6061)
+        let mut writes = 0;
+        for op in client.ops.windows(2) {
+            if let SdoRequest::Write { address, .. } = op[0].request {
+                writes += 1;
+                let expected = if address.index == obj::MODES_OF_OPERATION {
+                    ObjectAddress::new(obj::MODES_OF_OPERATION_DISPLAY, 0)
+                } else {
+                    address
+                };
+                assert!(matches!(op[1].request, SdoRequest::Read { address } if address == expected), "{op:?}");
+            }
+        }
+        assert_eq!(writes, 12); // 0x6060, 0x6072, 0x1017, 0x1016:1, 4 option codes, 0x1029:1, 0x60C2:1/2, 0x1006
+                                // the configured values reached the server
+        let consumer = sdo::heartbeat_consumer_entry(127, 300);
+        assert_eq!(server.od[&(obj::CONSUMER_HEARTBEAT, 1)], consumer);
+        assert_eq!(server.od[&(obj::PRODUCER_HEARTBEAT, 0)], 100);
+        assert_eq!(server.od[&(CYCLE_PERIOD, 0)], 1000);
+        assert_eq!(server.od[&(obj::QUICK_STOP_OPTION, 0)], 2);
+        assert_eq!(server.od[&(ABORT_CONNECTION_OPTION, 0)], 3);
+        assert!(server.writes.iter().all(|w| w.0 != obj::TPDO2_MAPPING));
+    }
+
+    #[test]
+    fn a_different_mapping_is_rewritten_by_the_standard_procedure() {
+        let (cfg, s) = config();
+        let mut client = SdoClient::new(1, &s, &cfg);
+        let mut server = default_server(1, &s);
+        server.od.insert((obj::MODES_OF_OPERATION_DISPLAY, 0), 10);
+        // TPDO2 with its two entries swapped
+        server.od.insert((obj::TPDO2_MAPPING, 1), pdo::TPDO2_MAPPING[1]);
+        server.od.insert((obj::TPDO2_MAPPING, 2), pdo::TPDO2_MAPPING[0]);
+        run(&mut client, &mut server).unwrap();
+        assert!(client.remapped(PdoGroup::Tpdo2) && !client.remapped(PdoGroup::Tpdo1));
+        let w: Vec<(u16, u8, u32)> =
+            server.writes.iter().copied().filter(|w| w.0 == obj::TPDO2_COMM || w.0 == obj::TPDO2_MAPPING).collect();
+        let cob = 0x281;
+        assert_eq!(
+            w,
+            vec![
+                (obj::TPDO2_COMM, 1, cob | 0x8000_0000),
+                (obj::TPDO2_MAPPING, 0, 0),
+                (obj::TPDO2_MAPPING, 1, pdo::TPDO2_MAPPING[0]),
+                (obj::TPDO2_MAPPING, 2, pdo::TPDO2_MAPPING[1]),
+                (obj::TPDO2_MAPPING, 0, 2),
+                (obj::TPDO2_COMM, 2, 1),
+                (obj::TPDO2_COMM, 1, cob),
+            ]
+        );
+        assert_eq!(server.od[&(obj::TPDO2_MAPPING, 1)], pdo::TPDO2_MAPPING[0]);
+    }
+
+    #[test]
+    fn a_wrong_value_is_a_mismatch_naming_the_object() {
+        let (cfg, s) = config();
+        let mut client = SdoClient::new(1, &s, &cfg);
+        let mut server = default_server(1, &s);
+        server.od.insert((obj::MODES_OF_OPERATION_DISPLAY, 0), 10);
+        server.od.insert((obj::RATED_TORQUE, 0), 999);
+        let (step, refusal) = run(&mut client, &mut server).unwrap_err();
+        assert!(step.to_string().contains("0x6076"), "{step}");
+        assert_eq!(refusal, Refusal::Mismatch { expected: 1000, actual: 999 });
+        // an abort is named with its code
+        let mut client = SdoClient::new(1, &s, &cfg);
+        let req = client.next_request(1).unwrap();
+        let abort = SdoResponse::Abort { address: req.address(), code: rmc_can::cia402::AbortCode(0x0609_0030) };
+        let (step, refusal) = client.on_response(&abort).unwrap_err();
+        assert!(step.to_string().contains("0x6060"));
+        assert_eq!(refusal, Refusal::SdoAbort { code: 0x0609_0030 });
+        // a timeout is found at the deadline, not before
+        let mut client = SdoClient::new(1, &s, &cfg);
+        client.next_request(100).unwrap();
+        assert!(client.timed_out(99).is_none() && client.timed_out(100).is_some());
+    }
 
     #[test]
     fn interpolation_periods() {

@@ -40,8 +40,7 @@ fn replay(law: LawKind) {
     let mut moved = 0.0f64;
     for (k, r) in log.iter().enumerate() {
         assert_eq!(r.tick, Some(k as u64));
-        let input =
-            Input { q: &r.q, qd: &r.qd, q_ref: &r.q_ref, qd_ref: &r.qd_ref, qdd_ref: &r.qdd_ref, task: None };
+        let input = Input { q: &r.q, qd: &r.qd, q_ref: &r.q_ref, qd_ref: &r.qd_ref, qdd_ref: &r.qdd_ref, task: None };
         if r.activated {
             c.activate(&input).unwrap();
         }

@@ -78,10 +78,8 @@ fn a_drive_that_never_boots_fails_naming_node_and_step() {
     let model = planar2();
     let cfg = rmc_can::BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
     // the simulated drives: joint2 silent from t = 0 (never boots, never answers)
-    let sim_opts = rmc_drive_sim::SimOptions {
-        faults: vec!["2:silent@0".parse().unwrap()],
-        ..sim_options(Some(vec![0.3, -0.4]))
-    };
+    let sim_opts =
+        rmc_drive_sim::SimOptions { faults: vec!["2:silent@0".parse().unwrap()], ..sim_options(Some(vec![0.3, -0.4])) };
     let c = controller(&model, &cfg, rmc_core::control::LawKind::ComputedTorque);
     let mut rig = Rig::with_configs(&model, &cfg, &cfg, c, Reference::Hold, MasterOptions::default(), sim_opts);
     assert_eq!(rig.finish(), Phase::Failed);
@@ -99,8 +97,9 @@ fn a_drive_that_never_boots_fails_naming_node_and_step() {
 fn a_wrong_rated_torque_is_refused_by_the_read_back() {
     let model = planar2();
     let cfg = rmc_can::BridgeConfig::from_toml_str(PLANAR_CIA).unwrap();
-    let sim_cfg = rmc_can::BridgeConfig::from_toml_str(&PLANAR_CIA.replace("rated_torque_mnm = 500", "rated_torque_mnm = 400"))
-        .unwrap();
+    let sim_cfg =
+        rmc_can::BridgeConfig::from_toml_str(&PLANAR_CIA.replace("rated_torque_mnm = 500", "rated_torque_mnm = 400"))
+            .unwrap();
     let c = controller(&model, &cfg, rmc_core::control::LawKind::ComputedTorque);
     let mut rig = Rig::with_configs(
         &model,

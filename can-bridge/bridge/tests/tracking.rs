@@ -28,21 +28,10 @@ fn quintic_tracking_matches_the_closed_loop_with_one_cycle_delay() {
     let build = || setup.build(&model, None).unwrap();
     // the simulated drives without torque lag or brake delays: the torque delay is the CST
     // drive's one period, as in ClosedLoop with delay 1
-    let sim_opts = SimOptions {
-        torque_lag_s: 0.0,
-        brake_release_ms: 0.0,
-        brake_engage_ms: 0.0,
-        ..sim_options(Some(Q0.to_vec()))
-    };
-    let mut rig = Rig::with_configs(
-        &model,
-        &cfg,
-        &cfg,
-        build(),
-        Reference::Quintic,
-        MasterOptions::default(),
-        sim_opts,
-    );
+    let sim_opts =
+        SimOptions { torque_lag_s: 0.0, brake_release_ms: 0.0, brake_engage_ms: 0.0, ..sim_options(Some(Q0.to_vec())) };
+    let mut rig =
+        Rig::with_configs(&model, &cfg, &cfg, build(), Reference::Quintic, MasterOptions::default(), sim_opts);
     rig.log = false;
     rig.start();
     let mut bridge_err = Vec::new();
@@ -69,7 +58,11 @@ fn quintic_tracking_matches_the_closed_loop_with_one_cycle_delay() {
     let rms = |e: &[f64]| (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt();
     let max = |e: &[f64]| e.iter().fold(0.0f64, |m, x| m.max(*x));
     let (rb, rs) = (rms(&bridge_err), rms(&sim_err));
-    eprintln!("tracking RMS: bridge {rb:.3e} rad, rmc sim (delay 1) {rs:.3e} rad; max {:.3e} / {:.3e}", max(&bridge_err), max(&sim_err));
+    eprintln!(
+        "tracking RMS: bridge {rb:.3e} rad, rmc sim (delay 1) {rs:.3e} rad; max {:.3e} / {:.3e}",
+        max(&bridge_err),
+        max(&sim_err)
+    );
     // the motion is real (0.5 rad per joint) and tracked
     assert!(rs > 1e-4 && rs < 0.05, "{rs}");
     // Measured: 5.699e-3 vs 5.696e-3 rad RMS (0.05 %). Tolerance: 2 % of the closed loop's error

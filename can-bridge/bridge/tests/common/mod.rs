@@ -151,7 +151,7 @@ impl Rig {
                 self.s_ep[o.bus].send(&o.frame).unwrap();
             }
             if self.log {
-                self.events.extend(self.sim_out.events.drain(..));
+                self.events.append(&mut self.sim_out.events);
             } else {
                 self.sim_out.events.clear();
             }
