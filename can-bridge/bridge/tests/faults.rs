@@ -166,3 +166,21 @@ fn a_controller_failure_never_sends_a_non_finite_torque() {
     // the failure came at the second tick of the motion (t = 0.101 s), not before
     assert!(rig.master.counters().cycles > enabled_at + 100);
 }
+
+#[test]
+fn the_velocity_limit_stops_the_arm() {
+    // the quintic peaks at 1.875 · 0.5 rad / 2 s = 0.47 rad/s; a 0.2 rad/s limit stops it
+    let model = planar2();
+    let text = format!("{PLANAR_CIA}\n[safety]\nmax_velocity = 0.2\n");
+    let mut rig = Rig::new(&model, &text, Reference::Quintic, sim_options(Some(Q0.to_vec())));
+    rig.start();
+    assert_eq!(rig.finish(), Phase::Stopped);
+    let r = rig.master.exit_report().unwrap();
+    assert!(matches!(r.cause, StopCause::VelocityLimit { qd, .. } if qd.abs() > 0.2), "{r}");
+    assert!(r.message.contains("velocity limit"), "{r}");
+    // with the default 2 rad/s it runs through
+    let mut rig = Rig::new(&model, PLANAR_CIA, Reference::Quintic, sim_options(Some(Q0.to_vec())));
+    rig.start();
+    rig.run_cycles(2500);
+    assert_eq!(rig.master.phase(), Phase::Running);
+}

@@ -140,6 +140,10 @@ fn a_drive_found_in_fault_is_reset_first() {
     let first_80 = cws.iter().position(|&c| c == 0x80).unwrap();
     assert!(first_80 < first_06 && first_80 > 0 && cws[first_80 - 1] == 0x00, "{cws:x?}");
     assert!(rig.master.notices().iter().any(|n| n.kind == rmc_bridge::NoticeKind::FaultReset));
+    // the EMCY of the fault is reported before enabling, the error reset's EMCY 0x0000 after
+    let n = rig.master.notices();
+    assert!(n.iter().any(|n| matches!(n.kind, rmc_bridge::NoticeKind::Emcy { code: 0x2310, .. })), "{n:?}");
+    assert!(n.iter().any(|n| matches!(n.kind, rmc_bridge::NoticeKind::EmcyReset { .. })), "{n:?}");
 }
 
 #[test]
@@ -162,4 +166,66 @@ fn an_mit_joint_without_command_timeout_is_refused() {
     let c = controller(&model, &cfg, rmc_core::control::LawKind::ComputedTorque);
     let e = rmc_bridge::Master::new(&cfg, &model, c, Reference::Hold, MasterOptions::default()).unwrap_err();
     assert!(e.to_string().contains("panda_joint5") && e.to_string().contains("command_timeout_ms"), "{e}");
+}
+
+#[test]
+fn heartbeat_from_the_cycle_and_no_rpdo_before_nmt_start() {
+    let model = panda();
+    let mut rig = Rig::new(&model, PANDA_BRIDGE, Reference::Hold, sim_options(Some(PANDA_READY.to_vec())));
+    rig.start();
+    let start = rig.master.counters().cycles;
+    rig.run_cycles(1000);
+    // 100 ms at 1 kHz: one heartbeat (0x77F, operational) per 100 cycles on each CiA 402 bus
+    let hb = rig.sent.iter().filter(|s| s.frame.raw_id() == 0x77F && s.cycle >= start && s.cycle < start + 1000);
+    let per_bus: Vec<usize> = (0..4).map(|b| hb.clone().filter(|s| s.bus == b).count()).collect();
+    assert_eq!(per_bus, [10, 10, 0, 0]);
+    assert!(rig.sent.iter().filter(|s| s.frame.raw_id() == 0x77F).all(|s| s.frame.data() == [0x05]));
+    // NMT start (0x000 [0x01, 0]) precedes the first RPDO and the first SYNC on each bus
+    for b in 0..2 {
+        let on_bus: Vec<&Sent> = rig.sent.iter().filter(|s| s.bus == b).collect();
+        let start = on_bus.iter().position(|s| s.frame.raw_id() == 0 && s.frame.data() == [0x01, 0]).unwrap();
+        let first_rpdo = on_bus.iter().position(|s| (0x201..=0x27F).contains(&s.frame.raw_id())).unwrap();
+        let first_sync = on_bus.iter().position(|s| s.frame.raw_id() == 0x80).unwrap();
+        assert!(start < first_rpdo && start < first_sync, "bus {b}");
+    }
+}
+
+#[test]
+fn mit_motors_start_with_kp_zero_damping_and_the_gravity_torque() {
+    let model = panda();
+    let mut rig = Rig::new(&model, PANDA_BRIDGE, Reference::Hold, sim_options(Some(PANDA_READY.to_vec())));
+    rig.start();
+    let mut ws = rmc_core::Workspace::new(&model);
+    let g = rmc_core::gravity(&model, &mut ws, &PANDA_READY).unwrap().clone();
+    for (k, j) in rig.cfg.joints.iter().enumerate().filter(|(_, j)| j.mit_scaling().is_some()) {
+        let s = j.mit_scaling().unwrap();
+        let frames: Vec<Sent> = rig.sent.iter().filter(|x| x.frame.raw_id() == u32::from(j.node_id)).copied().collect();
+        let enter = frames.iter().position(|x| x.frame.data() == rmc_can::mit::MitSpecial::EnterMotorMode.to_bytes());
+        let enter = enter.unwrap_or_else(|| panic!("{} never entered motor mode", j.name));
+        let mut b = [0u8; 8];
+        b.copy_from_slice(frames[enter + 1].frame.data());
+        let c = rmc_can::mit::MitCommand::from_raw(&rmc_can::mit::MitCommandRaw::from_bytes(&b), &s.ranges);
+        // kp = 0 exactly (its range starts at 0), kd > 0, τ = ĝ(q) within one 12-bit torque step
+        assert_eq!(c.kp, 0.0, "{}", j.name);
+        assert!(c.kd > 0.0, "{}", j.name);
+        let tau = s.direction.sign() * s.gear_ratio * c.torque;
+        let step = s.ranges.t.step(rmc_can::mit::T_BITS) * s.gear_ratio;
+        assert!((tau - g[k]).abs() <= step + 1e-3, "{}: τ {tau} vs ĝ {}", j.name, g[k]);
+    }
+}
+
+#[test]
+fn mit_only_and_mixed_planar_arms_reach_running() {
+    let model = planar2();
+    for text in [PLANAR_MIT, PLANAR_MIXED] {
+        let text = text.replace("master_id = 0x7", "command_timeout_ms = 20\nmaster_id = 0x7");
+        let mut rig = Rig::new(&model, &text, Reference::Quintic, sim_options(Some(vec![0.3, -0.4])));
+        rig.start();
+        rig.run_cycles(500);
+        assert_eq!(rig.master.phase(), Phase::Running, "{text}");
+        assert_eq!(rig.master.counters().frames_lost, 0);
+        // the quintic is under way: after 0.5 s of its 2 s it has covered 10 % of 0.5 rad
+        let q = rig.sim.drive("joint1").unwrap().sample.q;
+        assert!(q > 0.31, "joint1 at {q}");
+    }
 }

@@ -71,3 +71,35 @@ fn quintic_tracking_matches_the_closed_loop_with_one_cycle_delay() {
     // 0.025 N·m joint 2), and the bridge's error being measured on quantized positions.
     assert!((rb - rs).abs() <= 0.02 * rs + 3.1e-5, "bridge RMS {rb} vs rmc sim {rs}");
 }
+
+#[test]
+fn mit_impedance_mode_tracks_the_quintic_too() {
+    // the mixed planar arm (joint 2 MIT): pure torque against the motor's own PD + feed-forward
+    use rmc_bridge::MitCommandMode;
+    let model = planar2();
+    let text = PLANAR_MIXED.replace("master_id = 0x7E", "command_timeout_ms = 20\nmaster_id = 0x7E");
+    let cfg = BridgeConfig::from_toml_str(&text).unwrap();
+    let run = |mode: MitCommandMode| {
+        let opts = MasterOptions { mit_mode: mode, ..MasterOptions::default() };
+        let c = controller(&model, &cfg, LawKind::PdGravity);
+        let mut rig =
+            Rig::with_configs(&model, &cfg, &cfg, c, Reference::Quintic, opts, sim_options(Some(Q0.to_vec())));
+        rig.log = false;
+        rig.start();
+        let mut e2 = 0.0;
+        rig.each_cycle(2500, |r| {
+            let c = r.master.last_cycle();
+            e2 += (c.q[1] - c.q_ref[1]).powi(2);
+        });
+        assert_eq!(rig.master.phase(), rmc_bridge::Phase::Running);
+        (e2 / 2500.0).sqrt()
+    };
+    let torque = run(MitCommandMode::Torque);
+    let impedance = run(MitCommandMode::Impedance { kp: vec![0.0, 200.0], kd: vec![0.0, 2.0] });
+    eprintln!("joint 2 RMS error: pure torque {torque:.3e} rad, motor PD {impedance:.3e} rad");
+    // both track (PD + gravity on a 0.5 rad move; measured 2.66e-3 and 2.69e-3 rad RMS): the
+    // motor's PD, re-evaluated every sub-step of the simulated motor, is no worse than 1.5 × the
+    // torque mode (at the sample instants both command the controller's torque)
+    assert!(torque < 0.05 && impedance < 0.05, "{torque} {impedance}");
+    assert!(impedance <= 1.5 * torque, "{torque} {impedance}");
+}
