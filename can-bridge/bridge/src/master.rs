@@ -568,9 +568,11 @@ impl Master {
         self.t0_ns.saturating_add(k.saturating_mul(self.period_ns))
     }
 
-    /// Whether every drive's feedback of this cycle is in.
+    /// Whether every drive's feedback of this cycle is in (drives already stopped, or silent for
+    /// the feedback timeout, are not waited for: the cycle computes at once instead of at the
+    /// end of the feedback window).
     pub(crate) fn feedback_complete(&self) -> bool {
-        self.drives.iter().all(|d| d.fresh() || d.stopped && !d.fb.ever)
+        self.drives.iter().all(|d| d.fresh() || d.stopped || d.fb.missing >= self.feedback_timeout)
     }
 
     /// Records the first cause of a stop; the next step acts on it.
