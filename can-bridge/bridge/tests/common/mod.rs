@@ -75,6 +75,8 @@ pub struct Rig {
     pub sent: Vec<Sent>,
     /// The simulator's events.
     pub events: Vec<SimEvent>,
+    /// Every frame the master received (when `log` is on).
+    pub received: Vec<Sent>,
     /// Whether to log frames and events.
     pub log: bool,
     /// Steps so far.
@@ -112,6 +114,7 @@ impl Rig {
             now: 0,
             sent: Vec::new(),
             events: Vec::new(),
+            received: Vec::new(),
             log: true,
             steps: 0,
             master_allocs: 0,
@@ -148,12 +151,15 @@ impl Rig {
                 self.s_ep[o.bus].send(&o.frame).unwrap();
             }
             if self.log {
-                self.events.extend(self.sim_out.events.drain(..));
+                self.events.append(&mut self.sim_out.events);
             } else {
                 self.sim_out.events.clear();
             }
             for b in 0..self.m_ep.len() {
                 while let Some(ev) = self.m_ep[b].receive(Duration::ZERO).unwrap() {
+                    if let (true, Event::Frame { frame, .. }) = (self.log, &ev) {
+                        self.received.push(Sent { cycle: self.master.counters().cycles, bus: b, frame: *frame });
+                    }
                     let (master, now) = (&mut self.master, self.now);
                     self.master_allocs += rmc_test_support::allocations(|| match ev {
                         Event::Frame { frame, .. } => master.on_frame(b, &frame, now),
