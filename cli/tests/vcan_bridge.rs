@@ -309,10 +309,11 @@ fn guest_kept_up(text: &str, drives: u64) -> bool {
     ok
 }
 
-/// An orderly stop (exit 0) or a stop of the safety layer (exit 1), every drive left disabled.
+/// An orderly stop (exit 0), a stop of the safety layer (exit 1) or a start-up stopped (exit 1 or 2),
+/// with every drive left disabled.
 fn stopped_safely(code: Option<i32>, text: &str) {
-    assert!(matches!(code, Some(0 | 1)), "{text}");
-    assert!(text.contains("every drive disabled"), "{text}");
+    assert!(matches!(code, Some(0..=2)), "{text}");
+    assert!(text.contains("every drive disabled") || text.contains("every drive left disabled"), "{text}");
 }
 
 fn max_tracking_error(records: &[LogRecord]) -> f64 {
