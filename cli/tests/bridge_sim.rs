@@ -144,6 +144,12 @@ fn bridge(config: &str, extra: &[&str]) -> Run {
     Run { out, log }
 }
 
+/// The 12-bit kp field of an MIT command; `None` for the special frames (enter / exit motor mode,
+/// zero: seven 0xFF bytes and a code).
+fn kp_raw(d: &[u8]) -> Option<u16> {
+    (d.len() == 8 && d[..7] != [0xFF; 7]).then(|| (u16::from(d[3] & 0xF) << 8) | u16::from(d[4]))
+}
+
 fn planar2() -> Model {
     Model::from_urdf_file(&planar2_urdf(), &LoadOptions::default()).unwrap()
 }
@@ -250,7 +256,38 @@ fn mixed_cia402_and_mit_buses_hold_and_stop_in_order() {
         candump::read(std::io::BufReader::new(std::fs::File::open(run.log.path().join("frames.log")).unwrap()))
             .unwrap();
     assert!(frames.iter().any(|e| e.interface == "can1" && e.frame.id == 0x002), "MIT commands on can1");
+    // pure torque by default: kp = 0 in every MIT command (enable, run, stop)
+    assert!(frames
+        .iter()
+        .filter(|e| e.interface == "can1" && e.frame.id == 0x002 && e.frame.len == 8)
+        .all(|e| kp_raw(e.frame.payload()).unwrap_or(0) == 0));
     assert!(frames.iter().any(|e| e.interface == "can0" && e.frame.id == 0x201), "RPDO1 on can0");
+}
+
+#[test]
+fn mit_pd_mode_sends_the_joint_pd_to_the_motor() {
+    let run = bridge(MIXED, &["--controller", "pd-gravity", "--trajectory", "quintic", "--duration", "1", "--mit-pd"]);
+    assert_eq!(run.code(), Some(0), "stdout:\n{}\nstderr:\n{}", run.stdout(), run.stderr());
+    let frames =
+        candump::read(std::io::BufReader::new(std::fs::File::open(run.log.path().join("frames.log")).unwrap()))
+            .unwrap();
+    // MIT command layout (rmc_can::mit): b3 = v[3:0] << 4 | kp[11:8], b4 = kp[7:0]
+    let commands: Vec<&[u8]> = frames
+        .iter()
+        .filter(|e| e.interface == "can1" && e.frame.id == 0x002 && e.frame.len == 8)
+        .map(|e| e.frame.payload())
+        .collect();
+    assert!(
+        commands.iter().any(|d| kp_raw(d).is_some_and(|kp| kp > 0)),
+        "some MIT command carries kp > 0 with --mit-pd"
+    );
+    let records = run.records();
+    let err = records
+        .iter()
+        .filter(|r| r.tick >= 0)
+        .flat_map(|r| r.q.iter().zip(&r.q_ref).map(|(a, b)| (a - b).abs()))
+        .fold(0.0, f64::max);
+    assert!(err < 5e-2, "max tracking error {err} rad");
 }
 
 #[test]
