@@ -78,8 +78,10 @@ fn summary(log: &LogContents) {
         println!("cycles          {} .. {} (t {:.4} .. {:.4} s)", a.cycle, b.cycle, a.t, b.t);
         let gaps = log.records.windows(2).filter(|w| w[1].cycle != w[0].cycle + 1).count();
         println!("cycle gaps      {gaps}");
-        let max_err = log.records.iter().map(max_error).fold(0.0, f64::max);
-        println!("max |q - q_ref| {max_err:.3e} rad");
+        let ticks = log.records.iter().filter(|r| r.tick >= 0).count();
+        println!("controller ticks {ticks}");
+        let max_err = log.records.iter().filter(|r| r.tick >= 0).map(max_error).fold(0.0, f64::max);
+        println!("max |q - q_ref| {max_err:.3e} rad (while the controller ran)");
         let lat = log.records.iter().map(|r| r.wake_latency_ns).max().unwrap_or(0);
         let cyc = log.records.iter().map(|r| r.cycle_time_ns).max().unwrap_or(0);
         println!("max latency     {:.1} µs", f64::from(lat) / 1e3);
@@ -133,6 +135,8 @@ fn plot(log: &LogContents, png: &Path) -> Result<(), std::io::Error> {
 }
 
 fn draw(log: &LogContents, png: &Path) -> Result<(), Box<dyn std::error::Error>> {
+    // the tracking error means something only while the controller runs (tick ≥ 0)
+    let running: Vec<&LogRecord> = log.records.iter().filter(|r| r.tick >= 0).collect();
     let recs = &log.records;
     let root = BitMapBackend::new(png, (1000, 800)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -140,7 +144,8 @@ fn draw(log: &LogContents, png: &Path) -> Result<(), Box<dyn std::error::Error>>
     let t0 = recs.first().map_or(0.0, |r| r.t);
     let t1 = recs.last().map_or(1.0, |r| r.t).max(t0 + 1e-9);
     let joints = &log.header.joints;
-    let e = recs.iter().flat_map(|r| r.q.iter().zip(&r.q_ref).map(|(a, b)| (a - b).abs())).fold(1e-9, f64::max) * 1.05;
+    let e =
+        running.iter().flat_map(|r| r.q.iter().zip(&r.q_ref).map(|(a, b)| (a - b).abs())).fold(1e-9, f64::max) * 1.05;
     let mut chart = ChartBuilder::on(&top)
         .caption(format!("{}: tracking error q - q_ref", log.header.controller), ("sans-serif", 20))
         .margin(10)
@@ -152,7 +157,7 @@ fn draw(log: &LogContents, png: &Path) -> Result<(), Box<dyn std::error::Error>>
         let color = Palette99::pick(i).to_rgba();
         chart
             .draw_series(LineSeries::new(
-                recs.iter().filter(|r| i < r.q.len() && i < r.q_ref.len()).map(|r| (r.t, r.q[i] - r.q_ref[i])),
+                running.iter().filter(|r| i < r.q.len() && i < r.q_ref.len()).map(|r| (r.t, r.q[i] - r.q_ref[i])),
                 color.stroke_width(1),
             ))?
             .label(name.clone())
