@@ -229,3 +229,37 @@ fn mit_only_and_mixed_planar_arms_reach_running() {
         assert!(q > 0.31, "joint1 at {q}");
     }
 }
+
+#[test]
+fn sine_and_excite_start_at_the_measured_position() {
+    let model = planar2();
+    for reference in [Reference::Sine, Reference::Excite, Reference::Quintic] {
+        let mut rig = Rig::new(&model, PLANAR_CIA, reference.clone(), sim_options(Some(vec![0.3, -0.4])));
+        rig.log = false;
+        rig.start();
+        let t = rig.master.trajectory().unwrap().clone();
+        let q_e = rig.master.last_cycle().q.clone();
+        let start = t.position(0.0);
+        for i in 0..2 {
+            // the reference starts where the arm was measured when switched on, two cycles before
+            // this first running cycle; braked, then held by the gravity torque, it moves far less
+            // than the 1 mrad allowed in between
+            assert!((start[i] - q_e[i]).abs() < 1e-3, "{reference:?} joint {i}: {} vs {}", start[i], q_e[i]);
+        }
+        rig.run_cycles(1000);
+        assert_eq!(rig.master.phase(), Phase::Running, "{reference:?}");
+        // and it moves the arm
+        let q = rig.sim.drive("joint1").unwrap().sample.q;
+        assert!((q - 0.3).abs() > 0.01, "{reference:?}: joint1 still at {q}");
+    }
+}
+
+#[test]
+fn an_overloaded_bus_is_refused_before_start() {
+    let model = planar2();
+    let text = PLANAR_CIA.replace("rate_hz = 1000", "rate_hz = 4000");
+    let cfg = rmc_can::BridgeConfig::from_toml_str(&text).unwrap();
+    let c = controller(&model, &cfg, rmc_core::control::LawKind::ComputedTorque);
+    let e = rmc_bridge::Master::new(&cfg, &model, c, Reference::Hold, MasterOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("can0") && e.to_string().contains("rate_hz"), "{e}");
+}
