@@ -63,10 +63,26 @@ fn an_orderly_hold_stop_does_not_drop_joint_2() {
     rig.start();
     rig.run_cycles(200);
     let q2 = joint2(&rig);
+    let stop_cycle = rig.master.counters().cycles;
     rig.master.request_stop(StopReason::Interrupted);
     let fall = fall_during_stop(&mut rig, q2);
     assert!(fall < MAX_FALL, "joint 2 fell {fall} rad");
     assert_eq!(rig.master.phase(), Phase::Stopped);
+    // the MIT motors during the stop: kp = 0, kd > 0 and a torque (never a limp zero command),
+    // for hold_ms, then exit motor mode
+    for j in rig.cfg.joints.iter().filter(|j| j.mit_scaling().is_some()) {
+        let s = j.mit_scaling().unwrap();
+        let sent = rig.sent_with_id(u32::from(j.node_id), stop_cycle + 1);
+        let exit = rmc_can::mit::MitSpecial::ExitMotorMode.to_bytes();
+        let last = sent.iter().position(|x| x.frame.data() == exit).expect("exit motor mode");
+        assert!(last >= 200, "{}: exit after {last} commands", j.name); // hold_ms = 200 at 1 kHz
+        for x in &sent[..last] {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(x.frame.data());
+            let c = rmc_can::mit::MitCommand::from_raw(&rmc_can::mit::MitCommandRaw::from_bytes(&b), &s.ranges);
+            assert!(c.kp == 0.0 && c.kd > 0.0, "{}: {c:?}", j.name);
+        }
+    }
     let r = rig.master.exit_report().unwrap();
     assert_eq!(r.exit_code(), 0, "{r}");
     for d in rig.sim.drives() {
