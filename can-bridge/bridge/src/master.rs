@@ -194,12 +194,21 @@ impl Master {
                     DriveKind::Cia402 { sdo: SdoClient::new(j.node_id, &scaling, config), scaling }
                 }
                 JointProtocol::Mit(p) => {
-                    if p.command_timeout_ms.is_none() {
+                    let Some(timeout_ms) = p.command_timeout_ms else {
                         return Err(BridgeError::Joint {
                             joint: j.name.clone(),
                             reason: "an MIT joint needs `command_timeout_ms` (the motor's own command timeout: MIT \
                                      motors have no heartbeat consumer, so it is what stops them if the bridge dies)"
                                 .into(),
+                        });
+                    };
+                    if u64::from(timeout_ms) * 1_000_000 < 2 * config.master.period_ns() {
+                        return Err(BridgeError::Joint {
+                            joint: j.name.clone(),
+                            reason: format!(
+                                "`command_timeout_ms` = {timeout_ms} is shorter than two control periods: the motor \
+                                 would time out between commands"
+                            ),
                         });
                     }
                     let scaling = j.mit_scaling().ok_or_else(|| BridgeError::Joint {

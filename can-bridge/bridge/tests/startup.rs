@@ -166,6 +166,12 @@ fn an_mit_joint_without_command_timeout_is_refused() {
     let c = controller(&model, &cfg, rmc_core::control::LawKind::ComputedTorque);
     let e = rmc_bridge::Master::new(&cfg, &model, c, Reference::Hold, MasterOptions::default()).unwrap_err();
     assert!(e.to_string().contains("panda_joint5") && e.to_string().contains("command_timeout_ms"), "{e}");
+    // one shorter than two periods (1 ms at 1 kHz) is refused too
+    let text = PANDA_BRIDGE.replace("command_timeout_ms = 20", "command_timeout_ms = 1");
+    let cfg = rmc_can::BridgeConfig::from_toml_str(&text).unwrap();
+    let c = controller(&model, &cfg, rmc_core::control::LawKind::ComputedTorque);
+    let e = rmc_bridge::Master::new(&cfg, &model, c, Reference::Hold, MasterOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("two control periods"), "{e}");
 }
 
 #[test]
