@@ -16,7 +16,7 @@
 //!
 //! | file | what |
 //! |---|---|
-//! | `master.rs` | [`Master`]: construction, the public calls, frames in |
+//! | `master.rs`, `build.rs` | [`Master`]: construction (checks, drives, frame routing), the public calls, frames in |
 //! | `startup.rs`, `sdo_script.rs` | NMT reset and boot-up, MIT presence, the SDO configuration of each CiA 402 drive (each write read back; PDO mapping verified / rewritten) |
 //! | `enable.rs`, `reference.rs` | NMT start, SYNC, fault reset, 0x06 → 0x07 → 0x0F with the gravity torque, MIT motor mode; the reference from the measured position |
 //! | `cycle.rs` | the control cycle: SYNC, feedback, controller, commands |
@@ -29,6 +29,7 @@
 
 #![warn(missing_docs)]
 
+mod build;
 mod commands;
 mod cycle;
 mod drive;

@@ -32,8 +32,8 @@
 //! A CiA 402 joint's command thus acts one period after its measurement: `rmc sim --delay-cycles 1`.
 
 use embedded_can::Frame;
-use rmc_can::cia402::{nmt, pdo, sdo, Controlword, Emcy, Heartbeat, NodeState, SdoResponse, Tpdo1, Tpdo2};
-use rmc_can::config::{JointProtocol, StopMode};
+use rmc_can::cia402::{nmt, pdo, sdo, Emcy, Heartbeat, NodeState, SdoResponse, Tpdo1, Tpdo2};
+use rmc_can::config::StopMode;
 use rmc_can::frame::standard_id;
 use rmc_can::mit::MitReply;
 use rmc_can::BridgeConfig;
@@ -41,12 +41,12 @@ use rmc_core::control::Controller;
 use rmc_core::trajectory::JointTrajectory;
 use rmc_core::{Model, Workspace};
 
-use crate::drive::{Drive, DriveKind, Feedback};
+use crate::build::{build_drive, check_core, BusTables};
+use crate::drive::{Drive, DriveKind};
 use crate::error::BridgeError;
 use crate::options::{MasterOptions, Reference};
 use crate::record::CycleRecord;
 use crate::report::{BusEvent, Counters, ExitReport, Notice, NoticeKind, Phase, StopCause, StopReason};
-use crate::sdo_script::SdoClient;
 use crate::sink::FrameSink;
 
 /// Notices kept (more are counted in [`Counters::notices_dropped`]).
@@ -138,123 +138,19 @@ impl Master {
         config.validate(&names)?;
         let n = model.nv();
         options.check(n)?;
-        if controller.model().nv() != n {
-            return Err(BridgeError::Core {
-                source: rmc_core::Error::SizeMismatch {
-                    what: "controller joints",
-                    expected: n,
-                    actual: controller.model().nv(),
-                },
-            });
-        }
+        check_core(config, n, &controller, &reference)?;
         let period_ns = config.master.period_ns();
-        let rate = 1e9 / period_ns as f64;
-        if (controller.period() - 1.0 / f64::from(config.master.rate_hz)).abs() > 1e-9 * controller.period() {
-            return Err(BridgeError::Option {
-                name: "controller rate",
-                value: 1.0 / controller.period(),
-                reason: "must equal [master] rate_hz (build the controller at the bridge's rate)",
-            });
-        }
-        if let Reference::Trajectory { trajectory, tolerance } = &reference {
-            if trajectory.n() != n {
-                return Err(BridgeError::Core {
-                    source: rmc_core::Error::SizeMismatch {
-                        what: "trajectory joints",
-                        expected: n,
-                        actual: trajectory.n(),
-                    },
-                });
-            }
-            if !(tolerance.is_finite() && *tolerance >= 0.0) {
-                return Err(BridgeError::Option {
-                    name: "trajectory tolerance",
-                    value: *tolerance,
-                    reason: "must be >= 0",
-                });
-            }
-        }
         let interfaces: Vec<&str> = config.buses.iter().map(|b| b.interface.as_str()).collect();
-        let mut drives = Vec::with_capacity(config.joints.len());
-        for j in &config.joints {
-            let joint = names.iter().position(|m| m == &j.name).ok_or_else(|| BridgeError::Joint {
-                joint: j.name.clone(),
-                reason: "not a movable joint of the model".into(),
-            })?;
-            let bus = interfaces.iter().position(|i| *i == j.bus).ok_or_else(|| BridgeError::Joint {
-                joint: j.name.clone(),
-                reason: format!("bus `{}` is not declared", j.bus),
-            })?;
-            let kind = match j.protocol {
-                JointProtocol::Cia402(_) => {
-                    let scaling = j.cia402_scaling().ok_or_else(|| BridgeError::Joint {
-                        joint: j.name.clone(),
-                        reason: "no CiA 402 scaling".into(),
-                    })?;
-                    DriveKind::Cia402 { sdo: SdoClient::new(j.node_id, &scaling, config), scaling }
-                }
-                JointProtocol::Mit(p) => {
-                    let Some(timeout_ms) = p.command_timeout_ms else {
-                        return Err(BridgeError::Joint {
-                            joint: j.name.clone(),
-                            reason: "an MIT joint needs `command_timeout_ms` (the motor's own command timeout: MIT \
-                                     motors have no heartbeat consumer, so it is what stops them if the bridge dies)"
-                                .into(),
-                        });
-                    };
-                    if u64::from(timeout_ms) * 1_000_000 < 2 * config.master.period_ns() {
-                        return Err(BridgeError::Joint {
-                            joint: j.name.clone(),
-                            reason: format!(
-                                "`command_timeout_ms` = {timeout_ms} is shorter than two control periods: the motor \
-                                 would time out between commands"
-                            ),
-                        });
-                    }
-                    let scaling = j.mit_scaling().ok_or_else(|| BridgeError::Joint {
-                        joint: j.name.clone(),
-                        reason: "invalid MIT ranges".into(),
-                    })?;
-                    DriveKind::Mit { scaling, master_id: p.master_id }
-                }
-            };
-            drives.push(Drive {
-                name: j.name.clone(),
-                joint,
-                bus,
-                node: j.node_id,
-                kind,
-                fb: Feedback::default(),
-                booted: false,
-                last_cw: Controlword(0),
-                warning: false,
-                fault_reset: None,
-                stopped: false,
-            });
-        }
+        let drives =
+            config.joints.iter().map(|j| build_drive(j, &names, &interfaces, config)).collect::<Result<Vec<_>, _>>()?;
         let buses = interfaces.len();
-        let mut lookup = vec![vec![None; 128]; buses];
-        let mut mit_ids = vec![Vec::new(); buses];
-        let mut cia_bus = vec![false; buses];
-        let mut of_joint = vec![usize::MAX; n];
-        for (k, d) in drives.iter().enumerate() {
-            lookup[d.bus][usize::from(d.node & 0x7F)] = Some(k);
-            of_joint[d.joint] = k;
-            match d.kind {
-                DriveKind::Cia402 { .. } => cia_bus[d.bus] = true,
-                DriveKind::Mit { master_id, .. } => {
-                    if !mit_ids[d.bus].contains(&master_id) {
-                        mit_ids[d.bus].push(master_id);
-                    }
-                }
-            }
-        }
+        let BusTables { lookup, mit_ids, cia_bus, of_joint } = BusTables::new(buses, n, &drives);
         let limits: Vec<_> = model.joints().iter().take(n).map(|j| *j.limits()).collect();
         let margin = config.safety.soft_limit_margin;
         let tau_max: Vec<f64> = (0..n)
             .map(|i| {
-                let cfg = &drives[of_joint[i]];
-                let max = config.joints.iter().find(|j| j.name == cfg.name).map_or(f64::INFINITY, |j| j.max_torque_nm);
+                let name = &drives[of_joint[i]].name;
+                let max = config.joint(name).map_or(f64::INFINITY, |j| j.max_torque_nm);
                 limits[i].effort.min(max)
             })
             .collect();
@@ -265,7 +161,6 @@ impl Master {
         let hb_ns = u64::from(config.master.heartbeat_ms) * 1_000_000;
         let heartbeat_cycles = (hb_ns as f64 / period_ns as f64).round().max(1.0) as u64;
         let hold_cycles = ((f64::from(config.safety.hold_ms) * 1e6) / period_ns as f64).ceil().max(1.0) as u64;
-        let _ = rate;
         Ok(Self {
             n,
             buses,
