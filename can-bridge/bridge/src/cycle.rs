@@ -55,6 +55,9 @@ impl Master {
     /// At the deadline: SYNC, the heartbeat every `heartbeat_ms` (counted in cycles: it stops
     /// when the cycle stops), MIT enter-motor-mode while enabling.
     fn begin_cycle(&mut self, out: &mut impl FrameSink) {
+        for d in &mut self.drives {
+            d.clear_tpdos();
+        }
         self.send_sync(out);
         if self.counters.cycles.is_multiple_of(self.heartbeat_cycles) {
             self.send_heartbeat(out);

@@ -105,10 +105,17 @@ impl Drive {
         }
     }
 
-    /// Forgets this cycle's arrivals (after the computation).
-    pub fn clear_fresh(&mut self) {
+    /// At SYNC: forgets TPDOs that arrived since the last computation (late answers to the
+    /// previous SYNC: stale now).
+    pub fn clear_tpdos(&mut self) {
         self.fb.got_tpdo1 = false;
         self.fb.got_tpdo2 = false;
+    }
+
+    /// After the computation: forgets this cycle's arrivals (an MIT reply to the command about to
+    /// be sent is the next cycle's feedback).
+    pub fn clear_fresh(&mut self) {
+        self.clear_tpdos();
         self.fb.got_reply = false;
     }
 }
