@@ -269,3 +269,36 @@ fn an_overloaded_bus_is_refused_before_start() {
     let e = rmc_bridge::Master::new(&cfg, &model, c, Reference::Hold, MasterOptions::default()).unwrap_err();
     assert!(e.to_string().contains("can0") && e.to_string().contains("rate_hz"), "{e}");
 }
+
+#[test]
+fn each_enable_step_waits_for_the_statusword_of_the_one_before() {
+    use rmc_can::cia402::{Statusword, Tpdo1};
+    let model = panda();
+    let mut rig = Rig::new(&model, PANDA_BRIDGE, Reference::Hold, sim_options(Some(PANDA_READY.to_vec())));
+    rig.start();
+    for j in rig.cfg.joints.iter().filter(|j| j.cia402_scaling().is_some()) {
+        let node = j.node_id;
+        let cws: Vec<(u64, u16)> = rig
+            .sent_with_id(0x200 + u32::from(node), 0)
+            .iter()
+            .filter_map(|s| Rpdo1::decode(node, &s.frame).ok().map(|p| (s.cycle, p.controlword.0)))
+            .collect();
+        // the sequence only moves forward: 0x00… 0x06… 0x07… 0x0F…
+        let rank = |cw: u16| [0x00, 0x80, 0x06, 0x07, 0x0F].iter().position(|&c| c == cw).unwrap();
+        assert!(cws.windows(2).all(|w| rank(w[0].1) <= rank(w[1].1)), "{}: {cws:x?}", j.name);
+        // and each step starts only after a statusword showing the state the previous one asked for
+        let seen = |state: DriveState| {
+            rig.received
+                .iter()
+                .filter(|s| s.frame.raw_id() == 0x180 + u32::from(node))
+                .filter_map(|s| Tpdo1::decode(node, &s.frame).ok().map(|p| (s.cycle, p.statusword)))
+                .find(|(_, sw): &(u64, Statusword)| sw.state().ok() == Some(state))
+                .map(|(c, _)| c)
+                .unwrap_or_else(|| panic!("{}: never {state:?}", j.name))
+        };
+        let first = |cw: u16| cws.iter().find(|x| x.1 == cw).map(|x| x.0).unwrap();
+        assert!(first(0x07) > seen(DriveState::ReadyToSwitchOn), "{}", j.name);
+        assert!(first(0x0F) > seen(DriveState::SwitchedOn), "{}", j.name);
+        assert!(first(0x06) > seen(DriveState::SwitchOnDisabled), "{}", j.name);
+    }
+}
