@@ -95,6 +95,7 @@ pub(crate) fn build_drive(
         last_cw: Controlword(0),
         warning: false,
         fault_reset: None,
+        last_heartbeat: 0,
         stopped: false,
     })
 }

@@ -71,6 +71,8 @@ pub(crate) struct Drive {
     pub warning: bool,
     /// The drive was found in Fault at enable and is being reset (cycles in the reset).
     pub fault_reset: Option<u32>,
+    /// Master cycle of the last heartbeat (CiA 402; NMT start counts as one).
+    pub last_heartbeat: u64,
     /// This drive's stop is done (confirmed, or given up after the stop timeout).
     pub stopped: bool,
 }

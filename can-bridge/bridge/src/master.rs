@@ -77,6 +77,7 @@ pub struct Master {
     pub(crate) period_ns: u64,
     pub(crate) dt: f64,
     pub(crate) heartbeat_cycles: u64,
+    pub(crate) drive_heartbeat_cycles: u64,
     pub(crate) feedback_timeout: u32,
     pub(crate) stop_mode: StopMode,
     pub(crate) hold_cycles: u64,
@@ -160,6 +161,8 @@ impl Master {
         let ws = Workspace::new(&gravity_model);
         let hb_ns = u64::from(config.master.heartbeat_ms) * 1_000_000;
         let heartbeat_cycles = (hb_ns as f64 / period_ns as f64).round().max(1.0) as u64;
+        let drive_hb_ns = u64::from(config.master.drive_heartbeat_ms()) * 1_000_000;
+        let drive_heartbeat_cycles = (drive_hb_ns as f64 / period_ns as f64).ceil().max(1.0) as u64;
         let hold_cycles = ((f64::from(config.safety.hold_ms) * 1e6) / period_ns as f64).ceil().max(1.0) as u64;
         Ok(Self {
             n,
@@ -174,6 +177,7 @@ impl Master {
             period_ns,
             dt: period_ns as f64 * 1e-9,
             heartbeat_cycles,
+            drive_heartbeat_cycles,
             feedback_timeout: config.safety.feedback_timeout_cycles,
             stop_mode: config.safety.stop,
             hold_cycles,
@@ -343,7 +347,11 @@ impl Master {
     }
 
     fn on_heartbeat(&mut self, k: usize, state: NodeState) {
+        self.drives[k].last_heartbeat = self.counters.cycles;
         if state != NodeState::BootUp {
+            if self.phase == Phase::Running && state != NodeState::Operational {
+                self.raise(StopCause::NmtState { drive: k, state });
+            }
             return;
         }
         match self.phase {

@@ -222,6 +222,22 @@ pub enum StopCause {
         /// The statusword.
         statusword: u16,
     },
+    /// A drive's heartbeat says it left NMT operational (pre-operational or stopped) while cycles
+    /// run: its PDOs have stopped.
+    NmtState {
+        /// Drive index.
+        drive: usize,
+        /// The NMT state its heartbeat reports.
+        state: rmc_can::cia402::NodeState,
+    },
+    /// No heartbeat from a CiA 402 drive for three of its producer periods (`drive_heartbeat_ms`)
+    /// while cycles run.
+    HeartbeatLost {
+        /// Drive index.
+        drive: usize,
+        /// Time since its last heartbeat, ms.
+        ms: u64,
+    },
     /// A boot-up frame from a running drive: it rebooted.
     Rebooted {
         /// Drive index.
@@ -274,6 +290,8 @@ impl StopCause {
             | Self::Emcy { drive, .. }
             | Self::DriveFault { drive, .. }
             | Self::DriveDisabled { drive, .. }
+            | Self::NmtState { drive, .. }
+            | Self::HeartbeatLost { drive, .. }
             | Self::Rebooted { drive } => Some(*drive),
             _ => None,
         }

@@ -182,6 +182,12 @@ impl Master {
                 format!("{} left operation enabled by itself (statusword 0x{statusword:04X})", self.drive_name(drive))
             }
             StopCause::Rebooted { drive } => format!("{} rebooted (boot-up frame)", self.drive_name(drive)),
+            StopCause::NmtState { drive, state } => {
+                format!("{} left NMT operational (heartbeat: {state:?})", self.drive_name(drive))
+            }
+            StopCause::HeartbeatLost { drive, ms } => {
+                format!("no heartbeat from {} for {ms} ms", self.drive_name(drive))
+            }
             StopCause::BusOff { bus } => format!("bus {} went bus-off", self.interfaces[bus]),
             StopCause::TxQueueFull { bus } => {
                 format!("bus {}: transmit queue full (ENOBUFS), commands not going out", self.interfaces[bus])

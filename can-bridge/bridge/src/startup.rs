@@ -80,6 +80,9 @@ impl Master {
         });
         if done {
             self.send_nmt_all(NmtCommand::Start, out);
+            for d in &mut self.drives {
+                d.last_heartbeat = 0;
+            }
             self.t0_ns = now;
             self.k = 0;
             self.stage = Stage::AwaitSync;

@@ -5,6 +5,9 @@
 //! * feedback missing from a drive for `[safety] feedback_timeout_cycles` consecutive cycles →
 //!   stop ([`StopCause::FeedbackTimeout`]) — that drive quick-stopped at once, within the cycle
 //!   the timeout is found (so the drive acts at the next SYNC), the others by `[safety] stop`;
+//! * no heartbeat from a CiA 402 drive for three of its periods (`drive_heartbeat_ms`), or one
+//!   saying it left NMT operational, while running → stop ([`StopCause::HeartbeatLost`],
+//!   [`StopCause::NmtState`]);
 //! * a statusword in Fault / fault reaction active while running → stop
 //!   ([`StopCause::DriveFault`]); out of operation enabled without being told → stop
 //!   ([`StopCause::DriveDisabled`]); the warning bit 7 is reported, not a stop;
@@ -41,7 +44,15 @@ impl Master {
             if supervised && ever && missing >= self.feedback_timeout && self.phase != Phase::Stopping {
                 self.raise(StopCause::FeedbackTimeout { drive: k, cycles: missing });
             }
-            if !fresh || !self.drives[k].is_cia402() {
+            if !self.drives[k].is_cia402() {
+                continue;
+            }
+            let silent = self.counters.cycles.saturating_sub(self.drives[k].last_heartbeat);
+            if running && silent > 3 * self.drive_heartbeat_cycles {
+                let ms = silent * self.period_ns / 1_000_000;
+                self.raise(StopCause::HeartbeatLost { drive: k, ms });
+            }
+            if !fresh {
                 continue;
             }
             let sw = Statusword(self.drives[k].fb.statusword);

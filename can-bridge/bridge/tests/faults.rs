@@ -184,3 +184,25 @@ fn the_velocity_limit_stops_the_arm() {
     rig.run_cycles(2500);
     assert_eq!(rig.master.phase(), Phase::Running);
 }
+
+#[test]
+fn a_lost_drive_heartbeat_stops_the_arm() {
+    use rmc_can::cia402::{ObjectAddress, SdoData, SdoRequest};
+    let mut rig = rig_with_faults(&[], Reference::Hold);
+    rig.log = false;
+    rig.start();
+    rig.run_cycles(50);
+    assert_eq!(rig.master.phase(), Phase::Running);
+    // someone else switches joint 1's heartbeat producer off (0x1017 = 0); its PDOs go on
+    let off = SdoRequest::Write { address: ObjectAddress::new(0x1017, 0), data: SdoData::u16(0) };
+    rig.to_sim(0, off.encode(1).unwrap());
+    let at = rig.master.counters().cycles;
+    assert_eq!(rig.finish(), Phase::Stopped);
+    let r = rig.master.exit_report().unwrap();
+    assert!(matches!(r.cause, StopCause::HeartbeatLost { drive: 0, .. }), "{r}");
+    assert!(r.message.contains("no heartbeat from joint `joint1`"), "{r}");
+    // three periods of 100 ms after its last heartbeat (at most 100 cycles before the switch-off)
+    let stopped_at = rig.master.counters().cycles;
+    assert!(stopped_at > at + 200 && stopped_at < at + 600, "{at} → {stopped_at}");
+    assert_eq!(r.counters.frames_lost, 0);
+}

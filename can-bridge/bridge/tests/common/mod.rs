@@ -252,6 +252,13 @@ impl Rig {
         self.master.phase()
     }
 
+    /// Hands `frame` to the simulated drives on bus `b` as if another node had sent it (their
+    /// answers go to the master as usual).
+    pub fn to_sim(&mut self, b: usize, frame: ClassicFrame) {
+        self.sim.handle(b, &frame, &mut self.sim_out).unwrap();
+        self.pump();
+    }
+
     /// Injects a bus error event on bus `b` (as the transport would deliver it).
     pub fn bus_event(&mut self, b: usize, e: BusEvent) {
         self.master.bus_event(b, e);
