@@ -195,7 +195,7 @@ fn a_lost_drive_heartbeat_stops_the_arm() {
     assert_eq!(rig.master.phase(), Phase::Running);
     // someone else switches joint 1's heartbeat producer off (0x1017 = 0); its PDOs go on
     let off = SdoRequest::Write { address: ObjectAddress::new(0x1017, 0), data: SdoData::u16(0) };
-    rig.to_sim(0, off.encode(1).unwrap());
+    rig.send_to_sim(0, off.encode(1).unwrap());
     let at = rig.master.counters().cycles;
     assert_eq!(rig.finish(), Phase::Stopped);
     let r = rig.master.exit_report().unwrap();

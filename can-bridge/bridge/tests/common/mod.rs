@@ -254,7 +254,7 @@ impl Rig {
 
     /// Hands `frame` to the simulated drives on bus `b` as if another node had sent it (their
     /// answers go to the master as usual).
-    pub fn to_sim(&mut self, b: usize, frame: ClassicFrame) {
+    pub fn send_to_sim(&mut self, b: usize, frame: ClassicFrame) {
         self.sim.handle(b, &frame, &mut self.sim_out).unwrap();
         self.pump();
     }
