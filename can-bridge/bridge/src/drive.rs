@@ -71,6 +71,8 @@ pub(crate) struct Drive {
     pub warning: bool,
     /// The drive was found in Fault at enable and is being reset (cycles in the reset).
     pub fault_reset: Option<u32>,
+    /// Master cycle of the last heartbeat (CiA 402; NMT start counts as one).
+    pub last_heartbeat: u64,
     /// This drive's stop is done (confirmed, or given up after the stop timeout).
     pub stopped: bool,
 }
@@ -105,10 +107,17 @@ impl Drive {
         }
     }
 
-    /// Forgets this cycle's arrivals (after the computation).
-    pub fn clear_fresh(&mut self) {
+    /// At SYNC: forgets TPDOs that arrived since the last computation (late answers to the
+    /// previous SYNC: stale now).
+    pub fn clear_tpdos(&mut self) {
         self.fb.got_tpdo1 = false;
         self.fb.got_tpdo2 = false;
+    }
+
+    /// After the computation: forgets this cycle's arrivals (an MIT reply to the command about to
+    /// be sent is the next cycle's feedback).
+    pub fn clear_fresh(&mut self) {
+        self.clear_tpdos();
         self.fb.got_reply = false;
     }
 }
