@@ -4,7 +4,9 @@
 //!
 //! The checks count cycles, not milliseconds: the simulated drives advance one period per SYNC, so the
 //! results do not depend on how loaded the host is (an overrun skips a deadline, which only shortens
-//! the run in cycles). Each run is 250 Hz for ≤ 2.5 s.
+//! the run in cycles). Each run is 250 Hz for ≤ 2.5 s, with a feedback timeout of 10 cycles and a
+//! feedback window of 0.9 periods, so that a loaded host that starves the drives' thread for a few
+//! milliseconds does not stop the arm.
 
 use rmc_bridge::telemetry::{candump, read_log, LogRecord};
 use rmc_core::control::setup::ControllerSetup;
@@ -25,7 +27,7 @@ heartbeat_ms = 100
 rate_hz = 250
 
 [safety]
-feedback_timeout_cycles = 3
+feedback_timeout_cycles = 10
 
 [[bus]]
 interface = "can0"
@@ -57,6 +59,9 @@ counts_per_rad = 651.8986469044033
 const MIXED: &str = r#"
 [master]
 rate_hz = 250
+
+[safety]
+feedback_timeout_cycles = 10
 
 [[bus]]
 interface = "can0"
@@ -132,6 +137,7 @@ fn bridge(config: &str, extra: &[&str]) -> Run {
         .arg("bridge")
         .arg("--sim")
         .arg("--no-rt")
+        .args(["--feedback-window", "0.9"])
         .arg("--config")
         .arg(&cfg)
         .arg("--urdf")

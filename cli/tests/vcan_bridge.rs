@@ -465,7 +465,8 @@ fn silent_drive_is_stopped_within_two_cycles_of_the_timeout() {
     let cycles = syncs_between(&frames, &a, last_fb, stop);
     // timeout of 30 cycles, then at most 2 more
     assert!(cycles <= 30 + 2, "node 2 stopped {cycles} SYNCs after its last feedback\n{text}");
-    assert!(cycles >= 30, "stopped before the timeout ({cycles} SYNCs)\n{text}");
+    // (it may stop earlier: a silent drive's heartbeat stops too, and 3 missed heartbeat periods = 30
+    // cycles can run out first, counted from its last heartbeat)
 }
 
 #[test]

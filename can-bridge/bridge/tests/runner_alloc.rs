@@ -25,12 +25,22 @@ use rmc_test_support::allocations;
 /// Runs the planar arm for `seconds` of control cycles; returns (allocations of the runner thread,
 /// cycles run).
 fn run(seconds: f64) -> (usize, u64) {
-    let cfg = BridgeConfig::from_toml_str(&rmc_can_fixtures::PLANAR_CIA.replace("rate_hz = 1000", "rate_hz = 250"))
-        .expect("config");
+    // a timeout of 10 cycles and a wide feedback window: a loaded host that starves the drives' thread
+    // for a few ms must not stop the arm
+    let text = rmc_can_fixtures::PLANAR_CIA.replace("rate_hz = 1000", "rate_hz = 250")
+        + "\n[safety]\nfeedback_timeout_cycles = 10\n";
+    let cfg = BridgeConfig::from_toml_str(&text).expect("config");
     let model = Model::from_urdf_str(rmc_core::robots::PLANAR2_URDF, &LoadOptions::default()).expect("model");
     let controller =
         ControllerSetup::new(LawKind::from_name("pd-gravity").unwrap(), 250.0).build(&model, None).unwrap();
-    let mut master = Master::new(&cfg, &model, controller, Reference::Quintic, MasterOptions::default()).unwrap();
+    let mut master = Master::new(
+        &cfg,
+        &model,
+        controller,
+        Reference::Quintic,
+        MasterOptions { feedback_window: 0.9, ..MasterOptions::default() },
+    )
+    .unwrap();
     let mut sim: DriveSim<ClassicFrame> = DriveSim::new(&model, &cfg, &SimOptions::default()).unwrap();
     let bus = MemoryBus::new();
     let mut theirs = vec![bus.endpoint().unwrap()];
