@@ -4,11 +4,13 @@
 
 mod arm;
 mod bench;
+mod bridge;
 mod dbc;
 mod drive_sim;
 mod dynamics;
 mod fmu;
 mod info;
+mod log;
 mod plot;
 mod sim;
 
@@ -33,6 +35,20 @@ pub enum CliError {
     /// From the drive simulator.
     #[error(transparent)]
     DriveSim(#[from] rmc_drive_sim::Error),
+    /// From the bridge's telemetry files (cycle log, candump log).
+    #[error(transparent)]
+    Telemetry(#[from] rmc_bridge::telemetry::TelemetryError),
+    /// The bridge's master cannot be built (configuration against the arm, controller, options).
+    #[error(transparent)]
+    Bridge(#[from] rmc_bridge::BridgeError),
+    /// The bridge ran and stopped on a fault or failed to start: its report is printed; `code` is the exit status.
+    #[error("bridge stopped: {message}")]
+    BridgeStopped {
+        /// Process exit status (1: stop on a fault, 2: start-up failed).
+        code: u8,
+        /// The master's one-line summary.
+        message: String,
+    },
     /// An error about one input file: the file, then the error.
     #[error("{}: {source}", path.display())]
     InFile {
@@ -96,6 +112,10 @@ enum Command {
     Dbc(dbc::DbcArgs),
     /// FMI 2.0 co-simulation FMUs of the controller and of the arm, for fmpy and other FMI tools.
     Fmu(fmu::FmuArgs),
+    /// Drive CAN-connected servo drives (CiA 402, MIT) with a controller in real time: the bridge's master.
+    Bridge(bridge::BridgeArgs),
+    /// Read the telemetry of `rmc bridge --log DIR`: a summary, CSV or a PNG plot of the cycle log; a summary of the frame log.
+    Log(log::LogArgs),
 }
 
 fn main() -> ExitCode {
@@ -108,9 +128,15 @@ fn main() -> ExitCode {
         Command::DriveSim(a) => drive_sim::run(a),
         Command::Dbc(a) => dbc::run(a),
         Command::Fmu(a) => fmu::run(a),
+        Command::Log(a) => log::run(a),
+        Command::Bridge(a) => bridge::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::BridgeStopped { code, message }) => {
+            eprintln!("error: bridge stopped: {message}");
+            ExitCode::from(code)
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)
