@@ -1,0 +1,82 @@
+"""The FMUs against a plant written independently here: the planar 2-link arm in closed form.
+
+fmu_support/two_link.py writes M, C, g of tests/data/urdf/two_link.urdf by hand (numpy, nothing from
+rmc). Checked in three steps:
+1. the closed form equals `rmc dynamics` (RNEA, CRBA) at random states within 1e-12 (the terms are O(1)
+   N·m and kg·m²: rounding of a few operations);
+2. the plant FMU of that URDF driven by a torque table follows the closed form (RK4, same step, torque
+   held over the step) within 1e-9 rad over 1 s (two RK4s of the same ODE differ by the rounding of the
+   dynamics, ~1e-16 per step);
+3. the controller FMU generated for that URDF, closed around the Python plant (h = T_c), tracks the
+   default quintic like `rmc sim` on the same arm: within 1e-8 rad of its positions and 1e-8 N·m of its
+   torques for every controller (the difference is rounding of two dynamics codes fed back through a
+   stable loop, ~1e-13 here; 1e-8 would still flag a wrong sign or a missing term, which shows at 1e-3).
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+from fmu_support import build, two_link
+from fmu_support.master import closed_loop, quintic_reference
+from fmu_support.slave import Slave
+
+
+def rmc_dynamics(samples, tmp_path):
+    f = tmp_path / "samples.json"
+    f.write_text(json.dumps({"samples": samples}))
+    out = build.run_rmc("dynamics", *build.TWO_LINK, "--samples", f).stdout
+    return json.loads(out)["samples"]
+
+
+def test_closed_form_equals_rmc_dynamics(tmp_path):
+    rng = np.random.default_rng(7)
+    states = [(rng.uniform(-2, 2, 2), rng.uniform(-3, 3, 2)) for _ in range(10)]
+    got = rmc_dynamics([{"q": list(q), "v": list(v), "a": [0.0, 0.0]} for q, v in states], tmp_path)
+    for (q, v), s in zip(states, got):
+        np.testing.assert_allclose(np.array(s["M"]), two_link.mass_matrix(q), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(np.array(s["g"]), two_link.gravity(q), rtol=0, atol=1e-12)
+        nle = two_link.coriolis(q, v) + two_link.gravity(q)
+        np.testing.assert_allclose(np.array(s["nle"]), nle, rtol=0, atol=1e-12)
+
+
+def test_plant_fmu_follows_the_closed_form():
+    plant = Slave(build.fmu("plant", "two_link"), "plant2")
+    try:
+        plant.init({})
+        q0 = np.array(plant.fmu.getReal(plant.vrs("q")))
+        py = two_link.TwoLinkPlant(q0)
+        h = 1e-3
+        vr_q, vr_qd, vr_tau = plant.vrs("q"), plant.vrs("qd"), plant.vrs("tau")
+        worst = 0.0
+        for k in range(1000):
+            t = k * h
+            tau = list(two_link.gravity(py.q) * 0.9 + np.array([0.5 * np.sin(3 * t), -0.3 * np.cos(2 * t)]))
+            plant.fmu.setReal(vr_tau, tau)
+            plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            py.step(tau, t, h)
+            q, qd = plant.fmu.getReal(vr_q), plant.fmu.getReal(vr_qd)
+            worst = max(worst, np.abs(np.array(q) - py.q).max(), np.abs(np.array(qd) - py.qd).max() * h)
+        assert np.abs(py.q - q0).max() > 0.05, "the torque table moves the arm (not a trivial rest)"
+        assert worst <= 1e-9, f"plant FMU vs closed form: {worst:.3e} rad"
+    finally:
+        plant.free()
+
+
+@pytest.mark.parametrize("law", list(build.controller_names()) if build.ROOT.exists() else [])
+def test_controller_fmu_against_the_python_plant(law):
+    sim = build.rmc_sim(law, arm="two_link")
+    ctrl = Slave(build.fmu("controller", "two_link"), "ctrl2")
+    try:
+        ctrl.init({"controller": law})
+        h = float(ctrl.md.defaultExperiment.stepSize)
+        ref = quintic_reference(sim.q_ref[0], sim.q_ref[-1])
+        res = closed_loop(ctrl, two_link.TwoLinkPlant(sim.q[0]), len(sim.t), h, reference=ref)
+    finally:
+        ctrl.free()
+    dq, dtau = np.abs(res.q - sim.q).max(), np.abs(res.tau - sim.tau).max()
+    assert dq <= 1e-8, f"{law}: |q - q_sim| = {dq:.3e} rad"
+    assert dtau <= 1e-8, f"{law}: |tau - tau_sim| = {dtau:.3e} N.m"
+    # and it tracks: the last tick's error is what rmc sim reports for that law on this arm (to 1e-8)
+    assert abs(np.linalg.norm(res.q[-1] - res.q_ref[-1]) - np.linalg.norm(sim.q[-1] - sim.q_ref[-1])) <= 1e-8
