@@ -17,7 +17,7 @@ Also with a 20 % model error (controller FMU `model_error`) and an unknown 1.5 k
 import numpy as np
 import pytest
 
-from fmu_support import build
+from fmu_support import build, params
 from fmu_support.master import closed_loop, quintic_reference
 from fmu_support.slave import Slave
 
@@ -50,7 +50,7 @@ def run_pair(fmus, law, sim, ctrl_params=None, plant_params=None):
     try:
         h = ctrl.md.defaultExperiment.stepSize
         assert float(h) == pytest.approx(1e-3, abs=0), "DefaultExperiment stepSize is T_c = 1 ms (rmc sim's --rate 1000)"
-        ctrl.init({"controller": law, **(ctrl_params or {})})
+        ctrl.init({"controller": law, **params.external(ctrl), **(ctrl_params or {})})
         plant.init(plant_params or {})
         ref = quintic_reference(sim.q_ref[0], sim.q_ref[-1])
         return closed_loop(ctrl, plant, len(sim.t), float(h), reference=ref)

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from fmu_support import build
+from fmu_support import build, params
 from fmu_support.master import closed_loop, quintic_reference
 from fmu_support.slave import Slave
 
@@ -33,7 +33,7 @@ def reference():
 
 def pair(fmus, law, tag):
     ctrl, plant = Slave(fmus[0], f"ctrl-{tag}"), Slave(fmus[1], f"plant-{tag}")
-    ctrl.init({"controller": law})
+    ctrl.init({"controller": law, **params.external(ctrl)})
     plant.init({})
     return ctrl, plant
 

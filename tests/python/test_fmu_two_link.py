@@ -18,7 +18,7 @@ import json
 import numpy as np
 import pytest
 
-from fmu_support import build, two_link
+from fmu_support import build, params, two_link
 from fmu_support.master import closed_loop, quintic_reference
 from fmu_support.slave import Slave
 
@@ -69,7 +69,7 @@ def test_controller_fmu_against_the_python_plant(law):
     sim = build.rmc_sim(law, arm="two_link")
     ctrl = Slave(build.fmu("controller", "two_link"), "ctrl2")
     try:
-        ctrl.init({"controller": law})
+        ctrl.init({"controller": law, **params.external(ctrl)})
         h = float(ctrl.md.defaultExperiment.stepSize)
         ref = quintic_reference(sim.q_ref[0], sim.q_ref[-1])
         res = closed_loop(ctrl, two_link.TwoLinkPlant(sim.q[0]), len(sim.t), h, reference=ref)

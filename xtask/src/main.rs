@@ -19,12 +19,11 @@ fn run(cmd: &mut Command) -> Result<bool, String> {
 }
 
 fn rmc_bin() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"));
-    target.join("release").join("rmc")
+    target_dir().join("release").join("rmc")
 }
 
 fn demo() -> Result<bool, String> {
-    if !run(Command::new(cargo()).args(["build", "--release", "-p", "rmc-cli"]))? {
+    if !run(Command::new(cargo()).args(["build", "--release", "-p", "rmc-cli", "-p", "rmc-fmu"]))? {
         return Ok(false);
     }
     let rmc = rmc_bin();
@@ -90,48 +89,66 @@ fn demo() -> Result<bool, String> {
     if !run(Command::new(&rmc).arg("bench").args(panda).args(["--calls", "20000", "--repeats", "5"]))? {
         return Ok(false);
     }
-    sim_table(&rmc, &panda)
+    cosim(&rmc, &panda)
 }
 
-/// Every controller on the Panda: the default quintic, then the sine with a 20 % model error and an
-/// unknown 1.5 kg payload (rmc sim --json, summarized).
-fn sim_table(rmc: &Path, panda: &[&str]) -> Result<bool, String> {
-    let list = Command::new(rmc).args(["sim", "--list", "--urdf", "-"]).output().map_err(|e| e.to_string())?;
-    let text = String::from_utf8_lossy(&list.stdout).into_owned();
-    let names: Vec<&str> = text
-        .lines()
-        .filter(|l| !l.starts_with(' ') && !l.starts_with("common"))
-        .filter_map(|l| l.split_whitespace().next())
-        .collect();
-    for (title, extra) in [
-        ("default quintic (q_start → q_goal in 2 s, hold 1 s), exact model", &[][..]),
-        (
-            "sine (10 s), controller model 20 % heavier, unknown 1.5 kg payload",
-            &["--trajectory", "sine", "--model-error", "0.2", "--payload", "1.5"][..],
-        ),
-    ] {
-        println!("\n== rmc sim, every controller on the Panda at 1 kHz: {title} ==");
-        println!(
-            "{:<30} {:>12} {:>12} {:>12} {:>10} {:>9}",
-            "controller", "rms error", "max error", "final error", "max |tau|", "x realtime"
-        );
-        for name in &names {
-            let v =
-                json_of(Command::new(rmc).arg("sim").args(panda).args(["--controller", name, "--json"]).args(extra))?;
-            let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
-            let unit = if name.starts_with("task-space") { "m" } else { "rad" };
-            println!(
-                "{:<30} {:>8.2e} {unit:<3} {:>8.2e} {unit:<3} {:>8.2e} {unit:<3} {:>7.1} Nm {:>8.0}x",
-                name,
-                f("rms_error"),
-                f("max_error"),
-                f("final_error"),
-                f("max_torque"),
-                f("sim_time_s") / f("wall_time_s").max(1e-9)
-            );
+/// The end of the demo: the controller and plant FMUs of the Panda, then every controller closed around
+/// the plant in fmpy (tests/python/demo_cosim.py) with a 20 % model error and an unknown 1.5 kg payload;
+/// the report (report.md, PNG plots) goes to target/demo/<UTC time>/.
+fn cosim(rmc: &Path, panda: &[&str]) -> Result<bool, String> {
+    let out = target_dir().join("demo").join(utc_stamp());
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    println!("\n== FMI 2.0 co-simulation FMUs of the Panda (rmc fmu) ==");
+    let (ctrl, plant) = (out.join("Controller.fmu"), out.join("Arm.fmu"));
+    for (kind, path) in [("controller", &ctrl), ("plant", &plant)] {
+        if !run(Command::new(rmc).args(["fmu", kind]).args(panda).arg("-o").arg(path))? {
+            return Ok(false);
         }
     }
+    println!("\n== Every controller FMU closed around the arm FMU in fmpy (20 % model error, 1.5 kg payload) ==");
+    let Some(py) = python()? else {
+        return Err("tests/requirements.txt is missing: the co-simulation needs its Python venv".into());
+    };
+    if !run(Command::new(&py)
+        .arg("tests/python/demo_cosim.py")
+        .arg("--controller-fmu")
+        .arg(&ctrl)
+        .arg("--plant-fmu")
+        .arg(&plant)
+        .arg(&out)
+        .env("RMC_BIN", rmc))?
+    {
+        return Ok(false);
+    }
+    let report = out.join("report.md");
+    if let Ok(text) = std::fs::read_to_string(&report) {
+        for line in text.lines().filter(|l| l.starts_with('|')) {
+            println!("{line}");
+        }
+    }
+    println!("\nreport: {}", report.display());
+    println!("plots:  {}", out.join("tracking_error.png").display());
     Ok(true)
+}
+
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"))
+}
+
+/// The current UTC time as `YYYYMMDD-HHMMSS` (civil date from days since 1970, Hinnant's algorithm).
+fn utc_stamp() -> String {
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+    let (days, rem) = ((secs / 86_400) as i64, secs % 86_400);
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + (m <= 2) as i64;
+    format!("{y:04}{m:02}{d:02}-{:02}{:02}{:02}", rem / 3600, rem / 60 % 60, rem % 60)
 }
 
 fn python() -> Result<Option<PathBuf>, String> {
@@ -168,8 +185,8 @@ fn test() -> Result<bool, String> {
     if !run(Command::new(cargo()).args(["doc", "--workspace", "--no-deps"]).env("RUSTDOCFLAGS", "-D warnings"))? {
         failed.push("cargo doc");
     }
-    // 1. every Rust test of the workspace
-    if !run(Command::new(cargo()).args(["test", "--workspace", "--all-targets"]))? {
+    // 1. every Rust test of the workspace (rmc-fmi-import loads the release FMUs: after step 2's build)
+    if !run(Command::new(cargo()).args(["test", "--workspace", "--all-targets", "--exclude", "rmc-fmi-import"]))? {
         failed.push("cargo tests");
     }
     // 2. Python suites (fmpy, cantools), when present
@@ -181,12 +198,20 @@ fn test() -> Result<bool, String> {
                 // same package selection as the tests' `cargo run --release -p rmc-can --example ...`
                 if !run(Command::new(cargo()).args(["build", "--release", "-p", "rmc-can", "--examples"]))? {
                     failed.push("release build for Python tests");
+                } else if !release_fmu_build()? {
+                    failed.push("release build of rmc and the FMU library");
                 } else if !run(Command::new(&py).args(["-m", "pytest", "-q", "tests/python"]))? {
                     failed.push("Python tests");
                 }
             }
             None => failed.push("Python tests (tests/requirements.txt missing)"),
         }
+    }
+    // 2b. the second FMI importer (the fmi crate) on the release FMUs
+    if !release_fmu_build()? {
+        failed.push("release build of rmc and the FMU library");
+    } else if !run(Command::new(cargo()).args(["test", "-p", "rmc-fmi-import", "--all-targets"]))? {
+        failed.push("fmi-import tests");
     }
     // 3. vcan suite (a QEMU guest when the host kernel has no CAN)
     let vcan = root().join("tests").join("vcan").join("run-suite.sh");
@@ -204,6 +229,11 @@ fn test() -> Result<bool, String> {
         println!("xtask test: FAILED: {}", failed.join(", "));
         Ok(false)
     }
+}
+
+/// `rmc` and the FMU cdylib in release, where `rmc fmu` finds the library (beside the executable).
+fn release_fmu_build() -> Result<bool, String> {
+    run(Command::new(cargo()).args(["build", "--release", "-p", "rmc-cli", "-p", "rmc-fmu"]))
 }
 
 const KEYS: [&str; 7] = ["rnea_ns", "crba_ns", "gravity_ns", "nle_ns", "aba_ns", "coriolis_ns", "regressor_ns"];
@@ -280,7 +310,7 @@ fn main() -> ExitCode {
         Some("test") => test(),
         Some("bench") => bench(),
         _ => {
-            eprintln!("usage: cargo xtask <demo|test>\n  demo  the main job: the bundled Panda's dynamics and costs\n  test  every test suite (Rust, Python, vcan)\n  bench rmc against Pinocchio's C++ (downloads the pin wheel; not part of CI)");
+            eprintln!("usage: cargo xtask <demo|test>\n  demo  the main job: the bundled Panda's dynamics and costs, then every controller FMU closed around the arm FMU in fmpy (report in target/demo/<time>/)\n  test  every test suite (Rust, Python, vcan)\n  bench rmc against Pinocchio's C++ (downloads the pin wheel; not part of CI)");
             return ExitCode::from(2);
         }
     };

@@ -1,6 +1,17 @@
-"""Names of the FMUs' parameters the suites set beyond the issue's fixed ones (one place to adapt)."""
+"""Names of the FMUs' parameters the suites set beyond the issue's fixed ones (one place to adapt).
 
-# the controller FMU's built-in trajectory source: an Enumeration parameter choosing what drives the
-# reference when the q_ref inputs are not set by the master, and its item for the default quintic
-BUILTIN_TRAJECTORY = "trajectory"
+From fmu/src/variables.rs (branch fmu-desc): `trajectory.source` (Enumeration rmc.TrajectorySource:
+external | quintic | sine) selects the reference; `quintic` generates the default run of `rmc sim` from
+the `trajectory.*` parameters (start values: q_start, q_goal, 2 s motion, 1 s hold) and ignores the
+q_ref inputs.
+"""
+
+BUILTIN_TRAJECTORY = "trajectory.source"
 BUILTIN_QUINTIC = "quintic"
+EXTERNAL = "external"
+
+
+def external(slave):
+    """The parameters that make the controller FMU read its q_ref/qd_ref/qdd_ref inputs ({} if it has
+    no trajectory source)."""
+    return {BUILTIN_TRAJECTORY: EXTERNAL} if slave.has(BUILTIN_TRAJECTORY) else {}
