@@ -10,6 +10,7 @@ mod common;
 use common::{init, Fmu, Loop};
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::fmi2::Fmi2Error;
+use fmi::traits::FmiStatus;
 use rmc_fmi_import::{build_panda_fmu, run_rmc, target_dir, PANDA};
 
 /// The pair of Panda FMUs, built under a per-test tag.
@@ -104,12 +105,14 @@ fn state_restore_and_serialization_replay_bit_identically() {
         plant.do_step(k as f64 * h, h, true).expect("step");
         ctrl.do_step(k as f64 * h, h, true).expect("step");
     }
-    assert!(ctrl.set_fmu_state(&sc).is_ok() && plant.set_fmu_state(&sp).is_ok(), "restore");
+    ctrl.set_fmu_state(&sc).ok().expect("restore controller");
+    plant.set_fmu_state(&sp).ok().expect("restore plant");
     let b = run(&mut ctrl, &mut plant, &mut lp);
     assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "restored replay differs");
     let (mut ctrl2, mut plant2) = start(&c, &p, "adaptive", "s2");
     let (dc, dp) = (ctrl2.deserialize_fmu_state(&bc).expect("deserialize"), plant2.deserialize_fmu_state(&bp).expect("deserialize"));
-    assert!(ctrl2.set_fmu_state(&dc).is_ok() && plant2.set_fmu_state(&dp).is_ok(), "restore deserialized");
+    ctrl2.set_fmu_state(&dc).ok().expect("restore the deserialized controller state");
+    plant2.set_fmu_state(&dp).ok().expect("restore the deserialized plant state");
     let mut lp2 = Loop::new(&c, &p, n);
     let d = run(&mut ctrl2, &mut plant2, &mut lp2);
     assert!(a.iter().zip(&d).all(|(x, y)| x.to_bits() == y.to_bits()), "deserialized replay differs");
