@@ -17,7 +17,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from fmu_support import build
+from fmu_support import build, params
 
 
 @pytest.mark.parametrize("arm", ["panda", "two_link"])
@@ -48,14 +48,17 @@ def test_controller_alone_commands_gravity_at_rest(tmp_path, law):
     n = len(q0)
     path = build.fmu("controller")
     md = read_model_description(path)
-    item = {v.name: v for v in md.modelVariables}["controller"].declaredType.items
-    law_value = int(next(it.value for it in item if it.name == law))
+    by_name = {v.name: v for v in md.modelVariables}
+
+    def item(var, name):
+        return int(next(it.value for it in by_name[var].declaredType.items if it.name == name))
     j = range(1, n + 1)
     names = [f"q[{i}]" for i in j] + [f"qd[{i}]" for i in j] + [f"q_ref[{i}]" for i in j] + \
         [f"qd_ref[{i}]" for i in j] + [f"qdd_ref[{i}]" for i in j]
     values = list(q0) + [0.0] * n + list(q0) + [0.0] * (2 * n)
     out = simulate_fmu(
-        path, start_values={"controller": law_value}, input=table(names, values, 0.5), stop_time=0.5,
+        path, start_values={"controller": item("controller", law),
+                      params.BUILTIN_TRAJECTORY: item(params.BUILTIN_TRAJECTORY, params.EXTERNAL)}, input=table(names, values, 0.5), stop_time=0.5,
         output_interval=1e-3, output=[f"tau[{i}]" for i in j],
     )
     tau = np.column_stack([out[f"tau[{i}]"] for i in j])

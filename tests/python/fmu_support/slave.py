@@ -32,6 +32,7 @@ class Slave:
         self.vars = {v.name: v for v in self.md.modelVariables}
         self.n = sum(1 for name in self.vars if name.startswith("tau["))
         self.messages = []
+        self.initialized = False
         self.fmu = FMU2Slave(
             guid=self.md.guid,
             unzipDirectory=self.unzip,
@@ -115,12 +116,20 @@ class Slave:
             self.set(name, value)
         self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()
+        self.initialized = True
 
     def reset(self):
         self.fmu.reset()
+        self.initialized = False
 
     def free(self):
-        self.fmu.terminate()
+        """fmi2Terminate (only where FMI 2.0 allows it: after initialization; a refusal is ignored, e.g.
+        after an error) and fmi2FreeInstance."""
+        if self.initialized:
+            try:
+                self.fmu.terminate()
+            except Exception:
+                pass
         self.fmu.freeInstance()
 
     @classmethod
