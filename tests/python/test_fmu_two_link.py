@@ -52,13 +52,14 @@ def test_plant_fmu_follows_the_closed_form():
         worst = 0.0
         for k in range(1000):
             t = k * h
-            tau = list(two_link.gravity(py.q) * 0.9 + np.array([0.5 * np.sin(3 * t), -0.3 * np.cos(2 * t)]))
+            # gravity compensation plus a small swing (0.3 N.m, 0.01 N.m): the arm moves, within its limits
+            tau = list(two_link.gravity(py.q) + np.array([0.3 * np.sin(3 * t), 0.01 * np.sin(2 * t)]))
             plant.fmu.setReal(vr_tau, tau)
             plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             py.step(tau, t, h)
             q, qd = plant.fmu.getReal(vr_q), plant.fmu.getReal(vr_qd)
             worst = max(worst, np.abs(np.array(q) - py.q).max(), np.abs(np.array(qd) - py.qd).max() * h)
-        assert np.abs(py.q - q0).max() > 0.05, "the torque table moves the arm (not a trivial rest)"
+        assert np.abs(py.q - q0).max() > 0.02, "the torque table moves the arm (not a trivial rest)"
         assert worst <= 1e-9, f"plant FMU vs closed form: {worst:.3e} rad"
     finally:
         plant.free()
@@ -80,3 +81,36 @@ def test_controller_fmu_against_the_python_plant(law):
     assert dtau <= 1e-8, f"{law}: |tau - tau_sim| = {dtau:.3e} N.m"
     # and it tracks: the last tick's error is what rmc sim reports for that law on this arm (to 1e-8)
     assert abs(np.linalg.norm(res.q[-1] - res.q_ref[-1]) - np.linalg.norm(sim.q[-1] - sim.q_ref[-1])) <= 1e-8
+
+
+def test_plant_fmu_discards_a_step_that_leaves_the_limits():
+    """Free fall (zero torque) from the horizontal: the elbow swings past its limit (2.5 rad + 10 % of the
+    range) within 1 s; that fmi2DoStep returns fmi2Discard naming the joint, the state stays at the last
+    good communication point, fmi2GetRealStatus(LastSuccessfulTime) says which (exactly: t0 + whole
+    ticks), and the Python plant, stepped alike, is past the limit there too."""
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import fmi2LastSuccessfulTime
+
+    plant = Slave(build.fmu("plant", "two_link"), "fall", logging_on=True)
+    py = two_link.TwoLinkPlant()
+    h = 1e-3
+    try:
+        plant.init({})
+        for k in range(2000):
+            t = k * h
+            try:
+                plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            except FMICallException as e:
+                assert e.status == 2, f"status {e.status} (expected discard)"
+                break
+            py.step([0.0, 0.0], t, h)
+        else:
+            raise AssertionError("the free fall never left the limits")
+        assert plant.fmu.getRealStatus(fmi2LastSuccessfulTime) == k * h
+        py.step([0.0, 0.0], t, h)
+        assert np.abs(py.q).max() > 2.5 + 0.1 * 5.0, f"the closed form is past the limit too: {py.q}"
+        assert any("limit" in m and ("elbow" in m or "shoulder" in m) for _, _, m in plant.messages), plant.messages
+        q_held = np.array(plant.fmu.getReal(plant.vrs("q")))
+        assert np.abs(q_held).max() <= 3.0, f"outputs are the last good state: {q_held}"
+    finally:
+        plant.free()
