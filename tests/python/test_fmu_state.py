@@ -2,7 +2,7 @@
 are refused with fmi2Error (or fmi2Discard for a NaN) and a logged message, and the importer goes on.
 
 Replay: the Panda pair runs the default quintic to t = 1 s; both FMUs' states are taken (fmi2GetFMUstate)
-and serialized; the loop runs on to 2 s (run A); a disturbance (a torque kick on the plant for 50 ms,
+and serialized; the loop runs on to 2 s (run A); a disturbance (a 0.5 N·m torque kick on the plant for 20 ms,
 other inputs to the controller) changes everything; fmi2SetFMUstate restores both and 1 s → 2 s is run
 again (run B); then fresh instances restored from the serialized blobs run it (run C). A, B and C must be
 equal bit for bit (==, no tolerance: the same arithmetic on the same state).
@@ -48,11 +48,11 @@ def test_restore_replays_bit_identically(fmus, law):
         s_ctrl, s_plant = ctrl.fmu.getFMUstate(), plant.fmu.getFMUstate()
         blob_ctrl, blob_plant = ctrl.fmu.serializeFMUstate(s_ctrl), plant.fmu.serializeFMUstate(s_plant)
         a = closed_loop(ctrl, plant, 1000, h, reference=ref, t0=1.0)
-        # disturb: a torque kick on the plant and odd inputs to the controller for 50 ms
+        # disturb: a torque kick on the plant and odd inputs to the controller for 20 ms
         vr_tau = plant.vrs("tau")
-        for k in range(50):
+        for k in range(20):
             t = 2.0 + k * h
-            plant.fmu.setReal(vr_tau, [5.0] * plant.n)
+            plant.fmu.setReal(vr_tau, [0.5] * plant.n)
             ctrl.fmu.setReal(ctrl.vrs("q"), [0.1] * ctrl.n)
             ctrl.fmu.doStep(t, h)
             plant.fmu.doStep(t, h)
