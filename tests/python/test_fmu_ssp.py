@@ -7,10 +7,16 @@ trajectory source (the default quintic), its q_ref inputs not declared.
 
 fmpy's master steps every component, then copies outputs to inputs: the torque a plant step uses was
 read after the controller's previous step, from the measurement of the step before — one period of
-delay, as `rmc sim --delay-cycles 1` models. It also starts every connection at 0: the first tick sees
-q = 0 instead of q_start (a kick of a few ms). Hence not equality: after 0.5 s (the kick decayed) the
-plant positions stay within SSP_TOL of `rmc sim --delay-cycles 1`'s, and the run converges (final error
-below FINAL_TOL). The tolerances are stated from a measured run (see the numbers in the assertions).
+delay, as `rmc sim --delay-cycles 1` models. Two differences remain, so this is not equality:
+* fmpy starts every connection at 0: the first tick sees q = 0 instead of q_start (a kick of a few ms);
+* the torque is read after the controller's step to t_k, so it is computed from the measurement of
+  t_k-1 but with the built-in reference of t_k and the state after tick k-1 (direct feedthrough of the
+  current time), where rmc sim's delayed torque used the reference of t_k-1: the feedforward leads by
+  one tick.
+Measured (2026-12-15): after 0.5 s the plant positions stay within 4.7e-4 rad (computed torque) and
+4.9e-4 rad (PD + gravity) of `rmc sim --delay-cycles 1`'s, the final errors are 5e-14 and 3.6e-6 rad.
+Asserted: SSP_TOL = 1e-3 rad after 0.5 s (twice the measured, well under the 0.5 rad move: a missing
+connection or a sign error shows at > 1e-2) and FINAL_TOL = 1e-4 rad at 3 s (converged: 1 s of hold).
 """
 
 import numpy as np
@@ -20,8 +26,8 @@ from fmu_support import build, params
 from fmu_support.slave import Slave
 from fmu_support.ssp import parameter_set, write_ssp
 
-SSP_TOL = 2e-3  # rad, after 0.5 s
-FINAL_TOL = 2e-3  # rad, ‖q_ref − q‖ at 3 s
+SSP_TOL = 1e-3  # rad, after 0.5 s
+FINAL_TOL = 1e-4  # rad, ‖q_ref − q‖ at 3 s
 
 
 @pytest.mark.parametrize("law", ["computed-torque", "pd-gravity"])
