@@ -5,9 +5,10 @@ default run (quintic q_start → q_goal in 2 s, hold 1 s) at h = T_c = 1 ms thro
 the controller's model 20 % heavier (`model_error` = 0.2) and an unknown 1.5 kg payload on the plant
 (`payload` = 1.5), as `rmc sim --model-error 0.2 --payload 1.5` runs it. Writes into OUT_DIR:
 
-* report.md: a table of RMS / max / final joint error ‖q_ref − q‖ (rad; every law tracks the same joint
-  reference, so the task-space laws are measured in joint space too), max |τ| (N·m), saturated ticks and
-  wall time per controller, and the run settings;
+* report.md: a table of RMS / max / final tracking error as the controller FMU reports it (`e_norm`:
+  ‖q_d − q‖ in rad for the joint-space laws, the tip position error in m for the task-space laws, which
+  track the tip only — rmc sim's definition, so the RMS is checked against `rmc sim --json`'s), max |τ|
+  (N·m), saturated ticks and wall time per controller, and the run settings;
 * tracking_error.png (every controller, log scale) and torque_<controller>.png (τ_i over time);
 * results.json (the same numbers).
 
@@ -71,9 +72,12 @@ def main():
         finally:
             ctrl.free()
             plant.free()
-        err = np.linalg.norm(res.q_ref - res.q, axis=1)
+        err = res.e_norm
+        ref_rms = build.rmc_sim_summary(law, ("--model-error", str(MODEL_ERROR), "--payload", str(PAYLOAD)))["rms_error"]
         row = {
             "controller": law,
+            "unit": "m" if law.startswith("task-space") else "rad",
+            "rmc_sim_rms_error": ref_rms,
             "rms_error": float(np.sqrt(np.mean(err**2))),
             "max_error": float(err.max()),
             "final_error": float(err[-1]),
@@ -83,13 +87,16 @@ def main():
         }
         rows.append(row)
         runs[law] = (res, err)
-        print(f" rms {row['rms_error']:.2e} rad, max |tau| {row['max_torque']:.1f} N.m, {row['wall_time_s']:.2f} s")
+        print(f" rms {row['rms_error']:.2e} {row['unit']} (rmc sim: {ref_rms:.2e}), max |tau| "
+              f"{row['max_torque']:.1f} N.m, {row['wall_time_s']:.2f} s")
 
     fig, ax = plt.subplots(figsize=(10, 6))
     for law, (res, err) in runs.items():
-        ax.semilogy(res.t, np.maximum(err, 1e-12), label=law, lw=1)
+        unit = "m" if law.startswith("task-space") else "rad"
+        ax.semilogy(res.t, np.maximum(err, 1e-7), label=f"{law} [{unit}]", lw=1, ls="--" if unit == "m" else "-")
+    ax.set_ylim(bottom=1e-6)  # the error starts at exactly 0 (the arm starts on the reference)
     ax.set_xlabel("t [s]")
-    ax.set_ylabel("‖q_ref − q‖ [rad]")
+    ax.set_ylabel("tracking error e_norm [rad, or m for task-space laws]")
     ax.set_title(f"Panda, FMU co-simulation: model error {MODEL_ERROR:.0%}, payload {PAYLOAD} kg")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, ncol=2)
@@ -116,15 +123,17 @@ def main():
         f"in fmpy (`FMU2Slave` master loop: plant q → controller inputs → τ → plant τ → step both), h = T_c = "
         f"{h * 1e3:g} ms, {ticks} steps: the default quintic (q_start → q_goal in 2 s, hold 1 s), the controller's "
         f"model {MODEL_ERROR:.0%} heavier (`model_error`), an unknown {PAYLOAD} kg payload at the tip (plant "
-        f"`payload`). Errors are ‖q_ref − q‖ in joint space for every law.",
+        f"`payload`). The error is the controller's `e_norm`: ‖q_d − q‖ (rad) for joint-space laws, the tip "
+        f"position error (m) for the task-space laws; the last column is `rmc sim --model-error {MODEL_ERROR} "
+        f"--payload {PAYLOAD} --json`'s RMS for the same run.",
         "",
-        "| controller | RMS error [rad] | max error [rad] | final error [rad] | max abs τ [N·m] | saturated ticks | wall time [s] |",
-        "|---|---:|---:|---:|---:|---:|---:|",
+        "| controller | RMS error | max error | final error | unit | max abs τ [N·m] | saturated ticks | wall time [s] | rmc sim RMS |",
+        "|---|---:|---:|---:|---|---:|---:|---:|---:|",
     ]
     for r in rows:
         lines.append(
-            f"| {r['controller']} | {r['rms_error']:.3e} | {r['max_error']:.3e} | {r['final_error']:.3e} | "
-            f"{r['max_torque']:.2f} | {r['saturated_ticks']} | {r['wall_time_s']:.2f} |"
+            f"| {r['controller']} | {r['rms_error']:.3e} | {r['max_error']:.3e} | {r['final_error']:.3e} | {r['unit']} | "
+            f"{r['max_torque']:.2f} | {r['saturated_ticks']} | {r['wall_time_s']:.2f} | {r['rmc_sim_rms_error']:.3e} |"
         )
     lines += ["", "![tracking error](tracking_error.png)", ""]
     lines += [f"![{r['controller']} torque](torque_{r['controller']}.png)" for r in rows]

@@ -96,3 +96,9 @@ def rmc_sim(controller, arm="panda", extra=()):
     p = run_rmc("sim", *ARMS[arm], "--controller", controller, "--json", "--out", out, *extra)
     line = [l for l in p.stdout.splitlines() if l.startswith("{")][-1]
     return SimRun(out, json.loads(line))
+
+
+def rmc_sim_summary(controller, extra=(), arm="panda"):
+    """`rmc sim --controller NAME --json` on `arm` with `extra` options: the summary object only (no CSV)."""
+    p = run_rmc("sim", *ARMS[arm], "--controller", controller, "--json", *extra)
+    return json.loads([l for l in p.stdout.splitlines() if l.startswith("{")][-1])
