@@ -24,13 +24,6 @@ from fmu_support.slave import Slave
 TOL = 1e-9
 
 
-def controllers():
-    try:
-        return list(build.controller_names())
-    except RuntimeError:
-        return ["computed-torque"]
-
-
 @pytest.fixture(scope="module")
 def fmus():
     return build.fmu("controller"), build.fmu("plant")
@@ -76,14 +69,14 @@ def compare(res, sim, law):
         np.testing.assert_array_equal(res.saturated > 0, sim.saturated > 0)
 
 
-@pytest.mark.parametrize("law", controllers())
+@pytest.mark.parametrize("law", build.controller_names())
 def test_closed_loop_equals_rmc_sim(fmus, law):
     sim = build.rmc_sim(law)
     res = run_pair(fmus, law, sim)
     compare(res, sim, law)
 
 
-@pytest.mark.parametrize("law", controllers())
+@pytest.mark.parametrize("law", build.controller_names())
 def test_closed_loop_with_model_error_and_payload_equals_rmc_sim(fmus, law):
     sim = build.rmc_sim(law, extra=("--model-error", "0.2", "--payload", "1.5"))
     res = run_pair(fmus, law, sim, ctrl_params={"model_error": 0.2}, plant_params={"payload": 1.5})

@@ -65,7 +65,7 @@ def test_plant_fmu_follows_the_closed_form():
         plant.free()
 
 
-@pytest.mark.parametrize("law", list(build.controller_names()) if build.ROOT.exists() else [])
+@pytest.mark.parametrize("law", build.controller_names())
 def test_controller_fmu_against_the_python_plant(law):
     sim = build.rmc_sim(law, arm="two_link")
     ctrl = Slave(build.fmu("controller", "two_link"), "ctrl2")

@@ -99,9 +99,9 @@ fn state_restore_and_serialization_replay_bit_identically() {
         out
     };
     let a = run(&mut ctrl, &mut plant, &mut lp);
-    // disturb: a torque kick for 20 ms
+    // disturb: a 0.5 N·m torque kick for 20 ms (10 N·m makes the light wrist leave its limits: Discard)
     for k in 1500..1520 {
-        plant.set_real(&lp.p_tau, &vec![10.0; n]).expect("kick");
+        plant.set_real(&lp.p_tau, &vec![0.5; n]).expect("kick");
         plant.do_step(k as f64 * h, h, true).expect("step");
         ctrl.do_step(k as f64 * h, h, true).expect("step");
     }
