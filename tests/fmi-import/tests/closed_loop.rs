@@ -88,16 +88,18 @@ fn state_restore_and_serialization_replay_bit_identically() {
         lp.step(&mut ctrl, &mut plant, k as f64 * h, h);
     }
     let (sc, sp) = (ctrl.get_fmu_state().expect("get state"), plant.get_fmu_state().expect("get state"));
-    let (bc, bp) = (ctrl.serialize_fmu_state(&sc).expect("serialize"), plant.serialize_fmu_state(&sp).expect("serialize"));
-    let run = |ctrl: &mut fmi::fmi2::instance::InstanceCS, plant: &mut fmi::fmi2::instance::InstanceCS, lp: &mut Loop| {
-        let mut out = Vec::new();
-        for k in 1000..1500 {
-            lp.step(ctrl, plant, k as f64 * h, h);
-            out.extend_from_slice(&lp.y);
-            out.extend_from_slice(&lp.tau);
-        }
-        out
-    };
+    let (bc, bp) =
+        (ctrl.serialize_fmu_state(&sc).expect("serialize"), plant.serialize_fmu_state(&sp).expect("serialize"));
+    let run =
+        |ctrl: &mut fmi::fmi2::instance::InstanceCS, plant: &mut fmi::fmi2::instance::InstanceCS, lp: &mut Loop| {
+            let mut out = Vec::new();
+            for k in 1000..1500 {
+                lp.step(ctrl, plant, k as f64 * h, h);
+                out.extend_from_slice(&lp.y);
+                out.extend_from_slice(&lp.tau);
+            }
+            out
+        };
     let a = run(&mut ctrl, &mut plant, &mut lp);
     // disturb: a 0.5 N·m torque kick for 20 ms (10 N·m makes the light wrist leave its limits: Discard)
     for k in 1500..1520 {
@@ -110,7 +112,10 @@ fn state_restore_and_serialization_replay_bit_identically() {
     let b = run(&mut ctrl, &mut plant, &mut lp);
     assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "restored replay differs");
     let (mut ctrl2, mut plant2) = start(&c, &p, "adaptive", "s2");
-    let (dc, dp) = (ctrl2.deserialize_fmu_state(&bc).expect("deserialize"), plant2.deserialize_fmu_state(&bp).expect("deserialize"));
+    let (dc, dp) = (
+        ctrl2.deserialize_fmu_state(&bc).expect("deserialize"),
+        plant2.deserialize_fmu_state(&bp).expect("deserialize"),
+    );
     ctrl2.set_fmu_state(&dc).ok().expect("restore the deserialized controller state");
     plant2.set_fmu_state(&dp).ok().expect("restore the deserialized plant state");
     let mut lp2 = Loop::new(&c, &p, n);

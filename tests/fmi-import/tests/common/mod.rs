@@ -16,7 +16,8 @@ pub struct Fmu {
 impl Fmu {
     /// Imports the FMU at `path`.
     pub fn load(path: &Path) -> Fmu {
-        let import: Fmi2Import = fmi::import::from_path(path).unwrap_or_else(|e| panic!("import {}: {e}", path.display()));
+        let import: Fmi2Import =
+            fmi::import::from_path(path).unwrap_or_else(|e| panic!("import {}: {e}", path.display()));
         Fmu { import }
     }
 
