@@ -52,8 +52,7 @@ impl Fmu {
         let xml = std::fs::read_to_string(self.import.archive_path().join("modelDescription.xml")).expect("xml");
         let start = xml.find(&format!("name=\"{type_name}\"")).unwrap_or_else(|| panic!("no type {type_name}"));
         let block = &xml[start..start + xml[start..].find("</SimpleType>").expect("end of type")];
-        let items: Vec<&str> = block.split("<Item ").skip(1).collect();
-        for it in items {
+        for it in block.split("<Item ").skip(1) {
             let name = it.split("name=\"").nth(1).and_then(|s| s.split('"').next()).unwrap_or("");
             if name == item {
                 let value = it.split("value=\"").nth(1).and_then(|s| s.split('"').next()).expect("value");
