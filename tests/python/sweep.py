@@ -2,7 +2,9 @@
 
 Each case couples the controller FMU to the plant FMU of the bundled Panda (fmu_support.master, h = T_c)
 on the default quintic, with the plant FMU's `payload` set to the case's mass (unknown to the controller),
-and returns its summary: RMS / max / final joint error ‖q_ref − q‖ (rad), max |τ| (N·m).
+and returns its summary: RMS / max / final tracking error as the controller reports it (`e_norm`: rad
+for the joint-space laws, m of tip position for the task-space laws, as `rmc sim` defines it), max |τ|
+(N·m).
 
 * `run_local(cases, workers)`: concurrent.futures.ProcessPoolExecutor; every worker process keeps one
   controller and one plant instance and reuses them for each case through fmi2Reset (no re-instantiation,
@@ -59,7 +61,7 @@ def run_case(case):
     h = float(ctrl.md.defaultExperiment.stepSize)
     ticks = int(round(case["duration"] / h))
     res = closed_loop(ctrl, plant, ticks, h, reference=quintic_reference(case["q_start"], case["q_goal"]))
-    err = np.linalg.norm(res.q_ref - res.q, axis=1)
+    err = res.e_norm
     return {
         "controller": case["controller"],
         "payload": case["payload"],
@@ -111,10 +113,11 @@ def main():
     controllers = a.controllers.split(",") if a.controllers else list(build.controller_names())
     cl = cases([float(x) for x in a.payloads.split(",")], controllers, a.duration)
     rows = run_dask(cl, a.dask or None, a.workers) if a.dask is not None else run_local(cl, a.workers)
-    print(f"{'controller':<30} {'payload kg':>10} {'rms rad':>10} {'max rad':>10} {'final rad':>10} {'max |tau|':>10}")
+    print(f"{'controller':<30} {'payload kg':>10} {'rms':>10} {'max':>10} {'final':>10} {'unit':>4} {'max |tau|':>10}")
     for r in rows:
+        unit = "m" if r["controller"].startswith("task-space") else "rad"
         print(f"{r['controller']:<30} {r['payload']:>10.2f} {r['rms_error']:>10.2e} {r['max_error']:>10.2e} "
-              f"{r['final_error']:>10.2e} {r['max_torque']:>10.1f}")
+              f"{r['final_error']:>10.2e} {unit:>4} {r['max_torque']:>10.1f}")
 
 
 if __name__ == "__main__":
