@@ -238,3 +238,76 @@ fn task_space_laws_follow_x_ref_only_when_selected() {
         assert_eq!(bits(&before) != bits(&after), use_x_ref, "use_x_ref = {use_x_ref}");
     }
 }
+
+/// Outputs can be read in Initialization Mode (an importer solving its initial values asks there):
+/// `tau` then equals what it is after fmi2ExitInitializationMode, and a parameter set after that read
+/// still takes effect.
+#[test]
+fn outputs_are_readable_in_initialization_mode() {
+    let (res, f) = controller("computed-torque");
+    let tau = res.vrs("tau", 2);
+    assert_eq!(f.setup(0.0, None), Fmi2Status::Ok);
+    assert_eq!(f.enter_init(), Fmi2Status::Ok);
+    let in_init = f.reals(&tau);
+    assert_eq!(f.exit_init(), Fmi2Status::Ok);
+    assert_eq!(bits(&f.reals(&tau)), bits(&in_init));
+    // read, then change the law: the law set last is the one configured
+    let (res2, g) = controller("computed-torque");
+    assert_eq!(g.setup(0.0, None), Fmi2Status::Ok);
+    assert_eq!(g.enter_init(), Fmi2Status::Ok);
+    let _ = g.reals(&tau);
+    assert_eq!(g.set_integer(res2.vr("controller"), 1), Fmi2Status::Ok, "pd-gravity");
+    assert_eq!(g.set_reals(&res2.vrs("q", 2), &[0.2, 0.1]), Fmi2Status::Ok);
+    assert_eq!(g.exit_init(), Fmi2Status::Ok);
+    let (_, pd) = controller("pd-gravity");
+    pd.init(0.0, None);
+    assert_eq!(pd.set_reals(&res2.vrs("q", 2), &[0.2, 0.1]), Fmi2Status::Ok);
+    assert_eq!(bits(&g.reals(&tau)), bits(&pd.reals(&tau)));
+    // the plant's tip in Initialization Mode is that of q0
+    let (pres, p) = plant(|_| {});
+    assert_eq!(p.setup(0.0, None), Fmi2Status::Ok);
+    assert_eq!(p.enter_init(), Fmi2Status::Ok);
+    let x0 = p.reals(&pres.vrs("x_tip", 3));
+    assert_eq!(p.exit_init(), Fmi2Status::Ok);
+    assert_eq!(bits(&p.reals(&pres.vrs("x_tip", 3))), bits(&x0));
+}
+
+/// A choice parameter set through fmi2SetInteger (`common.velocity_estimator` = differentiator) configures
+/// the controller as the same choice in a gains file does (bits), and differs from the default.
+#[test]
+fn enumeration_gains_set_by_the_importer_equal_the_gains_file() {
+    let run = |f: &Fmu, res: &Resources| -> Vec<u64> {
+        f.init(0.0, None);
+        let (q, tau) = (res.vrs("q", 2), res.vrs("tau", 2));
+        let mut out = Vec::new();
+        let mut t = 0.0;
+        for k in 0..50 {
+            let x = 0.01 * k as f64;
+            assert_eq!(f.set_reals(&q, &[0.1 + x * x, -0.2 + x]), Fmi2Status::Ok);
+            out.extend(bits(&f.reals(&tau)));
+            assert_eq!(f.step(t, 1e-3), Fmi2Status::Ok);
+            t += 1e-3;
+        }
+        out
+    };
+    let edit = |s: &mut rmc_fmu::settings::Settings| {
+        s.controller.law = "pd-gravity".into();
+        s.controller.trajectory = TrajectorySource::Quintic;
+    };
+    let plain = Resources::new(FmuKind::Controller, Arm::Planar2, edit);
+    let set = Fmu::new(&plain, "set");
+    let vr = plain.vr("common.velocity_estimator");
+    assert_eq!(set.set_integer(vr, 2), Fmi2Status::Ok);
+    let by_set = run(&set, &plain);
+    assert_eq!(set.get_integer(vr), (Fmi2Status::Ok, 2));
+    let filed = Resources::with_gains(
+        FmuKind::Controller,
+        Arm::Planar2,
+        Some("[common]\nvelocity_estimator = \"differentiator\"\n"),
+        edit,
+    );
+    let by_file = run(&Fmu::new(&filed, "file"), &filed);
+    assert_eq!(by_set, by_file);
+    let default = run(&Fmu::new(&plain, "default"), &plain);
+    assert_ne!(by_set, default);
+}
