@@ -6,5 +6,6 @@
 * `master`: the closed loop of two FMUs in the issue's order (plant q → controller inputs → tau → plant tau
   → step both), and the default quintic reference computed as rmc-core computes it.
 * `two_link`: an independent planar 2-link arm in closed form (numpy), for tests/data/urdf/two_link.urdf.
+* `params`: names of the FMUs' parameters beyond the issue's fixed ones (the trajectory source).
 * `ssp`: writes an .ssp (SystemStructure.ssd in a zip) for `fmpy.ssp.simulation.simulate_ssp`.
 """

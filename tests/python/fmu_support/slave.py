@@ -1,10 +1,11 @@
 """One co-simulation FMU instance through fmpy.fmi2.FMU2Slave, with variables addressed by name.
 
-`Slave(path)` extracts the FMU once, reads its modelDescription.xml and instantiates; `init(params)` runs
+`Slave(path)` extracts the FMU once per process (removed at exit), reads its modelDescription.xml and instantiates; `init(params)` runs
 setupExperiment → parameters (by type: Real, Integer, Enumeration by item name or value, Boolean) →
 enter/exitInitializationMode. Log messages from the FMU are kept in `messages` as (status, category, text).
 """
 
+import atexit
 import shutil
 from ctypes import byref
 
@@ -137,3 +138,6 @@ class Slave:
         for d in cls._extracted.values():
             shutil.rmtree(d, ignore_errors=True)
         cls._extracted.clear()
+
+
+atexit.register(Slave.cleanup)  # the extracted FMUs (temporary directories) go when the process ends
