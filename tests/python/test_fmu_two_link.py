@@ -6,7 +6,8 @@ rmc). Checked in three steps:
    N·m and kg·m²: rounding of a few operations);
 2. the plant FMU of that URDF driven by a torque table follows the closed form (RK4, same step, torque
    held over the step) within 1e-9 rad over 1 s (two RK4s of the same ODE differ by the rounding of the
-   dynamics, ~1e-16 per step);
+   dynamics, ~1e-16 per step), and its x_tip output is the closed-form tool position of its q within
+   1e-12 m (a few rounded operations on O(1) m);
 3. the controller FMU generated for that URDF, closed around the Python plant (h = T_c), tracks the
    default quintic like `rmc sim` on the same arm: within 1e-8 rad of its positions and 1e-8 N·m of its
    torques for every controller (the difference is rounding of two dynamics codes fed back through a
@@ -49,7 +50,8 @@ def test_plant_fmu_follows_the_closed_form():
         py = two_link.TwoLinkPlant(q0)
         h = 1e-3
         vr_q, vr_qd, vr_tau = plant.vrs("q"), plant.vrs("qd"), plant.vrs("tau")
-        worst = 0.0
+        vr_x = plant.vrs("x_tip", 3)
+        worst = worst_x = 0.0
         for k in range(1000):
             t = k * h
             # gravity compensation plus a small swing (0.3 N.m, 0.01 N.m): the arm moves, within its limits
@@ -59,8 +61,12 @@ def test_plant_fmu_follows_the_closed_form():
             py.step(tau, t, h)
             q, qd = plant.fmu.getReal(vr_q), plant.fmu.getReal(vr_qd)
             worst = max(worst, np.abs(np.array(q) - py.q).max(), np.abs(np.array(qd) - py.qd).max() * h)
+            # the tip output is the tool frame's position, the closed-form kinematics of the FMU's own q
+            x = np.array(plant.fmu.getReal(vr_x))
+            worst_x = max(worst_x, np.abs(x - two_link.tool_position(q)).max())
         assert np.abs(py.q - q0).max() > 0.02, "the torque table moves the arm (not a trivial rest)"
         assert worst <= 1e-9, f"plant FMU vs closed form: {worst:.3e} rad"
+        assert worst_x <= 1e-12, f"x_tip vs the closed-form tool position: {worst_x:.3e} m"
     finally:
         plant.free()
 

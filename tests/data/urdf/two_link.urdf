@@ -5,7 +5,8 @@
      the link's x axis, inertia I_i about the y axis through the centre of mass.
        l1 = 0.5 m, m1 = 2.0 kg, c1 = 0.25 m, I1 = 0.04 kg·m²
        l2 = 0.4 m, m2 = 1.0 kg, c2 = 0.20 m, I2 = 0.01 kg·m²
-     No friction, damping or armature; the tool frame is at the end of link 2. -->
+     No friction, damping or armature; the tool frame is at the end of link 2 (load it with the tool as the
+     tip, the CLI's tip option: the default tip is link2, whose origin is the elbow). -->
 <robot name="two_link">
   <link name="base"/>
   <link name="link1">

@@ -18,7 +18,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[3]
 ARTIFACTS = ROOT / "tests" / "artifacts"
 
 PANDA = ("--urdf", "core/robots/panda.urdf", "--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0")
-TWO_LINK = ("--urdf", "tests/data/urdf/two_link.urdf")
+TWO_LINK = ("--urdf", "tests/data/urdf/two_link.urdf", "--tip", "tool")
 ARMS = {"panda": PANDA, "two_link": TWO_LINK}
 
 

@@ -43,6 +43,12 @@ def forward_dynamics(q, qd, tau):
     return np.linalg.solve(mass_matrix(q), tau - coriolis(q, qd) - gravity(q))
 
 
+def tool_position(q):
+    """World position (x, y, z) of the tool frame at the end of link 2 (m)."""
+    return np.array([L1 * np.cos(q[0]) + L2 * np.cos(q[0] + q[1]), 0.0,
+                     -(L1 * np.sin(q[0]) + L2 * np.sin(q[0] + q[1]))])
+
+
 def energy(q, qd):
     """Kinetic plus potential energy (J), for the passive check."""
     z1 = -C1 * np.sin(q[0])
