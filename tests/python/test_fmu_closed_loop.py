@@ -81,3 +81,20 @@ def test_closed_loop_with_model_error_and_payload_equals_rmc_sim(fmus, law):
     sim = build.rmc_sim(law, extra=("--model-error", "0.2", "--payload", "1.5"))
     res = run_pair(fmus, law, sim, ctrl_params={"model_error": 0.2}, plant_params={"payload": 1.5})
     compare(res, sim, law)
+
+
+@pytest.mark.parametrize("law", ["computed-torque", "task-space-id"])
+def test_builtin_quintic_equals_rmc_sim(fmus, law):
+    """The controller FMU's own reference (trajectory.source = quintic, its start values: the default run)
+    gives the same loop as the fed reference: equal to rmc sim within the same 1e-9."""
+    sim = build.rmc_sim(law)
+    ctrl, plant = Slave(fmus[0], "builtin"), Slave(fmus[1], "plant")
+    try:
+        ctrl.init({"controller": law, params.BUILTIN_TRAJECTORY: params.BUILTIN_QUINTIC})
+        plant.init({})
+        res = closed_loop(ctrl, plant, len(sim.t), float(ctrl.md.defaultExperiment.stepSize), reference=None)
+    finally:
+        ctrl.free()
+        plant.free()
+    res.q_ref = sim.q_ref  # not an input here: compare() checks the rest
+    compare(res, sim, law)
