@@ -21,7 +21,7 @@
 //! | `enable.rs`, `reference.rs` | NMT start, SYNC, fault reset, 0x06 → 0x07 → 0x0F with the gravity torque, MIT motor mode; the reference from the measured position |
 //! | `cycle.rs` | the control cycle: SYNC, feedback, controller, commands |
 //! | `limits.rs` | the safety layer: torque clamp, velocity limit, soft and hard position limits, non-finite torques |
-//! | `watchdog.rs` | feedback timeouts, statuswords, warnings |
+//! | `watchdog.rs` | feedback timeouts, drive heartbeats, statuswords, warnings |
 //! | `safe_stop.rs` | hold / quick stop, disable, NMT pre-operational, the exit report |
 //! | `commands.rs` | frames out, the gravity hold torque |
 //! | `drive.rs` | one drive as the master sees it |
