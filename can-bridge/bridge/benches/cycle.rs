@@ -62,7 +62,7 @@ fn cycle(c: &mut Criterion) {
                 master.on_frame(*bus, f, now);
             }
             i += 1;
-            if i % 100 == 0 {
+            if i.is_multiple_of(100) {
                 for (bus, f) in &heartbeats {
                     master.on_frame(*bus, f, now);
                 }
