@@ -10,7 +10,9 @@ use crate::arm::ArmArgs;
 use crate::CliError;
 use clap::{Args, Subcommand};
 use rmc_core::control::params::GainsFile;
+use rmc_core::control::setup::ControllerSetup;
 use rmc_core::control::{check_gains_file, LawKind};
+use rmc_core::Model;
 use rmc_fmu::package::{check_resources, find_library, write_description, write_fmu, Resource};
 use rmc_fmu::settings::{FmuKind, Lock, Settings, TrajectorySource};
 use rmc_fmu::variables::{VariableTable, INTEGRATOR_NAMES};
@@ -118,10 +120,10 @@ fn file_name(path: &Path) -> Result<String, CliError> {
         .ok_or_else(|| CliError::Input(format!("{}: not a file name", path.display())))
 }
 
-/// The settings for the arm options and the resource files they name (URDF, robot file).
-fn arm_settings(kind: FmuKind, arm: &ArmArgs) -> Result<(Settings, Vec<Resource>), CliError> {
+/// The settings for the arm options, the resource files they name (URDF, robot file) and the model.
+fn arm_settings(kind: FmuKind, arm: &ArmArgs) -> Result<(Settings, Vec<Resource>, Model), CliError> {
     // load once as `rmc sim` does: load errors and warnings name the user's files
-    arm.load()?;
+    let model = arm.load()?;
     let urdf = Resource { name: file_name(&arm.urdf)?, bytes: read(&arm.urdf)? };
     let mut settings = Settings::new(kind, &urdf.name, &urdf.bytes);
     settings.arm.base = arm.base.clone();
@@ -135,11 +137,11 @@ fn arm_settings(kind: FmuKind, arm: &ArmArgs) -> Result<(Settings, Vec<Resource>
         settings = settings.with_robot(&r.name, &r.bytes);
         resources.push(r);
     }
-    Ok((settings, resources))
+    Ok((settings, resources, model))
 }
 
 fn controller(a: &ControllerArgs) -> Result<(), CliError> {
-    let (mut settings, mut resources) = arm_settings(FmuKind::Controller, &a.arm)?;
+    let (mut settings, mut resources, model) = arm_settings(FmuKind::Controller, &a.arm)?;
     let law = LawKind::from_name(&a.controller)?;
     settings.controller.law = law.name().to_string();
     settings.controller.rate_hz = a.rate;
@@ -152,6 +154,7 @@ fn controller(a: &ControllerArgs) -> Result<(), CliError> {
     if let Some(p) = &a.gains {
         let g = GainsFile::from_file(p)?;
         check_gains_file(&g).map_err(|e| CliError::in_file(p, e))?;
+        check_gains_tables(&model, &settings, &g).map_err(|e| CliError::in_file(p, e))?;
         let r = Resource { name: file_name(p)?, bytes: read(p)? };
         settings = settings.with_gains(&r.name, &r.bytes);
         resources.push(r);
@@ -160,7 +163,7 @@ fn controller(a: &ControllerArgs) -> Result<(), CliError> {
 }
 
 fn plant(a: &PlantArgs) -> Result<(), CliError> {
-    let (mut settings, resources) = arm_settings(FmuKind::Plant, &a.arm)?;
+    let (mut settings, resources, _) = arm_settings(FmuKind::Plant, &a.arm)?;
     if !INTEGRATOR_NAMES.contains(&a.integrator.as_str()) {
         return Err(CliError::Input(format!(
             "--integrator {}: expected {}",
@@ -176,6 +179,27 @@ fn plant(a: &PlantArgs) -> Result<(), CliError> {
     p.substeps = a.substeps;
     p.step_size = a.step;
     emit(settings, &resources, &a.out)
+}
+
+/// Configures every law whose table the gains file has (and the default law, which reads `[common]`)
+/// with the file, as `rmc sim --controller <law> --gains FILE` does: the FMU carries every law, so a bad
+/// value in any table is refused now, naming the key, rather than at `fmi2ExitInitializationMode`.
+fn check_gains_tables(model: &Model, settings: &Settings, gains: &GainsFile) -> Result<(), CliError> {
+    let default = settings.law()?;
+    for &law in LawKind::ALL {
+        if law != default && !gains.table_names().any(|t| t == law.table()) {
+            continue;
+        }
+        let setup = ControllerSetup {
+            law,
+            rate_hz: settings.controller.rate_hz,
+            gains: Some(gains.clone()),
+            model_error: settings.controller.model_error,
+            payload_estimate: settings.controller.payload_estimate,
+        };
+        setup.build(model, None)?;
+    }
+    Ok(())
 }
 
 /// Builds the table from the resources as the runtime will, then writes the FMU or the description.

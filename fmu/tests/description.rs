@@ -273,6 +273,72 @@ fn gain_starts_are_the_values_in_use() {
     assert_eq!(direct.guid(), g.guid());
 }
 
+/// For every law, the first real gain it reads with the defaults, with its default resolved value.
+fn first_real_gain(model: &Model, law: LawKind) -> (&'static str, f64) {
+    let ctl = ControllerSetup::new(law, 1000.0).build(model, None).unwrap();
+    let pick = ctl
+        .params()
+        .resolved()
+        .find_map(|(spec, v)| {
+            let ok = spec.kind == rmc_core::control::params::Kind::Real
+                && spec.constraint == rmc_core::control::params::Constraint::Positive;
+            v.filter(|_| ok).map(|v| (spec.key, v[0]))
+        })
+        .unwrap_or_else(|| panic!("{}: no positive real gain", law.name()));
+    pick
+}
+
+#[test]
+fn every_laws_table_in_the_gains_file_gives_its_starts() {
+    // one gains file with a table for every law, each scaling its first positive gain by 1.5 (a value no
+    // default rule gives, and still valid): the starts of every law, not only the default's, are the file's
+    let model = load(PANDA);
+    let picks: Vec<(LawKind, &str, f64)> = LawKind::ALL
+        .iter()
+        .map(|&law| {
+            let (key, v) = first_real_gain(&model, law);
+            (law, key, 1.5 * v)
+        })
+        .collect();
+    let gains: String = picks.iter().map(|(law, key, v)| format!("[{}]\n{key} = {v:?}\n", law.table())).collect();
+    let s = panda_settings(FmuKind::Controller, PANDA).with_gains("gains.toml", gains.as_bytes());
+    let t = from_resources(&s, &[("panda.urdf", PANDA.as_bytes()), ("gains.toml", gains.as_bytes())]);
+    let file = GainsFile::from_toml(&gains).unwrap();
+    for (law, key, v) in &picks {
+        let name = format!("{}.{key}[1]", law.table());
+        let var = t.by_name(&name).or_else(|| t.by_name(&format!("{}.{key}", law.table()))).unwrap();
+        assert_eq!(var.start, Some(Start::Real(*v)), "{}: the file's value (exact: it is copied)", var.name);
+        assert!(!var.description.contains("placeholder"), "{}: {}", var.name, var.description);
+        // and every other gain of that law is what `rmc sim --controller <law> --gains FILE` resolves
+        let ctl = ControllerSetup { gains: Some(file.clone()), ..ControllerSetup::new(*law, 1000.0) };
+        check_resolved(&t, law.table(), ctl.build(&model, None).unwrap().params());
+    }
+}
+
+#[test]
+fn a_bad_value_in_any_laws_table_is_refused_naming_the_key() {
+    // the FMU carries every law: a table of a law other than the default must be checked when the table is
+    // built (rmc fmu), not at fmi2ExitInitializationMode after selecting it
+    let model = load(PANDA);
+    for &law in LawKind::ALL {
+        let (key, _) = first_real_gain(&model, law);
+        for (bad, what) in [("nan", "NaN"), ("-5.0", "-5")] {
+            let gains = format!("[{}]\n{key} = {bad}\n", law.table());
+            let file = GainsFile::from_toml(&gains).unwrap();
+            let s = panda_settings(FmuKind::Controller, PANDA).with_gains("gains.toml", gains.as_bytes());
+            let err = VariableTable::controller(&model, &s, Some(&file)).unwrap_err().to_string();
+            assert!(err.contains(&format!("{}.{key}", law.table())) && err.contains(what), "{}: {err}", law.name());
+        }
+        // an unknown key in a non-default table too
+        let gains = format!("[{}]\nno_such_gain = 1.0\n", law.table());
+        let s = panda_settings(FmuKind::Controller, PANDA).with_gains("gains.toml", gains.as_bytes());
+        let err = VariableTable::controller(&model, &s, Some(&GainsFile::from_toml(&gains).unwrap()))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("no_such_gain"), "{}: {err}", law.name());
+    }
+}
+
 fn check_resolved(t: &VariableTable, table: &str, set: &ParamSet) {
     for (spec, values) in set.resolved() {
         let Some(values) = values else { continue };

@@ -245,8 +245,18 @@ pub(crate) fn resolved_values(set: &rmc_core::control::params::ParamSet) -> BTre
 /// arm, with the reason).
 pub(crate) type LawStarts = Vec<(LawKind, std::result::Result<BTreeMap<&'static str, Vec<f64>>, String>)>;
 
+/// Whether the gains file is why `setup` (which failed) cannot be configured: it has the law's table, or
+/// the law configures without the file. A law that cannot run on this arm whatever the gains is left out
+/// of the FMU's working laws (its gains get placeholders and say why); a gains file that breaks a law is
+/// an error, whichever law is the default, since the FMU carries every law.
+fn blames_gains(model: &Model, setup: &ControllerSetup, gains: &GainsFile) -> bool {
+    gains.table_names().any(|t| t == setup.law.table())
+        || ControllerSetup { gains: None, ..setup.clone() }.build(model, None).is_ok()
+}
+
 /// Configures every law with the settings' rate, gains, model error and payload estimate; returns the
-/// law tables' values in use and the common table's for `settings`' law.
+/// law tables' values in use and the common table's for `settings`' law. An error of the default law, or
+/// of any law the gains file breaks ([`blames_gains`]), is returned (it names the key).
 pub(crate) fn law_starts(
     model: &Model,
     settings: &Settings,
@@ -270,7 +280,9 @@ pub(crate) fn law_starts(
                 }
                 laws.push((law, Ok(resolved_values(c.params()))));
             }
-            Err(e) if law == default_law => return Err(e.into()),
+            Err(e) if law == default_law || gains.is_some_and(|g| blames_gains(model, &setup, g)) => {
+                return Err(e.into())
+            }
             Err(e) => laws.push((law, Err(e.to_string()))),
         }
     }
