@@ -2,9 +2,10 @@
 //!
 //! The description side: [`variables`] (the one table of FMU variables), [`settings`] (the settings file
 //! in `resources/`), [`guid`], [`description`] (`modelDescription.xml`) and [`package`] (the `.fmu`,
-//! `rmc fmu controller|plant`). The runtime: [`ffi`] (every FMI 2.0 common and co-simulation function,
-//! exported with the C ABI, and nothing else), [`state_machine`], [`logger`], [`resources`], [`clock`],
-//! [`controller_instance`] and [`plant_instance`] (the two kinds), [`snapshot`] (FMU states).
+//! `rmc fmu controller|plant`; [`elf`] checks the library it packs). The runtime: [`ffi`] (every FMI 2.0
+//! common and co-simulation function, exported with the C ABI, and nothing else), [`state_machine`],
+//! [`logger`], [`resources`], [`clock`], [`controller_instance`] and [`plant_instance`] (the two kinds),
+//! [`snapshot`] (FMU states).
 //!
 //! # Building the FMUs
 //! ```text
@@ -42,6 +43,7 @@
 pub mod clock;
 pub mod controller_instance;
 pub mod description;
+pub mod elf;
 pub mod error;
 pub mod ffi;
 pub mod guid;

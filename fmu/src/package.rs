@@ -48,10 +48,42 @@ pub fn library_file_name() -> String {
 /// The command that builds the library.
 pub const BUILD_COMMAND: &str = "cargo build --release -p rmc-fmu";
 
+/// The symbol every FMI 2.0 library exports and [`check_library`] looks for.
+pub const LIBRARY_SYMBOL: &str = "fmi2Instantiate";
+
+/// Checks that `bytes`, read from `path`, is the rmc-fmu cdylib: on ELF platforms (Linux) an ELF shared
+/// object whose dynamic symbol table defines [`LIBRARY_SYMBOL`] ([`crate::elf::check_exports`]); elsewhere
+/// (no reader for Mach-O or PE here) only that it is not empty. The error names the file and gives
+/// [`BUILD_COMMAND`].
+pub fn check_library(path: &Path, bytes: &[u8]) -> Result<()> {
+    let problem = if cfg!(any(target_os = "linux", target_os = "freebsd")) {
+        crate::elf::check_exports(bytes, LIBRARY_SYMBOL).err().map(|e| e.to_string())
+    } else {
+        bytes.is_empty().then(|| "an empty file".to_string())
+    };
+    match problem {
+        None => Ok(()),
+        Some(what) => Err(FmuError::Library {
+            message: format!(
+                "{} is not the rmc-fmu library: {what}; build it with `{BUILD_COMMAND}` and pass target/release/{} (or run `rmc` from target/release/ without --lib)",
+                path.display(),
+                library_file_name()
+            ),
+        }),
+    }
+}
+
 /// The compiled cdylib: `explicit` if given (it must exist), else the most recently modified
 /// [`library_file_name`] in `<exe dir>/`, `<exe dir>/../` and `<exe dir>/deps/`; the error lists where it
-/// looked and gives [`BUILD_COMMAND`].
+/// looked and gives [`BUILD_COMMAND`]. Either way the file must pass [`check_library`].
 pub fn find_library(explicit: Option<&Path>) -> Result<PathBuf> {
+    let path = locate_library(explicit)?;
+    let bytes = std::fs::read(&path).map_err(|e| FmuError::io(&path, e))?;
+    check_library(&path, &bytes)?;
+    Ok(path)
+}
+
+fn locate_library(explicit: Option<&Path>) -> Result<PathBuf> {
     if let Some(p) = explicit {
         return if p.is_file() {
             Ok(p.to_path_buf())

@@ -14,7 +14,7 @@ use rmc_core::control::LawKind;
 use rmc_core::trajectory::DefaultRun;
 use rmc_core::{LoadOptions, Model};
 use rmc_fmu::description::{model_description, units};
-use rmc_fmu::package::{entries, find_library, write_fmu, Resource};
+use rmc_fmu::package::{entries, find_library, write_fmu, Resource, BUILD_COMMAND};
 use rmc_fmu::settings::{FmuKind, Lock, Settings, TrajectorySource};
 use rmc_fmu::variables::{
     enum_index, Binding, Causality, Dependencies, Initial, Start, VarType, Variability, VariableTable, REAL_TYPES,
@@ -448,6 +448,50 @@ fn the_archive_has_the_fmi_layout_and_is_reproducible() {
     assert!(entries(&c, b"ELF", &[urdf.clone(), urdf.clone()]).is_err(), "two resources of one name");
     let missing = find_library(Some(Path::new("/nonexistent/librmc_fmu.so"))).unwrap_err().to_string();
     assert!(missing.contains("--lib"), "{missing}");
+}
+
+#[test]
+fn only_a_shared_object_exporting_fmi2_instantiate_is_packed() {
+    // the cdylib cargo built beside this test binary passes, and exports every FMI 2.0 function we ship
+    let lib = find_library(None).expect("cargo builds librmc_fmu.so with the rmc-fmu tests (target/<profile>/deps/)");
+    let bytes = std::fs::read(&lib).unwrap();
+    for f in ["fmi2Instantiate", "fmi2DoStep", "fmi2GetReal", "fmi2GetDirectionalDerivative", "fmi2FreeInstance"] {
+        assert_eq!(rmc_fmu::elf::check_exports(&bytes, f), Ok(()), "{f}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let refused = |name: &str, bytes: &[u8], why: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).unwrap();
+        let e = find_library(Some(&p)).unwrap_err().to_string();
+        assert!(e.contains(&p.display().to_string()) && e.contains(BUILD_COMMAND) && e.contains(why), "{name}: {e}");
+    };
+    // a URDF (what `--lib some.urdf` gave), an empty file
+    refused("panda.urdf", PANDA.as_bytes(), "not an ELF file");
+    refused("empty.so", b"", "not an ELF file");
+    // the real library with its exported name spoiled (every occurrence, so .dynstr no longer has it)
+    let spoiled = replace_all(&bytes, b"fmi2Instantiate", b"fmi2Instantiatx");
+    refused("spoiled.so", &spoiled, "does not export `fmi2Instantiate`");
+    // an executable (e_type 2) is not a shared object
+    let mut exec = bytes.clone();
+    exec[16] = 2;
+    exec[17] = 0;
+    refused("exec.so", &exec, "not a shared object");
+    // a truncated copy
+    refused("cut.so", &bytes[..bytes.len() / 2], "truncated");
+}
+
+fn replace_all(hay: &[u8], from: &[u8], to: &[u8]) -> Vec<u8> {
+    let mut out = hay.to_vec();
+    let mut k = 0;
+    while k + from.len() <= out.len() {
+        if &out[k..k + from.len()] == from {
+            out[k..k + from.len()].copy_from_slice(to);
+            k += from.len();
+        } else {
+            k += 1;
+        }
+    }
+    out
 }
 
 /// A revolute joint then a prismatic one (vertical slider on a rotating arm).
