@@ -141,8 +141,8 @@ pub struct ControllerSettings {
     pub payload_estimate: f64,
     /// Default reference source.
     pub trajectory: TrajectorySource,
-    /// Whether `modelDescription.xml` declares `providesDirectionalDerivative` (the runtime must then
-    /// implement `fmi2GetDirectionalDerivative` of `tau` with respect to the inputs).
+    /// Whether `modelDescription.xml` declares `providesDirectionalDerivative` (default true: the runtime
+    /// implements `fmi2GetDirectionalDerivative` of `tau` with respect to the inputs; false only hides it).
     pub provides_directional_derivative: bool,
 }
 
@@ -155,7 +155,7 @@ impl Default for ControllerSettings {
             model_error: 0.0,
             payload_estimate: 0.0,
             trajectory: TrajectorySource::Quintic,
-            // TODO(fmu-rt): true only while the runtime implements fmi2GetDirectionalDerivative for tau.
+            // the runtime implements fmi2GetDirectionalDerivative of tau (controller_instance/derivative.rs)
             provides_directional_derivative: true,
         }
     }
@@ -176,7 +176,8 @@ pub struct PlantSettings {
     pub integrator: String,
     /// Integration steps per communication step, start of `substeps` (≥ 1).
     pub substeps: i32,
-    /// Whether `modelDescription.xml` declares `providesDirectionalDerivative` (false: the plant has none).
+    /// Whether `modelDescription.xml` declares `providesDirectionalDerivative`: always false, the plant has
+    /// none ([`Settings::check`] refuses true).
     pub provides_directional_derivative: bool,
 }
 
@@ -326,6 +327,11 @@ impl Settings {
         }
         if p.counts_per_rev < 0 {
             return bad(format!("plant.counts_per_rev = {} must be ≥ 0", p.counts_per_rev));
+        }
+        if p.provides_directional_derivative {
+            return bad(
+                "plant.provides_directional_derivative = true: the plant FMU has no directional derivatives".into()
+            );
         }
         if p.substeps < 1 {
             return bad(format!("plant.substeps = {} must be ≥ 1", p.substeps));

@@ -417,10 +417,27 @@ fn bad_settings_are_refused_with_the_field() {
     assert!(err(&text.replace("\"panda.urdf\"", "\"../panda.urdf\"")).contains("plain file name"));
     assert!(err(&text.replace("rate_hz = 1000.0", "rate_hz = -1.0")).contains("rate_hz"));
     assert!(err("kind = 3").contains("settings"));
+    // the plant implements no fmi2GetDirectionalDerivative: its description must not claim one
+    let plant = panda_settings(FmuKind::Plant, PANDA).to_toml().unwrap();
+    let lie = plant.replace("provides_directional_derivative = false", "provides_directional_derivative = true");
+    assert_ne!(lie, plant);
+    assert!(err(&lie).contains("plant.provides_directional_derivative"), "{}", err(&lie));
     // a resource changed after packaging is named
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("panda.urdf"), format!("{PANDA} ")).unwrap();
     assert!(s.verify_resources(dir.path()).unwrap_err().to_string().contains("panda.urdf"));
+}
+
+#[test]
+fn directional_derivatives_are_declared_by_the_controller_only() {
+    // the controller implements fmi2GetDirectionalDerivative (tests/directional.rs), the plant does not;
+    // the committed descriptions say so
+    for (id, flag) in [("rmc_controller", "true"), ("rmc_plant", "false")] {
+        let xml = std::fs::read_to_string(root().join("modelDescription").join(format!("{id}.xml"))).unwrap();
+        assert!(xml.contains(&format!("providesDirectionalDerivative=\"{flag}\"")), "{id}");
+    }
+    let [c, p] = panda_tables();
+    assert!(c.provides_directional_derivative() && !p.provides_directional_derivative());
 }
 
 #[test]
