@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rmc_plant_panda" guid="{fa3cd491-46d1-8d37-3270-b11a81381fc3}" description="rmc plant: the rigid-body (or elastic-joint) arm `panda` (7 joints), tau in, joint state and tip position out" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rmc_plant_panda" guid="{96e398bd-b90b-158b-de65-eff398c8b19a}" description="rmc plant: the rigid-body (or elastic-joint) arm `panda` (7 joints), tau in, joint state and tip position out" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rmc_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N.m">
@@ -222,7 +222,7 @@
       <Enumeration declaredType="rmc.Integrator" start="1"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="substeps" valueReference="42" description="integration steps per communication step" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="substeps" valueReference="42" description="integrator steps per chunk: fmi2DoStep(t, h) holds tau and integrates h in ⌈h / T_p⌉ equal chunks (T_p = 0.001 s, the DefaultExperiment stepSize), each in substeps steps" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" start="1"/>
     </ScalarVariable>
   </ModelVariables>

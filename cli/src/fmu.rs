@@ -59,13 +59,13 @@ struct ControllerArgs {
     #[arg(long, value_name = "NAME", default_value = "computed-torque")]
     controller: String,
     /// Control rate (Hz): T_c = 1/rate, the DefaultExperiment step size.
-    #[arg(long, value_name = "HZ", default_value_t = 1000.0)]
+    #[arg(long, value_name = "HZ", default_value_t = 1000.0, allow_negative_numbers = true)]
     rate: f64,
     /// Default relative error of the controller's inertial parameters (start of `model_error`).
-    #[arg(long, value_name = "FRACTION", default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.0, allow_negative_numbers = true)]
     model_error: f64,
     /// Default payload the controller assumes at the tip, kg (start of `payload_estimate`).
-    #[arg(long, value_name = "KG", default_value_t = 0.0)]
+    #[arg(long, value_name = "KG", default_value_t = 0.0, allow_negative_numbers = true)]
     payload_estimate: f64,
     /// Default reference (start of `trajectory.source`): the inputs, or the built-in default run.
     #[arg(long, value_name = "external|quintic|sine", default_value = "quintic")]
@@ -80,22 +80,22 @@ struct PlantArgs {
     #[command(flatten)]
     arm: ArmArgs,
     /// Default payload at the tip, kg (start of `payload`).
-    #[arg(long, value_name = "KG", default_value_t = 0.0)]
+    #[arg(long, value_name = "KG", default_value_t = 0.0, allow_negative_numbers = true)]
     payload: f64,
     /// Default scale of the model's friction (start of `friction`).
-    #[arg(long, value_name = "SCALE", default_value_t = 1.0)]
+    #[arg(long, value_name = "SCALE", default_value_t = 1.0, allow_negative_numbers = true)]
     friction: f64,
     /// Default encoder resolution, counts per revolution; 0: ideal (start of `counts_per_rev`).
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    #[arg(long, value_name = "N", default_value_t = 0, allow_negative_numbers = true)]
     counts_per_rev: i32,
     /// Default integrator (start of `integrator`).
     #[arg(long, value_name = "rk4|semi-implicit-euler", default_value = "rk4")]
     integrator: String,
-    /// Default integration steps per communication step (start of `substeps`).
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    /// Default integrator steps per chunk (start of `substeps`): fmi2DoStep(t, h) integrates h in ⌈h/step⌉ equal chunks, each in `substeps` steps.
+    #[arg(long, value_name = "N", default_value_t = 1, allow_negative_numbers = true)]
     substeps: i32,
-    /// DefaultExperiment step size (s).
-    #[arg(long, value_name = "S", default_value_t = 1e-3)]
+    /// DefaultExperiment step size and the plant's chunk length (s).
+    #[arg(long, value_name = "S", default_value_t = 1e-3, allow_negative_numbers = true)]
     step: f64,
     #[command(flatten)]
     out: Output,
@@ -140,7 +140,20 @@ fn arm_settings(kind: FmuKind, arm: &ArmArgs) -> Result<(Settings, Vec<Resource>
     Ok((settings, resources, model))
 }
 
+/// `--flag value: must be rule` unless `ok` (the range of a numeric option, before anything is loaded).
+fn range(flag: &str, value: impl std::fmt::Display, ok: bool, rule: &str) -> Result<(), CliError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(CliError::Input(format!("--{flag} {value}: must be {rule}")))
+    }
+}
+
 fn controller(a: &ControllerArgs) -> Result<(), CliError> {
+    range("rate", a.rate, a.rate > 0.0 && a.rate.is_finite(), "finite and > 0 Hz")?;
+    range("model-error", a.model_error, a.model_error > -1.0 && a.model_error.is_finite(), "> -1 (0.2: 20 % heavier)")?;
+    let kg = a.payload_estimate;
+    range("payload-estimate", kg, kg >= 0.0 && kg.is_finite(), "finite and ≥ 0 kg")?;
     let (mut settings, mut resources, model) = arm_settings(FmuKind::Controller, &a.arm)?;
     let law = LawKind::from_name(&a.controller)?;
     settings.controller.law = law.name().to_string();
@@ -163,6 +176,11 @@ fn controller(a: &ControllerArgs) -> Result<(), CliError> {
 }
 
 fn plant(a: &PlantArgs) -> Result<(), CliError> {
+    range("payload", a.payload, a.payload >= 0.0 && a.payload.is_finite(), "finite and ≥ 0 kg")?;
+    range("friction", a.friction, a.friction >= 0.0 && a.friction.is_finite(), "finite and ≥ 0 (1: as modelled)")?;
+    range("counts-per-rev", a.counts_per_rev, a.counts_per_rev >= 0, "≥ 0 (0: ideal)")?;
+    range("substeps", a.substeps, a.substeps >= 1, "≥ 1")?;
+    range("step", a.step, a.step > 0.0 && a.step.is_finite(), "finite and > 0 s")?;
     let (mut settings, resources, _) = arm_settings(FmuKind::Plant, &a.arm)?;
     if !INTEGRATOR_NAMES.contains(&a.integrator.as_str()) {
         return Err(CliError::Input(format!(

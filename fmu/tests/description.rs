@@ -429,6 +429,14 @@ fn bad_settings_are_refused_with_the_field() {
 }
 
 #[test]
+fn substeps_says_how_the_plant_splits_a_communication_step() {
+    // plant_instance: h is integrated in ⌈h / T_p⌉ chunks of h / j, each one Plant::step of `substeps` steps
+    let [_, p] = panda_tables();
+    let d = &p.by_name("substeps").unwrap().description;
+    assert!(d.contains("⌈h / T_p⌉") && d.contains("T_p = 0.001 s") && d.contains("each in substeps steps"), "{d}");
+}
+
+#[test]
 fn directional_derivatives_are_declared_by_the_controller_only() {
     // the controller implements fmi2GetDirectionalDerivative (tests/directional.rs), the plant does not;
     // the committed descriptions say so

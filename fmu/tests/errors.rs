@@ -97,6 +97,10 @@ fn bad_value_references_types_and_fixed_parameters_are_errors_naming_the_variabl
     let unknown = res.table.vars().len() as u32 + 7;
     assert_eq!(f.get_reals(&[unknown]).0, Fmi2Status::Error);
     assert!(f.log.has(Fmi2Status::Error, &format!("unknown value reference {unknown}")), "{:?}", f.log.all());
+    // the valid range, inclusive, is the table's: 0 to len - 1
+    let last = res.table.vars().len() - 1;
+    assert!(f.log.has(Fmi2Status::Error, &format!("(this FMU has 0 to {last})")), "{:?}", f.log.all());
+    assert!(res.table.by_vr(last as u32).is_some() && res.table.by_vr(last as u32 + 1).is_none());
     assert_eq!(f.reset(), Fmi2Status::Ok);
     f.init(0.0, None);
     assert_eq!(f.set_reals(&[tc], &[5e-3]), Fmi2Status::Error);
@@ -104,6 +108,11 @@ fn bad_value_references_types_and_fixed_parameters_are_errors_naming_the_variabl
     assert_eq!(f.reset(), Fmi2Status::Ok);
     assert_eq!(f.set_integer(q1, 3), Fmi2Status::Error);
     assert!(f.log.has(Fmi2Status::Error, "`q[1]`"), "{:?}", f.log.all());
+    assert!(f.log.has(Fmi2Status::Error, "is a Real, not an Integer"), "{:?}", f.log.all());
+    assert_eq!(f.reset(), Fmi2Status::Ok);
+    assert_eq!(f.set_reals(&[res.vr("controller")], &[1.0]), Fmi2Status::Error);
+    assert!(f.log.has(Fmi2Status::Error, "`controller` (vr"), "{:?}", f.log.all());
+    assert!(f.log.has(Fmi2Status::Error, "is an Enumeration, not a Real"), "{:?}", f.log.all());
     assert_eq!(f.reset(), Fmi2Status::Ok);
     f.init(0.0, None);
     assert_eq!(f.set_reals(&[res.vr("tau[1]")], &[1.0]), Fmi2Status::Error);

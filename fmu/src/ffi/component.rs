@@ -100,10 +100,12 @@ impl Component {
             Ok(())
         } else {
             Err(Refusal::error(format!(
-                "{}: `{}` (vr {}) is a {actual}, not a {wanted}",
+                "{}: `{}` (vr {}) is {}, not {}",
                 function.name(),
                 var.name,
-                var.vr
+                var.vr,
+                with_article(actual),
+                with_article(wanted)
             )))
         }
     }
@@ -375,11 +377,20 @@ impl Component {
 fn variable(table: &VariableTable, vr: Fmi2ValueReference, function: Function) -> Answer<&Variable> {
     table.by_vr(vr).ok_or_else(|| {
         Refusal::error(format!(
-            "{}: unknown value reference {vr} (this FMU has 0..{})",
+            "{}: unknown value reference {vr} ({})",
             function.name(),
-            table.vars().len()
+            match table.vars().len() {
+                0 => "this FMU has no variables".to_string(),
+                len => format!("this FMU has 0 to {}", len - 1),
+            }
         ))
     })
+}
+
+/// `a Real`, `an Integer`, `an Enumeration`: the type name with its indefinite article.
+fn with_article(type_name: &str) -> String {
+    let vowel = type_name.starts_with(['A', 'E', 'I', 'O', 'U']);
+    format!("{} {type_name}", if vowel { "an" } else { "a" })
 }
 
 fn type_name(t: VarType) -> &'static str {

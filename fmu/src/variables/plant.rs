@@ -114,7 +114,10 @@ pub(super) fn build(model: &Model, settings: &Settings) -> Result<VariableTable>
         Decl::parameter(
             VarType::Integer,
             Start::Integer(p.substeps),
-            "integration steps per communication step",
+            format!(
+                "integrator steps per chunk: fmi2DoStep(t, h) holds tau and integrates h in ⌈h / T_p⌉ equal chunks (T_p = {} s, the DefaultExperiment stepSize), each in substeps steps",
+                p.step_size
+            ),
             Binding::Substeps,
         )
         .bounds(Some(1.0), None),
