@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rmc_plant_panda" guid="{96e398bd-b90b-158b-de65-eff398c8b19a}" description="rmc plant: the rigid-body (or elastic-joint) arm `panda` (7 joints), tau in, joint state and tip position out" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rmc_plant_panda" guid="{7dc12f85-bcc1-418a-5eab-970e6fa5f96d}" description="rmc plant: the rigid-body (or elastic-joint) arm `panda` (7 joints), tau in, joint state and tip position out" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rmc_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N.m">
@@ -82,59 +82,59 @@
       <Real declaredType="Torque" start="0.0"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="q[1]" valueReference="7" description="position of joint 1 (panda_joint1), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[1]" valueReference="7" description="position of joint 1 (panda_joint1), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="q[2]" valueReference="8" description="position of joint 2 (panda_joint2), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[2]" valueReference="8" description="position of joint 2 (panda_joint2), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <!-- index 10 -->
-    <ScalarVariable name="q[3]" valueReference="9" description="position of joint 3 (panda_joint3), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[3]" valueReference="9" description="position of joint 3 (panda_joint3), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="q[4]" valueReference="10" description="position of joint 4 (panda_joint4), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[4]" valueReference="10" description="position of joint 4 (panda_joint4), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="q[5]" valueReference="11" description="position of joint 5 (panda_joint5), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[5]" valueReference="11" description="position of joint 5 (panda_joint5), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="q[6]" valueReference="12" description="position of joint 6 (panda_joint6), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[6]" valueReference="12" description="position of joint 6 (panda_joint6), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="q[7]" valueReference="13" description="position of joint 7 (panda_joint7), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="q[7]" valueReference="13" description="position of joint 7 (panda_joint7), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Angle"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="qd[1]" valueReference="14" description="velocity of joint 1 (panda_joint1), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="qd[1]" valueReference="14" description="velocity of joint 1 (panda_joint1), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="AngularVelocity"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="qd[2]" valueReference="15" description="velocity of joint 2 (panda_joint2), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="qd[2]" valueReference="15" description="velocity of joint 2 (panda_joint2), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="AngularVelocity"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="qd[3]" valueReference="16" description="velocity of joint 3 (panda_joint3), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="qd[3]" valueReference="16" description="velocity of joint 3 (panda_joint3), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="AngularVelocity"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="qd[4]" valueReference="17" description="velocity of joint 4 (panda_joint4), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="qd[4]" valueReference="17" description="velocity of joint 4 (panda_joint4), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="AngularVelocity"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="qd[5]" valueReference="18" description="velocity of joint 5 (panda_joint5), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="qd[5]" valueReference="18" description="velocity of joint 5 (panda_joint5), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="AngularVelocity"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="qd[6]" valueReference="19" description="velocity of joint 6 (panda_joint6), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="qd[6]" valueReference="19" description="velocity of joint 6 (panda_joint6), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="AngularVelocity"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="qd[7]" valueReference="20" description="velocity of joint 7 (panda_joint7), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="qd[7]" valueReference="20" description="velocity of joint 7 (panda_joint7), as measured (quantized when counts_per_rev &gt; 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="AngularVelocity"/>
     </ScalarVariable>
     <!-- index 22 -->
@@ -224,6 +224,14 @@
     <!-- index 43 -->
     <ScalarVariable name="substeps" valueReference="42" description="integrator steps per chunk: fmi2DoStep(t, h) holds tau and integrates h in ⌈h / T_p⌉ equal chunks (T_p = 0.001 s, the DefaultExperiment stepSize), each in substeps steps" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" start="1"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="limit_margin" valueReference="43" description="fmi2DoStep answers fmi2Discard (state kept at the last good chunk, Terminated) when a joint with finite position limits goes beyond them by more than this fraction of its range (0.1: 10 %)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="velocity_factor" valueReference="44" description="fmi2DoStep answers fmi2Discard when a joint with a finite velocity limit moves faster than this many times it (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -94,6 +94,12 @@ struct PlantArgs {
     /// Default integrator steps per chunk (start of `substeps`): fmi2DoStep(t, h) integrates h in ⌈h/step⌉ equal chunks, each in `substeps` steps.
     #[arg(long, value_name = "N", default_value_t = 1, allow_negative_numbers = true)]
     substeps: i32,
+    /// Default discard threshold (start of `limit_margin`): fmi2DoStep answers fmi2Discard beyond a finite position limit by more than this fraction of the range.
+    #[arg(long, value_name = "FRACTION", default_value_t = rmc_fmu::plant_instance::LIMIT_MARGIN, allow_negative_numbers = true)]
+    limit_margin: f64,
+    /// Default discard threshold (start of `velocity_factor`): fmi2DoStep answers fmi2Discard faster than this many times a finite velocity limit.
+    #[arg(long, value_name = "FACTOR", default_value_t = rmc_fmu::plant_instance::VELOCITY_FACTOR, allow_negative_numbers = true)]
+    velocity_factor: f64,
     /// DefaultExperiment step size and the plant's chunk length (s).
     #[arg(long, value_name = "S", default_value_t = 1e-3, allow_negative_numbers = true)]
     step: f64,
@@ -181,6 +187,9 @@ fn plant(a: &PlantArgs) -> Result<(), CliError> {
     range("counts-per-rev", a.counts_per_rev, a.counts_per_rev >= 0, "≥ 0 (0: ideal)")?;
     range("substeps", a.substeps, a.substeps >= 1, "≥ 1")?;
     range("step", a.step, a.step > 0.0 && a.step.is_finite(), "finite and > 0 s")?;
+    let (m, v) = (a.limit_margin, a.velocity_factor);
+    range("limit-margin", m, m >= 0.0 && m.is_finite(), "finite and ≥ 0 (a fraction of the range)")?;
+    range("velocity-factor", v, v > 0.0 && v.is_finite(), "finite and > 0")?;
     let (mut settings, resources, _) = arm_settings(FmuKind::Plant, &a.arm)?;
     if !INTEGRATOR_NAMES.contains(&a.integrator.as_str()) {
         return Err(CliError::Input(format!(
@@ -196,6 +205,8 @@ fn plant(a: &PlantArgs) -> Result<(), CliError> {
     p.integrator = a.integrator.clone();
     p.substeps = a.substeps;
     p.step_size = a.step;
+    p.limit_margin = a.limit_margin;
+    p.velocity_factor = a.velocity_factor;
     emit(settings, &resources, &a.out)
 }
 

@@ -35,8 +35,10 @@
 //!   not differentiable (a saturated joint, a soft stop, Coulomb friction's sign at `q̇_d = 0`) it is the
 //!   mean slope over `±ε`.
 //! - **Discard.** `fmi2SetReal` of a NaN or infinite input answers `fmi2Discard` and keeps the old
-//!   value; the plant's `fmi2DoStep` answers `fmi2Discard` when its state leaves its limits or goes
-//!   non-finite ([`plant_instance`]).
+//!   value; the plant's `fmi2DoStep` answers `fmi2Discard` when its state goes non-finite, a joint goes
+//!   beyond a finite position limit by more than `limit_margin` of its range (default 0.1) or faster than
+//!   `velocity_factor` times a finite velocity limit (default 10), two fixed parameters; the message at
+//!   `logStatusDiscard` names the joint and its value ([`plant_instance`]).
 #![warn(missing_docs)]
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 

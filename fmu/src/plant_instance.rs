@@ -9,11 +9,13 @@
 //! the encoder when `counts_per_rev > 0`), computed once, so reading them changes nothing.
 //!
 //! `fmi2DoStep` answers `fmi2Discard` when a chunk leaves the state non-finite or outside its limits:
-//! a joint with finite position limits more than [`LIMIT_MARGIN`] of its range beyond them, or a joint
-//! faster than [`VELOCITY_FACTOR`] times its finite velocity limit (a diverging loop, not a tracking
-//! error). The state is then the one at the end of the last good chunk, `fmi2GetRealStatus
+//! a joint with finite position limits more than `limit_margin` of its range beyond them (default
+//! [`LIMIT_MARGIN`] = 10 %), or a joint faster than `velocity_factor` times its finite velocity limit
+//! (default [`VELOCITY_FACTOR`] = 10×): a diverging loop, not a tracking error. Both are fixed
+//! parameters of the FMU. The state is then the one at the end of the last good chunk, `fmi2GetRealStatus
 //! (fmi2LastSuccessfulTime)` its time, `fmi2GetBooleanStatus(fmi2Terminated)` true (the arm cannot go
-//! on: reset it or restore an FMU state).
+//! on: reset it or restore an FMU state), and the message logged at `logStatusDiscard` names the joint,
+//! its value and the threshold.
 
 use crate::clock::Clock;
 use crate::ffi::refusal::{Answer, Refusal};
@@ -23,10 +25,11 @@ use rmc_core::plant::{Integrator, Plant, PlantConfig, PlantState};
 use rmc_core::{dynamic_params, forward_kinematics, model_with_params, FrictionColumns, Model, Workspace};
 use serde::{Deserialize, Serialize};
 
-/// How far beyond a finite position limit the state may go before a step is discarded, as a fraction of
-/// the joint's range.
+/// Default of the `limit_margin` parameter: how far beyond a finite position limit the state may go
+/// before a step is discarded, as a fraction of the joint's range.
 pub const LIMIT_MARGIN: f64 = 0.1;
-/// How many times its finite velocity limit a joint may move before a step is discarded.
+/// Default of the `velocity_factor` parameter: how many times its finite velocity limit a joint may
+/// move before a step is discarded.
 pub const VELOCITY_FACTOR: f64 = 10.0;
 
 /// The integrators, in the order of the `integrator` enumeration.
@@ -49,6 +52,10 @@ pub struct PlantParameters {
     pub integrator: Integrator,
     /// Integration steps per chunk (≥ 1).
     pub substeps: i32,
+    /// Discard beyond a finite position limit by more than this fraction of the range (≥ 0).
+    pub limit_margin: f64,
+    /// Discard faster than this multiple of a finite velocity limit (> 0).
+    pub velocity_factor: f64,
 }
 
 /// Everything that evolves, saved and restored as the FMU state.
@@ -220,6 +227,12 @@ impl PlantInstance {
         if p.substeps < 1 {
             return Err(Refusal::error(format!("substeps = {} must be ≥ 1", p.substeps)));
         }
+        if !(p.limit_margin >= 0.0 && p.limit_margin.is_finite()) {
+            return Err(Refusal::error(format!("limit_margin = {} must be finite and ≥ 0", p.limit_margin)));
+        }
+        if !(p.velocity_factor > 0.0 && p.velocity_factor.is_finite()) {
+            return Err(Refusal::error(format!("velocity_factor = {} must be finite and > 0", p.velocity_factor)));
+        }
         let counts_per_rad = (p.counts_per_rev > 0).then(|| p.counts_per_rev as f64 / (2.0 * std::f64::consts::PI));
         Ok(PlantConfig {
             integrator: p.integrator,
@@ -275,25 +288,25 @@ impl PlantInstance {
 
     /// Which joint is outside its limits, and how (`None`: within).
     fn out_of_limits(&self, state: &PlantState) -> Option<String> {
+        let (margin, factor) = (self.params.limit_margin, self.params.velocity_factor);
         for (i, j) in self.model.joints().iter().enumerate() {
             let l = j.limits();
             let (q, qd) = (state.q[i], state.qd[i]);
             if l.lower.is_finite() && l.upper.is_finite() && l.lower < l.upper && !j.continuous() {
-                let m = LIMIT_MARGIN * (l.upper - l.lower);
+                let m = margin * (l.upper - l.lower);
                 if q < l.lower - m || q > l.upper + m {
                     return Some(format!(
-                        "joint {} ({}) at q = {q} is beyond its limits [{}, {}] by more than {} of the range",
+                        "joint {} ({}) at q = {q} is beyond its limits [{}, {}] by more than limit_margin = {margin} of the range",
                         i + 1,
                         j.name(),
                         l.lower,
                         l.upper,
-                        LIMIT_MARGIN
                     ));
                 }
             }
-            if l.velocity.is_finite() && l.velocity > 0.0 && qd.abs() > VELOCITY_FACTOR * l.velocity {
+            if l.velocity.is_finite() && l.velocity > 0.0 && qd.abs() > factor * l.velocity {
                 return Some(format!(
-                    "joint {} ({}) at q̇ = {qd} is faster than {VELOCITY_FACTOR} × its velocity limit {}",
+                    "joint {} ({}) at q̇ = {qd} is faster than velocity_factor = {factor} × its velocity limit {}",
                     i + 1,
                     j.name(),
                     l.velocity
@@ -415,6 +428,8 @@ impl PlantInstance {
             Binding::Qd0(i) => params.qd0[i],
             Binding::Payload => params.payload,
             Binding::Friction => params.friction,
+            Binding::LimitMargin => params.limit_margin,
+            Binding::VelocityFactor => params.velocity_factor,
             _ => return Err(not_bound(var)),
         })
     }
@@ -430,6 +445,8 @@ impl PlantInstance {
             Binding::Qd0(i) => params.qd0[i] = value,
             Binding::Payload => params.payload = value,
             Binding::Friction => params.friction = value,
+            Binding::LimitMargin => params.limit_margin = value,
+            Binding::VelocityFactor => params.velocity_factor = value,
             _ => return Err(not_bound(var)),
         }
         Ok(())

@@ -176,6 +176,12 @@ pub struct PlantSettings {
     pub integrator: String,
     /// Integration steps per communication step, start of `substeps` (≥ 1).
     pub substeps: i32,
+    /// Discard threshold beyond a finite position limit, a fraction of the range, start of `limit_margin`.
+    #[serde(default = "default_limit_margin")]
+    pub limit_margin: f64,
+    /// Discard threshold of speed, a multiple of the finite velocity limit, start of `velocity_factor`.
+    #[serde(default = "default_velocity_factor")]
+    pub velocity_factor: f64,
     /// Whether `modelDescription.xml` declares `providesDirectionalDerivative`: always false, the plant has
     /// none ([`Settings::check`] refuses true).
     pub provides_directional_derivative: bool,
@@ -190,9 +196,19 @@ impl Default for PlantSettings {
             counts_per_rev: 0,
             integrator: "rk4".to_string(),
             substeps: 1,
+            limit_margin: default_limit_margin(),
+            velocity_factor: default_velocity_factor(),
             provides_directional_derivative: false,
         }
     }
+}
+
+fn default_limit_margin() -> f64 {
+    crate::plant_instance::LIMIT_MARGIN
+}
+
+fn default_velocity_factor() -> f64 {
+    crate::plant_instance::VELOCITY_FACTOR
 }
 
 /// SHA-256 (lowercase hex) of the resource files, as packaged.
@@ -335,6 +351,12 @@ impl Settings {
         }
         if p.substeps < 1 {
             return bad(format!("plant.substeps = {} must be ≥ 1", p.substeps));
+        }
+        if !(p.limit_margin >= 0.0 && p.limit_margin.is_finite()) {
+            return bad(format!("plant.limit_margin = {} must be finite and ≥ 0", p.limit_margin));
+        }
+        if !(p.velocity_factor > 0.0 && p.velocity_factor.is_finite()) {
+            return bad(format!("plant.velocity_factor = {} must be finite and > 0", p.velocity_factor));
         }
         if !crate::variables::INTEGRATOR_NAMES.contains(&p.integrator.as_str()) {
             return bad(format!(

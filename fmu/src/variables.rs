@@ -234,8 +234,12 @@ pub enum Binding {
     CountsPerRev,
     /// Integrator (enumeration over [`INTEGRATOR_NAMES`]).
     Integrator,
-    /// Integration steps per communication step.
+    /// Integration steps per chunk of a communication step.
     Substeps,
+    /// Discard threshold beyond a finite position limit, a fraction of the joint's range.
+    LimitMargin,
+    /// Discard threshold of speed, a multiple of the finite velocity limit.
+    VelocityFactor,
 }
 
 /// One FMU variable (a `<ScalarVariable>`).

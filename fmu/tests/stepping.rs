@@ -167,6 +167,53 @@ fn plant_leaving_its_limits_is_discarded_with_real_status() {
     assert_eq!(f.last_successful_time(), 1e-3);
 }
 
+/// The discard thresholds are the fixed parameters `limit_margin` and `velocity_factor` (defaults 10 % of
+/// the range and 10× the velocity limit); the message logged at logStatusDiscard names the joint, its
+/// value and the threshold.
+#[test]
+fn discard_thresholds_are_parameters_and_the_message_names_the_joint() {
+    let (res, f) = plant(|_| {});
+    let n = res.table.n();
+    let (margin, factor) = (res.vr("limit_margin"), res.vr("velocity_factor"));
+    let start = |name: &str| res.table.by_name(name).and_then(|v| v.start.clone());
+    assert_eq!(start("limit_margin"), Some(rmc_fmu::variables::Start::Real(0.1)), "the documented default");
+    assert_eq!(start("velocity_factor"), Some(rmc_fmu::variables::Start::Real(10.0)), "the documented default");
+    let tau = res.vrs("tau", n);
+    let run = |edit: &dyn Fn(&Fmu)| -> (Fmi2Status, f64, String) {
+        assert_eq!(f.reset(), Fmi2Status::Ok);
+        f.log.clear();
+        edit(&f);
+        f.init(0.0, None);
+        assert_eq!(f.set_reals(&tau, &vec![50.0; n]), Fmi2Status::Ok);
+        let status = f.step(0.0, 0.5);
+        let msg = f.log.all().iter().filter(|m| m.status == Fmi2Status::Discard).map(|m| m.message.clone()).collect();
+        (status, f.last_successful_time(), msg)
+    };
+    // defaults: a constant 50 N.m drives the planar arm out within 0.5 s
+    let (status, t_default, msg) = run(&|_| {});
+    assert_eq!(status, Fmi2Status::Discard, "{msg}");
+    assert!(msg.contains("joint ") && (msg.contains("at q = ") || msg.contains("at q̇ = ")), "{msg}");
+    assert!(msg.contains("limit_margin = 0.1") || msg.contains("velocity_factor = 10"), "{msg}");
+    // a tiny velocity factor discards in the first chunk, naming it and the velocity
+    let (status, t_tight, msg) = run(&|f| assert_eq!(f.set_reals(&[factor], &[1e-6]), Fmi2Status::Ok));
+    assert_eq!((status, t_tight), (Fmi2Status::Discard, 0.0), "{msg}");
+    assert!(msg.contains("velocity_factor = 0.000001") && msg.contains("at q̇ = "), "{msg}");
+    // looser thresholds let the same run go on longer (a chunk boundary later, or to the end)
+    let loose = |f: &Fmu| assert_eq!(f.set_reals(&[margin, factor], &[10.0, 1e3]), Fmi2Status::Ok);
+    let (_, t_loose, msg) = run(&loose);
+    assert!(t_loose > t_default, "{t_loose} > {t_default}: {msg}");
+    // fixed after initialization; out of range refused (velocity_factor must be > 0: at initialization)
+    assert_eq!(f.set_reals(&[margin], &[0.2]), Fmi2Status::Error);
+    assert_eq!(f.reset(), Fmi2Status::Ok);
+    assert_eq!(f.set_reals(&[margin], &[-0.1]), Fmi2Status::Error, "below min = 0");
+    assert_eq!(f.reset(), Fmi2Status::Ok, "after fmi2Error only reset (and restore, free)");
+    assert_eq!(f.set_reals(&[factor], &[0.0]), Fmi2Status::Ok);
+    assert_eq!(f.setup(0.0, None), Fmi2Status::Ok);
+    assert_eq!(f.enter_init(), Fmi2Status::Ok);
+    assert_eq!(f.exit_init(), Fmi2Status::Error);
+    assert!(f.log.has(Fmi2Status::Error, "velocity_factor = 0 must be finite and > 0"), "{:?}", f.log.all());
+}
+
 #[test]
 fn plant_parameters_apply_at_initialization() {
     let (res, f) = plant(|_| {});

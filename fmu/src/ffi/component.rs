@@ -425,6 +425,8 @@ fn plant_start(table: &VariableTable) -> Result<PlantParameters, String> {
         counts_per_rev: 0,
         integrator: INTEGRATORS[0],
         substeps: 1,
+        limit_margin: crate::plant_instance::LIMIT_MARGIN,
+        velocity_factor: crate::plant_instance::VELOCITY_FACTOR,
     };
     for v in table.vars() {
         match (&v.binding, &v.start) {
@@ -434,6 +436,8 @@ fn plant_start(table: &VariableTable) -> Result<PlantParameters, String> {
             (Binding::Friction, Some(Start::Real(x))) => p.friction = *x,
             (Binding::CountsPerRev, Some(Start::Integer(i))) => p.counts_per_rev = *i,
             (Binding::Substeps, Some(Start::Integer(i))) => p.substeps = *i,
+            (Binding::LimitMargin, Some(Start::Real(x))) => p.limit_margin = *x,
+            (Binding::VelocityFactor, Some(Start::Real(x))) => p.velocity_factor = *x,
             (Binding::Integrator, Some(Start::Integer(i))) => {
                 p.integrator = enum_index(*i, INTEGRATORS.len())
                     .map(|k| INTEGRATORS[k])

@@ -1,6 +1,7 @@
 //! The plant FMU's variables (see the parent module for the conventions): input `tau` per joint; outputs
 //! `q`, `qd` per joint and the tip position `x_tip[1..3]`; parameters `q0`, `qd0` per joint, `payload`,
-//! `friction`, `counts_per_rev`, `integrator`, `substeps`.
+//! `friction`, `counts_per_rev`, `integrator`, `substeps`, and the discard thresholds `limit_margin`,
+//! `velocity_factor`.
 
 use super::*;
 
@@ -21,7 +22,7 @@ pub(super) fn build(model: &Model, settings: &Settings) -> Result<VariableTable>
     for (base, order, what, bind) in outs {
         for i in 0..n {
             let d = format!(
-                "{what} {} ({}), as measured (quantized when counts_per_rev > 0); changes only in fmi2DoStep",
+                "{what} {} ({}), as measured (quantized when counts_per_rev > 0); changes only in fmi2DoStep, which answers fmi2Discard when a joint goes more than limit_margin of its range beyond a finite position limit or faster than velocity_factor times a finite velocity limit",
                 i + 1,
                 model.joint(i).name()
             );
@@ -121,6 +122,26 @@ pub(super) fn build(model: &Model, settings: &Settings) -> Result<VariableTable>
             Binding::Substeps,
         )
         .bounds(Some(1.0), None),
+    );
+    b.push(
+        "limit_margin",
+        Decl::parameter(
+            VarType::Real,
+            Start::Real(p.limit_margin),
+            "fmi2DoStep answers fmi2Discard (state kept at the last good chunk, Terminated) when a joint with finite position limits goes beyond them by more than this fraction of its range (0.1: 10 %)",
+            Binding::LimitMargin,
+        )
+        .bounds(Some(0.0), None),
+    );
+    b.push(
+        "velocity_factor",
+        Decl::parameter(
+            VarType::Real,
+            Start::Real(p.velocity_factor),
+            "fmi2DoStep answers fmi2Discard when a joint with a finite velocity limit moves faster than this many times it (> 0)",
+            Binding::VelocityFactor,
+        )
+        .bounds(Some(0.0), None),
     );
     let experiment = DefaultExperiment {
         start_time: 0.0,
