@@ -13,7 +13,7 @@ use rmc_core::control::params::GainsFile;
 use rmc_core::control::setup::ControllerSetup;
 use rmc_core::control::{check_gains_file, LawKind};
 use rmc_core::Model;
-use rmc_fmu::package::{check_resources, find_library, write_description, write_fmu, Resource};
+use rmc_fmu::package::{check_resources, find_library, read_library, write_description, write_fmu, Library, Resource};
 use rmc_fmu::settings::{FmuKind, Lock, Settings, TrajectorySource};
 use rmc_fmu::variables::{VariableTable, INTEGRATOR_NAMES};
 use std::path::{Path, PathBuf};
@@ -45,6 +45,9 @@ struct Output {
     /// The compiled rmc-fmu library (librmc_fmu.so); default: beside the rmc executable.
     #[arg(long, value_name = "PATH")]
     lib: Option<PathBuf>,
+    /// Pack the library as it is (default: its debug sections removed with `objcopy --strip-debug` when objcopy is installed).
+    #[arg(long)]
+    keep_debug: bool,
 }
 
 /// Arguments of `rmc fmu controller`.
@@ -246,10 +249,15 @@ fn emit(settings: Settings, resources: &[Resource], out: &Output) -> Result<(), 
         return Err(CliError::Input("give -o FILE.fmu or --describe DIR".into()));
     };
     let lib_path = find_library(out.lib.as_deref())?;
-    let library = read(&lib_path)?;
-    write_fmu(output, &table, &library, resources)?;
+    let library = read_library(&lib_path, !out.keep_debug)?;
+    write_fmu(output, &table, library.bytes(), resources)?;
+    let mb = |n: usize| n as f64 / 1e6;
+    let how = match &library {
+        Library::Stripped(b) => format!("debug info stripped with objcopy, {:.1} MB", mb(b.len())),
+        Library::AsIs { bytes, reason } => format!("as is, {:.1} MB: {reason}", mb(bytes.len())),
+    };
     eprintln!(
-        "wrote {} ({id}, {} variables, guid {}, library {})",
+        "wrote {} ({id}, {} variables, guid {}, library {} ({how}))",
         output.display(),
         table.vars().len(),
         table.guid(),

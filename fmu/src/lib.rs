@@ -16,6 +16,10 @@
 //! The one library serves both FMUs (`binaries/linux64/rmc_controller.so` and `rmc_plant.so` are copies
 //! of it); `resources/settings.toml` says which one an instance is. `fmi2Instantiate` rebuilds the
 //! variable table from `resources/` and refuses a GUID other than the one it computes.
+//! `rmc fmu` packs the library with its debug sections removed (`objcopy --strip-debug`, when objcopy is
+//! installed; `--keep-debug` packs it as is): 5.7 MB instead of 33 MB for the debug build.
+//! The library links against the glibc of the machine that built it: built on Debian 12 it needs
+//! glibc ≥ 2.34 (`objdump -T librmc_fmu.so | grep GLIBC_`), so build on the oldest Linux it must run on.
 //!
 //! # Conventions of the runtime
 //! - **Steps and ticks.** `fmi2DoStep(t, h)` accepts any `h > 0`; the controller runs its ticks on the

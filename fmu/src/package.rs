@@ -111,6 +111,53 @@ fn locate_library(explicit: Option<&Path>) -> Result<PathBuf> {
     })
 }
 
+/// The library's bytes to pack: [`Library::Stripped`] when `objcopy --strip-debug` ran (cargo's release
+/// profile keeps debug sections: 26 MB of the Panda's 32 MB), else [`Library::AsIs`] with why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Library {
+    /// Debug sections removed by `objcopy --strip-debug` (symbols and `.dynsym` kept).
+    Stripped(Vec<u8>),
+    /// The file's bytes unchanged.
+    AsIs {
+        /// The bytes.
+        bytes: Vec<u8>,
+        /// Why it was not stripped (no `objcopy`, it failed, or not asked).
+        reason: String,
+    },
+}
+
+impl Library {
+    /// The bytes to pack.
+    pub fn bytes(&self) -> &[u8] {
+        match self {
+            Library::Stripped(b) | Library::AsIs { bytes: b, .. } => b,
+        }
+    }
+}
+
+/// Reads the library at `path` for packing: with `strip`, through `objcopy --strip-debug` into a scratch
+/// file (when `objcopy` is on `PATH` and succeeds), else as is. The result passes [`check_library`].
+pub fn read_library(path: &Path, strip: bool) -> Result<Library> {
+    let original = std::fs::read(path).map_err(|e| FmuError::io(path, e))?;
+    check_library(path, &original)?;
+    if !strip {
+        return Ok(Library::AsIs { bytes: original, reason: "--keep-debug".into() });
+    }
+    let scratch = std::env::temp_dir().join(format!("rmc-fmu-strip-{}-{}", std::process::id(), library_file_name()));
+    let run = std::process::Command::new("objcopy").arg("--strip-debug").arg(path).arg(&scratch).output();
+    let stripped = match run {
+        Ok(out) if out.status.success() => std::fs::read(&scratch).map_err(|e| e.to_string()),
+        Ok(out) => Err(format!("objcopy --strip-debug failed: {}", String::from_utf8_lossy(&out.stderr).trim())),
+        Err(e) => Err(format!("objcopy not found ({e})")),
+    };
+    let _ = std::fs::remove_file(&scratch);
+    Ok(match stripped {
+        Ok(bytes) if check_library(path, &bytes).is_ok() => Library::Stripped(bytes),
+        Ok(_) => Library::AsIs { bytes: original, reason: "objcopy's output is not a valid library".into() },
+        Err(reason) => Library::AsIs { bytes: original, reason },
+    })
+}
+
 /// A file for `resources/`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Resource {

@@ -14,7 +14,7 @@ use rmc_core::control::LawKind;
 use rmc_core::trajectory::DefaultRun;
 use rmc_core::{LoadOptions, Model};
 use rmc_fmu::description::{model_description, units};
-use rmc_fmu::package::{entries, find_library, write_fmu, Resource, BUILD_COMMAND};
+use rmc_fmu::package::{entries, find_library, read_library, write_fmu, Library, Resource, BUILD_COMMAND};
 use rmc_fmu::settings::{FmuKind, Lock, Settings, TrajectorySource};
 use rmc_fmu::variables::{
     enum_index, Binding, Causality, Dependencies, Initial, Start, VarType, Variability, VariableTable, REAL_TYPES,
@@ -503,6 +503,31 @@ fn only_a_shared_object_exporting_fmi2_instantiate_is_packed() {
     refused("exec.so", &exec, "not a shared object");
     // a truncated copy
     refused("cut.so", &bytes[..bytes.len() / 2], "truncated");
+}
+
+#[test]
+fn the_packed_library_loses_its_debug_sections_only() {
+    let lib = find_library(None).expect("cargo builds librmc_fmu.so with the rmc-fmu tests (target/<profile>/deps/)");
+    let original = std::fs::read(&lib).unwrap();
+    let kept = read_library(&lib, false).unwrap();
+    assert_eq!(kept, Library::AsIs { bytes: original.clone(), reason: "--keep-debug".into() });
+    let objcopy = std::process::Command::new("objcopy").arg("--version").output().is_ok_and(|o| o.status.success());
+    match read_library(&lib, true).unwrap() {
+        Library::Stripped(bytes) => {
+            assert!(objcopy);
+            // smaller (the test build carries debug info), and still exporting the FMI functions
+            assert!(bytes.len() < original.len(), "{} < {}", bytes.len(), original.len());
+            for f in ["fmi2Instantiate", "fmi2DoStep", "fmi2GetVersion"] {
+                assert_eq!(rmc_fmu::elf::check_exports(&bytes, f), Ok(()), "{f}");
+            }
+        }
+        Library::AsIs { bytes, reason } => {
+            assert!(!objcopy, "objcopy is installed but: {reason}");
+            assert_eq!(bytes, original);
+        }
+    }
+    let urdf = root().join("core/robots/panda.urdf");
+    assert!(read_library(&urdf, true).unwrap_err().to_string().contains("not an ELF file"));
 }
 
 fn replace_all(hay: &[u8], from: &[u8], to: &[u8]) -> Vec<u8> {
