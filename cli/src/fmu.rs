@@ -4,7 +4,10 @@
 //! The URDF, the robot file and the gains file are copied into the FMU's `resources/` with a settings file
 //! ([`rmc_fmu::settings`]); the variable table is built from those copies exactly as the runtime builds
 //! it at `fmi2Instantiate`, so both compute the same GUID. The library is the compiled `rmc-fmu` cdylib,
-//! found beside `rmc` ([`rmc_fmu::package::find_library`]) or given with `--lib`.
+//! found beside `rmc` ([`rmc_fmu::package::find_library`]) or given with `--lib`; it must be an ELF shared
+//! object exporting `fmi2Instantiate`, and is packed without its debug sections
+//! ([`rmc_fmu::package::read_library`]). Every table of the gains file is checked by configuring its law
+//! with the file, since the FMU carries every law; negative numbers reach the range checks.
 
 use crate::arm::ArmArgs;
 use crate::CliError;

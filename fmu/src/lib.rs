@@ -17,7 +17,7 @@
 //! of it); `resources/settings.toml` says which one an instance is. `fmi2Instantiate` rebuilds the
 //! variable table from `resources/` and refuses a GUID other than the one it computes.
 //! `rmc fmu` packs the library with its debug sections removed (`objcopy --strip-debug`, when objcopy is
-//! installed; `--keep-debug` packs it as is): 5.7 MB instead of 33 MB for the debug build.
+//! installed; `--keep-debug` packs it as is): the debug builds measured here shrink from 33 MB to 4–6 MB.
 //! The library links against the glibc of the machine that built it: built on Debian 12 it needs
 //! glibc ≥ 2.34 (`objdump -T librmc_fmu.so | grep GLIBC_`), so build on the oldest Linux it must run on.
 //!
