@@ -48,10 +48,42 @@ pub fn library_file_name() -> String {
 /// The command that builds the library.
 pub const BUILD_COMMAND: &str = "cargo build --release -p rmc-fmu";
 
+/// The symbol every FMI 2.0 library exports and [`check_library`] looks for.
+pub const LIBRARY_SYMBOL: &str = "fmi2Instantiate";
+
+/// Checks that `bytes`, read from `path`, is the rmc-fmu cdylib: on ELF platforms (Linux) an ELF shared
+/// object whose dynamic symbol table defines [`LIBRARY_SYMBOL`] ([`crate::elf::check_exports`]); elsewhere
+/// (no reader for Mach-O or PE here) only that it is not empty. The error names the file and gives
+/// [`BUILD_COMMAND`].
+pub fn check_library(path: &Path, bytes: &[u8]) -> Result<()> {
+    let problem = if cfg!(any(target_os = "linux", target_os = "freebsd")) {
+        crate::elf::check_exports(bytes, LIBRARY_SYMBOL).err().map(|e| e.to_string())
+    } else {
+        bytes.is_empty().then(|| "an empty file".to_string())
+    };
+    match problem {
+        None => Ok(()),
+        Some(what) => Err(FmuError::Library {
+            message: format!(
+                "{} is not the rmc-fmu library: {what}; build it with `{BUILD_COMMAND}` and pass target/release/{} (or run `rmc` from target/release/ without --lib)",
+                path.display(),
+                library_file_name()
+            ),
+        }),
+    }
+}
+
 /// The compiled cdylib: `explicit` if given (it must exist), else the most recently modified
 /// [`library_file_name`] in `<exe dir>/`, `<exe dir>/../` and `<exe dir>/deps/`; the error lists where it
-/// looked and gives [`BUILD_COMMAND`].
+/// looked and gives [`BUILD_COMMAND`]. Either way the file must pass [`check_library`].
 pub fn find_library(explicit: Option<&Path>) -> Result<PathBuf> {
+    let path = locate_library(explicit)?;
+    let bytes = std::fs::read(&path).map_err(|e| FmuError::io(&path, e))?;
+    check_library(&path, &bytes)?;
+    Ok(path)
+}
+
+fn locate_library(explicit: Option<&Path>) -> Result<PathBuf> {
     if let Some(p) = explicit {
         return if p.is_file() {
             Ok(p.to_path_buf())
@@ -76,6 +108,53 @@ pub fn find_library(explicit: Option<&Path>) -> Result<PathBuf> {
             library_file_name(),
             candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
         ),
+    })
+}
+
+/// The library's bytes to pack: [`Library::Stripped`] when `objcopy --strip-debug` ran (cargo's release
+/// profile keeps debug sections: 26 MB of the Panda's 32 MB), else [`Library::AsIs`] with why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Library {
+    /// Debug sections removed by `objcopy --strip-debug` (symbols and `.dynsym` kept).
+    Stripped(Vec<u8>),
+    /// The file's bytes unchanged.
+    AsIs {
+        /// The bytes.
+        bytes: Vec<u8>,
+        /// Why it was not stripped (no `objcopy`, it failed, or not asked).
+        reason: String,
+    },
+}
+
+impl Library {
+    /// The bytes to pack.
+    pub fn bytes(&self) -> &[u8] {
+        match self {
+            Library::Stripped(b) | Library::AsIs { bytes: b, .. } => b,
+        }
+    }
+}
+
+/// Reads the library at `path` for packing: with `strip`, through `objcopy --strip-debug` into a scratch
+/// file (when `objcopy` is on `PATH` and succeeds), else as is. The result passes [`check_library`].
+pub fn read_library(path: &Path, strip: bool) -> Result<Library> {
+    let original = std::fs::read(path).map_err(|e| FmuError::io(path, e))?;
+    check_library(path, &original)?;
+    if !strip {
+        return Ok(Library::AsIs { bytes: original, reason: "--keep-debug".into() });
+    }
+    let scratch = std::env::temp_dir().join(format!("rmc-fmu-strip-{}-{}", std::process::id(), library_file_name()));
+    let run = std::process::Command::new("objcopy").arg("--strip-debug").arg(path).arg(&scratch).output();
+    let stripped = match run {
+        Ok(out) if out.status.success() => std::fs::read(&scratch).map_err(|e| e.to_string()),
+        Ok(out) => Err(format!("objcopy --strip-debug failed: {}", String::from_utf8_lossy(&out.stderr).trim())),
+        Err(e) => Err(format!("objcopy not found ({e})")),
+    };
+    let _ = std::fs::remove_file(&scratch);
+    Ok(match stripped {
+        Ok(bytes) if check_library(path, &bytes).is_ok() => Library::Stripped(bytes),
+        Ok(_) => Library::AsIs { bytes: original, reason: "objcopy's output is not a valid library".into() },
+        Err(reason) => Library::AsIs { bytes: original, reason },
     })
 }
 

@@ -141,8 +141,8 @@ pub struct ControllerSettings {
     pub payload_estimate: f64,
     /// Default reference source.
     pub trajectory: TrajectorySource,
-    /// Whether `modelDescription.xml` declares `providesDirectionalDerivative` (the runtime must then
-    /// implement `fmi2GetDirectionalDerivative` of `tau` with respect to the inputs).
+    /// Whether `modelDescription.xml` declares `providesDirectionalDerivative` (default true: the runtime
+    /// implements `fmi2GetDirectionalDerivative` of `tau` with respect to the inputs; false only hides it).
     pub provides_directional_derivative: bool,
 }
 
@@ -155,7 +155,7 @@ impl Default for ControllerSettings {
             model_error: 0.0,
             payload_estimate: 0.0,
             trajectory: TrajectorySource::Quintic,
-            // TODO(fmu-rt): true only while the runtime implements fmi2GetDirectionalDerivative for tau.
+            // the runtime implements fmi2GetDirectionalDerivative of tau (controller_instance/derivative.rs)
             provides_directional_derivative: true,
         }
     }
@@ -176,7 +176,14 @@ pub struct PlantSettings {
     pub integrator: String,
     /// Integration steps per communication step, start of `substeps` (≥ 1).
     pub substeps: i32,
-    /// Whether `modelDescription.xml` declares `providesDirectionalDerivative` (false: the plant has none).
+    /// Discard threshold beyond a finite position limit, a fraction of the range, start of `limit_margin`.
+    #[serde(default = "default_limit_margin")]
+    pub limit_margin: f64,
+    /// Discard threshold of speed, a multiple of the finite velocity limit, start of `velocity_factor`.
+    #[serde(default = "default_velocity_factor")]
+    pub velocity_factor: f64,
+    /// Whether `modelDescription.xml` declares `providesDirectionalDerivative`: always false, the plant has
+    /// none ([`Settings::check`] refuses true).
     pub provides_directional_derivative: bool,
 }
 
@@ -189,9 +196,19 @@ impl Default for PlantSettings {
             counts_per_rev: 0,
             integrator: "rk4".to_string(),
             substeps: 1,
+            limit_margin: default_limit_margin(),
+            velocity_factor: default_velocity_factor(),
             provides_directional_derivative: false,
         }
     }
+}
+
+fn default_limit_margin() -> f64 {
+    crate::plant_instance::LIMIT_MARGIN
+}
+
+fn default_velocity_factor() -> f64 {
+    crate::plant_instance::VELOCITY_FACTOR
 }
 
 /// SHA-256 (lowercase hex) of the resource files, as packaged.
@@ -327,8 +344,19 @@ impl Settings {
         if p.counts_per_rev < 0 {
             return bad(format!("plant.counts_per_rev = {} must be ≥ 0", p.counts_per_rev));
         }
+        if p.provides_directional_derivative {
+            return bad(
+                "plant.provides_directional_derivative = true: the plant FMU has no directional derivatives".into()
+            );
+        }
         if p.substeps < 1 {
             return bad(format!("plant.substeps = {} must be ≥ 1", p.substeps));
+        }
+        if !(p.limit_margin >= 0.0 && p.limit_margin.is_finite()) {
+            return bad(format!("plant.limit_margin = {} must be finite and ≥ 0", p.limit_margin));
+        }
+        if !(p.velocity_factor > 0.0 && p.velocity_factor.is_finite()) {
+            return bad(format!("plant.velocity_factor = {} must be finite and > 0", p.velocity_factor));
         }
         if !crate::variables::INTEGRATOR_NAMES.contains(&p.integrator.as_str()) {
             return bad(format!(

@@ -14,7 +14,7 @@ use rmc_core::control::LawKind;
 use rmc_core::trajectory::DefaultRun;
 use rmc_core::{LoadOptions, Model};
 use rmc_fmu::description::{model_description, units};
-use rmc_fmu::package::{entries, find_library, write_fmu, Resource};
+use rmc_fmu::package::{entries, find_library, read_library, write_fmu, Library, Resource, BUILD_COMMAND};
 use rmc_fmu::settings::{FmuKind, Lock, Settings, TrajectorySource};
 use rmc_fmu::variables::{
     enum_index, Binding, Causality, Dependencies, Initial, Start, VarType, Variability, VariableTable, REAL_TYPES,
@@ -273,6 +273,72 @@ fn gain_starts_are_the_values_in_use() {
     assert_eq!(direct.guid(), g.guid());
 }
 
+/// For every law, the first real gain it reads with the defaults, with its default resolved value.
+fn first_real_gain(model: &Model, law: LawKind) -> (&'static str, f64) {
+    let ctl = ControllerSetup::new(law, 1000.0).build(model, None).unwrap();
+    let pick = ctl
+        .params()
+        .resolved()
+        .find_map(|(spec, v)| {
+            let ok = spec.kind == rmc_core::control::params::Kind::Real
+                && spec.constraint == rmc_core::control::params::Constraint::Positive;
+            v.filter(|_| ok).map(|v| (spec.key, v[0]))
+        })
+        .unwrap_or_else(|| panic!("{}: no positive real gain", law.name()));
+    pick
+}
+
+#[test]
+fn every_laws_table_in_the_gains_file_gives_its_starts() {
+    // one gains file with a table for every law, each scaling its first positive gain by 1.5 (a value no
+    // default rule gives, and still valid): the starts of every law, not only the default's, are the file's
+    let model = load(PANDA);
+    let picks: Vec<(LawKind, &str, f64)> = LawKind::ALL
+        .iter()
+        .map(|&law| {
+            let (key, v) = first_real_gain(&model, law);
+            (law, key, 1.5 * v)
+        })
+        .collect();
+    let gains: String = picks.iter().map(|(law, key, v)| format!("[{}]\n{key} = {v:?}\n", law.table())).collect();
+    let s = panda_settings(FmuKind::Controller, PANDA).with_gains("gains.toml", gains.as_bytes());
+    let t = from_resources(&s, &[("panda.urdf", PANDA.as_bytes()), ("gains.toml", gains.as_bytes())]);
+    let file = GainsFile::from_toml(&gains).unwrap();
+    for (law, key, v) in &picks {
+        let name = format!("{}.{key}[1]", law.table());
+        let var = t.by_name(&name).or_else(|| t.by_name(&format!("{}.{key}", law.table()))).unwrap();
+        assert_eq!(var.start, Some(Start::Real(*v)), "{}: the file's value (exact: it is copied)", var.name);
+        assert!(!var.description.contains("placeholder"), "{}: {}", var.name, var.description);
+        // and every other gain of that law is what `rmc sim --controller <law> --gains FILE` resolves
+        let ctl = ControllerSetup { gains: Some(file.clone()), ..ControllerSetup::new(*law, 1000.0) };
+        check_resolved(&t, law.table(), ctl.build(&model, None).unwrap().params());
+    }
+}
+
+#[test]
+fn a_bad_value_in_any_laws_table_is_refused_naming_the_key() {
+    // the FMU carries every law: a table of a law other than the default must be checked when the table is
+    // built (rmc fmu), not at fmi2ExitInitializationMode after selecting it
+    let model = load(PANDA);
+    for &law in LawKind::ALL {
+        let (key, _) = first_real_gain(&model, law);
+        for (bad, what) in [("nan", "NaN"), ("-5.0", "-5")] {
+            let gains = format!("[{}]\n{key} = {bad}\n", law.table());
+            let file = GainsFile::from_toml(&gains).unwrap();
+            let s = panda_settings(FmuKind::Controller, PANDA).with_gains("gains.toml", gains.as_bytes());
+            let err = VariableTable::controller(&model, &s, Some(&file)).unwrap_err().to_string();
+            assert!(err.contains(&format!("{}.{key}", law.table())) && err.contains(what), "{}: {err}", law.name());
+        }
+        // an unknown key in a non-default table too
+        let gains = format!("[{}]\nno_such_gain = 1.0\n", law.table());
+        let s = panda_settings(FmuKind::Controller, PANDA).with_gains("gains.toml", gains.as_bytes());
+        let err = VariableTable::controller(&model, &s, Some(&GainsFile::from_toml(&gains).unwrap()))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("no_such_gain"), "{}: {err}", law.name());
+    }
+}
+
 fn check_resolved(t: &VariableTable, table: &str, set: &ParamSet) {
     for (spec, values) in set.resolved() {
         let Some(values) = values else { continue };
@@ -351,10 +417,35 @@ fn bad_settings_are_refused_with_the_field() {
     assert!(err(&text.replace("\"panda.urdf\"", "\"../panda.urdf\"")).contains("plain file name"));
     assert!(err(&text.replace("rate_hz = 1000.0", "rate_hz = -1.0")).contains("rate_hz"));
     assert!(err("kind = 3").contains("settings"));
+    // the plant implements no fmi2GetDirectionalDerivative: its description must not claim one
+    let plant = panda_settings(FmuKind::Plant, PANDA).to_toml().unwrap();
+    let lie = plant.replace("provides_directional_derivative = false", "provides_directional_derivative = true");
+    assert_ne!(lie, plant);
+    assert!(err(&lie).contains("plant.provides_directional_derivative"), "{}", err(&lie));
     // a resource changed after packaging is named
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("panda.urdf"), format!("{PANDA} ")).unwrap();
     assert!(s.verify_resources(dir.path()).unwrap_err().to_string().contains("panda.urdf"));
+}
+
+#[test]
+fn substeps_says_how_the_plant_splits_a_communication_step() {
+    // plant_instance: h is integrated in ⌈h / T_p⌉ chunks of h / j, each one Plant::step of `substeps` steps
+    let [_, p] = panda_tables();
+    let d = &p.by_name("substeps").unwrap().description;
+    assert!(d.contains("⌈h / T_p⌉") && d.contains("T_p = 0.001 s") && d.contains("each in substeps steps"), "{d}");
+}
+
+#[test]
+fn directional_derivatives_are_declared_by_the_controller_only() {
+    // the controller implements fmi2GetDirectionalDerivative (tests/directional.rs), the plant does not;
+    // the committed descriptions say so
+    for (id, flag) in [("rmc_controller", "true"), ("rmc_plant", "false")] {
+        let xml = std::fs::read_to_string(root().join("modelDescription").join(format!("{id}.xml"))).unwrap();
+        assert!(xml.contains(&format!("providesDirectionalDerivative=\"{flag}\"")), "{id}");
+    }
+    let [c, p] = panda_tables();
+    assert!(c.provides_directional_derivative() && !p.provides_directional_derivative());
 }
 
 #[test]
@@ -382,6 +473,75 @@ fn the_archive_has_the_fmi_layout_and_is_reproducible() {
     assert!(entries(&c, b"ELF", &[urdf.clone(), urdf.clone()]).is_err(), "two resources of one name");
     let missing = find_library(Some(Path::new("/nonexistent/librmc_fmu.so"))).unwrap_err().to_string();
     assert!(missing.contains("--lib"), "{missing}");
+}
+
+#[test]
+fn only_a_shared_object_exporting_fmi2_instantiate_is_packed() {
+    // the cdylib cargo built beside this test binary passes, and exports every FMI 2.0 function we ship
+    let lib = find_library(None).expect("cargo builds librmc_fmu.so with the rmc-fmu tests (target/<profile>/deps/)");
+    let bytes = std::fs::read(&lib).unwrap();
+    for f in ["fmi2Instantiate", "fmi2DoStep", "fmi2GetReal", "fmi2GetDirectionalDerivative", "fmi2FreeInstance"] {
+        assert_eq!(rmc_fmu::elf::check_exports(&bytes, f), Ok(()), "{f}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let refused = |name: &str, bytes: &[u8], why: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).unwrap();
+        let e = find_library(Some(&p)).unwrap_err().to_string();
+        assert!(e.contains(&p.display().to_string()) && e.contains(BUILD_COMMAND) && e.contains(why), "{name}: {e}");
+    };
+    // a URDF (what `--lib some.urdf` gave), an empty file
+    refused("panda.urdf", PANDA.as_bytes(), "not an ELF file");
+    refused("empty.so", b"", "not an ELF file");
+    // the real library with its exported name spoiled (every occurrence, so .dynstr no longer has it)
+    let spoiled = replace_all(&bytes, b"fmi2Instantiate", b"fmi2Instantiatx");
+    refused("spoiled.so", &spoiled, "does not export `fmi2Instantiate`");
+    // an executable (e_type 2) is not a shared object
+    let mut exec = bytes.clone();
+    exec[16] = 2;
+    exec[17] = 0;
+    refused("exec.so", &exec, "not a shared object");
+    // a truncated copy
+    refused("cut.so", &bytes[..bytes.len() / 2], "truncated");
+}
+
+#[test]
+fn the_packed_library_loses_its_debug_sections_only() {
+    let lib = find_library(None).expect("cargo builds librmc_fmu.so with the rmc-fmu tests (target/<profile>/deps/)");
+    let original = std::fs::read(&lib).unwrap();
+    let kept = read_library(&lib, false).unwrap();
+    assert_eq!(kept, Library::AsIs { bytes: original.clone(), reason: "--keep-debug".into() });
+    let objcopy = std::process::Command::new("objcopy").arg("--version").output().is_ok_and(|o| o.status.success());
+    match read_library(&lib, true).unwrap() {
+        Library::Stripped(bytes) => {
+            assert!(objcopy);
+            // smaller (the test build carries debug info), and still exporting the FMI functions
+            assert!(bytes.len() < original.len(), "{} < {}", bytes.len(), original.len());
+            for f in ["fmi2Instantiate", "fmi2DoStep", "fmi2GetVersion"] {
+                assert_eq!(rmc_fmu::elf::check_exports(&bytes, f), Ok(()), "{f}");
+            }
+        }
+        Library::AsIs { bytes, reason } => {
+            assert!(!objcopy, "objcopy is installed but: {reason}");
+            assert_eq!(bytes, original);
+        }
+    }
+    let urdf = root().join("core/robots/panda.urdf");
+    assert!(read_library(&urdf, true).unwrap_err().to_string().contains("not an ELF file"));
+}
+
+fn replace_all(hay: &[u8], from: &[u8], to: &[u8]) -> Vec<u8> {
+    let mut out = hay.to_vec();
+    let mut k = 0;
+    while k + from.len() <= out.len() {
+        if &out[k..k + from.len()] == from {
+            out[k..k + from.len()].copy_from_slice(to);
+            k += from.len();
+        } else {
+            k += 1;
+        }
+    }
+    out
 }
 
 /// A revolute joint then a prismatic one (vertical slider on a rotating arm).

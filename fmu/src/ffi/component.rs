@@ -100,10 +100,12 @@ impl Component {
             Ok(())
         } else {
             Err(Refusal::error(format!(
-                "{}: `{}` (vr {}) is a {actual}, not a {wanted}",
+                "{}: `{}` (vr {}) is {}, not {}",
                 function.name(),
                 var.name,
-                var.vr
+                var.vr,
+                with_article(actual),
+                with_article(wanted)
             )))
         }
     }
@@ -375,11 +377,20 @@ impl Component {
 fn variable(table: &VariableTable, vr: Fmi2ValueReference, function: Function) -> Answer<&Variable> {
     table.by_vr(vr).ok_or_else(|| {
         Refusal::error(format!(
-            "{}: unknown value reference {vr} (this FMU has 0..{})",
+            "{}: unknown value reference {vr} ({})",
             function.name(),
-            table.vars().len()
+            match table.vars().len() {
+                0 => "this FMU has no variables".to_string(),
+                len => format!("this FMU has 0 to {}", len - 1),
+            }
         ))
     })
+}
+
+/// `a Real`, `an Integer`, `an Enumeration`: the type name with its indefinite article.
+fn with_article(type_name: &str) -> String {
+    let vowel = type_name.starts_with(['A', 'E', 'I', 'O', 'U']);
+    format!("{} {type_name}", if vowel { "an" } else { "a" })
 }
 
 fn type_name(t: VarType) -> &'static str {
@@ -414,6 +425,8 @@ fn plant_start(table: &VariableTable) -> Result<PlantParameters, String> {
         counts_per_rev: 0,
         integrator: INTEGRATORS[0],
         substeps: 1,
+        limit_margin: crate::plant_instance::LIMIT_MARGIN,
+        velocity_factor: crate::plant_instance::VELOCITY_FACTOR,
     };
     for v in table.vars() {
         match (&v.binding, &v.start) {
@@ -423,6 +436,8 @@ fn plant_start(table: &VariableTable) -> Result<PlantParameters, String> {
             (Binding::Friction, Some(Start::Real(x))) => p.friction = *x,
             (Binding::CountsPerRev, Some(Start::Integer(i))) => p.counts_per_rev = *i,
             (Binding::Substeps, Some(Start::Integer(i))) => p.substeps = *i,
+            (Binding::LimitMargin, Some(Start::Real(x))) => p.limit_margin = *x,
+            (Binding::VelocityFactor, Some(Start::Real(x))) => p.velocity_factor = *x,
             (Binding::Integrator, Some(Start::Integer(i))) => {
                 p.integrator = enum_index(*i, INTEGRATORS.len())
                     .map(|k| INTEGRATORS[k])
