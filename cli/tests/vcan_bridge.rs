@@ -5,7 +5,9 @@
 //! host kernel has no vcan). The guest is slow and its timing not representative: the runs are at
 //! 100 Hz with `feedback_timeout_cycles = 30`, SDO and boot-up timeouts of seconds and a feedback
 //! window of 0.9 periods ([`GUEST`]), and every check counts cycles (SYNC frames, log
-//! records), never milliseconds. The drive simulator's time advances one period per SYNC.
+//! records), never milliseconds. The drive simulator's time advances one period per SYNC (its heartbeat
+//! consumers and MIT command timeouts, like a real drive's, also run on wall-clock time while no SYNC
+//! comes).
 //!
 //! The bridge's NMT and SYNC frames are broadcasts, so the tests of this file take a lock and run one at
 //! a time; the buses are `RMC_VCAN_IFACES`' first two (the CiA 402 / MIT smoke test of `vcan_drive_sim`
@@ -525,6 +527,10 @@ fn killed_bridge_leaves_a_readable_log_and_the_drives_stop_on_their_heartbeat_co
         std::thread::sleep(POLL);
     }
     assert!(ready, "the bridge did not run 100 cycles\n{}", bridge.text());
+    // listen to the drives from before the kill, so that their EMCY cannot be missed
+    let mut bus = SocketCanTransport::open(&a).expect("open bus");
+    let ids = [0x081, 0x082, 0x181, 0x182, 0x701, 0x702];
+    bus.set_filters(&ids.map(Filter::exact)).expect("filters");
     bridge.signal(libc::SIGKILL);
     let _ = bridge.wait();
     // every complete record is readable, in cycle order; a torn tail is allowed (a record is missing
@@ -532,37 +538,32 @@ fn killed_bridge_leaves_a_readable_log_and_the_drives_stop_on_their_heartbeat_co
     let (records, _torn) = rig.records();
     assert!(records.len() >= 100);
     assert!(records.windows(2).all(|w| w[1].cycle > w[0].cycle), "records in cycle order");
-    // The simulated drives' clock runs on SYNC (real drives have their own): SYNCs from here, without
-    // the master's heartbeat, let their consumer time (300 ms = 30 cycles) run out: they must leave
-    // operation enabled by themselves.
-    let mut bus = SocketCanTransport::open(&a).expect("open bus");
-    let ids = [0x081, 0x082, 0x181, 0x182, 0x701, 0x702];
-    bus.set_filters(&ids.map(Filter::exact)).expect("filters");
-    let sync: <SocketCanTransport as Transport>::Frame = rmc_can::frame::build(0x080, &[]).expect("sync frame");
-    // a drive has stopped by itself when it reports the heartbeat error (EMCY 0x8130), a statusword out
-    // of operation enabled, or a heartbeat out of operational (error behaviour: pre-operational)
+    // Nothing on the bus from here but the drives: like real drives, the simulated ones run their
+    // heartbeat consumer (300 ms) on their own clock while no SYNC comes, so they must notice the dead
+    // master and leave operation enabled by themselves. A drive has stopped by itself when it reports
+    // the heartbeat error (EMCY 0x8130), a statusword out of operation enabled, or a heartbeat out of
+    // operational (error behaviour: pre-operational); the frames of before the kill say operation
+    // enabled / operational. Wait up to 20 s (the guest is slow; no cycles run to count).
     let mut left_enabled = [false; 2];
-    for _ in 0..80 {
-        bus.send(&sync).expect("send SYNC");
-        for _ in 0..8 {
-            match bus.receive(Duration::from_millis(100)) {
-                Ok(Some(Event::Frame { frame, .. })) => {
-                    let id = raw_id(frame.id());
-                    let node = (id & 0x7F) as usize;
-                    let d = frame.data();
-                    let stopped = match id & 0x780 {
-                        0x080 => d.len() >= 2 && u16::from_le_bytes([d[0], d[1]]) == 0x8130,
-                        0x180 => d.len() >= 2 && u16::from_le_bytes([d[0], d[1]]) & 0x6F != 0x27,
-                        0x700 => d.first().is_some_and(|&s| s != 0x05),
-                        _ => false,
-                    };
-                    if stopped && (1..=2).contains(&node) {
-                        left_enabled[node - 1] = true;
-                    }
+    let deadline = std::time::Instant::now() + Duration::from_secs(20);
+    while std::time::Instant::now() < deadline {
+        match bus.receive(Duration::from_millis(100)) {
+            Ok(Some(Event::Frame { frame, .. })) => {
+                let id = raw_id(frame.id());
+                let node = (id & 0x7F) as usize;
+                let d = frame.data();
+                let stopped = match id & 0x780 {
+                    0x080 => d.len() >= 2 && u16::from_le_bytes([d[0], d[1]]) == 0x8130,
+                    0x180 => d.len() >= 2 && u16::from_le_bytes([d[0], d[1]]) & 0x6F != 0x27,
+                    0x700 => d.first().is_some_and(|&s| s != 0x05),
+                    _ => false,
+                };
+                if stopped && (1..=2).contains(&node) {
+                    left_enabled[node - 1] = true;
                 }
-                Ok(_) => break,
-                Err(e) => panic!("receive: {e}"),
             }
+            Ok(_) => {}
+            Err(e) => panic!("receive: {e}"),
         }
         if left_enabled.iter().all(|&x| x) {
             break;

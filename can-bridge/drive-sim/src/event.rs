@@ -61,7 +61,8 @@ pub enum EventKind {
         /// Error register 0x1001.
         register: u8,
     },
-    /// The consumed heartbeat of `master` stopped for longer than `timeout_ms` (simulated).
+    /// The consumed heartbeat of `master` stopped for longer than `timeout_ms` (simulated time
+    /// plus the wall-clock time without cycles).
     HeartbeatLost {
         /// Monitored node.
         master: u8,
@@ -82,7 +83,8 @@ pub enum EventKind {
     ZeroSet,
     /// MIT command timeout: torque zeroed.
     CommandTimeout {
-        /// Cycles without a command.
+        /// Control periods without a command (cycles plus wall-clock time without cycles,
+        /// rounded down).
         cycles: u32,
     },
     /// MIT commands arrive again after a timeout.
@@ -146,7 +148,7 @@ impl fmt::Display for EventKind {
                 write!(f, "EMCY 0x{code:04X} ({}), error register 0x{register:02X}", Emcy::description(*code))
             }
             Self::HeartbeatLost { master, timeout_ms } => {
-                write!(f, "heartbeat of node {master} lost (> {timeout_ms} ms simulated): EMCY 0x8130, 0x6007 / 0x1029 reactions")
+                write!(f, "heartbeat of node {master} lost (> {timeout_ms} ms): EMCY 0x8130, 0x6007 / 0x1029 reactions")
             }
             Self::HeartbeatResumed { master } => write!(f, "heartbeat of node {master} back"),
             Self::MotorMode { on: true } => f.write_str("MIT motor mode on"),

@@ -27,9 +27,16 @@
 //!   receives its second frame (the cycle ends before that frame is handled).
 //!
 //! Everything timed runs on simulated time: the plant, torque lags, fault times `T` and
-//! durations, EMCY/SDO/PDO behaviour, the heartbeat consumer, delayed frames, quick stops.
-//! The only exception is the heartbeat producer, which also runs on wall-clock time while no
-//! cycles run ([`DriveSim::idle`]), so that a master sees heartbeats before it starts SYNC.
+//! durations, EMCY/SDO/PDO behaviour, delayed frames, quick stops, brakes. The exceptions are
+//! what a real drive runs on its own clock: the CiA 402 heartbeat producer and consumer and the
+//! MIT command timeout also run on wall-clock time while no cycles run ([`DriveSim::idle`],
+//! which the [`runner`] calls after 100 ms without a cycle). So a master sees heartbeats before
+//! it starts SYNC, and a master that dies (no more SYNC, heartbeats or MIT commands) is noticed
+//! by the drives by themselves: the consumer reacts (EMCY 0x8130, 0x6007 / 0x1029 reactions)
+//! once the master's heartbeat is older than its consumer time on simulated plus idle time, and
+//! an MIT motor goes limp once its timeout passed. While cycles run, these clocks advance with
+//! simulated time exactly (one period per cycle), as before; the reactions a loss starts while
+//! idle (stop ramps, brakes, the arm) wait for the next cycle.
 //!
 //! # One cycle
 //!

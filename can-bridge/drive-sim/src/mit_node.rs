@@ -12,9 +12,12 @@
 //!   clamped to its torque range), re-evaluated every integration sub-step as a motor's fast
 //!   current loop would; out of motor mode it produces no torque and the joint's holding brake
 //!   is applied (the arm does not fall while the motors are off).
-//! * Command timeout: after more than `timeout` control cycles in motor mode without an
+//! * Command timeout: after more than `timeout` control periods in motor mode without an
 //!   impedance command the command becomes zero (p = v = kp = kd = τ = 0: no torque, no brake
-//!   — the motor is limp, as a real one is), until the next command.
+//!   — the motor is limp, as a real one is), until the next command. The time without a command
+//!   is counted as a real motor counts it, on its own clock: one period per control cycle, plus
+//!   the wall-clock time handed to [`MitNode::on_idle`] while no cycles run (a dead master sends
+//!   nothing, so no cycles end).
 //! * Reboot: out of motor mode, zero offset back to the configured one; no reply to anything
 //!   while off line (the reboot fault's time).
 
@@ -34,7 +37,8 @@ pub(crate) struct MitNode {
     scaling: MitScaling,
     motor_mode: bool,
     cmd: MitCommand,
-    since_cmd: u32,
+    /// Time without an impedance command, ns (periods of cycles plus idle wall-clock time).
+    since_cmd_ns: u64,
     timed_out: bool,
     fb: JointSample,
     now_ns: u64,
@@ -51,7 +55,7 @@ impl MitNode {
             scaling,
             motor_mode: false,
             cmd: MitCommand::default(),
-            since_cmd: 0,
+            since_cmd_ns: 0,
             timed_out: false,
             fb: JointSample::default(),
             now_ns: 0,
@@ -118,7 +122,7 @@ impl MitNode {
                 if !self.motor_mode {
                     self.motor_mode = true;
                     self.cmd = MitCommand::default();
-                    self.since_cmd = 0;
+                    self.since_cmd_ns = 0;
                     self.timed_out = false;
                     o.ev.push(EventKind::MotorMode { on: true });
                 }
@@ -141,7 +145,7 @@ impl MitNode {
             MitCommandFrame::Command(c) => {
                 if self.motor_mode {
                     self.cmd = c;
-                    self.since_cmd = 0;
+                    self.since_cmd_ns = 0;
                     if self.timed_out {
                         self.timed_out = false;
                         o.ev.push(EventKind::CommandsResumed);
@@ -154,17 +158,30 @@ impl MitNode {
         }
     }
 
-    /// One control cycle passed, now `now_ns`: the command timeout (`timeout` cycles).
-    pub(crate) fn on_cycle<F: Frame>(&mut self, timeout: u32, now_ns: u64, o: &mut NodeOut<F>) {
+    /// One control cycle of `period_ns` passed, now `now_ns`: the command timeout (`timeout`
+    /// periods).
+    pub(crate) fn on_cycle<F: Frame>(&mut self, timeout: u32, period_ns: u64, now_ns: u64, o: &mut NodeOut<F>) {
         self.now_ns = now_ns;
+        self.elapse(timeout, period_ns, period_ns, o);
+    }
+
+    /// Wall-clock time `elapsed_ns` passed without control cycles: the command timeout
+    /// (`timeout` periods of `period_ns`) runs on it.
+    pub(crate) fn on_idle<F: Frame>(&mut self, timeout: u32, period_ns: u64, elapsed_ns: u64, o: &mut NodeOut<F>) {
+        self.elapse(timeout, period_ns, elapsed_ns, o);
+    }
+
+    fn elapse<F: Frame>(&mut self, timeout: u32, period_ns: u64, elapsed_ns: u64, o: &mut NodeOut<F>) {
         if !self.motor_mode {
             return;
         }
-        self.since_cmd = self.since_cmd.saturating_add(1);
-        if self.since_cmd > timeout && !self.timed_out {
+        self.since_cmd_ns = self.since_cmd_ns.saturating_add(elapsed_ns);
+        let period_ns = period_ns.max(1);
+        if self.since_cmd_ns > u64::from(timeout).saturating_mul(period_ns) && !self.timed_out {
             self.timed_out = true;
             self.cmd = MitCommand::default();
-            o.ev.push(EventKind::CommandTimeout { cycles: self.since_cmd });
+            let cycles = u32::try_from(self.since_cmd_ns / period_ns).unwrap_or(u32::MAX);
+            o.ev.push(EventKind::CommandTimeout { cycles });
         }
     }
 
@@ -175,7 +192,7 @@ impl MitNode {
         self.motor_mode = false;
         self.scaling = self.base;
         self.cmd = MitCommand::default();
-        self.since_cmd = 0;
+        self.since_cmd_ns = 0;
         self.timed_out = false;
         o.ev.push(EventKind::Rebooted { offline_ms: offline_ns / 1_000_000 });
     }

@@ -262,7 +262,7 @@ fn lost_master_heartbeat_quick_stops_and_blocks_until_it_returns() {
     assert!(e[0].is_reset() && e[0].error_register == 0);
     assert!(b.enable(0, &[1]) <= 4);
     let log = b.events_text().join("\n");
-    assert!(log.contains("heartbeat of node 127 lost (> 20 ms simulated)"), "{log}");
+    assert!(log.contains("heartbeat of node 127 lost (> 20 ms)"), "{log}");
     assert!(log.contains("node 1 (joint1): abort connection (0x6007): quick stop ramp"), "{log}");
 }
 

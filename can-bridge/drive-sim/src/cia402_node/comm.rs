@@ -146,7 +146,7 @@ impl Cia402Node {
             if ms == 0 || node != from {
                 continue;
             }
-            self.consumer_last_ns[usize::from(sub - 1)] = Some(clock.now_ns);
+            self.consumer_last_ns[usize::from(sub - 1)] = Some(self.consumer_now_ns(clock));
             if self.comm_lost == Some(sub) {
                 self.comm_restored(sub, o);
             }
@@ -187,15 +187,29 @@ impl Cia402Node {
         }
         self.run_stop(o);
         self.produce_heartbeat(period_ns, o);
+        self.check_consumers(clock, o);
+    }
+
+    /// The consumer clock at simulated time `clock`: simulated time plus the idle wall-clock
+    /// time so far, ns (monotonic, a real drive's own clock).
+    pub(super) fn consumer_now_ns(&self, clock: Clock) -> u64 {
+        clock.now_ns.saturating_add(self.idle_ns)
+    }
+
+    /// The heartbeat consumers: an entry whose node's heartbeat is older than its time on the
+    /// consumer clock → EMCY 0x8130 and the 0x6007 / 0x1029:1 reactions (one entry at a time,
+    /// until its heartbeat returns).
+    fn check_consumers<F: Frame>(&mut self, clock: Clock, o: &mut NodeOut<F>) {
         if self.comm_lost.is_some() {
             return;
         }
+        let now = self.consumer_now_ns(clock);
         for sub in 1..=CONSUMER_ENTRIES {
             let (master, ms) = self.consumer(sub);
             let Some(last) = self.consumer_last_ns[usize::from(sub - 1)] else {
                 continue;
             };
-            if ms == 0 || clock.now_ns.saturating_sub(last) <= u64::from(ms) * NS_PER_MS {
+            if ms == 0 || now.saturating_sub(last) <= u64::from(ms) * NS_PER_MS {
                 continue;
             }
             self.comm_lost = Some(sub);
@@ -213,8 +227,15 @@ impl Cia402Node {
         }
     }
 
-    /// Wall-clock time passed without control cycles: only the heartbeat producer runs.
-    pub(crate) fn on_idle<F: Frame>(&mut self, elapsed_ns: u64, o: &mut NodeOut<F>) {
+    /// Wall-clock time `elapsed_ns` passed without control cycles (simulated time stays at
+    /// `clock`): the heartbeat producer and consumers run on it; nothing else does (the arm, the
+    /// stop ramps and the brake wait for the next cycle). An off-line node does nothing.
+    pub(crate) fn on_idle<F: Frame>(&mut self, elapsed_ns: u64, clock: Clock, o: &mut NodeOut<F>) {
         self.produce_heartbeat(elapsed_ns, o);
+        if self.offline() {
+            return;
+        }
+        self.idle_ns = self.idle_ns.saturating_add(elapsed_ns);
+        self.check_consumers(clock, o);
     }
 }

@@ -38,7 +38,11 @@
 //!   disabled; when it returns: EMCY 0x0000. Leaving NMT operational while enabled or in quick
 //!   stop runs the same 0x6007 reaction (without EMCY).
 //!
-//! Time is simulated time ([`Clock`]); nothing here reads a clock. The node never panics on
+//! Time is simulated time ([`Clock`]); nothing here reads a clock. The one exception is the
+//! heartbeat producer and consumer, which run as a real drive's do, on the drive's own clock:
+//! simulated time plus the wall-clock time handed to [`Cia402Node::on_idle`] while no cycles run
+//! (so the drive notices a dead master without anyone sending it SYNC). While cycles run the
+//! consumer clock advances exactly with simulated time. The node never panics on
 //! any frame: frames that do not decode are ignored (and counted by the simulator).
 
 mod comm;
@@ -124,7 +128,12 @@ pub(crate) struct Cia402Node {
     /// The 0x1016 sub-index whose heartbeat is lost.
     comm_lost: Option<u8>,
     hb_elapsed_ns: u64,
+    /// When each consumer entry last saw its heartbeat, on the consumer clock
+    /// ([`Cia402Node::consumer_now_ns`]), ns.
     consumer_last_ns: [Option<u64>; ENTRIES],
+    /// Wall-clock time that passed without control cycles so far ([`Cia402Node::on_idle`]), ns:
+    /// what the consumer clock runs ahead of simulated time.
+    idle_ns: u64,
     torque_cmd: f64,
     joint: JointSample,
     now_ns: u64,
@@ -158,6 +167,7 @@ impl Cia402Node {
             comm_lost: None,
             hb_elapsed_ns: 0,
             consumer_last_ns: [None; ENTRIES],
+            idle_ns: 0,
             torque_cmd: 0.0,
             joint: JointSample::default(),
             now_ns: 0,

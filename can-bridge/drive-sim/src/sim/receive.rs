@@ -83,14 +83,18 @@ impl<F: Frame + Clone> DriveSim<F> {
         Ok(())
     }
 
-    /// Wall-clock time `elapsed` passed without control cycles: runs the heartbeat producers
-    /// only (see the module documentation).
+    /// Wall-clock time `elapsed` passed without control cycles: runs what a real drive runs on
+    /// its own clock — the CiA 402 heartbeat producers and consumers and the MIT command
+    /// timeouts — and nothing else (simulated time stands still; see the crate documentation,
+    /// "Time").
     pub fn idle(&mut self, elapsed: Duration, out: &mut Output<F>) {
         self.start(out);
         let ns = u64::try_from(elapsed.as_nanos()).unwrap_or(u64::MAX);
+        let clock = self.clock();
         for k in 0..self.drives.len() {
-            if let Node::Cia402(c) = &mut self.drives[k].node {
-                c.on_idle(ns, &mut self.scratch);
+            match &mut self.drives[k].node {
+                Node::Cia402(c) => c.on_idle(ns, clock, &mut self.scratch),
+                Node::Mit(m) => m.on_idle(self.mit_timeout, self.period_ns, ns, &mut self.scratch),
             }
             self.route(k, out);
         }
