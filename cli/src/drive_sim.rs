@@ -45,7 +45,7 @@ pub struct DriveSimArgs {
     /// How the CiA 402 drives ramp in a stop: velocity-ramp (their own speed controller to standstill) or torque-ramp (torque to zero at 0x6087, a bare CST stop under which a loaded joint falls until the brake holds).
     #[arg(long, value_name = "MODEL", default_value = "velocity-ramp", value_parser = parse_cst_stop)]
     cst_stop: CstStop,
-    /// MIT command timeout in control cycles; default [safety] feedback_timeout_cycles.
+    /// MIT command timeout in control cycles, for every motor; default each joint's command_timeout_ms rounded up to whole periods, or [safety] feedback_timeout_cycles for a joint without one.
     #[arg(long, value_name = "CYCLES")]
     mit_timeout_cycles: Option<u32>,
 }
@@ -165,19 +165,18 @@ mod imp {
         }
         install_signal_handlers()?;
         eprintln!(
-            "drive-sim: {} drives on {} ({:.0} Hz, {} sub-steps per period, MIT timeout {} cycles, brake release {} ms / engage {} ms); time advances one period per SYNC",
+            "drive-sim: {} drives on {} ({:.0} Hz, {} sub-steps per period, brake release {} ms / engage {} ms); time advances one period per SYNC",
             sim.drives().count(),
             sim.interfaces().join(", "),
             1.0 / sim.period_s(),
             sim.arm().substeps(),
-            sim.mit_timeout_cycles(),
             args.brake_release_ms,
             args.brake_engage_ms
         );
         for d in sim.drives() {
             let kind = match d.view {
-                DriveView::Cia402 { .. } => "CiA 402",
-                DriveView::Mit { .. } => "MIT",
+                DriveView::Cia402 { .. } => "CiA 402".to_string(),
+                DriveView::Mit { timeout_cycles, .. } => format!("MIT (command timeout {timeout_cycles} cycles)"),
             };
             eprintln!(
                 "drive-sim:   {} node {} {kind}: joint `{}` at q = {:.4} rad",

@@ -52,6 +52,10 @@
 //!    torque for the next period and sends TPDO1 + TPDO2 (with their COB-IDs, mappings and
 //!    transmission types) with the sampled values.
 //!
+//! The MIT motor's command timeout is its joint's `command_timeout_ms` rounded up to whole periods
+//! (`--mit-timeout-cycles` overrides it, `[safety] feedback_timeout_cycles` stands in for a joint
+//! without one; `sim_mit_timeout.rs`), counted on cycles and idle time (`sim_idle.rs`).
+//!
 //! The drives: [`cia402_node`] (CiA 301/402 CST drive) and [`mit_node`] (MIT motor); the faults:
 //! [`fault`] (what can be injected, one table) and `tx_faults.rs` (their transmit side).
 //!
@@ -64,7 +68,7 @@
 //! | configured objects | 0x6060 (10 only) → 0x6061, 0x6072, 0x6076, 0x1017, 0x1016:1..=2 (monitoring from the first heartbeat), 0x60C2, 0x1006, 0x6084, 0x6085 | [`cia402_od`] | `sim_sdo_ranges.rs` |
 //! | PDO re-mapping | 0x1400/0x1600, 0x1800/0x1A00, 0x1801/0x1A01 by the CiA 301 procedure (0x06040043, 0x06040041, 0x06040042); new COB-IDs, layouts, transmission types in use | [`cia402_od`] | `sim_pdo_mapping.rs` |
 //! | stop reactions | 0x605A 0–8, 0x605B 0/1, 0x605C 0/1, 0x605E 0–4: coast or velocity-ramp stop of the drive's own controller, then brake, then off | [`stop`] | `sim_options.rs` |
-//! | communication loss | 0x6007 0–3 on heartbeat loss or NMT leaving operational; 0x1029:1 0/1/2 | [`cia402_node`] | `sim_options.rs`, `sim_drives.rs` |
+//! | communication loss | 0x6007 0–3 on heartbeat loss or NMT leaving operational; 0x1029:1 0/1/2; the consumer also on idle wall-clock time | [`cia402_node`] | `sim_options.rs`, `sim_drives.rs`, `sim_idle.rs` |
 //! | holding brake | released `brake_release_ms` (default 50) after operation enabled, holding `brake_engage_ms` (default 30) after being applied | [`stop`], [`arm`] | `sim_brake.rs`, `sim_arm.rs` |
 //! | faults | EMCY → fault reaction, reboot (off line, then boot-up with defaults), transmit faults | [`fault`] | `sim_faults.rs`, `sim_reboot.rs` |
 //! | robustness | malformed frames (wrong DLC, unknown COB-IDs) ignored and counted ([`DriveSim::ignored_frames`]), never a panic | `sim/receive.rs` | `sim_pdo_mapping.rs`, `sim_drives.rs` |

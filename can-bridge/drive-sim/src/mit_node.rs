@@ -12,7 +12,8 @@
 //!   clamped to its torque range), re-evaluated every integration sub-step as a motor's fast
 //!   current loop would; out of motor mode it produces no torque and the joint's holding brake
 //!   is applied (the arm does not fall while the motors are off).
-//! * Command timeout: after more than `timeout` control periods in motor mode without an
+//! * Command timeout: after more than `timeout` control periods (the joint's `command_timeout_ms`
+//!   rounded up to whole periods; see [`SimOptions::mit_timeout_cycles`](crate::SimOptions)) in motor mode without an
 //!   impedance command the command becomes zero (p = v = kp = kd = τ = 0: no torque, no brake
 //!   — the motor is limp, as a real one is), until the next command. The time without a command
 //!   is counted as a real motor counts it, on its own clock: one period per control cycle, plus
@@ -35,6 +36,8 @@ pub(crate) struct MitNode {
     master_id: u16,
     base: MitScaling,
     scaling: MitScaling,
+    /// Command timeout, control periods (≥ 1).
+    timeout: u32,
     motor_mode: bool,
     cmd: MitCommand,
     /// Time without an impedance command, ns (periods of cycles plus idle wall-clock time).
@@ -46,13 +49,15 @@ pub(crate) struct MitNode {
 }
 
 impl MitNode {
-    /// A motor out of motor mode.
-    pub(crate) fn new(node_id: u8, master_id: u16, scaling: MitScaling) -> Self {
+    /// A motor out of motor mode, with a command timeout of `timeout` control periods (at
+    /// least 1).
+    pub(crate) fn new(node_id: u8, master_id: u16, scaling: MitScaling, timeout: u32) -> Self {
         Self {
             node_id,
             master_id,
             base: scaling,
             scaling,
+            timeout: timeout.max(1),
             motor_mode: false,
             cmd: MitCommand::default(),
             since_cmd_ns: 0,
@@ -61,6 +66,11 @@ impl MitNode {
             now_ns: 0,
             offline_until_ns: 0,
         }
+    }
+
+    /// The command timeout, control periods.
+    pub(crate) fn timeout_cycles(&self) -> u32 {
+        self.timeout
     }
 
     /// Whether the motor is in motor mode.
@@ -158,26 +168,25 @@ impl MitNode {
         }
     }
 
-    /// One control cycle of `period_ns` passed, now `now_ns`: the command timeout (`timeout`
-    /// periods).
-    pub(crate) fn on_cycle<F: Frame>(&mut self, timeout: u32, period_ns: u64, now_ns: u64, o: &mut NodeOut<F>) {
+    /// One control cycle of `period_ns` passed, now `now_ns`: the command timeout.
+    pub(crate) fn on_cycle<F: Frame>(&mut self, period_ns: u64, now_ns: u64, o: &mut NodeOut<F>) {
         self.now_ns = now_ns;
-        self.elapse(timeout, period_ns, period_ns, o);
+        self.elapse(period_ns, period_ns, o);
     }
 
-    /// Wall-clock time `elapsed_ns` passed without control cycles: the command timeout
-    /// (`timeout` periods of `period_ns`) runs on it.
-    pub(crate) fn on_idle<F: Frame>(&mut self, timeout: u32, period_ns: u64, elapsed_ns: u64, o: &mut NodeOut<F>) {
-        self.elapse(timeout, period_ns, elapsed_ns, o);
+    /// Wall-clock time `elapsed_ns` passed without control cycles (of `period_ns`): the command
+    /// timeout runs on it.
+    pub(crate) fn on_idle<F: Frame>(&mut self, period_ns: u64, elapsed_ns: u64, o: &mut NodeOut<F>) {
+        self.elapse(period_ns, elapsed_ns, o);
     }
 
-    fn elapse<F: Frame>(&mut self, timeout: u32, period_ns: u64, elapsed_ns: u64, o: &mut NodeOut<F>) {
+    fn elapse<F: Frame>(&mut self, period_ns: u64, elapsed_ns: u64, o: &mut NodeOut<F>) {
         if !self.motor_mode {
             return;
         }
         self.since_cmd_ns = self.since_cmd_ns.saturating_add(elapsed_ns);
         let period_ns = period_ns.max(1);
-        if self.since_cmd_ns > u64::from(timeout).saturating_mul(period_ns) && !self.timed_out {
+        if self.since_cmd_ns > u64::from(self.timeout).saturating_mul(period_ns) && !self.timed_out {
             self.timed_out = true;
             self.cmd = MitCommand::default();
             let cycles = u32::try_from(self.since_cmd_ns / period_ns).unwrap_or(u32::MAX);

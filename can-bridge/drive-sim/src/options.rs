@@ -43,8 +43,9 @@ pub struct SimOptions {
     /// Default [`CstStop::VelocityRamp`].
     pub cst_stop: CstStop,
     /// MIT command timeout, control cycles without an impedance command after which a motor
-    /// in motor mode zeroes its torque; `None` = the configuration's
-    /// `[safety] feedback_timeout_cycles`.
+    /// in motor mode zeroes its torque, for every motor; `None` = each motor's own: its joint's
+    /// `command_timeout_ms` rounded up to whole periods (⌈command_timeout_ms / period⌉), or the
+    /// configuration's `[safety] feedback_timeout_cycles` for a joint without one.
     pub mit_timeout_cycles: Option<u32>,
     /// Initial joint positions in model order, rad (m); `None` = 0 clamped into each joint's
     /// limits.

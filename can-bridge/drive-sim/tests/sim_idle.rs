@@ -135,7 +135,7 @@ fn mit_command_timeout_runs_on_idle_time() {
     let cfg = BridgeConfig::from_toml_str(PLANAR_MIXED).unwrap();
     let r = cfg.joint("joint2").unwrap().mit_ranges().unwrap();
     let mut b = Bench::from_config(&planar2(), &cfg, SimOptions::default());
-    assert_eq!(b.sim.mit_timeout_cycles(), 3);
+    assert!(matches!(b.view("joint2"), DriveView::Mit { timeout_cycles: 3, .. }), "no command_timeout_ms: [safety]");
     b.sync(0); // SYNC-driven from here: MIT frames do not end cycles
     b.mit(1, special(MitSpecial::EnterMotorMode, 2), 2, 0x7E, &r);
     let cmd = MitCommand { torque: 1.0, ..MitCommand::default() };

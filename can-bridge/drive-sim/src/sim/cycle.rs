@@ -46,7 +46,7 @@ impl<F: Frame + Clone> DriveSim<F> {
         for k in 0..self.drives.len() {
             match &mut self.drives[k].node {
                 Node::Cia402(c) => c.on_cycle(clock, self.period_ns, &mut self.scratch),
-                Node::Mit(m) => m.on_cycle(self.mit_timeout, self.period_ns, clock.now_ns, &mut self.scratch),
+                Node::Mit(m) => m.on_cycle(self.period_ns, clock.now_ns, &mut self.scratch),
             }
             self.route(k, out);
         }

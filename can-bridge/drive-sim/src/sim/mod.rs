@@ -39,6 +39,9 @@ pub enum DriveView<'a> {
         timed_out: bool,
         /// Position offset, 16-bit steps (changes with set-zero).
         offset_counts: i32,
+        /// Command timeout, control periods: the motor goes limp after more than this many
+        /// periods without an impedance command.
+        timeout_cycles: u32,
     },
 }
 
@@ -81,7 +84,6 @@ pub struct DriveSim<F> {
     faults: Vec<Scheduled>,
     delayed: Vec<Delayed<F>>,
     round: Vec<bool>,
-    mit_timeout: u32,
     started: bool,
     act: Vec<Actuation>,
     braked: Vec<bool>,
@@ -194,12 +196,6 @@ impl<F: Frame + Clone> DriveSim<F> {
         &self.arm
     }
 
-    /// The command timeout of the MIT motors, cycles.
-    #[must_use]
-    pub fn mit_timeout_cycles(&self) -> u32 {
-        self.mit_timeout
-    }
-
     fn now_ns(&self) -> u64 {
         self.cycles.saturating_mul(self.period_ns)
     }
@@ -230,6 +226,7 @@ impl<F: Frame + Clone> DriveSim<F> {
                     motor_mode: m.motor_mode(),
                     timed_out: m.timed_out(),
                     offset_counts: m.offset_counts(),
+                    timeout_cycles: m.timeout_cycles(),
                 },
             },
         }

@@ -94,7 +94,7 @@ impl<F: Frame + Clone> DriveSim<F> {
         for k in 0..self.drives.len() {
             match &mut self.drives[k].node {
                 Node::Cia402(c) => c.on_idle(ns, clock, &mut self.scratch),
-                Node::Mit(m) => m.on_idle(self.mit_timeout, self.period_ns, ns, &mut self.scratch),
+                Node::Mit(m) => m.on_idle(self.period_ns, ns, &mut self.scratch),
             }
             self.route(k, out);
         }

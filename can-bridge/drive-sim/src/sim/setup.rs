@@ -3,12 +3,13 @@
 //! schedule.
 
 use embedded_can::Frame;
-use rmc_can::config::{BridgeConfig, JointConfig, JointProtocol, Protocol};
+use rmc_can::config::{BridgeConfig, JointConfig, JointProtocol, MitParams, Protocol};
 use rmc_core::{crba, Model, Workspace};
 
 use super::{Drive, DriveSim, Node, Scheduled};
 use crate::arm::{Actuation, Arm};
 use crate::cia402_node::{Cia402Node, DriveParams};
+use crate::clock::NS_PER_MS;
 use crate::error::Error;
 use crate::fault::{FaultKind, FaultSpec};
 use crate::mit_node::MitNode;
@@ -31,8 +32,13 @@ impl<F: Frame + Clone> DriveSim<F> {
         let q0 = initial_positions(model, opts)?;
         let interfaces: Vec<String> = cfg.buses.iter().map(|b| b.interface.clone()).collect();
         let inertia = joint_inertias(model, &q0)?;
-        let drives =
-            cfg.joints.iter().map(|j| drive(j, &names, &interfaces, opts, &inertia)).collect::<Result<Vec<_>, _>>()?;
+        let mit =
+            MitTimeout { period_ns, option: opts.mit_timeout_cycles, fallback: cfg.safety.feedback_timeout_cycles };
+        let drives = cfg
+            .joints
+            .iter()
+            .map(|j| drive(j, &names, &interfaces, opts, &inertia, mit))
+            .collect::<Result<Vec<_>, _>>()?;
         let mut hold = vec![0.0; n];
         for (j, d) in cfg.joints.iter().zip(&drives) {
             hold[d.joint] = opts.brake_torque_ratio * j.max_torque_nm;
@@ -54,7 +60,6 @@ impl<F: Frame + Clone> DriveSim<F> {
             on_bus,
             faults: schedule(&opts.faults),
             delayed: Vec::new(),
-            mit_timeout: opts.mit_timeout_cycles.unwrap_or(cfg.safety.feedback_timeout_cycles).max(1),
             started: false,
             act: vec![Actuation::Torque(0.0); n],
             braked: vec![true; n],
@@ -109,6 +114,7 @@ fn drive(
     interfaces: &[String],
     opts: &SimOptions,
     inertia: &[f64],
+    mit: MitTimeout,
 ) -> Result<Drive, Error> {
     let joint = names
         .iter()
@@ -135,10 +141,34 @@ fn drive(
             let s = j
                 .mit_scaling()
                 .ok_or_else(|| Error::Joint { joint: j.name.clone(), reason: "invalid MIT ranges".into() })?;
-            Node::Mit(MitNode::new(j.node_id, p.master_id, s))
+            Node::Mit(MitNode::new(j.node_id, p.master_id, s, mit.cycles(&p)))
         }
     };
     Ok(Drive { name: j.name.clone(), bus, joint, node, tx: TxFaults::default() })
+}
+
+/// Where an MIT motor's command timeout comes from.
+#[derive(Debug, Clone, Copy)]
+struct MitTimeout {
+    /// The control period, ns.
+    period_ns: u64,
+    /// `--mit-timeout-cycles` ([`SimOptions::mit_timeout_cycles`]): overrides everything.
+    option: Option<u32>,
+    /// `[safety] feedback_timeout_cycles`: for a joint without `command_timeout_ms`.
+    fallback: u32,
+}
+
+impl MitTimeout {
+    /// The command timeout of a motor with parameters `p`, control periods (≥ 1): the option,
+    /// else ⌈command_timeout_ms / period⌉ (the motor times out at the first period boundary at
+    /// or after its configured time), else the fallback.
+    fn cycles(self, p: &MitParams) -> u32 {
+        let from_ms = |ms: u32| {
+            let periods = (u64::from(ms) * NS_PER_MS).div_ceil(self.period_ns.max(1));
+            u32::try_from(periods).unwrap_or(u32::MAX)
+        };
+        self.option.or_else(|| p.command_timeout_ms.map(from_ms)).unwrap_or(self.fallback).max(1)
+    }
 }
 
 /// Each joint's inertia at `q0` with the other joints held (the diagonal of the inertia matrix
