@@ -14,9 +14,12 @@
 //!
 //! Per control cycle a bus carries: CiA 402 — SYNC (DLC 0) once, and per joint RPDO1 (4),
 //! TPDO1 (4), TPDO2 (8); MIT — per joint command (8) and reply (counted with DLC 8, the largest
-//! any model sends). Heartbeats (DLC 1) of each CiA 402 drive and of the master are amortised
-//! over `heartbeat_ms`. Six CiA 402 joints at 1 kHz need 1.661 Mbit/s nominal and 2.005 Mbit/s
-//! worst case, so a 1 Mbit/s bus at an 80 % limit carries two.
+//! any model sends). Heartbeats (DLC 1) are amortised over their periods ([`Heartbeats`]): the
+//! master's over `[master] heartbeat_ms` (one per bus with a CiA 402 drive), each CiA 402
+//! drive's over `drive_heartbeat_ms` (its 0x1017). Six CiA 402 joints at 1 kHz need 1.661
+//! Mbit/s nominal and 2.005 Mbit/s worst case, so a 1 Mbit/s bus at an 80 % limit carries two.
+//! Heartbeats are small beside that: two drives and the master at 100 ms are 3 · 65 bit / 0.1 s
+//! = 1.95 kbit/s worst case (0.2 % of 1 Mbit/s); drives beating every 10 ms, 13.65 kbit/s.
 
 /// Default limit on the worst-case load of a bus, fraction of its bitrate.
 pub const DEFAULT_LIMIT: f64 = 0.8;
@@ -64,35 +67,50 @@ pub const fn cycle_bits(cia402: u32, mit: u32, stuffing: Stuffing) -> u32 {
     sync + cia402 * cia402_joint_bits(stuffing) + mit * mit_joint_bits(stuffing)
 }
 
-/// Amortised heartbeat traffic, bit/s: one DLC-1 frame per CiA 402 drive and one of the master
-/// (if there is a CiA 402 drive) every `heartbeat_ms`.
+/// The heartbeat periods of a configuration, ms (0 = that heartbeat is not produced).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Heartbeats {
+    /// The master's heartbeat period (`[master] heartbeat_ms`), ms: one frame per bus that has a
+    /// CiA 402 drive.
+    pub master_ms: u16,
+    /// Each CiA 402 drive's heartbeat period (`[master] drive_heartbeat_ms`, its 0x1017), ms.
+    pub drive_ms: u16,
+}
+
+impl Heartbeats {
+    /// The master and the drives beating with the same period `ms`.
+    #[must_use]
+    pub const fn same(ms: u16) -> Self {
+        Self { master_ms: ms, drive_ms: ms }
+    }
+}
+
+/// Amortised heartbeat traffic, bit/s: one DLC-1 frame of the master every `hb.master_ms` and
+/// one per CiA 402 drive every `hb.drive_ms` (none on a bus without a CiA 402 drive).
 #[must_use]
-pub fn heartbeat_bits_per_s(cia402: u32, heartbeat_ms: u16, stuffing: Stuffing) -> f64 {
-    if cia402 == 0 || heartbeat_ms == 0 {
+pub fn heartbeat_bits_per_s(cia402: u32, hb: Heartbeats, stuffing: Stuffing) -> f64 {
+    if cia402 == 0 {
         return 0.0;
     }
-    f64::from((cia402 + 1) * frame_bits(1, stuffing)) * 1000.0 / f64::from(heartbeat_ms)
+    let bits = f64::from(frame_bits(1, stuffing));
+    let per_s = |frames: u32, ms: u16| if ms == 0 { 0.0 } else { f64::from(frames) * bits * 1000.0 / f64::from(ms) };
+    per_s(1, hb.master_ms) + per_s(cia402, hb.drive_ms)
 }
 
 /// Worst-case load of a bus, fraction of `bitrate`.
 #[must_use]
-pub fn load(cia402: u32, mit: u32, rate_hz: u32, heartbeat_ms: u16, bitrate: u32) -> f64 {
+pub fn load(cia402: u32, mit: u32, rate_hz: u32, hb: Heartbeats, bitrate: u32) -> f64 {
     let s = Stuffing::WorstCase;
-    let bps =
-        f64::from(cycle_bits(cia402, mit, s)) * f64::from(rate_hz) + heartbeat_bits_per_s(cia402, heartbeat_ms, s);
+    let bps = f64::from(cycle_bits(cia402, mit, s)) * f64::from(rate_hz) + heartbeat_bits_per_s(cia402, hb, s);
     bps / f64::from(bitrate)
 }
 
 /// How many joints of one protocol (no others) fit on a bus within `limit`.
 #[must_use]
-pub fn max_joints(cia402: bool, rate_hz: u32, heartbeat_ms: u16, bitrate: u32, limit: f64) -> u32 {
+pub fn max_joints(cia402: bool, rate_hz: u32, hb: Heartbeats, bitrate: u32, limit: f64) -> u32 {
     let mut n = 0;
     while n < 127 {
-        let next = if cia402 {
-            load(n + 1, 0, rate_hz, heartbeat_ms, bitrate)
-        } else {
-            load(0, n + 1, rate_hz, heartbeat_ms, bitrate)
-        };
+        let next = if cia402 { load(n + 1, 0, rate_hz, hb, bitrate) } else { load(0, n + 1, rate_hz, hb, bitrate) };
         if next > limit {
             break;
         }
@@ -114,6 +132,8 @@ pub struct BusLoad {
     pub cia402_joints: u32,
     /// MIT joints on the bus.
     pub mit_joints: u32,
+    /// The heartbeat periods counted.
+    pub heartbeats: Heartbeats,
     /// Cyclic bits per cycle without stuff bits.
     pub cycle_bits_nominal: u32,
     /// Cyclic bits per cycle with worst-case stuffing.
@@ -126,9 +146,9 @@ pub struct BusLoad {
 
 impl BusLoad {
     /// The plan of bus `interface` at `bitrate` bit/s carrying `cia402` CiA 402 and `mit` MIT
-    /// joints at `rate_hz`, with heartbeats every `heartbeat_ms`.
+    /// joints at `rate_hz`, with the heartbeats `hb`.
     #[must_use]
-    pub fn new(interface: &str, bitrate: u32, rate_hz: u32, heartbeat_ms: u16, cia402: u32, mit: u32) -> Self {
+    pub fn new(interface: &str, bitrate: u32, rate_hz: u32, hb: Heartbeats, cia402: u32, mit: u32) -> Self {
         let nominal = cycle_bits(cia402, mit, Stuffing::None);
         let worst = cycle_bits(cia402, mit, Stuffing::WorstCase);
         Self {
@@ -137,12 +157,13 @@ impl BusLoad {
             rate_hz,
             cia402_joints: cia402,
             mit_joints: mit,
+            heartbeats: hb,
             cycle_bits_nominal: nominal,
             cycle_bits_worst: worst,
             bits_per_s_nominal: f64::from(nominal) * f64::from(rate_hz)
-                + heartbeat_bits_per_s(cia402, heartbeat_ms, Stuffing::None),
+                + heartbeat_bits_per_s(cia402, hb, Stuffing::None),
             bits_per_s_worst: f64::from(worst) * f64::from(rate_hz)
-                + heartbeat_bits_per_s(cia402, heartbeat_ms, Stuffing::WorstCase),
+                + heartbeat_bits_per_s(cia402, hb, Stuffing::WorstCase),
         }
     }
 
@@ -186,12 +207,39 @@ mod tests {
 
     #[test]
     fn one_mbit_bus_carries_two_cia402_joints_at_1khz() {
-        assert_eq!(max_joints(true, 1000, 100, 1_000_000, 0.8), 2);
-        assert!(load(2, 0, 1000, 100, 1_000_000) <= 0.8);
-        assert!(load(3, 0, 1000, 100, 1_000_000) > 0.8);
+        let hb = Heartbeats::same(100);
+        assert_eq!(max_joints(true, 1000, hb, 1_000_000, 0.8), 2);
+        assert!(load(2, 0, 1000, hb, 1_000_000) <= 0.8);
+        assert!(load(3, 0, 1000, hb, 1_000_000) > 0.8);
         // MIT: 270 bits per joint and cycle.
-        assert_eq!(max_joints(false, 1000, 100, 1_000_000, 0.8), 2);
+        assert_eq!(max_joints(false, 1000, hb, 1_000_000, 0.8), 2);
         // at 500 Hz four CiA 402 joints fit.
-        assert_eq!(max_joints(true, 500, 100, 1_000_000, 0.8), 4);
+        assert_eq!(max_joints(true, 500, hb, 1_000_000, 0.8), 4);
+    }
+
+    #[test]
+    fn master_and_drive_heartbeats_are_counted_with_their_own_periods() {
+        let bits = f64::from(frame_bits(1, Stuffing::WorstCase)); // 65
+                                                                  // The worked numbers of the module doc (exact: integer bits over whole ms).
+        assert_eq!(heartbeat_bits_per_s(2, Heartbeats::same(100), Stuffing::WorstCase), 1950.0);
+        let fast_drives = Heartbeats { master_ms: 100, drive_ms: 10 };
+        assert_eq!(heartbeat_bits_per_s(2, fast_drives, Stuffing::WorstCase), 13_650.0);
+        // Swapping the periods moves the n-fold term to the other period.
+        let fast_master = Heartbeats { master_ms: 10, drive_ms: 100 };
+        assert_eq!(heartbeat_bits_per_s(2, fast_master, Stuffing::WorstCase), bits * (100.0 + 20.0));
+        // For any n and periods: the sum of the two (within f64 rounding, 1e-9 relative), 0 for
+        // a period of 0 and on a bus without CiA 402 drives (no heartbeats there).
+        for n in [1u32, 2, 7] {
+            for (m, d) in [(1u16, 1u16), (100, 10), (10, 100), (0, 50), (50, 0), (1000, 3)] {
+                let hb = Heartbeats { master_ms: m, drive_ms: d };
+                let per = |ms: u16| if ms == 0 { 0.0 } else { 1000.0 / f64::from(ms) };
+                let want = bits * (per(m) + f64::from(n) * per(d));
+                let got = heartbeat_bits_per_s(n, hb, Stuffing::WorstCase);
+                assert!((got - want).abs() <= 1e-9 * want.max(1.0), "{n} {hb:?}: {got} vs {want}");
+                assert_eq!(heartbeat_bits_per_s(0, hb, Stuffing::WorstCase), 0.0);
+            }
+        }
+        // The load grows with the drives' heartbeat rate, not only the master's.
+        assert!(load(2, 0, 1000, fast_drives, 1_000_000) > load(2, 0, 1000, fast_master, 1_000_000));
     }
 }

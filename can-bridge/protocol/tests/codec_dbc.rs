@@ -82,3 +82,34 @@ fn dbc_signals_have_units_and_joint_scaling() {
     assert!(text.contains(" SG_ Torque : 51|12@0+"));
     assert!(text.contains(" SG_ panda_joint7_Torque m7 : 35|12@0+"));
 }
+
+#[test]
+fn drive_and_master_heartbeats_keep_their_own_periods_in_the_dbc_and_the_plan() {
+    let same = rmc_can_fixtures::PANDA_BRIDGE;
+    let text = same.replace("drive_heartbeat_ms = 100", "drive_heartbeat_ms = 20");
+    assert_ne!(text, same, "the example sets drive_heartbeat_ms");
+    let cfg = BridgeConfig::from_toml_str(&text).unwrap();
+    assert_eq!((cfg.master.heartbeat_ms, cfg.master.drive_heartbeat_ms()), (100, 20));
+    let msgs = dbc::messages(&cfg).unwrap();
+    let cycle = |name: &str| msgs.iter().find(|m| m.name == name).unwrap_or_else(|| panic!("{name}")).cycle_ms;
+    assert_eq!(cycle("Master_Heartbeat"), 100, "the master's own period");
+    for j in 1..=4 {
+        assert_eq!(cycle(&format!("panda_joint{j}_Heartbeat")), 20, "joint {j}: the drives' period (0x1017)");
+    }
+    // the rest of the DBC is the example's: only the drives' heartbeat cycle times differ
+    let base = dbc::generate(&BridgeConfig::from_toml_str(same).unwrap()).unwrap();
+    let fast = dbc::generate(&cfg).unwrap();
+    let differing: Vec<(&str, &str)> = base.lines().zip(fast.lines()).filter(|(a, b)| a != b).collect();
+    assert_eq!(base.lines().count(), fast.lines().count());
+    assert_eq!(differing.len(), 4, "{differing:#?}");
+    assert!(differing.iter().all(|(a, b)| a.contains(" 100;") && b.contains(" 20;")), "{differing:#?}");
+    // The plan counts each drive's heartbeat 5× as often, the master's as before: on can0 (two
+    // CiA 402 drives) 2 · 65 bit · (1/0.02 − 1/0.1) s⁻¹ = 5.2 kbit/s more (worst case); can3 (MIT
+    // only) carries no heartbeats.
+    let before = BridgeConfig::from_toml_str(same).unwrap().bus_loads();
+    let after = cfg.bus_loads();
+    let more = after[0].bits_per_s_worst - before[0].bits_per_s_worst;
+    assert!((more - 5200.0).abs() < 1e-6, "{more} bit/s (f64 rounding only)");
+    assert_eq!(after[3].bits_per_s_worst, before[3].bits_per_s_worst);
+    assert_eq!(after[0].heartbeats, busload::Heartbeats { master_ms: 100, drive_ms: 20 });
+}

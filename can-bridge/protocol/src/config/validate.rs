@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 use super::types::{BridgeConfig, JointConfig, JointProtocol, Protocol, MIN_CONSUMER_PERIODS};
-use crate::busload::{self, BusLoad, Stuffing};
+use crate::busload::{self, BusLoad, Heartbeats, Stuffing};
 use crate::cia402;
 use crate::error::ConfigError;
 use crate::frame::MAX_STANDARD_ID;
@@ -80,8 +80,7 @@ impl BridgeConfig {
     #[must_use]
     pub fn bus_loads(&self) -> Vec<BusLoad> {
         let rate = self.master.rate_hz;
-        // the faster of the two heartbeats bounds the traffic (the plan counts one period for both)
-        let hb = self.master.heartbeat_ms.min(self.master.drive_heartbeat_ms()).max(1);
+        let hb = Heartbeats { master_ms: self.master.heartbeat_ms, drive_ms: self.master.drive_heartbeat_ms() };
         self.buses
             .iter()
             .map(|b| {
@@ -105,7 +104,7 @@ impl BridgeConfig {
             if l.load() <= limit {
                 continue;
             }
-            return Err(overload(l, self.master.heartbeat_ms, limit));
+            return Err(overload(l, limit));
         }
         Ok(loads)
     }
@@ -313,7 +312,8 @@ fn mbit(bps: f64) -> String {
 
 /// The error for bus `l` loaded beyond `limit`, with what to change: how many joints of each
 /// protocol fit, and the highest rate at which these do.
-fn overload(l: &BusLoad, heartbeat_ms: u16, limit: f64) -> ConfigError {
+fn overload(l: &BusLoad, limit: f64) -> ConfigError {
+    let hb = l.heartbeats;
     let mut joints = Vec::new();
     if l.cia402_joints > 0 {
         joints.push(format!("{} CiA 402 joint(s)", l.cia402_joints));
@@ -321,9 +321,9 @@ fn overload(l: &BusLoad, heartbeat_ms: u16, limit: f64) -> ConfigError {
     if l.mit_joints > 0 {
         joints.push(format!("{} MIT joint(s)", l.mit_joints));
     }
-    let fit_cia = busload::max_joints(true, l.rate_hz, heartbeat_ms, l.bitrate, limit);
-    let fit_mit = busload::max_joints(false, l.rate_hz, heartbeat_ms, l.bitrate, limit);
-    let hb_bps = busload::heartbeat_bits_per_s(l.cia402_joints, heartbeat_ms, Stuffing::WorstCase);
+    let fit_cia = busload::max_joints(true, l.rate_hz, hb, l.bitrate, limit);
+    let fit_mit = busload::max_joints(false, l.rate_hz, hb, l.bitrate, limit);
+    let hb_bps = busload::heartbeat_bits_per_s(l.cia402_joints, hb, Stuffing::WorstCase);
     let max_rate = ((limit * f64::from(l.bitrate) - hb_bps) / f64::from(l.cycle_bits_worst)).floor().max(0.0);
     let advice = format!(
         "{} need {} worst case ({} without stuff bits) of {}; split them over more buses or put fewer joints on this bus \

@@ -20,6 +20,7 @@ pub(super) fn messages<'a>(cfg: &'a BridgeConfig, joints: Vec<&'a JointConfig>) 
         master: vec![MASTER_NODE.to_string()],
         cycle_ms: period_ms(cfg.master.rate_hz),
         heartbeat_ms: u32::from(cfg.master.heartbeat_ms),
+        drive_heartbeat_ms: u32::from(cfg.master.drive_heartbeat_ms()),
         messages: BTreeMap::new(),
     };
     b.master_messages()?;
@@ -55,8 +56,10 @@ struct Builder<'a> {
     master: Vec<String>,
     /// DBC cycle time of the cyclic frames, ms.
     cycle_ms: u32,
-    /// Heartbeat period, ms.
+    /// The master's heartbeat period (`[master] heartbeat_ms`), ms.
     heartbeat_ms: u32,
+    /// The CiA 402 drives' heartbeat period (`[master] drive_heartbeat_ms()`, 0x1017), ms.
+    drive_heartbeat_ms: u32,
     /// (message, bus of origin)
     messages: BTreeMap<u16, (Message, String)>,
 }
@@ -292,7 +295,7 @@ impl Builder<'_> {
         };
         let [state] = &layout::HEARTBEAT.fields;
         let heartbeat = Message {
-            cycle_ms: self.heartbeat_ms,
+            cycle_ms: self.drive_heartbeat_ms,
             comment: format!("heartbeat / boot-up of {ctx}"),
             ..drive.sends(
                 nmt::HEARTBEAT_BASE + n,
