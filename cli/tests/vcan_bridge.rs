@@ -434,8 +434,9 @@ fn mixed_cia402_and_mit_buses_track_the_quintic() {
     assert_eq!(code, Some(0), "{text}");
     let (records, _) = rig.records();
     let err = max_tracking_error(&records);
-    // PD + gravity lags the quintic: 0.08 rad in-process (`rmc bridge --sim`, same file); computed torque
-    // at 100 Hz is not used here: on this arm the MIT joint goes past its velocity limit (also in-process)
+    // PD + gravity lags the quintic: 0.08 rad in-process (`rmc bridge --sim`, same file). (Computed torque
+    // at 100 Hz on this arm went past the MIT joint's velocity limit while the MIT commands were sent before
+    // the next SYNC; see rmc-bridge's `tests/delay.rs`.)
     assert!(err < 0.15, "max tracking error {err} rad\n{text}");
     let frames = rig.frames();
     assert!(frames.iter().any(|e| e.interface == b && e.frame.id == 0x002), "MIT commands on {b}");

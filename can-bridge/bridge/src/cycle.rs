@@ -8,6 +8,16 @@
 //! the bridge's safety layer (`limits.rs`) and the commands: RPDO1 (0x0F, target torque) and MIT
 //! commands (pure torque, or the motor's own PD with the rest as feed-forward).
 //!
+//! In an arm with both protocols the MIT commands of a tick go out right after the next SYNC, not
+//! at once: their replies then sample the state at the same instant as the TPDOs answering that
+//! SYNC, and both protocols' commands act one period after the state they were computed from (the
+//! RPDO is latched at that SYNC). Sent at once, the MIT joint's state in the controller's input
+//! would be one period older than the CiA 402 joint's, and the torques would act over different
+//! periods: through the inertia coupling, cross terms of 0 and 2 periods of delay, which made
+//! computed torque on the mixed planar arm unstable at 100 Hz (see the crate documentation). An
+//! MIT-only arm sends them at once (no SYNC to align with; the reply to the command of tick `k` is
+//! the feedback of tick `k + 1`).
+//!
 //! Real-time: allocation-free, except `Controller::activate` on the first tick.
 
 use rmc_can::cia402::Controlword;
@@ -61,6 +71,15 @@ impl Master {
         self.send_sync(out);
         if self.counters.cycles.is_multiple_of(self.heartbeat_cycles) {
             self.send_heartbeat(out);
+        }
+        // the MIT commands of the last tick (mixed arms), unless a stop took over since
+        let running = self.phase == Phase::Running && self.cause.is_none();
+        for k in 0..self.mit_pending.len() {
+            if let Some(set) = self.mit_pending[k].take() {
+                if running {
+                    self.send_mit(k, set, out);
+                }
+            }
         }
         self.enable_after_sync(out);
     }
@@ -174,7 +193,11 @@ impl Master {
                     MitSet { q: self.record.q_ref[j], qd: self.record.qd_ref[j], kp: kp[j], kd: kd[j], tau: ff }
                 }
             };
-            self.send_mit(k, set, out);
+            if self.defer_mit {
+                self.mit_pending[k] = Some(set);
+            } else {
+                self.send_mit(k, set, out);
+            }
         }
     }
 }

@@ -35,24 +35,22 @@
 //!
 //! Measured with a torque step against the simulated drives (`tests/delay.rs`: the command steps
 //! at tick `k`, the drive's reported torque follows at tick `k + 2`), both protocols have one
-//! cycle of loop delay, as `rmc sim --delay-cycles 1`, but not the same one:
+//! cycle of loop delay, as `rmc sim --delay-cycles 1`:
 //!
 //! * CiA 402: the state is sampled at SYNC `k` (fresh at tick `k`), the RPDO of tick `k` is latched
-//!   at SYNC `k + 1`: the **command** is one period late.
-//! * MIT: a command acts at once, but the state comes only as the reply to a command, sent at the
-//!   end of the previous tick (it samples the state of SYNC `k − 1`): the **measurement** is one
-//!   period old. This is the protocol (no reply without a command), not an extra delay.
+//!   at SYNC `k + 1`: the command is one period late.
+//! * MIT alone: a command acts at once, but the state comes only as the reply to a command (the
+//!   protocol: no reply without a command), sent at the end of the previous tick: the measurement
+//!   is one period old.
 //!
-//! Alone, either protocol is as stable as `rmc sim --delay-cycles 1` (computed torque on the planar
-//! arm at 100 Hz: max tracking error 0.3 mrad all CiA 402, 2.3 mrad all MIT). In one arm, however,
-//! the controller's input mixes the CiA 402 joint's state at `t_k` with the MIT joint's at
-//! `t_{k−1}`, and their torques act over different periods; through the inertia coupling of a
-//! model-based law the cross terms see 0 and 2 periods of delay. At 100 Hz that destabilises
-//! computed torque on the mixed planar arm (the MIT joint passes its 2 rad/s limit, max error
-//! 0.16 rad before the stop; fine at 250 Hz, 0.5 mrad, and with PD + gravity). Run mixed arms at a
-//! rate where the coupling over two periods is small, or with PD + gravity. (A fix would be to send
-//! the MIT commands right after the next SYNC, so that their replies sample the same instant as the
-//! TPDOs and both protocols delay the command by one period; not done.)
+//! Mixing the two that way put the CiA 402 joint's state at `t_k` and the MIT joint's at `t_{k−1}`
+//! into one controller input, and their torques acted over different periods: through the inertia
+//! coupling of a model-based law, cross terms of 0 and 2 periods of delay. Computed torque on the
+//! mixed planar arm at 100 Hz went unstable (the MIT joint passed its 2 rad/s limit, max error
+//! 0.16 rad, while all-CiA 402 and all-MIT arms tracked within 0.3 and 2.3 mrad). So in an arm with
+//! both, the MIT commands of a tick go out right after the next SYNC (`cycle.rs`): their replies
+//! sample the TPDOs' instant and both protocols delay the command by one period; the mixed arm at
+//! 100 Hz then tracks within 0.5 mrad.
 
 #![warn(missing_docs)]
 

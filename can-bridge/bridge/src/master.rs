@@ -28,7 +28,9 @@
 //! is in (or `feedback_window` of the period has passed): the watchdog, then by phase the enable
 //! step, the controller (exactly `Controller::step` on `Input { q, q̇, q_d, q̇_d, q̈_d }`, as
 //! `ClosedLoop::tick`), the safety layer and the commands (RPDO1, latched by the drives at the next
-//! SYNC, and MIT commands, whose replies are the MIT feedback of the next cycle), or the stop step.
+//! SYNC, and MIT commands — in an arm with a CiA 402 bus sent right after the next SYNC, so that their
+//! replies, that cycle's MIT feedback, sample the TPDOs' instant; in an MIT-only arm sent at once,
+//! their replies the feedback of the next cycle), or the stop step.
 //! A CiA 402 joint's command thus acts one period after its measurement: `rmc sim --delay-cycles 1`.
 
 use embedded_can::Frame;
@@ -42,6 +44,7 @@ use rmc_core::trajectory::JointTrajectory;
 use rmc_core::{Model, Workspace};
 
 use crate::build::{build_drive, check_core, BusTables};
+use crate::commands::MitSet;
 use crate::drive::{Drive, DriveKind};
 use crate::error::BridgeError;
 use crate::options::{MasterOptions, Reference};
@@ -120,6 +123,12 @@ pub struct Master {
     pub(crate) tau_cmd: Vec<f64>,
     pub(crate) tau_hold: Vec<f64>,
     pub(crate) record: CycleRecord,
+    /// Per drive: the MIT command of the last control tick, sent right after the next SYNC
+    /// (arms with CiA 402 and MIT drives; see `cycle.rs`).
+    pub(crate) mit_pending: Vec<Option<MitSet>>,
+    /// Whether MIT commands of the control tick wait for the next SYNC (the arm has both a CiA 402
+    /// bus and an MIT drive).
+    pub(crate) defer_mit: bool,
 }
 
 impl Master {
@@ -164,6 +173,8 @@ impl Master {
         let drive_hb_ns = u64::from(config.master.drive_heartbeat_ms()) * 1_000_000;
         let drive_heartbeat_cycles = (drive_hb_ns as f64 / period_ns as f64).ceil().max(1.0) as u64;
         let hold_cycles = ((f64::from(config.safety.hold_ms) * 1e6) / period_ns as f64).ceil().max(1.0) as u64;
+        let drive_count = drives.len();
+        let defer_mit = cia_bus.iter().any(|&c| c) && drives.iter().any(|d| !d.is_cia402());
         Ok(Self {
             n,
             buses,
@@ -217,6 +228,8 @@ impl Master {
             tau_cmd: vec![0.0; n],
             tau_hold: vec![0.0; n],
             record: CycleRecord::new(n),
+            mit_pending: vec![None; drive_count],
+            defer_mit,
         })
     }
 

@@ -6,9 +6,13 @@
 //!
 //! * CiA 402: the RPDO of tick `k` is latched at SYNC `k + 1` and acts over the period after it;
 //!   TPDO1 at SYNC `k + 2` reports it: delay 1 (`rmc sim --delay-cycles 1`).
-//! * MIT: the command of tick `k` acts at once, but its state is reported only in the reply to
-//!   the next command (tick `k + 1`), which the master uses at tick `k + 2`: delay 1 as well — the
-//!   measurement, not the command, is one period old.
+//! * MIT in an arm with a CiA 402 bus: the command of tick `k` goes out right after SYNC `k + 1`
+//!   and acts from then; the reply to the command of tick `k + 1` (after SYNC `k + 2`) reports it:
+//!   delay 1, the same as CiA 402, and the replies sample the same instant as the TPDOs.
+//!
+//! And the consequence: computed torque on the mixed arm at 100 Hz tracks as well as on the
+//! all-CiA 402 arm (it went unstable while the MIT commands went out at once; see the crate
+//! documentation).
 
 mod common;
 
@@ -84,4 +88,44 @@ fn cia402_and_mit_joints_both_have_one_cycle_of_loop_delay() {
         let delay = k_meas - k_cmd - 1;
         assert_eq!(delay, 1, "{protocol}: measured {delay} cycles of delay");
     }
+}
+
+/// Max |q − q_ref| (rad) and max |q̇| (rad/s) of the planar arm under computed torque along the
+/// quintic at 100 Hz for 3 s, and whether it is still running.
+fn computed_torque_at_100_hz(text: &str) -> (f64, f64, bool) {
+    let model = planar2();
+    let cfg = BridgeConfig::from_toml_str(text).unwrap();
+    let c = controller(&model, &cfg, LawKind::ComputedTorque);
+    let opts = MasterOptions::default();
+    let mut rig = Rig::with_configs(&model, &cfg, &cfg, c, Reference::Quintic, opts, sim_options(Some(Q0.to_vec())));
+    rig.log = false;
+    rig.start();
+    let (mut e, mut v) = (0.0f64, 0.0f64);
+    rig.each_cycle(300, |r| {
+        let c = r.master.last_cycle();
+        for j in 0..2 {
+            e = e.max((c.q[j] - c.q_ref[j]).abs());
+            v = v.max(c.qd[j].abs());
+        }
+    });
+    (e, v, rig.master.phase() == rmc_bridge::Phase::Running)
+}
+
+#[test]
+fn computed_torque_on_the_mixed_arm_at_100_hz_tracks_like_the_cia402_arm() {
+    let cia = PLANAR_CIA
+        .replace("rate_hz = 1000", "rate_hz = 100")
+        .replace("heartbeat_ms = 100", "heartbeat_ms = 100\nheartbeat_timeout_ms = 300");
+    let mixed = PLANAR_MIXED
+        .replace("rate_hz = 1000", "rate_hz = 100")
+        .replace("master_id = 0x7E", "command_timeout_ms = 200\nmaster_id = 0x7E");
+    let (e_cia, v_cia, run_cia) = computed_torque_at_100_hz(&cia);
+    let (e_mixed, v_mixed, run_mixed) = computed_torque_at_100_hz(&mixed);
+    eprintln!("100 Hz computed torque: max error CiA 402 {e_cia:.2e} rad, mixed {e_mixed:.2e} rad; max speed {v_cia:.3} / {v_mixed:.3} rad/s");
+    assert!(run_cia && run_mixed, "both still running (no velocity-limit stop)");
+    // Measured: 0.3 mrad all CiA 402, 0.5 mrad mixed (MIT commands sent at once: 0.16 rad and a
+    // stop at the 2 rad/s limit). The quintic peaks at 0.47 rad/s; bounds: 2 mrad (about 10× the
+    // quantization of the MIT reply, 0.19 mrad at the joint) and 0.6 rad/s.
+    assert!(e_cia < 2e-3 && e_mixed < 2e-3, "{e_cia} {e_mixed}");
+    assert!(v_mixed < 0.6, "{v_mixed}");
 }
