@@ -318,6 +318,31 @@ fn stopped_safely(code: Option<i32>, text: &str) {
     assert!(text.contains("every drive disabled") || text.contains("every drive left disabled"), "{text}");
 }
 
+/// RMS over the controller ticks of `‖q − q_ref‖` (rad), as `rmc sim` reports its `rms_error`.
+fn rms_tracking_error(records: &[LogRecord]) -> f64 {
+    let e2: Vec<f64> = records
+        .iter()
+        .filter(|r| r.tick >= 0)
+        .map(|r| r.q.iter().zip(&r.q_ref).map(|(a, b)| (a - b) * (a - b)).sum::<f64>())
+        .collect();
+    (e2.iter().sum::<f64>() / e2.len().max(1) as f64).sqrt()
+}
+
+/// `rmc sim --rate RATE --delay-cycles 1 --json` on `urdf` with `law` along the quintic for `duration` s,
+/// with the plant sub-steps of [`Rig::start`]'s drive-sim: its `rms_error`, rad.
+fn rmc_sim_rms(urdf: &str, law: &str, rate: f64, duration: f64) -> f64 {
+    let urdf = robot(urdf);
+    let (rate, duration) = (rate.to_string(), duration.to_string());
+    let out = Command::new(env!("CARGO_BIN_EXE_rmc"))
+        .args(["sim", "--urdf", urdf.to_str().unwrap(), "--controller", law, "--trajectory", "quintic"])
+        .args(["--rate", &rate, "--delay-cycles", "1", "--substeps", "2", "--duration", &duration, "--json"])
+        .output()
+        .expect("run rmc sim");
+    assert!(out.status.success(), "rmc sim: {}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("rmc sim --json");
+    v["rms_error"].as_f64().expect("rms_error")
+}
+
 fn max_tracking_error(records: &[LogRecord]) -> f64 {
     records
         .iter()
@@ -379,6 +404,16 @@ fn planar_quintic_on_vcan_tracks_logs_and_replays_bit_for_bit() {
     // 2^12-count encoder and the skipped deadlines of the emulated guest
     let err = max_tracking_error(&records);
     assert!(err < 2e-2, "max tracking error {err} rad\n{text}");
+    // Against `rmc sim --rate 100 --delay-cycles 1` with the same URDF, law, reference and duration: in
+    // process (`rmc bridge --sim`, same file) the bridge's RMS error is 1.9e-4 rad, rmc sim's 4.3e-4 rad.
+    // rmc sim is worse by its start: its delay line holds zero torque for the first period (the arm sags
+    // 0.6 mrad, max error 3.1 mrad), where the bridge enables with the gravity torque. So the bound is
+    // one-sided: no worse than 1.5 × rmc sim, plus 10 encoder counts (3.1e-4 rad) for the quantized
+    // positions and the guest's skipped deadlines (up to 5 %, each holding a command for two periods).
+    let rms = rms_tracking_error(&records);
+    let sim_rms = rmc_sim_rms("planar2.urdf", "computed-torque", 100.0, 2.5);
+    eprintln!("tracking RMS: bridge on vcan {rms:.3e} rad, rmc sim --delay-cycles 1 {sim_rms:.3e} rad");
+    assert!(rms <= 1.5 * sim_rms + 3.1e-4, "bridge RMS {rms} vs rmc sim {sim_rms}\n{text}");
     let replayed = replay("planar2.urdf", &records, "computed-torque", 100.0);
     assert!(replayed >= 100, "{replayed} of {ticks} ticks replayed bit for bit before a gap");
     // one SYNC per cycle in the frame log, and it replays (can-utils' format)
