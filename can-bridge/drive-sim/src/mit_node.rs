@@ -17,7 +17,7 @@
 //!   impedance command the command becomes zero (p = v = kp = kd = τ = 0: no torque, no brake
 //!   — the motor is limp, as a real one is), until the next command. The time without a command
 //!   is counted as a real motor counts it, on its own clock: one period per control cycle, plus
-//!   the wall-clock time handed to [`MitNode::on_idle`] while no cycles run (a dead master sends
+//!   the wall-clock time handed to [`DriveSim::idle`](crate::DriveSim::idle) while no cycles run (a dead master sends
 //!   nothing, so no cycles end).
 //! * Reboot: out of motor mode, zero offset back to the configured one; no reply to anything
 //!   while off line (the reboot fault's time).

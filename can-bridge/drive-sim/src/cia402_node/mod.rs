@@ -40,7 +40,7 @@
 //!
 //! Time is simulated time ([`Clock`]); nothing here reads a clock. The one exception is the
 //! heartbeat producer and consumer, which run as a real drive's do, on the drive's own clock:
-//! simulated time plus the wall-clock time handed to [`Cia402Node::on_idle`] while no cycles run
+//! simulated time plus the wall-clock time handed to `Cia402Node::on_idle` ([`DriveSim::idle`](crate::DriveSim::idle)) while no cycles run
 //! (so the drive notices a dead master without anyone sending it SYNC). While cycles run the
 //! consumer clock advances exactly with simulated time. The node never panics on
 //! any frame: frames that do not decode are ignored (and counted by the simulator).
