@@ -5,7 +5,9 @@
 //! host kernel has no vcan). The guest is slow and its timing not representative: the runs are at
 //! 100 Hz with `feedback_timeout_cycles = 30`, SDO and boot-up timeouts of seconds and a feedback
 //! window of 0.9 periods ([`GUEST`]), and every check counts cycles (SYNC frames, log
-//! records), never milliseconds. The drive simulator's time advances one period per SYNC.
+//! records), never milliseconds. The drive simulator's time advances one period per SYNC (its heartbeat
+//! consumers and MIT command timeouts, like a real drive's, also run on wall-clock time while no SYNC
+//! comes).
 //!
 //! The bridge's NMT and SYNC frames are broadcasts, so the tests of this file take a lock and run one at
 //! a time; the buses are `RMC_VCAN_IFACES`' first two (the CiA 402 / MIT smoke test of `vcan_drive_sim`
@@ -316,6 +318,31 @@ fn stopped_safely(code: Option<i32>, text: &str) {
     assert!(text.contains("every drive disabled") || text.contains("every drive left disabled"), "{text}");
 }
 
+/// RMS over the controller ticks of `‖q − q_ref‖` (rad), as `rmc sim` reports its `rms_error`.
+fn rms_tracking_error(records: &[LogRecord]) -> f64 {
+    let e2: Vec<f64> = records
+        .iter()
+        .filter(|r| r.tick >= 0)
+        .map(|r| r.q.iter().zip(&r.q_ref).map(|(a, b)| (a - b) * (a - b)).sum::<f64>())
+        .collect();
+    (e2.iter().sum::<f64>() / e2.len().max(1) as f64).sqrt()
+}
+
+/// `rmc sim --rate RATE --delay-cycles 1 --json` on `urdf` with `law` along the quintic for `duration` s,
+/// with the plant sub-steps of [`Rig::start`]'s drive-sim: its `rms_error`, rad.
+fn rmc_sim_rms(urdf: &str, law: &str, rate: f64, duration: f64) -> f64 {
+    let urdf = robot(urdf);
+    let (rate, duration) = (rate.to_string(), duration.to_string());
+    let out = Command::new(env!("CARGO_BIN_EXE_rmc"))
+        .args(["sim", "--urdf", urdf.to_str().unwrap(), "--controller", law, "--trajectory", "quintic"])
+        .args(["--rate", &rate, "--delay-cycles", "1", "--substeps", "2", "--duration", &duration, "--json"])
+        .output()
+        .expect("run rmc sim");
+    assert!(out.status.success(), "rmc sim: {}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("rmc sim --json");
+    v["rms_error"].as_f64().expect("rms_error")
+}
+
 fn max_tracking_error(records: &[LogRecord]) -> f64 {
     records
         .iter()
@@ -377,6 +404,16 @@ fn planar_quintic_on_vcan_tracks_logs_and_replays_bit_for_bit() {
     // 2^12-count encoder and the skipped deadlines of the emulated guest
     let err = max_tracking_error(&records);
     assert!(err < 2e-2, "max tracking error {err} rad\n{text}");
+    // Against `rmc sim --rate 100 --delay-cycles 1` with the same URDF, law, reference and duration: in
+    // process (`rmc bridge --sim`, same file) the bridge's RMS error is 1.9e-4 rad, rmc sim's 4.3e-4 rad.
+    // rmc sim is worse by its start: its delay line holds zero torque for the first period (the arm sags
+    // 0.6 mrad, max error 3.1 mrad), where the bridge enables with the gravity torque. So the bound is
+    // one-sided: no worse than 1.5 × rmc sim, plus 10 encoder counts (3.1e-4 rad) for the quantized
+    // positions and the guest's skipped deadlines (up to 5 %, each holding a command for two periods).
+    let rms = rms_tracking_error(&records);
+    let sim_rms = rmc_sim_rms("planar2.urdf", "computed-torque", 100.0, 2.5);
+    eprintln!("tracking RMS: bridge on vcan {rms:.3e} rad, rmc sim --delay-cycles 1 {sim_rms:.3e} rad");
+    assert!(rms <= 1.5 * sim_rms + 3.1e-4, "bridge RMS {rms} vs rmc sim {sim_rms}\n{text}");
     let replayed = replay("planar2.urdf", &records, "computed-torque", 100.0);
     assert!(replayed >= 100, "{replayed} of {ticks} ticks replayed bit for bit before a gap");
     // one SYNC per cycle in the frame log, and it replays (can-utils' format)
@@ -432,8 +469,9 @@ fn mixed_cia402_and_mit_buses_track_the_quintic() {
     assert_eq!(code, Some(0), "{text}");
     let (records, _) = rig.records();
     let err = max_tracking_error(&records);
-    // PD + gravity lags the quintic: 0.08 rad in-process (`rmc bridge --sim`, same file); computed torque
-    // at 100 Hz is not used here: on this arm the MIT joint goes past its velocity limit (also in-process)
+    // PD + gravity lags the quintic: 0.08 rad in-process (`rmc bridge --sim`, same file). (Computed torque
+    // at 100 Hz on this arm went past the MIT joint's velocity limit while the MIT commands were sent before
+    // the next SYNC; see rmc-bridge's `tests/delay.rs`.)
     assert!(err < 0.15, "max tracking error {err} rad\n{text}");
     let frames = rig.frames();
     assert!(frames.iter().any(|e| e.interface == b && e.frame.id == 0x002), "MIT commands on {b}");
@@ -525,6 +563,10 @@ fn killed_bridge_leaves_a_readable_log_and_the_drives_stop_on_their_heartbeat_co
         std::thread::sleep(POLL);
     }
     assert!(ready, "the bridge did not run 100 cycles\n{}", bridge.text());
+    // listen to the drives from before the kill, so that their EMCY cannot be missed
+    let mut bus = SocketCanTransport::open(&a).expect("open bus");
+    let ids = [0x081, 0x082, 0x181, 0x182, 0x701, 0x702];
+    bus.set_filters(&ids.map(Filter::exact)).expect("filters");
     bridge.signal(libc::SIGKILL);
     let _ = bridge.wait();
     // every complete record is readable, in cycle order; a torn tail is allowed (a record is missing
@@ -532,37 +574,32 @@ fn killed_bridge_leaves_a_readable_log_and_the_drives_stop_on_their_heartbeat_co
     let (records, _torn) = rig.records();
     assert!(records.len() >= 100);
     assert!(records.windows(2).all(|w| w[1].cycle > w[0].cycle), "records in cycle order");
-    // The simulated drives' clock runs on SYNC (real drives have their own): SYNCs from here, without
-    // the master's heartbeat, let their consumer time (300 ms = 30 cycles) run out: they must leave
-    // operation enabled by themselves.
-    let mut bus = SocketCanTransport::open(&a).expect("open bus");
-    let ids = [0x081, 0x082, 0x181, 0x182, 0x701, 0x702];
-    bus.set_filters(&ids.map(Filter::exact)).expect("filters");
-    let sync: <SocketCanTransport as Transport>::Frame = rmc_can::frame::build(0x080, &[]).expect("sync frame");
-    // a drive has stopped by itself when it reports the heartbeat error (EMCY 0x8130), a statusword out
-    // of operation enabled, or a heartbeat out of operational (error behaviour: pre-operational)
+    // Nothing on the bus from here but the drives: like real drives, the simulated ones run their
+    // heartbeat consumer (300 ms) on their own clock while no SYNC comes, so they must notice the dead
+    // master and leave operation enabled by themselves. A drive has stopped by itself when it reports
+    // the heartbeat error (EMCY 0x8130), a statusword out of operation enabled, or a heartbeat out of
+    // operational (error behaviour: pre-operational); the frames of before the kill say operation
+    // enabled / operational. Wait up to 20 s (the guest is slow; no cycles run to count).
     let mut left_enabled = [false; 2];
-    for _ in 0..80 {
-        bus.send(&sync).expect("send SYNC");
-        for _ in 0..8 {
-            match bus.receive(Duration::from_millis(100)) {
-                Ok(Some(Event::Frame { frame, .. })) => {
-                    let id = raw_id(frame.id());
-                    let node = (id & 0x7F) as usize;
-                    let d = frame.data();
-                    let stopped = match id & 0x780 {
-                        0x080 => d.len() >= 2 && u16::from_le_bytes([d[0], d[1]]) == 0x8130,
-                        0x180 => d.len() >= 2 && u16::from_le_bytes([d[0], d[1]]) & 0x6F != 0x27,
-                        0x700 => d.first().is_some_and(|&s| s != 0x05),
-                        _ => false,
-                    };
-                    if stopped && (1..=2).contains(&node) {
-                        left_enabled[node - 1] = true;
-                    }
+    let deadline = std::time::Instant::now() + Duration::from_secs(20);
+    while std::time::Instant::now() < deadline {
+        match bus.receive(Duration::from_millis(100)) {
+            Ok(Some(Event::Frame { frame, .. })) => {
+                let id = raw_id(frame.id());
+                let node = (id & 0x7F) as usize;
+                let d = frame.data();
+                let stopped = match id & 0x780 {
+                    0x080 => d.len() >= 2 && u16::from_le_bytes([d[0], d[1]]) == 0x8130,
+                    0x180 => d.len() >= 2 && u16::from_le_bytes([d[0], d[1]]) & 0x6F != 0x27,
+                    0x700 => d.first().is_some_and(|&s| s != 0x05),
+                    _ => false,
+                };
+                if stopped && (1..=2).contains(&node) {
+                    left_enabled[node - 1] = true;
                 }
-                Ok(_) => break,
-                Err(e) => panic!("receive: {e}"),
             }
+            Ok(_) => {}
+            Err(e) => panic!("receive: {e}"),
         }
         if left_enabled.iter().all(|&x| x) {
             break;

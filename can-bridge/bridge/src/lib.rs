@@ -30,6 +30,27 @@
 //! | [`stats`] | per-cycle wake-up latency and cycle time histograms (p50/p99/max), missed deadlines, frames lost |
 //! | [`telemetry`] | lock-free rings drained by a writer thread into a binary cycle log (torn-tail safe) and a candump frame log; their readers |
 //! | [`runner`] | the thin real-time I/O loop: one `rmc_can::transport::Transport` per bus, feeding the master with frames and the monotonic time and sending what it returns; signals |
+//!
+//! # Loop delay per protocol, and mixing them
+//!
+//! Measured with a torque step against the simulated drives (`tests/delay.rs`: the command steps
+//! at tick `k`, the drive's reported torque follows at tick `k + 2`), both protocols have one
+//! cycle of loop delay, as `rmc sim --delay-cycles 1`:
+//!
+//! * CiA 402: the state is sampled at SYNC `k` (fresh at tick `k`), the RPDO of tick `k` is latched
+//!   at SYNC `k + 1`: the command is one period late.
+//! * MIT alone: a command acts at once, but the state comes only as the reply to a command (the
+//!   protocol: no reply without a command), sent at the end of the previous tick: the measurement
+//!   is one period old.
+//!
+//! Mixing the two that way put the CiA 402 joint's state at `t_k` and the MIT joint's at `t_{k−1}`
+//! into one controller input, and their torques acted over different periods: through the inertia
+//! coupling of a model-based law, cross terms of 0 and 2 periods of delay. Computed torque on the
+//! mixed planar arm at 100 Hz went unstable (the MIT joint passed its 2 rad/s limit, max error
+//! 0.16 rad, while all-CiA 402 and all-MIT arms tracked within 0.3 and 2.3 mrad). So in an arm with
+//! both, the MIT commands of a tick go out right after the next SYNC (`cycle.rs`): their replies
+//! sample the TPDOs' instant and both protocols delay the command by one period; the mixed arm at
+//! 100 Hz then tracks within 0.5 mrad.
 
 #![warn(missing_docs)]
 
