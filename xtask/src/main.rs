@@ -94,7 +94,7 @@ fn demo() -> Result<bool, String> {
 
 /// The end of the demo: the controller and plant FMUs of the Panda, then every controller closed around
 /// the plant in fmpy (tests/python/demo_cosim.py) with a 20 % model error and an unknown 1.5 kg payload;
-/// the report (report.md, PNG plots) goes to target/demo/<UTC time>/.
+/// the report (report.md, PNG plots) goes to `target/demo/<UTC time>/`.
 fn cosim(rmc: &Path, panda: &[&str]) -> Result<bool, String> {
     let out = target_dir().join("demo").join(utc_stamp());
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
