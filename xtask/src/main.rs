@@ -22,7 +22,32 @@ fn rmc_bin() -> PathBuf {
     target_dir().join("release").join("rmc")
 }
 
+/// The Debian packages `job` ("demo" or "test") needs (xtask/debian-packages.sh, the list `.ci/run` installs
+/// too): installed when this runs as root on Debian, else an error naming them and the command that installs
+/// them. Runs before anything is built.
+fn debian_packages(job: &str) -> Result<(), String> {
+    let script = root().join("xtask").join("debian-packages.sh");
+    let missing = Command::new("bash")
+        .arg(&script)
+        .args(["check", job])
+        .output()
+        .map_err(|e| format!("cannot run {}: {e}", script.display()))?;
+    let missing = String::from_utf8_lossy(&missing.stdout).trim().to_string();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    // as root with apt-get the script installs them; otherwise it prints the one line naming them and fails
+    if run(Command::new("bash").arg(&script).args(["install", job]))? {
+        Ok(())
+    } else {
+        Err(format!(
+            "missing Debian packages: {missing}; install them with `apt-get install -y --no-install-recommends {missing}` (as root), then run `cargo xtask {job}` again"
+        ))
+    }
+}
+
 fn demo() -> Result<bool, String> {
+    debian_packages("demo")?;
     if !run(Command::new(cargo()).args(["build", "--release", "-p", "rmc-cli", "-p", "rmc-fmu"]))? {
         return Ok(false);
     }
@@ -174,6 +199,7 @@ fn python() -> Result<Option<PathBuf>, String> {
 }
 
 fn test() -> Result<bool, String> {
+    debian_packages("test")?;
     let mut failed = Vec::new();
     // 0. the gates, first because they are fast: formatting, lints, docs
     if !run(Command::new(cargo()).args(["fmt", "--all", "--check"]))? {
