@@ -27,6 +27,7 @@ pub mod cia402;
 pub mod config;
 pub mod dbc;
 pub mod direction;
+pub mod eds;
 pub mod error;
 pub mod frame;
 pub mod layout;
