@@ -92,6 +92,7 @@
 pub mod arm;
 pub mod cia402_node;
 pub mod cia402_od;
+pub mod eds_export;
 mod clock;
 mod config;
 mod error;
