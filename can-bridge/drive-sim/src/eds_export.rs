@@ -26,8 +26,8 @@ use rmc_can::cia402::drive_dictionary::{Access, DataType as OdType, Entry};
 use rmc_can::cia402::{objects as obj, Cia402Scaling, ObjectAddress, ObjectDictionary, SdoData};
 use rmc_can::config::{BridgeConfig, Protocol};
 use rmc_can::eds::{
-    AccessType, DataType, DeviceInfo, FileInfo, Object, ObjectDictionaryDescription, ObjectType,
-    PdoDirection, Value, Variable, BAUD_RATES_KBIT,
+    AccessType, DataType, DeviceInfo, FileInfo, Object, ObjectDictionaryDescription, ObjectType, PdoDirection, Value,
+    Variable, BAUD_RATES_KBIT,
 };
 
 use crate::cia402_od;
@@ -181,7 +181,8 @@ fn object_of(index: u16, subs: BTreeMap<u8, Variable>) -> Object {
             Object::compound(index, name, t, subs)
         }
         None if subs.len() == 1 && subs.contains_key(&0) => {
-            let var = subs.into_values().next().unwrap_or_else(|| Variable::new("", DataType::Unsigned8, AccessType::Ro));
+            let var =
+                subs.into_values().next().unwrap_or_else(|| Variable::new("", DataType::Unsigned8, AccessType::Ro));
             Object::var(index, var)
         }
         None => {

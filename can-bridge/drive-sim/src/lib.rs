@@ -92,9 +92,9 @@
 pub mod arm;
 pub mod cia402_node;
 pub mod cia402_od;
-pub mod eds_export;
 mod clock;
 mod config;
+pub mod eds_export;
 mod error;
 mod event;
 pub mod fault;

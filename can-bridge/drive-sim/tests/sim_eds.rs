@@ -58,8 +58,8 @@ fn objects_and_sub_indices_are_what_the_node_answers() {
         for (&index, o) in &d.objects {
             for sub in 0..=255u8 {
                 let r = b.sdo_read(0, node, index, sub);
-                let missing = abort_of(r.clone())
-                    .is_some_and(|e| e.contains(&code(AbortCode::SUBINDEX_DOES_NOT_EXIST)));
+                let missing =
+                    abort_of(r.clone()).is_some_and(|e| e.contains(&code(AbortCode::SUBINDEX_DOES_NOT_EXIST)));
                 assert_eq!(o.subs.contains_key(&sub), !missing, "node {node} 0x{index:04X}:{sub}: {r:?}");
             }
         }

@@ -61,9 +61,15 @@ fn python_canopen_sample_dcf() {
     assert_eq!(d.variable(0x3002, 0).unwrap().default, Some(Value::Real(5.2)));
     assert_eq!(d.variable(0x3002, 0).unwrap().low_limit, Some(Value::Real(4.5)));
     let neg = d.variable(0x3030, 0).unwrap();
-    assert_eq!((neg.low_limit.clone(), neg.high_limit.clone()), (Some(Value::Integer(-0x8000_0000)), Some(Value::Integer(-1))));
+    assert_eq!(
+        (neg.low_limit.clone(), neg.high_limit.clone()),
+        (Some(Value::Integer(-0x8000_0000)), Some(Value::Integer(-1)))
+    );
     let i64v = d.variable(0x3040, 0).unwrap();
-    assert_eq!((i64v.low_limit.clone(), i64v.high_limit.clone()), (Some(Value::Integer(-10)), Some(Value::Integer(10))));
+    assert_eq!(
+        (i64v.low_limit.clone(), i64v.high_limit.clone()),
+        (Some(Value::Integer(-10)), Some(Value::Integer(10)))
+    );
     assert_eq!(d.variable(0x2020, 0).unwrap().data_type, DataType::Other(0x40));
     assert_eq!(d.variable(0x2020, 0).unwrap().low_limit, Some(Value::Raw("0x3".into())));
     // compact arrays: names from [3004Name], the count at sub 0
@@ -152,7 +158,8 @@ fn a_vendors_cia402_drive() {
 #[test]
 fn every_cia301_data_type() {
     let d = read("datatypes.eds", DATATYPES).description;
-    let used: std::collections::HashSet<DataType> = d.objects.values().flat_map(|o| o.subs.values().map(|v| v.data_type)).collect();
+    let used: std::collections::HashSet<DataType> =
+        d.objects.values().flat_map(|o| o.subs.values().map(|v| v.data_type)).collect();
     for t in DataType::standard().filter(|t| !matches!(t, DataType::TimeOfDay | DataType::TimeDifference)) {
         assert!(used.contains(&t), "{} not in the catalogue", t.name());
     }
@@ -166,7 +173,8 @@ fn other_files_round_trip() {
         let text = d.to_eds();
         let again = Odd::parse_str(&text, "written.eds").unwrap_or_else(|e| panic!("{name}: {e}\n{text}"));
         assert_eq!(again.description, d, "{name}");
-        let noisy: Vec<_> = again.warnings.iter().filter(|w| !matches!(w.kind, EdsWarningKind::UnknownDataType { .. })).collect();
+        let noisy: Vec<_> =
+            again.warnings.iter().filter(|w| !matches!(w.kind, EdsWarningKind::UnknownDataType { .. })).collect();
         assert!(noisy.iter().all(|w| matches!(w.kind, EdsWarningKind::PdoCount { .. })), "{name}: {noisy:?}");
     }
 }
@@ -183,13 +191,29 @@ fn errors_name_file_line_and_fault() {
         (format!("{HEAD}[1000]\nParameterName=x\nDataType=0x7\nAccessType=rx\n"), 6, "[1000] AccessType=rx: not ro"),
         (format!("{HEAD}[1000]\nParameterName=x\nDataType=0x7\n"), 3, "[1000] has no AccessType"),
         (format!("{HEAD}[1000]\nDataType=7\nAccessType=ro\n"), 3, "[1000] has no ParameterName"),
-        (format!("{HEAD}[1000]\nParameterName=x\nDataType=0x5\nAccessType=ro\nDefaultValue=256\n"), 7, "outside 0..=255 (UNSIGNED8)"),
+        (
+            format!("{HEAD}[1000]\nParameterName=x\nDataType=0x5\nAccessType=ro\nDefaultValue=256\n"),
+            7,
+            "outside 0..=255 (UNSIGNED8)",
+        ),
         (format!("{HEAD}[1000]\nParameterName=x\nDataType=zz\nAccessType=ro\n"), 5, "DataType=zz: not an integer"),
         (format!("{HEAD}[1000]\nParameterName=x\nObjectType=0x3\n"), 5, "ObjectType=0x3"),
         (format!("{HEAD}[1000sub1]\nParameterName=x\nDataType=7\nAccessType=ro\n"), 3, "which has no [1000] section"),
-        (format!("{HEAD}[1000]\nParameterName=x\nDataType=7\nAccessType=ro\n[1000sub1]\nParameterName=y\n"), 7, "single value"),
-        (format!("{HEAD}[1000]\nParameterName=x\nDataType=8\nAccessType=ro\nDefaultValue=$NODEID+1\n"), 7, "$NODEID is only for integers"),
-        (format!("{HEAD}[1000]\nParameterName=x\nDataType=3\nAccessType=rw\nLowLimit=5\nHighLimit=-5\n"), 7, "LowLimit=5 is above HighLimit=-5"),
+        (
+            format!("{HEAD}[1000]\nParameterName=x\nDataType=7\nAccessType=ro\n[1000sub1]\nParameterName=y\n"),
+            7,
+            "single value",
+        ),
+        (
+            format!("{HEAD}[1000]\nParameterName=x\nDataType=8\nAccessType=ro\nDefaultValue=$NODEID+1\n"),
+            7,
+            "$NODEID is only for integers",
+        ),
+        (
+            format!("{HEAD}[1000]\nParameterName=x\nDataType=3\nAccessType=rw\nLowLimit=5\nHighLimit=-5\n"),
+            7,
+            "LowLimit=5 is above HighLimit=-5",
+        ),
         (format!("{HEAD}VendorNumber=2\n"), 3, "[DeviceInfo] VendorNumber again (first at line 2)"),
     ];
     for (text, line, what) in cases {
@@ -273,11 +297,12 @@ fn object_strategy() -> impl Strategy<Value = (u16, Object)> {
         proptest::collection::btree_map(any::<u8>(), variable_strategy(), 0..6),
     )
         .prop_map(|(i, name, t, subs)| (i, Object::compound(i, name, t, subs)));
-    (prop_oneof![single, compound], proptest::sample::select(ObjectCategory::ALL.to_vec()))
-        .prop_map(|((i, mut o), c)| {
+    (prop_oneof![single, compound], proptest::sample::select(ObjectCategory::ALL.to_vec())).prop_map(
+        |((i, mut o), c)| {
             o.category = c;
             (i, o)
-        })
+        },
+    )
 }
 
 fn description_strategy() -> impl Strategy<Value = Odd> {
@@ -290,21 +315,24 @@ fn description_strategy() -> impl Strategy<Value = Odd> {
         proptest::option::of(0u8..=64),
         any::<(bool, bool, bool)>(),
     )
-        .prop_map(|(vendor_name, vendor_number, product_number, baud_rates_kbit, nr, granularity, (a, b, c))| DeviceInfo {
-            vendor_name,
-            vendor_number,
-            product_number,
-            baud_rates_kbit,
-            nr_of_rx_pdo: nr,
-            granularity,
-            simple_boot_up_slave: a,
-            group_messaging: b,
-            lss_supported: c,
-            ..DeviceInfo::default()
+        .prop_map(|(vendor_name, vendor_number, product_number, baud_rates_kbit, nr, granularity, (a, b, c))| {
+            DeviceInfo {
+                vendor_name,
+                vendor_number,
+                product_number,
+                baud_rates_kbit,
+                nr_of_rx_pdo: nr,
+                granularity,
+                simple_boot_up_slave: a,
+                group_messaging: b,
+                lss_supported: c,
+                ..DeviceInfo::default()
+            }
         });
-    let commissioning = proptest::option::of((proptest::option::of(1u8..=127), proptest::option::of(any::<u32>())).prop_map(
-        |(node_id, baud)| Commissioning { node_id, baud_rate_kbit: baud, ..Commissioning::default() },
-    ));
+    let commissioning = proptest::option::of(
+        (proptest::option::of(1u8..=127), proptest::option::of(any::<u32>()))
+            .prop_map(|(node_id, baud)| Commissioning { node_id, baud_rate_kbit: baud, ..Commissioning::default() }),
+    );
     (
         device,
         proptest::option::of(nonempty_text()),

@@ -175,7 +175,9 @@ pub enum EdsProblem {
         index: u16,
     },
     /// A sub-index section of an object that is a single value.
-    #[error("[{section}]: object 0x{index:04X} is a single value (ObjectType 0x{object_type:X}) and has no sub-indices")]
+    #[error(
+        "[{section}]: object 0x{index:04X} is a single value (ObjectType 0x{object_type:X}) and has no sub-indices"
+    )]
     SubIndexOfSingleValue {
         /// The section.
         section: String,

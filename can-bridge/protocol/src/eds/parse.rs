@@ -65,7 +65,8 @@ struct Reader<'a> {
 /// Reads an EDS or DCF text; `file` names it in errors.
 pub(crate) fn parse(text: &str, file: &str) -> Result<ParsedEds, EdsError> {
     let ini = ini::tokenize(text).map_err(|(line, problem)| EdsError::Line { file: file.into(), line, problem })?;
-    let mut r = Reader { file, ini, warnings: Vec::new(), source: SourceMap { file: file.into(), ..SourceMap::default() } };
+    let mut r =
+        Reader { file, ini, warnings: Vec::new(), source: SourceMap { file: file.into(), ..SourceMap::default() } };
     let file_info = r.file_info();
     let device_info = r.device_info()?;
     let dummy_usage = r.dummy_usage()?;
@@ -102,10 +103,7 @@ impl<'a> Reader<'a> {
     /// An integer key in `min..=max` (`what` names the range in the error).
     fn integer(&self, s: &Section<'_>, e: &Entry<'_>, min: i128, max: i128, what: &str) -> Result<i128, EdsError> {
         let (v, _) = parse_integer(e.value).ok_or_else(|| {
-            self.at(
-                e.line,
-                EdsProblem::NotANumber { section: s.name.into(), key: e.key.into(), value: e.value.into() },
-            )
+            self.at(e.line, EdsProblem::NotANumber { section: s.name.into(), key: e.key.into(), value: e.value.into() })
         })?;
         if v < min || v > max {
             return Err(self.at(
@@ -147,10 +145,10 @@ impl<'a> Reader<'a> {
     }
 
     fn device_info(&mut self) -> Result<DeviceInfo, EdsError> {
-        let s = self
-            .ini
-            .section("DeviceInfo")
-            .ok_or_else(|| EdsError::File { file: self.file.into(), problem: EdsProblem::MissingSection { section: "DeviceInfo" } })?;
+        let s = self.ini.section("DeviceInfo").ok_or_else(|| EdsError::File {
+            file: self.file.into(),
+            problem: EdsProblem::MissingSection { section: "DeviceInfo" },
+        })?;
         let text = |k: &str| s.get(k).map(|e| e.value.to_string());
         let u32_of = |k: &str| self.optional_int(s, k, i128::from(u32::MAX)).map(|v| v.map(|v| v as u32));
         let mut baud_rates_kbit = BTreeSet::new();
@@ -197,7 +195,8 @@ impl<'a> Reader<'a> {
         let Some(s) = self.ini.section("Comments") else { return Ok(Vec::new()) };
         let Some(lines) = s.get("Lines") else { return Ok(Vec::new()) };
         let n = self.integer(s, lines, 0, 0xFFFF, "comment lines")?;
-        let found: Vec<String> = (1..=n).filter_map(|k| s.get(&format!("Line{k}")).map(|e| e.value.to_string())).collect();
+        let found: Vec<String> =
+            (1..=n).filter_map(|k| s.get(&format!("Line{k}")).map(|e| e.value.to_string())).collect();
         if found.len() as i128 != n {
             let (line, section) = (lines.line, s.name.to_string());
             self.warn(
@@ -263,7 +262,9 @@ impl<'a> Reader<'a> {
             };
             if o.object_type.is_single() {
                 let object_type = o.object_type.code();
-                return Err(self.at(s.line, EdsProblem::SubIndexOfSingleValue { section: s.name.into(), index, object_type }));
+                return Err(
+                    self.at(s.line, EdsProblem::SubIndexOfSingleValue { section: s.name.into(), index, object_type })
+                );
             }
             let v = self.variable(s, None)?;
             o.subs.insert(sub, v);
@@ -331,7 +332,9 @@ impl<'a> Reader<'a> {
         let values = ini.section(&format!("{index:04X}Value"));
         for k in 1..=n {
             let mut v = template.clone();
-            v.name = names.and_then(|ns| ns.get(&k.to_string())).map_or_else(|| format!("{}{k}", o.name), |e| e.value.into());
+            v.name = names
+                .and_then(|ns| ns.get(&k.to_string()))
+                .map_or_else(|| format!("{}{k}", o.name), |e| e.value.into());
             if let Some(e) = values.and_then(|vs| vs.get(&k.to_string())) {
                 let vs = values.unwrap_or(s);
                 v.parameter = self.value(vs, e, v.data_type)?;
@@ -402,9 +405,13 @@ impl<'a> Reader<'a> {
                     data_type: t,
                     reason: "not pairs of hexadecimal digits",
                 },
-                ValueError::NodeIdNotInteger => {
-                    EdsProblem::InvalidValue { section, key, value, data_type: t, reason: "$NODEID is only for integers" }
-                }
+                ValueError::NodeIdNotInteger => EdsProblem::InvalidValue {
+                    section,
+                    key,
+                    value,
+                    data_type: t,
+                    reason: "$NODEID is only for integers",
+                },
             };
             self.at(e.line, problem)
         })
@@ -423,7 +430,11 @@ impl<'a> Reader<'a> {
             if l > h {
                 let line = s.get("LowLimit").map_or(s.line, |e| e.line);
                 let text = |k: &str| s.get(k).map(|e| e.value.to_string()).unwrap_or_default();
-                let problem = EdsProblem::LimitsReversed { section: s.name.into(), low: text("LowLimit"), high: text("HighLimit") };
+                let problem = EdsProblem::LimitsReversed {
+                    section: s.name.into(),
+                    low: text("LowLimit"),
+                    high: text("HighLimit"),
+                };
                 return Err(self.at(line, problem));
             }
         }

@@ -177,13 +177,23 @@ impl ObjectDictionaryDescription {
     /// 0) of `direction` on node `node_id`; `Ok(None)` if the EDS has no communication object
     /// for it. Refused: a default that does not fit its field, a count (sub 0) beyond the
     /// entries that have a default.
-    pub fn default_pdo(&self, direction: PdoDirection, number: u16, node_id: u8) -> Result<Option<PdoDefault>, EdsError> {
+    pub fn default_pdo(
+        &self,
+        direction: PdoDirection,
+        number: u16,
+        node_id: u8,
+    ) -> Result<Option<PdoDefault>, EdsError> {
         self.pdo_values(direction, number, node_id, |v| v.default.as_ref())
     }
 
     /// The same from a DCF's configuration: `ParameterValue` where the file gives one,
     /// `DefaultValue` otherwise.
-    pub fn configured_pdo(&self, direction: PdoDirection, number: u16, node_id: u8) -> Result<Option<PdoDefault>, EdsError> {
+    pub fn configured_pdo(
+        &self,
+        direction: PdoDirection,
+        number: u16,
+        node_id: u8,
+    ) -> Result<Option<PdoDefault>, EdsError> {
         self.pdo_values(direction, number, node_id, Variable::value)
     }
 
@@ -206,7 +216,11 @@ impl ObjectDictionaryDescription {
                 _ => Err(self.error_at(
                     index,
                     sub,
-                    EdsProblem::PdoDefault { index, subindex: sub, reason: format!("default {} is no value in 0..={max}", show(v)) },
+                    EdsProblem::PdoDefault {
+                        index,
+                        subindex: sub,
+                        reason: format!("default {} is no value in 0..={max}", show(v)),
+                    },
                 )),
             }
         };

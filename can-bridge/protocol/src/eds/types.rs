@@ -432,7 +432,12 @@ impl Object {
 
     /// An ARRAY or RECORD object with sub-indices `subs`.
     #[must_use]
-    pub fn compound(index: u16, name: impl Into<String>, object_type: ObjectType, subs: BTreeMap<u8, Variable>) -> Self {
+    pub fn compound(
+        index: u16,
+        name: impl Into<String>,
+        object_type: ObjectType,
+        subs: BTreeMap<u8, Variable>,
+    ) -> Self {
         Self { name: name.into(), object_type, category: ObjectCategory::of_index(index), subs }
     }
 }
