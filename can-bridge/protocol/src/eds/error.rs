@@ -30,7 +30,7 @@ pub enum EdsError {
         /// Line number, from 1.
         line: usize,
         /// What is wrong.
-        problem: EdsProblem,
+        problem: Box<EdsProblem>,
     },
     /// A problem of the file as a whole (a section it lacks).
     #[error("{file}: {problem}")]
@@ -38,7 +38,7 @@ pub enum EdsError {
         /// The file as the caller named it.
         file: String,
         /// What is wrong.
-        problem: EdsProblem,
+        problem: Box<EdsProblem>,
     },
 }
 
@@ -48,7 +48,7 @@ impl EdsError {
     pub fn problem(&self) -> Option<&EdsProblem> {
         match self {
             Self::Io { .. } => None,
-            Self::Line { problem, .. } | Self::File { problem, .. } => Some(problem),
+            Self::Line { problem, .. } | Self::File { problem, .. } => Some(problem.as_ref()),
         }
     }
 

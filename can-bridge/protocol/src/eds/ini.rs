@@ -62,7 +62,13 @@ fn header(text: &str) -> Option<&str> {
 }
 
 /// Tokenises `text`; `Err((line, problem))` at the first line that is not INI.
-pub(crate) fn tokenize(text: &str) -> Result<Ini<'_>, (usize, EdsProblem)> {
+pub(crate) fn tokenize(text: &str) -> Result<Ini<'_>, (usize, Box<EdsProblem>)> {
+    tokenize_lines(text).map_err(|(line, p)| (line, Box::new(p)))
+}
+
+// private, and boxed by `tokenize` at once
+#[allow(clippy::result_large_err)]
+fn tokenize_lines(text: &str) -> Result<Ini<'_>, (usize, EdsProblem)> {
     let mut ini = Ini::default();
     let mut parser = Parser::new(text).auto_trim(true);
     loop {
@@ -128,7 +134,10 @@ mod tests {
 
     #[test]
     fn refusals_name_the_line() {
-        let e = |t| tokenize(t).unwrap_err();
+        let e = |t| {
+            let (line, problem) = tokenize(t).unwrap_err();
+            (line, *problem)
+        };
         assert!(matches!(e("a=1\n"), (1, EdsProblem::KeyOutsideSection { .. })));
         assert!(matches!(e("[A]\n\n[B\n"), (3, EdsProblem::Malformed { .. })));
         assert!(matches!(e("[A]\nnovalue\n"), (2, EdsProblem::Malformed { .. })));

@@ -192,9 +192,9 @@ impl ObjectDictionaryDescription {
     #[must_use]
     pub fn error_at(&self, index: u16, subindex: u8, problem: EdsProblem) -> EdsError {
         match (self.locate(index, Some(subindex)).or_else(|| self.locate(index, None)), &self.source) {
-            (Some((file, line)), _) => EdsError::Line { file: file.into(), line, problem },
-            (None, Some(s)) => EdsError::File { file: s.file.clone(), problem },
-            (None, None) => EdsError::File { file: "(EDS)".into(), problem },
+            (Some((file, line)), _) => EdsError::Line { file: file.into(), line, problem: Box::new(problem) },
+            (None, Some(s)) => EdsError::File { file: s.file.clone(), problem: Box::new(problem) },
+            (None, None) => EdsError::File { file: "(EDS)".into(), problem: Box::new(problem) },
         }
     }
 }

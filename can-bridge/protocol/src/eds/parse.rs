@@ -89,7 +89,7 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<ParsedEds, EdsError> {
 
 impl<'a> Reader<'a> {
     fn at(&self, line: usize, problem: EdsProblem) -> EdsError {
-        EdsError::Line { file: self.file.into(), line, problem }
+        EdsError::Line { file: self.file.into(), line, problem: Box::new(problem) }
     }
 
     fn warn(&mut self, line: Option<usize>, kind: EdsWarningKind) {
@@ -147,7 +147,7 @@ impl<'a> Reader<'a> {
     fn device_info(&mut self) -> Result<DeviceInfo, EdsError> {
         let s = self.ini.section("DeviceInfo").ok_or_else(|| EdsError::File {
             file: self.file.into(),
-            problem: EdsProblem::MissingSection { section: "DeviceInfo" },
+            problem: Box::new(EdsProblem::MissingSection { section: "DeviceInfo" }),
         })?;
         let text = |k: &str| s.get(k).map(|e| e.value.to_string());
         let u32_of = |k: &str| self.optional_int(s, k, i128::from(u32::MAX)).map(|v| v.map(|v| v as u32));

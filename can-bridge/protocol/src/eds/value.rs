@@ -118,7 +118,7 @@ pub(crate) fn parse_value(t: DataType, text: &str) -> Result<Option<Value>, Valu
 /// Pairs of hexadecimal digits, blanks between bytes allowed (as Python's `bytes.fromhex`).
 fn parse_hex_bytes(text: &str) -> Option<Vec<u8>> {
     let digits: Vec<u8> = text.bytes().filter(|b| !b.is_ascii_whitespace()).collect();
-    if digits.len() % 2 != 0 || !digits.iter().all(u8::is_ascii_hexdigit) {
+    if !digits.len().is_multiple_of(2) || !digits.iter().all(u8::is_ascii_hexdigit) {
         return None;
     }
     let nibble = |b: u8| char::from(b).to_digit(16).unwrap_or(0) as u8;

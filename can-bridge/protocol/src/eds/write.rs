@@ -31,6 +31,12 @@ impl Out {
         }
     }
 
+    fn opt(&mut self, key: &str, value: Option<impl std::fmt::Display>) {
+        if let Some(v) = value {
+            self.key(key, v);
+        }
+    }
+
     fn flag(&mut self, key: &str, value: bool) {
         self.key(key, u8::from(value));
     }
@@ -53,11 +59,11 @@ impl ObjectDictionaryDescription {
                 o.key("NodeID", n);
             }
             o.text("NodeName", c.node_name.as_ref());
-            c.baud_rate_kbit.map(|v| o.key("Baudrate", v));
-            c.net_number.map(|v| o.key("NetNumber", v));
+            o.opt("Baudrate", c.baud_rate_kbit);
+            o.opt("NetNumber", c.net_number);
             o.text("NetworkName", c.network_name.as_ref());
-            c.canopen_manager.map(|v| o.flag("CANopenManager", v));
-            c.lss_serial_number.map(|v| o.key("LSS_SerialNumber", v));
+            o.opt("CANopenManager", c.canopen_manager.map(u8::from));
+            o.opt("LSS_SerialNumber", c.lss_serial_number);
         }
         o.section("DummyUsage");
         for t in 1..=7u16 {
@@ -86,22 +92,22 @@ impl ObjectDictionaryDescription {
         let d = &self.device_info;
         o.section("DeviceInfo");
         o.text("VendorName", d.vendor_name.as_ref());
-        d.vendor_number.map(|v| o.key("VendorNumber", format_args!("0x{v:X}")));
+        o.opt("VendorNumber", d.vendor_number.map(|v| format!("0x{v:X}")));
         o.text("ProductName", d.product_name.as_ref());
-        d.product_number.map(|v| o.key("ProductNumber", format_args!("0x{v:X}")));
-        d.revision_number.map(|v| o.key("RevisionNumber", format_args!("0x{v:X}")));
+        o.opt("ProductNumber", d.product_number.map(|v| format!("0x{v:X}")));
+        o.opt("RevisionNumber", d.revision_number.map(|v| format!("0x{v:X}")));
         o.text("OrderCode", d.order_code.as_ref());
         for rate in BAUD_RATES_KBIT {
             o.flag(&format!("BaudRate_{rate}"), d.baud_rates_kbit.contains(&rate));
         }
         o.flag("SimpleBootUpMaster", d.simple_boot_up_master);
         o.flag("SimpleBootUpSlave", d.simple_boot_up_slave);
-        d.granularity.map(|v| o.key("Granularity", v));
-        d.dynamic_channels_supported.map(|v| o.key("DynamicChannelsSupported", v));
-        d.compact_pdo.map(|v| o.key("CompactPDO", v));
+        o.opt("Granularity", d.granularity);
+        o.opt("DynamicChannelsSupported", d.dynamic_channels_supported);
+        o.opt("CompactPDO", d.compact_pdo);
         o.flag("GroupMessaging", d.group_messaging);
-        d.nr_of_rx_pdo.map(|v| o.key("NrOfRXPDO", v));
-        d.nr_of_tx_pdo.map(|v| o.key("NrOfTXPDO", v));
+        o.opt("NrOfRXPDO", d.nr_of_rx_pdo);
+        o.opt("NrOfTXPDO", d.nr_of_tx_pdo);
         o.flag("LSS_Supported", d.lss_supported);
     }
 }
