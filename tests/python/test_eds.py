@@ -75,7 +75,8 @@ def test_import_od_reads_what_rust_wrote(exported):
             assert v.writable == (r.access in ("rw", "wo", "rwr", "rww")), where
         info = od.device_information
         assert (info.vendor_number, info.product_number, info.revision_number) == (0, 0x0402, 1)
-        assert info.nr_of_RXPDO == 1 and info.nr_of_TXPDO == 2
+        assert info.nr_of_RXPDO == len({r.index for r in rows if 0x1400 <= r.index <= 0x15FF})
+        assert info.nr_of_TXPDO == len({r.index for r in rows if 0x1800 <= r.index <= 0x19FF})
         assert info.allowed_baudrates == {1_000_000}
 
 
@@ -83,12 +84,23 @@ def test_default_pdos_from_the_dictionary(exported):
     for file, rows in exported.items():
         node_id = rows[0].node
         node = canopen.RemoteNode(node_id, canopen.import_od(file, node_id))
-        # the PDO configuration from the dictionary's defaults (no bus)
+        default = {(r.index, r.sub): r.default for r in rows}
+        # the PDO configuration from the dictionary's defaults (no bus), as the Rust side listed it
+        for pdo, comm in ((node.rpdo, 0x1400), (node.tpdo, 0x1800)):
+            assert len(pdo.map) == len({i for (i, _) in default if comm <= i < comm + 0x200})
+            for number, m in pdo.map.items():
+                # PdoMap.read(from_od=True) without its subscribe (there is no network here)
+                m.subscribe = lambda: None
+                m.read(from_od=True)
+                index = comm + number - 1
+                assert m.cob_id == default[(index, 1)] & 0x1FFFFFFF
+                assert m.trans_type == default[(index, 2)]
+                entries = [default[(index + 0x200, k)] for k in range(1, default[(index + 0x200, 0)] + 1)]
+                assert [(v.index, v.subindex, v.length) for v in m.map] == [
+                    (e >> 16, (e >> 8) & 0xFF, e & 0xFF) for e in entries if e
+                ]
+        # and they are the codecs' frames (rmc_can::cia402::pdo)
         rpdo1, tpdo1, tpdo2 = node.rpdo.map[1], node.tpdo.map[1], node.tpdo.map[2]
-        for m in (rpdo1, tpdo1, tpdo2):
-            # PdoMap.read(from_od=True) without its subscribe (there is no network here)
-            m.subscribe = lambda: None
-            m.read(from_od=True)
         assert rpdo1.cob_id == 0x200 + node_id and rpdo1.enabled
         assert tpdo1.cob_id == 0x180 + node_id and tpdo2.cob_id == 0x280 + node_id
         assert [v.index for v in rpdo1.map] == [0x6040, 0x6071]
