@@ -191,7 +191,8 @@ def joint_names(rmc, arm, robots):
 def effort_limits(urdf):
     """Effort limit per joint name from the URDF (`inf` where none or ≤ 0 is given)."""
     out = {}
-    for j in ET.parse(urdf).getroot().iter("joint"):
+    # direct children of <robot> only: a <transmission> holds <joint> elements too
+    for j in ET.parse(urdf).getroot().findall("joint"):
         lim = j.find("limit")
         e = float(lim.get("effort", "inf")) if lim is not None else math.inf
         out[j.get("name")] = e if e > 0 else math.inf
@@ -522,7 +523,8 @@ def write_reports(runs, load_errors, arm_list, law_list, out_dir, wall_s, title=
 
 
 def findings(runs, wall_s=None):
-    """Plain Markdown: every run that did not reach, grouped by cause, with the command that reproduces it."""
+    """Plain Markdown: every run that did not reach, grouped by cause (then by arm), with the command that
+    reproduces it."""
     groups = {}
     for r in runs:
         g = cause_group(r)
@@ -530,22 +532,35 @@ def findings(runs, wall_s=None):
             groups.setdefault(g, []).append(r)
     md = ["# Corpus sweep findings", ""]
     n_bad = sum(len(v) for v in groups.values())
-    md.append(f"{n_bad} of {len(runs)} runs did not reach their goal (final error > {TOLERANCE:g}).")
+    took = f" ({wall_s:.0f} s wall)" if wall_s else ""
+    md.append(f"{n_bad} of {len(runs)} runs did not reach their goal (final error > {TOLERANCE:g}){took}.")
     md.append("Paths: `$ERD` = the installed example-robot-data robots folder; rmc = target/release/rmc.")
+    md += ["", "| cause | runs | arms |", "|---|---:|---|"]
+    for g, rs in sorted(groups.items(), key=lambda kv: -len(kv[1])):
+        arms_ = sorted({r.arm for r in rs})
+        md.append(f"| {g} | {len(rs)} | {', '.join(arms_)} |")
     md.append("")
     for g, rs in sorted(groups.items(), key=lambda kv: -len(kv[1])):
         md += [f"## {g} ({len(rs)} runs)", ""]
+        by_arm = {}
         for r in rs:
-            d = r.diagnosis or {}
-            extra = ""
-            if d:
-                extra = f"; worst joint {d['worst_joint']} ({d['worst_joint_error']:.2e})"
-                if d.get("saturated_ticks"):
-                    extra += "; saturated ticks " + ", ".join(f"{j}: {k}" for j, k in d["saturated_ticks"].items())
-            fe = "" if r.final_error is None else f" final {r.final_error:.3g}"
-            md.append(f"- {r.arm} / {r.law} / {r.scenario}:{fe} {r.verdict} — {r.cause}{extra}")
-            md.append(f"  `{r.command()}`")
-        md.append("")
+            by_arm.setdefault(r.arm, []).append(r)
+        for arm, ars in by_arm.items():
+            md.append(f"### {arm} ({len(ars)} runs)")
+            md.append("")
+            for r in ars:
+                d = r.diagnosis or {}
+                extra = ""
+                if d:
+                    extra = f"; worst joint {d['worst_joint']} ({d['worst_joint_error']:.2e})"
+                    if d.get("saturated_ticks"):
+                        extra += "; ticks at the effort limit " + ", ".join(
+                            f"{j}: {k}" for j, k in d["saturated_ticks"].items()
+                        )
+                fe = "" if r.final_error is None else f" final {r.final_error:.3g}, RMS {r.rms_error:.3g};"
+                md.append(f"- {r.law} / {r.scenario}:{fe} {r.cause}{extra}")
+                md.append(f"  `{r.command()}`")
+            md.append("")
     return "\n".join(md) + "\n"
 
 
