@@ -216,7 +216,7 @@ def convergence_warning(stderr, joints):
     """The `warning:` line that says why the final error exceeds the tolerance, naming a joint of the arm or
     a task coordinate (the CLI's contract: `warning: final error E rad exceeds 1e-2 rad: worst joint NAME ...`);
     None if there is none."""
-    coords = {"x", "y", "z", "rx", "ry", "rz", "roll", "pitch", "yaw", "position", "orientation"}
+    coords = {"x", "y", "z", "rx", "ry", "rz", "roll", "pitch", "yaw"}
     for ln in stderr.splitlines():
         s = ln.strip()
         if not s.startswith("warning:") or "final error" not in s:

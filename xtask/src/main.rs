@@ -236,6 +236,21 @@ fn release_fmu_build() -> Result<bool, String> {
     run(Command::new(cargo()).args(["build", "--release", "-p", "rmc-cli", "-p", "rmc-fmu"]))
 }
 
+/// `cargo xtask corpus [--jobs N] [corpus.py options]`: the corpus sweep over every arm of
+/// tests/corpus/arms.toml (example-robot-data 6.0.0) × every law × three scenarios, with the release `rmc`;
+/// the table goes to `target/corpus/corpus.md` and `.json`. The arguments go to tests/python/corpus.py
+/// (`--jobs N` runs at a time, default 2; `--arms`, `--laws`, `--fast`, `--findings FILE`). Fails when any
+/// run FAILED. `cargo xtask test` runs the `fast = true` arms only (tests/python/test_corpus.py).
+fn corpus(args: &[String]) -> Result<bool, String> {
+    if !run(Command::new(cargo()).args(["build", "--release", "-p", "rmc-cli"]))? {
+        return Ok(false);
+    }
+    let Some(py) = python()? else {
+        return Err("tests/requirements.txt is missing: the corpus sweep needs its Python venv".into());
+    };
+    run(Command::new(&py).arg("tests/python/corpus.py").args(args).env("RMC_BIN", rmc_bin()))
+}
+
 const KEYS: [&str; 7] = ["rnea_ns", "crba_ns", "gravity_ns", "nle_ns", "aba_ns", "coriolis_ns", "regressor_ns"];
 
 /// Last JSON object line a command printed.
@@ -309,6 +324,7 @@ fn main() -> ExitCode {
         Some("demo") => demo(),
         Some("test") => test(),
         Some("bench") => bench(),
+        Some("corpus") => corpus(&std::env::args().skip(2).collect::<Vec<_>>()),
         _ => {
             eprintln!("usage: cargo xtask <demo|test>\n  demo  the main job: the bundled Panda's dynamics and costs, then every controller FMU closed around the arm FMU in fmpy (report in target/demo/<time>/)\n  test  every test suite (Rust, Python, vcan)\n  bench rmc against Pinocchio's C++ (downloads the pin wheel; not part of CI)");
             return ExitCode::from(2);
