@@ -59,8 +59,7 @@ def rmc_path():
     """The release `rmc` (RMC_BIN overrides; CARGO_TARGET_DIR is honoured)."""
     if os.environ.get("RMC_BIN"):
         return pathlib.Path(os.environ["RMC_BIN"])
-    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
-    return target / "release" / "rmc"
+    return target_dir() / "release" / "rmc"
 
 
 def robots_dir():
@@ -169,23 +168,27 @@ def scenario_args(scenario, arm, fraction):
 
 
 def joint_names(rmc, arm, robots):
-    """The arm's movable joints in model order, from `rmc info` (None and the error if it does not load)."""
-    cmd = [str(rmc), "info", *arm.arm_args(robots)]
-    out = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    """The arm's movable joints in model order (`joint_names` of `rmc dynamics` at no sample); (None, the
+    error line) if the arm does not load."""
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        f.write('{"samples": []}')
+    try:
+        cmd = [str(rmc), "dynamics", *arm.arm_args(robots), "--samples", f.name]
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    finally:
+        os.unlink(f.name)
     if out.returncode != 0:
         return None, first_error(out.stderr) or f"exit {out.returncode}"
-    names, in_table = [], False
-    for ln in out.stdout.splitlines():
-        words = ln.split()
-        if not words:
-            continue
-        if words[0] == "joint":
-            in_table = True
-        elif in_table and ln.startswith("  ") and not ln.startswith("   ") and words[0] != "at":
-            names.append(words[0])
-        elif in_table:
-            break
-    return names, None
+    try:
+        names = json.loads(out.stdout)["joint_names"]
+    except (json.JSONDecodeError, KeyError, TypeError):
+        return None, f"{shlex.join(cmd)} printed no joint_names"
+    return [str(n) for n in names], None
+
+
+def target_dir():
+    """The Cargo target folder (CARGO_TARGET_DIR honoured)."""
+    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 
 
 def effort_limits(urdf):
@@ -499,9 +502,8 @@ def write_reports(runs, load_errors, arm_list, law_list, out_dir, wall_s, title=
         settings = " ".join(a.arm_args("")[2:]) or "defaults"
         p = spec["payload_fraction"] * a.payload_kg
         err = f" **load error: {load_errors[a.name]}**" if a.name in load_errors else ""
-        md.append(
-            f"| {a.name} | `{a.file}` | `{settings}`{err} | {a.payload_kg:g} kg ({p:g} kg): {a.payload_note} | {a.licence} |"
-        )
+        payload = f"{a.payload_kg:g} kg ({p:g} kg): {a.payload_note}"
+        md.append(f"| {a.name} | `{a.file}` | `{settings}`{err} | {payload} | {a.licence} |")
     md += ["", "## Runs", ""]
     md.append("| arm | law | scenario | final error | RMS error | max τ | saturated | verdict | wall s | cause |")
     md.append("|---|---|---|---:|---:|---:|---:|---|---:|---|")
@@ -575,7 +577,7 @@ def main(argv=None):
     ap.add_argument("--fast", action="store_true", help="only the arms marked fast = true (the CI subset)")
     ap.add_argument("--arms", help="comma-separated arm names (default: every arm)")
     ap.add_argument("--laws", help="comma-separated law names (default: rmc sim --list)")
-    ap.add_argument("--out", default=str(ROOT / "target" / "corpus"), help="report folder (default target/corpus)")
+    ap.add_argument("--out", default=str(target_dir() / "corpus"), help="report folder (default target/corpus)")
     ap.add_argument("--rmc", help="rmc binary (default target/release/rmc)")
     ap.add_argument("--no-diagnose", action="store_true", help="skip the --out rerun of runs that did not reach")
     ap.add_argument("--findings", help="also write the grouped findings (Markdown) to this file")

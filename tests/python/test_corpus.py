@@ -43,7 +43,7 @@ def fast_sweep(rmc, robots):
     t0 = time.monotonic()
     runs, load_errors, joints, laws = corpus.sweep(FAST, jobs=2, rmc=rmc, robots=robots)
     wall = time.monotonic() - t0
-    out = pathlib.Path(corpus.rmc_path()).parents[1] / "corpus"
+    out = corpus.target_dir() / "corpus"
     md, js = corpus.write_reports(runs, load_errors, FAST, laws, out, wall, "Corpus sweep (fast subset)", jobs=2)
     for p in (md, js):
         p.write_text(corpus.relative_command(p.read_text(), robots, rmc))
@@ -150,7 +150,7 @@ def test_the_fast_table_holds_every_run(fast_sweep):
     runs = fast_sweep["runs"]
     assert len(runs) == len(FAST) * len(fast_sweep["laws"]) * len(corpus.SCENARIOS)
     assert {r.verdict for r in runs} <= set(corpus.VERDICTS)
-    out = pathlib.Path(corpus.rmc_path()).parents[1] / "corpus"
+    out = corpus.target_dir() / "corpus"
     doc = corpus.json.loads((out / "fast.json").read_text())
     assert len(doc["runs"]) == len(runs)
     assert sum(sum(c.values()) for c in doc["counts_per_law"].values()) == len(runs)
