@@ -467,6 +467,22 @@ def cause_group(r):
     return "non-convergence without saturation"
 
 
+def adaptive_vs_computed_torque(runs):
+    """Per arm and scenario, adaptive's final error beside computed torque's (the same initial model: adaptive
+    starts from it). Issue 13's bar: with model error and payload adaptive ends no worse than 2× computed
+    torque; rows where either run has no finite final error are left out."""
+    by = {(r.arm, r.law, r.scenario): r for r in runs}
+    rows = []
+    for (arm, law, sc), r in by.items():
+        ct = by.get((arm, "computed-torque", sc))
+        if law != "adaptive" or ct is None or not (finite(r.final_error) and finite(ct.final_error)):
+            continue
+        ratio = r.final_error / ct.final_error if ct.final_error > 0 else math.inf
+        rows.append({"arm": arm, "scenario": sc, "adaptive": r.final_error, "computed_torque": ct.final_error,
+                     "ratio": ratio})
+    return rows
+
+
 def write_reports(runs, load_errors, arm_list, law_list, out_dir, wall_s, title="Corpus sweep", jobs=2):
     """target/corpus/<name>.md and .json."""
     out_dir = pathlib.Path(out_dir)
@@ -484,6 +500,7 @@ def write_reports(runs, load_errors, arm_list, law_list, out_dir, wall_s, title=
         "load_errors": load_errors,
         "counts_per_law": counts(runs, "law"),
         "counts_per_scenario": counts(runs, "scenario"),
+        "adaptive_vs_computed_torque": adaptive_vs_computed_torque(runs),
         "runs": [{**dataclasses.asdict(r), "cmd": r.command()} for r in runs],
     }
     stem = "fast" if title.endswith("(fast subset)") else "corpus"
@@ -497,6 +514,14 @@ def write_reports(runs, load_errors, arm_list, law_list, out_dir, wall_s, title=
     md += ["", "## Verdicts per law", "", summary_table(runs, "law", "law"), ""]
     md += ["## Verdicts per scenario", "", summary_table(runs, "scenario", "scenario"), ""]
     md += ["## Verdicts per arm", "", summary_table(runs, "arm", "arm"), ""]
+    md += ["## Adaptive against computed torque (final error)", ""]
+    md += ["| arm | scenario | adaptive | computed-torque | ratio |", "|---|---|---:|---:|---:|"]
+    for row in adaptive_vs_computed_torque(runs):
+        md.append(
+            f"| {row['arm']} | {row['scenario']} | {row['adaptive']:.2e} | {row['computed_torque']:.2e} | "
+            f"{row['ratio']:.3g} |"
+        )
+    md += [""]
     md += ["## Arms", "", "| arm | file | settings | payload class (P) | licence |", "|---|---|---|---|---|"]
     for a in arm_list:
         settings = " ".join(a.arm_args("")[2:]) or "defaults"

@@ -161,3 +161,14 @@ def test_the_fast_table_holds_every_run(fast_sweep):
     for r in runs:
         if not r.cause.startswith(("error", "load", "panic", "timeout", "no JSON")):
             assert corpus.finite(r.final_error) or r.verdict == "FAILED"
+
+
+def test_adaptive_ends_no_worse_than_twice_computed_torque_with_model_error(fast_sweep):
+    """Issue 13: adaptive starts from computed torque's model, so with model error and payload its final error
+    is at most 2× computed torque's (or within the tolerance)."""
+    rows = [r for r in corpus.adaptive_vs_computed_torque(fast_sweep["runs"]) if r["scenario"] == "model-error"]
+    assert rows, "no arm has both runs finite"
+    worse = [r for r in rows if r["adaptive"] > max(2 * r["computed_torque"], corpus.TOLERANCE)]
+    assert not worse, "adaptive ends worse than 2× computed torque: " + "; ".join(
+        f"{r['arm']}: {r['adaptive']:.3g} vs {r['computed_torque']:.3g}" for r in worse
+    )
