@@ -530,6 +530,12 @@ def write_reports(runs, load_errors, arm_list, law_list, out_dir, wall_s, title=
         payload = f"{a.payload_kg:g} kg ({p:g} kg): {a.payload_note}"
         md.append(f"| {a.name} | `{a.file}` | `{settings}`{err} | {payload} | {a.licence} |")
     md += ["", "## Runs", ""]
+    md.append(
+        "saturated: rmc's `saturated_steps`; in parentheses per joint its `saturated_steps_per_joint` where "
+        "`--json` gives it, else the ticks at the URDF effort limit in the `--out` rerun. wall s: the whole "
+        "`rmc sim` process. Worst joint: |q_i − q_ref,i| at the end of the `--out` rerun."
+    )
+    md.append("")
     md.append("| arm | law | scenario | final error | RMS error | max τ | saturated | verdict | wall s | cause |")
     md.append("|---|---|---|---:|---:|---:|---:|---|---:|---|")
     for r in runs:
