@@ -541,7 +541,7 @@ def write_reports(runs, load_errors, arm_list, law_list, out_dir, wall_s, title=
     for r in runs:
         sat = _fmt(r.saturated_steps)
         per = r.saturated_steps_per_joint or (r.diagnosis or {}).get("saturated_ticks")
-        if per:
+        if per and any(per.values()):
             sat += " (" + ", ".join(f"{j} {k}" for j, k in per.items() if k) + ")"
         cause = r.cause.replace("|", "\\|")
         if r.diagnosis:

@@ -97,7 +97,12 @@ def ok(final, **kw):
 
 
 JOINTS = ["shoulder", "elbow", "wrist"]
-WARNING = "warning: final error 3.1e-02 rad exceeds 1e-2 rad: worst joint elbow 3.0e-02 rad (saturated 512 ticks)"
+# the CLI's wording (rmc_core::simulation::Diagnosis)
+WARNING = (
+    "warning: final error 3.10e-2 rad exceeds 1e-2 rad: worst joint elbow (3.00e-2 rad); likely cause: joint "
+    "elbow saturated at its effort limit 28 N.m in 512 of 3000 steps"
+)
+TASK_WARNING = "warning: final error 5.00e-1 m exceeds 1e-2 m: worst coordinate z (4.00e-1 m); likely cause: ..."
 
 
 @pytest.mark.parametrize(
@@ -109,7 +114,7 @@ WARNING = "warning: final error 3.1e-02 rad exceeds 1e-2 rad: worst joint elbow 
         (0, ok(0.5), WARNING, "warned"),
         (0, ok(0.5), WARNING.replace("elbow", "knee"), "FAILED"),  # names no joint of this arm
         (0, ok(0.5), "warning: joint elbow has no effort limit", "FAILED"),  # a load warning is no reason
-        (0, ok(0.5), "warning: final error 0.5 m exceeds 1e-2 m: worst coordinate z 0.4 m", "warned"),
+        (0, ok(0.5), TASK_WARNING, "warned"),
         (0, ok(float("nan")), "", "FAILED"),
         (0, ok(0.0, max_torque=None), "", "FAILED"),  # serde_json writes NaN as null
         (0, None, "", "FAILED"),
