@@ -17,8 +17,10 @@ Each run gets one verdict, read from its `--json` summary, exit status and stder
 * `FAILED`: a non-zero exit (load error, CLI error, non-finite state), a panic, a non-finite summary, a
   timeout, or a silent non-convergence (not reached and no such warning).
 
-A run that did not reach is diagnosed from a second run with `--out` (its CSV time series): the worst joint
-at the end, and per joint the ticks at which |τ_i| sat at its URDF effort limit. The table (arm × law ×
+A run that did not reach is diagnosed: the worst joint (task-space laws: coordinate) at the end and the
+saturated ticks per joint, from `--json`'s `final_error_per_coordinate` and `saturated_steps_per_joint`
+where rmc prints them, else from a second run with `--out` (its CSV time series: |q_i − q_ref,i| at the
+end, the ticks at which |τ_i| sat at its URDF effort limit). The table (arm × law ×
 scenario: final / RMS error, max |τ|, saturated steps, verdict, wall time) is written as Markdown and JSON.
 
     tests/.venv/bin/python tests/python/corpus.py [--jobs 2] [--fast] [--arms ur5,panda] [--laws pid,adaptive]
@@ -310,6 +312,12 @@ def execute(run, joints):
         run.max_torque = summary.get("max_torque")
         run.saturated_steps = summary.get("saturated_steps")
         run.saturated_steps_per_joint = _saturation_per_joint(summary, joints)
+        per = summary.get("final_error_per_coordinate")
+        if run.final_error is not None and isinstance(per, dict) and per and all(map(finite, per.values())):
+            # rmc names the worst coordinate itself (a joint, or x/y/z for task-space laws): no rerun needed
+            worst = max(per, key=per.get)
+            sat = {j: k for j, k in (run.saturated_steps_per_joint or {}).items() if k}
+            run.diagnosis = {"worst_joint": worst, "worst_joint_error": per[worst], "saturated_ticks": sat}
     run.warnings = [ln.strip() for ln in stderr.splitlines() if ln.strip().startswith("warning:")]
     run.verdict, run.cause = classify(rc, summary, stderr, joints, timed_out)
     return run
@@ -409,7 +417,7 @@ def sweep(arm_list, law_list=None, jobs=2, diagnose_failures=True, rmc=None, rob
                     cache[a.name] = effort_limits(a.urdf(robots))
                 r.diagnosis = diagnose(r, joints[r.arm], cache[a.name])
 
-            bad = [r for r in todo if r.verdict != "reached" and finite(r.final_error)]
+            bad = [r for r in todo if r.verdict != "reached" and finite(r.final_error) and r.diagnosis is None]
             list(pool.map(diag, bad))
     return runs, load_errors, joints, law_list
 
@@ -546,7 +554,7 @@ def write_reports(runs, load_errors, arm_list, law_list, out_dir, wall_s, title=
         cause = r.cause.replace("|", "\\|")
         if r.diagnosis:
             d = r.diagnosis
-            cause += f" [worst joint {d['worst_joint']} {d['worst_joint_error']:.2e}]"
+            cause += f" [worst {d['worst_joint']} {d['worst_joint_error']:.2e}]"
         md.append(
             f"| {r.arm} | {r.law} | {r.scenario} | {_fmt(r.final_error)} | {_fmt(r.rms_error)} | "
             f"{_fmt(r.max_torque, '.3g')} | {sat} | {r.verdict} | {_fmt(r.wall_s, '.1f')} | {cause} |"
@@ -585,7 +593,7 @@ def findings(runs, wall_s=None):
                 d = r.diagnosis or {}
                 extra = ""
                 if d:
-                    extra = f"; worst joint {d['worst_joint']} ({d['worst_joint_error']:.2e})"
+                    extra = f"; worst {d['worst_joint']} ({d['worst_joint_error']:.2e})"
                     if d.get("saturated_ticks"):
                         extra += "; ticks at the effort limit " + ", ".join(
                             f"{j}: {k}" for j, k in d["saturated_ticks"].items()

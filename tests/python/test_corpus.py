@@ -145,7 +145,7 @@ def test_no_run_fails(fast_sweep, arm, scenario):
     lines = []
     for r in bad:
         d = r.diagnosis or {}
-        where = f" [worst joint {d['worst_joint']} {d['worst_joint_error']:.2e}]" if d else ""
+        where = f" [worst {d['worst_joint']} {d['worst_joint_error']:.2e}]" if d else ""
         lines.append(f"  {r.law}: {r.cause}{where}\n    {r.command()}")
     if bad:
         pytest.fail(f"{arm} / {scenario}: {len(bad)} of {len(runs)} laws FAILED:\n" + "\n".join(lines), pytrace=False)
