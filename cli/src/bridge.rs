@@ -242,9 +242,9 @@ fn finish(o: &RunOutcome) -> Result<(), CliError> {
     for w in &o.rt.warnings {
         eprintln!("warning: {w}");
     }
-    println!("real time         {}", o.rt);
-    println!("{}", o.stats);
-    println!("{}", o.report);
+    crate::print_report_line(format_args!("real time         {}", o.rt));
+    crate::print_report_line(format_args!("{}", o.stats));
+    crate::print_report_line(format_args!("{}", o.report));
     if let Some(e) = &o.transport_error {
         eprintln!("error: transport: {e}");
     }

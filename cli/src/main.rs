@@ -14,8 +14,20 @@ mod log;
 mod plot;
 mod sim;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
+
+/// The control law `rmc sim` runs and `rmc fmu controller` starts with when `--controller` is not given, as a
+/// literal for `concat!` (usage lines).
+#[macro_export]
+macro_rules! default_controller {
+    () => {
+        "computed-torque"
+    };
+}
+
+/// The default control law of `rmc sim` and `rmc fmu controller`.
+pub const DEFAULT_CONTROLLER: &str = default_controller!();
 
 /// Errors of the command-line tool.
 #[derive(Debug, thiserror::Error)]
@@ -118,8 +130,52 @@ enum Command {
     Log(log::LogArgs),
 }
 
+/// The command line, parsed: every (sub)command takes a negative number as a value (`--duration -1` is the
+/// value -1, refused by the command with its own message, not an unknown option `-1`).
+fn parse() -> Cli {
+    fn negative_numbers_are_values(cmd: clap::Command) -> clap::Command {
+        let names: Vec<String> = cmd.get_subcommands().map(|c| c.get_name().to_string()).collect();
+        names.iter().fold(cmd.allow_negative_numbers(true), |cmd, name| cmd.mut_subcommand(name, negative_numbers_are_values))
+    }
+    // `rmc sim --list` needs no arm
+    let cmd = Cli::command().mut_subcommand("sim", |c| c.mut_arg("urdf", |a| a.required(false).required_unless_present("list")));
+    let mut matches = negative_numbers_are_values(cmd).get_matches();
+    Cli::from_arg_matches_mut(&mut matches).unwrap_or_else(|e| e.exit())
+}
+
+/// A reader that stops reading (`rmc info ... | head -1`) ends the command quietly: the default action of
+/// SIGPIPE (the process ends, as `cat` and `grep` do; the shell sees status 141) instead of Rust's default
+/// (the signal ignored, every later `println!` a panic "failed printing to stdout: Broken pipe").
+///
+/// Not for `rmc bridge`: a master that drives an arm must not die because a pipe on its stderr closed
+/// mid-run; it prints its report at the end with [`print_report_line`], which drops the line on a closed
+/// stdout.
+fn quiet_on_closed_pipe(command: &Command) {
+    #[cfg(target_os = "linux")]
+    if !matches!(command, Command::Bridge(_)) {
+        // SAFETY: restoring a signal's default disposition before any other thread exists.
+        unsafe {
+            libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = command;
+}
+
+/// Prints one line on stdout for a command that keeps SIGPIPE ignored (`rmc bridge`): a closed stdout drops
+/// the line quietly; another write error is reported on stderr.
+pub fn print_report_line(line: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    if let Err(e) = writeln!(std::io::stdout(), "{line}") {
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            eprintln!("error: cannot write to stdout: {e}");
+        }
+    }
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = parse();
+    quiet_on_closed_pipe(&cli.command);
     let result = match &cli.command {
         Command::Sim(a) => sim::run(a),
         Command::Dynamics(a) => dynamics::run(a),
@@ -133,6 +189,8 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // the reader went away (SIGPIPE ignored, or a write that raced it): nothing to say
+        Err(CliError::Write { source, .. }) if source.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(CliError::BridgeStopped { code, message }) => {
             eprintln!("error: bridge stopped: {message}");
             ExitCode::from(code)

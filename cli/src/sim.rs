@@ -15,12 +15,18 @@ use std::path::PathBuf;
 
 /// Arguments of `rmc sim`.
 #[derive(Args, Debug)]
+#[command(override_usage = concat!(
+    "rmc sim --urdf <FILE> [--controller <NAME>, default ",
+    crate::default_controller!(),
+    "] [OPTIONS]\n       rmc sim --list"
+))]
 pub struct SimArgs {
+    /// The arm (absent only with --list).
     #[command(flatten)]
-    arm: ArmArgs,
-    /// Control law (see `rmc sim --list`).
-    #[arg(long, value_name = "NAME", required_unless_present = "list")]
-    controller: Option<String>,
+    arm: Option<ArmArgs>,
+    /// Control law (see `rmc sim --list`); the same default as `rmc fmu controller`.
+    #[arg(long, value_name = "NAME", default_value = crate::DEFAULT_CONTROLLER)]
+    controller: String,
     /// List the control laws and their parameters, then exit.
     #[arg(long)]
     list: bool,
@@ -77,6 +83,9 @@ fn input(msg: impl Into<String>) -> CliError {
     CliError::Input(msg.into())
 }
 
+/// The names `--trajectory` takes besides a file.
+const BUILT_IN_TRAJECTORIES: [&str; 3] = ["quintic", "sine", "excite"];
+
 /// The reference the run follows.
 fn trajectory(args: &SimArgs, model: &Model) -> Result<(JointTrajectory, DefaultRun), CliError> {
     let run = DefaultRun::from_model(model)?;
@@ -84,6 +93,12 @@ fn trajectory(args: &SimArgs, model: &Model) -> Result<(JointTrajectory, Default
         "quintic" => run.quintic(),
         "sine" => run.sine(),
         "excite" => run.excite(),
+        file if !std::path::Path::new(file).exists() => {
+            return Err(input(format!(
+                "--trajectory {file}: no such file; the built-in references are {} (or give a CSV file `t,q_1..q_n`)",
+                BUILT_IN_TRAJECTORIES.join(", ")
+            )))
+        }
         file => JointTrajectory::from(Spline::from_csv_file(file, Some(model.nv()))?),
     };
     let limits: Vec<_> = model.joints().iter().map(|j| *j.limits()).collect();
@@ -200,12 +215,12 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
         list();
         return Ok(());
     }
-    let name = args.controller.as_deref().ok_or_else(|| input("--controller NAME is required"))?;
-    let law = LawKind::from_name(name)?;
+    let law = LawKind::from_name(&args.controller)?;
     if args.ik && law.space() == rmc_core::control::Space::Task {
         return Err(input(format!("--ik turns a task-space move into a joint reference for a joint-space controller; {} tracks the task space itself", law.name())));
     }
-    let model = args.arm.load()?;
+    let arm = args.arm.as_ref().ok_or_else(|| input("--urdf FILE is required (only --list works without an arm)"))?;
+    let model = arm.load()?;
     let n = model.nv();
     if !(args.rate > 0.0 && args.rate.is_finite()) {
         return Err(input(format!("--rate {} must be a positive number of Hz", args.rate)));

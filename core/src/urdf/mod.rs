@@ -21,6 +21,7 @@ mod inertial;
 mod locks;
 mod mass_matrix;
 mod merge;
+mod syntax;
 mod tree;
 
 pub(crate) use mass_matrix::check_mass_matrix;
@@ -140,7 +141,12 @@ impl Model {
     }
 
     /// Loads a model from URDF text, with what was accepted but questionable.
+    ///
+    /// The text is first checked as XML (`syntax::check`): a truncated or malformed file, a missing required
+    /// attribute or a numeric attribute that is not a number is an [`Error::Urdf`] whose message starts with
+    /// `line L, column C:` and says what was expected.
     pub fn from_urdf_str_with_warnings(text: &str, opts: &LoadOptions) -> Result<(Model, Vec<LoadWarning>)> {
+        syntax::check(text)?;
         let robot = urdf_rs::read_from_string(text).map_err(|e| Error::Urdf { message: e.to_string() })?;
         Self::from_urdf_with_warnings(&robot, opts)
     }
