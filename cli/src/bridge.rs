@@ -134,7 +134,7 @@ struct Prepared {
 fn prepare(args: &BridgeArgs) -> Result<Prepared, CliError> {
     let model = args.arm.load()?;
     let config =
-        BridgeConfig::from_file(&args.config).map_err(|e| CliError::in_file(&args.config, rmc_can::Error::from(e)))?;
+        crate::dbc::load_config(&args.config).map_err(|e| CliError::in_file(&args.config, rmc_can::Error::from(e)))?;
     let problems = config.validate_all(&model.joint_names());
     if !problems.is_empty() {
         return Err(CliError::in_file(&args.config, CliError::InvalidConfig { problems }));

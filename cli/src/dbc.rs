@@ -20,10 +20,20 @@ pub struct DbcArgs {
     output: Option<PathBuf>,
 }
 
+/// Reads a bridge configuration and prints on stderr, one `note:` line per table, the keys the file left out
+/// and the default each took (the configuration's one rule for defaulted keys: printed where used).
+pub fn load_config(path: &Path) -> Result<BridgeConfig, rmc_can::ConfigError> {
+    let (cfg, defaults) = BridgeConfig::from_file_with_defaults(path)?;
+    for d in &defaults {
+        eprintln!("note: {}: not set, default used: {d}", path.display());
+    }
+    Ok(cfg)
+}
+
 /// The DBC text for `config` (one bus or all).
 pub fn generate(config: &Path, bus: Option<&str>) -> Result<String, CliError> {
     let in_file = |e: rmc_can::ConfigError| CliError::in_file(config, rmc_can::Error::from(e));
-    let cfg = BridgeConfig::from_file(config).map_err(in_file)?;
+    let cfg = load_config(config).map_err(in_file)?;
     let problems = cfg.structural_problems();
     if !problems.is_empty() {
         return Err(CliError::in_file(config, CliError::InvalidConfig { problems }));

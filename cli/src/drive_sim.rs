@@ -88,6 +88,7 @@ fn input(e: impl std::fmt::Display) -> CliError {
 /// Builds the simulator (model, configuration, options) without opening any bus.
 fn build<F: embedded_can::Frame + Clone>(args: &DriveSimArgs) -> Result<DriveSim<F>, CliError> {
     let model = args.arm.load()?;
+    let _ = crate::dbc::load_config(&args.config); // the defaults used, on stderr; SimConfig reports errors
     let file = SimConfig::from_file(&args.config).map_err(|e| CliError::in_file(&args.config, e))?;
     let mut faults = file.faults;
     faults.extend(args.faults.iter().copied());

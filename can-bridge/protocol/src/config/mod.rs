@@ -46,15 +46,18 @@
 //! |---|---|
 //! | `types.rs` | the parsed configuration: [`BridgeConfig`], [`JointConfig`] (with its CiA 402 / MIT unit conversions), [`BusConfig`], [`MasterConfig`], [`SafetyConfig`] |
 //! | `parse.rs` | [`BridgeConfig::from_toml_str`]: unknown keys are errors; protocol-specific keys are required / forbidden per joint |
+//! | `defaults.rs` | [`BridgeConfig::from_toml_str_with_defaults`]: which keys the file left out and the value each took, for the tools to print where they use them |
 //! | `validate.rs` | [`BridgeConfig::validate`]: values, buses, node ids, CAN id collisions, the arm's movable joints, the bus-load plan ([`BridgeConfig::bus_loads`]) |
 //!
 //! `[[fault]]` tables belong to the drive simulator (`rmc-drive-sim`), which reads them from the
 //! same file; the bridge skips them.
 
+mod defaults;
 mod parse;
 mod types;
 mod validate;
 
+pub use defaults::DefaultsUsed;
 pub use parse::{DEFAULT_KD_MAX, DEFAULT_KP_MAX};
 pub use types::{
     BridgeConfig, BusConfig, Cia402Params, Direction, JointConfig, JointProtocol, MasterConfig, MitParams, Protocol,
