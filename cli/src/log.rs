@@ -93,19 +93,38 @@ fn max_error(r: &LogRecord) -> f64 {
     r.q.iter().zip(&r.q_ref).map(|(q, q_ref)| (q - q_ref).abs()).fold(0.0, f64::max)
 }
 
+/// The CSV columns (conventions: [`crate::csv`], the joint columns named as in `rmc sim`'s timeseries.csv):
+/// `cycle`, `tick` (−1 before the controller starts), `activated`, `t [s]`, then per joint q, q̇, the
+/// reference (q, q̇, q̈), the controller's torque, the torque commanded after the bridge's limits, the drive's
+/// measured torque and its statusword, then the cycle's wake-up latency, its duration and its phase. The bridge's
+/// joints are revolute (its drives are rotary), so the units are rad and N·m.
 fn csv_header(joints: &[String]) -> String {
-    let mut cols = vec!["cycle".to_string(), "tick".to_string(), "activated".to_string(), "t".to_string()];
-    for prefix in ["q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau_ctrl", "tau_cmd", "tau_meas", "statusword"] {
-        cols.extend(joints.iter().map(|j| format!("{prefix}_{j}")));
+    use crate::csv::{joint_columns, Quantity};
+    let joints: Vec<(String, rmc_core::JointKind)> =
+        joints.iter().map(|j| (j.clone(), rmc_core::JointKind::Revolute)).collect();
+    let mut cols = vec!["cycle".to_string(), "tick".to_string(), "activated".to_string(), "t [s]".to_string()];
+    for (prefix, quantity) in [
+        ("q", Quantity::Position),
+        ("qd", Quantity::Velocity),
+        ("q_ref", Quantity::Position),
+        ("qd_ref", Quantity::Velocity),
+        ("qdd_ref", Quantity::Acceleration),
+        ("tau_ctrl", Quantity::Effort),
+        ("tau_cmd", Quantity::Effort),
+        ("tau_meas", Quantity::Effort),
+    ] {
+        cols.extend(joint_columns(prefix, quantity, &joints));
     }
-    cols.extend(["wake_latency_ns", "cycle_time_ns", "phase"].map(String::from));
+    cols.extend(joints.iter().map(|(j, _)| format!("statusword_{j}")));
+    cols.extend(["wake_latency [ns]", "cycle_time [ns]", "phase"].map(String::from));
     cols.join(",")
 }
 
 fn csv_row(r: &LogRecord) -> String {
-    let mut row = vec![r.cycle.to_string(), r.tick.to_string(), u8::from(r.activated).to_string(), format!("{}", r.t)];
+    use crate::csv::float;
+    let mut row = vec![r.cycle.to_string(), r.tick.to_string(), u8::from(r.activated).to_string(), float(r.t)];
     for v in [&r.q, &r.qd, &r.q_ref, &r.qd_ref, &r.qdd_ref, &r.tau_ctrl, &r.tau_cmd, &r.tau_meas] {
-        row.extend(v.iter().map(|x| format!("{x}")));
+        row.extend(v.iter().map(|x| float(*x)));
     }
     row.extend(r.statusword.iter().map(|s| format!("0x{s:04X}")));
     row.push(r.wake_latency_ns.to_string());
@@ -238,7 +257,9 @@ mod tests {
         let h = csv_header(&joints);
         let row = csv_row(&r);
         assert_eq!(h.split(',').count(), row.split(',').count());
-        assert!(h.starts_with("cycle,tick,activated,t,q_a,q_b,qd_a"));
+        assert!(h.starts_with("cycle,tick,activated,t [s],q_a [rad],q_b [rad],qd_a [rad/s]"), "{h}");
+        let names: std::collections::HashSet<&str> = h.split(',').collect();
+        assert_eq!(names.len(), h.split(',').count(), "no column twice: {h}");
         assert!(row.contains("0x0237"));
         assert!((max_error(&r) - 0.05).abs() < 1e-15);
     }

@@ -5,6 +5,7 @@
 mod arm;
 mod bench;
 mod bridge;
+mod csv;
 mod dbc;
 mod drive_sim;
 mod dynamics;

@@ -320,7 +320,7 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
         b.finish_and_clear();
     }
     if let Some(dir) = &args.out {
-        write_outputs(dir, &model, &records, &summary)?;
+        write_outputs(dir, &model, law, &records, &summary)?;
     }
     print_summary(&summary, args.json, law)
 }
@@ -346,26 +346,58 @@ fn print_summary(s: &Summary, json: bool, law: LawKind) -> Result<(), CliError> 
     Ok(())
 }
 
-fn write_outputs(dir: &std::path::Path, model: &Model, records: &[Record], summary: &Summary) -> Result<(), CliError> {
+/// The per-tick columns of `timeseries.csv` (conventions: [`crate::csv`]): `t [s]`, `q_<joint>`, `q_ref_<joint>`,
+/// `tau_<joint>`; for a task-space law the tip position `x_x..x_z [m]` and its reference `x_ref_x..x_ref_z [m]`
+/// (forward kinematics of q and of q_ref: the task reference the laws track); `error` (the true tracking
+/// error, rad or m), `e_norm` (the controller's own error norm, from the measured state), `lyapunov`,
+/// `saturated` (joints at their effort limit).
+fn csv_header(model: &Model, task_space: bool) -> Vec<String> {
+    use crate::csv::{joint_columns, Quantity};
+    let joints: Vec<(String, rmc_core::JointKind)> =
+        model.joints().iter().map(|j| (j.name().to_string(), j.kind())).collect();
+    let mut header = vec!["t [s]".to_string()];
+    header.extend(joint_columns("q", Quantity::Position, &joints));
+    header.extend(joint_columns("q_ref", Quantity::Position, &joints));
+    header.extend(joint_columns("tau", Quantity::Effort, &joints));
+    if task_space {
+        for prefix in ["x", "x_ref"] {
+            header.extend(["x", "y", "z"].map(|c| format!("{prefix}_{c} [m]")));
+        }
+    }
+    let unit = if task_space { "m" } else { "rad" };
+    header.extend([format!("error [{unit}]"), format!("e_norm [{unit}]"), "lyapunov".into(), "saturated".into()]);
+    header
+}
+
+fn write_outputs(
+    dir: &std::path::Path,
+    model: &Model,
+    law: LawKind,
+    records: &[Record],
+    summary: &Summary,
+) -> Result<(), CliError> {
+    use crate::csv::float;
     std::fs::create_dir_all(dir).map_err(|e| input(format!("cannot create {}: {e}", dir.display())))?;
-    let n = model.nv();
     let path = dir.join("timeseries.csv");
     let file = std::fs::File::create(&path).map_err(|e| input(format!("cannot write {}: {e}", path.display())))?;
     let mut w = std::io::BufWriter::new(file);
-    let mut header = vec!["t".to_string()];
-    for prefix in ["q", "q_ref", "tau"] {
-        header.extend((1..=n).map(|i| format!("{prefix}_{i}")));
-    }
-    header.extend(["error", "e_norm", "lyapunov", "saturated"].map(String::from));
+    let task_space = law.space() == rmc_core::control::Space::Task;
     let io = |e: std::io::Error| input(format!("cannot write {}: {e}", path.display()));
-    writeln!(w, "{}", header.join(",")).map_err(io)?;
+    writeln!(w, "{}", csv_header(model, task_space).join(",")).map_err(io)?;
+    let (mut ws, tip) = (rmc_core::Workspace::new(model), model.tip_frame());
+    let mut tip_position = |q: &[f64]| -> Result<[f64; 3], CliError> {
+        rmc_core::forward_kinematics(model, &mut ws, q)?;
+        let p = ws.o_m_f[tip].translation;
+        Ok([p.x, p.y, p.z])
+    };
     for r in records {
-        let mut row = vec![format!("{}", r.t)];
-        row.extend(r.q.iter().chain(&r.q_ref).chain(&r.tau).map(|v| format!("{v}")));
-        row.push(format!("{}", r.error));
-        row.push(format!("{}", r.e_norm));
-        row.push(format!("{}", r.lyapunov));
-        row.push(format!("{}", r.saturated));
+        let mut row = vec![float(r.t)];
+        row.extend(r.q.iter().chain(&r.q_ref).chain(&r.tau).map(|v| float(*v)));
+        if task_space {
+            let (x, x_ref) = (tip_position(&r.q)?, tip_position(&r.q_ref)?);
+            row.extend(x.iter().chain(&x_ref).map(|v| float(*v)));
+        }
+        row.extend([float(r.error), float(r.e_norm), float(r.lyapunov), r.saturated.to_string()]);
         writeln!(w, "{}", row.join(",")).map_err(io)?;
     }
     w.flush().map_err(io)?;

@@ -59,7 +59,7 @@ fn csv_plot_and_torn_tail() {
     assert!(ok);
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 1 + 99, "header + every complete record");
-    assert!(lines[0].starts_with("cycle,tick,activated,t,q_joint1,q_joint2,"));
+    assert!(lines[0].starts_with("cycle,tick,activated,t [s],q_joint1 [rad],q_joint2 [rad],"), "{}", lines[0]);
     // values printed by Rust's shortest round-trip formatting parse back bit for bit
     for (k, line) in lines[1..].iter().enumerate() {
         let cols: Vec<&str> = line.split(',').collect();

@@ -76,11 +76,14 @@ class SimRun:
         with open(pathlib.Path(directory) / "timeseries.csv", newline="") as f:
             rows = list(csv.reader(f))
         header, data = rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
-        col = {h: j for j, h in enumerate(header)}
-        self.n = sum(1 for h in header if h.startswith("q_") and not h.startswith("q_ref"))
+        # `name [unit]` columns; per joint `q_<joint>`, `q_ref_<joint>`, `tau_<joint>` in the URDF's order
+        names = [h.split(" [")[0] for h in header]
+        col = {h: j for j, h in enumerate(names)}
+        self.n = names.index("q_ref_" + names[1][len("q_"):]) - 1
+        self.joints = [h[len("q_"):] for h in names[1 : 1 + self.n]]
 
         def block(prefix):
-            return data[:, [col[f"{prefix}_{i}"] for i in range(1, self.n + 1)]]
+            return data[:, [col[f"{prefix}_{j}"] for j in self.joints]]
 
         self.t = data[:, col["t"]]
         self.q, self.q_ref, self.tau = block("q"), block("q_ref"), block("tau")
