@@ -157,12 +157,14 @@ fn draw(log: &LogContents, png: &Path) -> Result<(), Box<dyn std::error::Error>>
     // the tracking error means something only while the controller runs (tick ≥ 0)
     let running: Vec<&LogRecord> = log.records.iter().filter(|r| r.tick >= 0).collect();
     let recs = &log.records;
-    let root = BitMapBackend::new(png, (1000, 800)).into_drawing_area();
+    let root = BitMapBackend::new(png, (1190, 800)).into_drawing_area();
     root.fill(&WHITE)?;
-    let (top, bottom) = root.split_vertically(400);
+    let entries: Vec<(String, RGBColor)> =
+        log.header.joints.iter().enumerate().map(|(i, j)| (j.clone(), crate::plot::joint_color(i))).collect();
+    let plot_area = crate::plot::with_legend(&root, &entries, 50)?;
+    let (top, bottom) = plot_area.split_vertically(400);
     let t0 = recs.first().map_or(0.0, |r| r.t);
     let t1 = recs.last().map_or(1.0, |r| r.t).max(t0 + 1e-9);
-    let joints = &log.header.joints;
     let e =
         running.iter().flat_map(|r| r.q.iter().zip(&r.q_ref).map(|(a, b)| (a - b).abs())).fold(1e-9, f64::max) * 1.05;
     let mut chart = ChartBuilder::on(&top)
@@ -172,17 +174,12 @@ fn draw(log: &LogContents, png: &Path) -> Result<(), Box<dyn std::error::Error>>
         .y_label_area_size(70)
         .build_cartesian_2d(t0..t1, -e..e)?;
     chart.configure_mesh().x_desc("t [s]").y_desc("error [rad]").draw()?;
-    for (i, name) in joints.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        chart
-            .draw_series(LineSeries::new(
-                running.iter().filter(|r| i < r.q.len() && i < r.q_ref.len()).map(|r| (r.t, r.q[i] - r.q_ref[i])),
-                color.stroke_width(1),
-            ))?
-            .label(name.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+    for (i, (_, color)) in entries.iter().enumerate() {
+        chart.draw_series(LineSeries::new(
+            running.iter().filter(|r| i < r.q.len() && i < r.q_ref.len()).map(|r| (r.t, r.q[i] - r.q_ref[i])),
+            color.stroke_width(2),
+        ))?;
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
     let m = recs
         .iter()
         .flat_map(|r| r.tau_cmd.iter().chain(&r.tau_meas))
@@ -196,8 +193,7 @@ fn draw(log: &LogContents, png: &Path) -> Result<(), Box<dyn std::error::Error>>
         .y_label_area_size(70)
         .build_cartesian_2d(t0..t1, -m..m)?;
     chart.configure_mesh().x_desc("t [s]").y_desc("tau [N.m]").draw()?;
-    for (i, _) in joints.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
+    for (i, (_, color)) in entries.iter().enumerate() {
         chart.draw_series(LineSeries::new(
             recs.iter().filter(|r| i < r.tau_cmd.len()).map(|r| (r.t, r.tau_cmd[i])),
             color.stroke_width(2),

@@ -516,3 +516,65 @@ fn the_massless_pybullet_base_of_the_iiwa_is_ignored() {
     // links 1..7: 4 + 4 + 3 + 2.7 + 1.7 + 1.8 + 0.3 kg, summed in f64
     assert_relative_eq!(m.total_mass(), 17.5, max_relative = 1e-15);
 }
+
+/// The message of a URDF error (panics on any other error).
+fn urdf_message(e: Error) -> String {
+    match e {
+        Error::Urdf { message } => message,
+        other => panic!("expected Error::Urdf, got {other}"),
+    }
+}
+
+#[test]
+fn a_truncated_or_malformed_file_names_the_file_the_line_and_what_was_expected() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/ur5.urdf");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let dir = std::env::temp_dir().join(format!("rmc-urdf-syntax-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let load = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        (p.display().to_string(), urdf_message(Model::from_urdf_file(&p, &LoadOptions::default()).unwrap_err()))
+    };
+    // every cut of the file at a line end after `<robot>` is an error that says the file may be truncated:
+    // at the end, naming the open tag, or (inside a comment) where the unclosed markup starts
+    let robot = text.find("<robot").unwrap();
+    let ends: Vec<usize> = text.match_indices('\n').map(|(i, _)| i).filter(|&i| i > robot).collect();
+    let mut at_the_end = 0;
+    for &cut in ends.iter().step_by(7).take_while(|&&c| c + 20 < text.len()) {
+        let (file, m) = load("cut.urdf", &text[..cut]);
+        assert!(m.starts_with(&format!("{file}: line ")) && m.ends_with("is the file truncated?"), "cut at {cut}: {m}");
+        if m.contains("unexpected end of file") {
+            let last_line = text[..cut].lines().count();
+            assert!(m.starts_with(&format!("{file}: line {last_line}, column ")), "cut at {cut}: {m}");
+            assert!(m.contains("expected `</") && m.contains("opened at line "), "{m}");
+            at_the_end += 1;
+        } else {
+            assert!(m.contains("not found before end of input"), "{m}");
+        }
+    }
+    assert!(at_the_end > 10, "{at_the_end} cuts reported at the end");
+    // a cut inside an attribute value: the tag where it starts
+    let at = text.find(r#"<limit effort="150.0""#).unwrap();
+    let line = text[..at].lines().count();
+    let column = at - text[..at].rfind('\n').unwrap();
+    let (file, m) = load("cut.urdf", &text[..at + 17]);
+    assert_eq!(
+        m,
+        format!(
+            "{file}: line {line}, column {column}: syntax error: attribute value not closed: `\"` not found before end \
+             of input; is the file truncated?"
+        )
+    );
+    // a bad attribute value, where the attribute is
+    let (file, m) = load("bad.urdf", &text.replacen(r#"effort="150.0""#, r#"effort="15O""#, 1));
+    assert_eq!(m, format!("{file}: line {line}, column {}: `<limit effort=\"15O\">`: expected a number", column + 7));
+    let (file, m) = load("bad.urdf", &text.replacen(r#"<axis xyz="0 0 1"/>"#, r#"<axis xyz="0 1"/>"#, 1));
+    assert!(m.starts_with(&format!("{file}: line ")) && m.ends_with("`<axis xyz=\"0 1\">`: expected 3 numbers separated by spaces"), "{m}");
+    let (_, m) = load("bad.urdf", &text.replacen(r#"type="revolute""#, r#"type="revolut""#, 1));
+    assert!(m.ends_with("`<joint type=\"revolut\">`: expected one of revolute, continuous, prismatic, fixed, floating, planar, spherical"), "{m}");
+    // a mismatched end tag
+    let (_, m) = load("bad.urdf", &text.replacen("</link>", "</joint>", 1));
+    assert!(m.contains("expected `</link>`, but `</joint>` was found"), "{m}");
+    std::fs::remove_dir_all(&dir).ok();
+}

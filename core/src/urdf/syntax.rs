@@ -115,6 +115,7 @@ pub(crate) fn check(text: &str) -> Result<()> {
                         let (l, c) = line_column(text, *o);
                         format!("{e} (`<{name}>` opened at line {l}, column {c})")
                     }
+                    (quick_xml::Error::Syntax(_), _) => format!("{e}; is the file truncated?"),
                     _ => e.to_string(),
                 };
                 return Err(at(text, reader.error_position() as usize, what));
