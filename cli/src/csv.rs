@@ -63,6 +63,7 @@ mod tests {
         }
         assert_eq!(float(0.5), "0.5");
         assert_eq!(float(1e-14), "1e-14");
-        assert_eq!(float(1000.0), "1000");
+        assert_eq!(float(1000.0), "1e3");
+        assert_eq!(float(1234.5), "1234.5");
     }
 }

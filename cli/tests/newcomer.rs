@@ -136,7 +136,8 @@ fn list_needs_no_arm_and_the_controller_default_is_shown_and_shared() {
     );
     // the same default in `rmc sim` and `rmc fmu controller`
     let default_of = |help: &str| {
-        let at = help.find("--controller <NAME>").expect("--controller in help");
+        // the option's own entry, not the usage line
+        let at = help.find("\n      --controller <NAME>").expect("--controller in help");
         let rest = &help[at..];
         let d = rest.find("[default: ").expect("a default") + "[default: ".len();
         rest[d..rest[d..].find(']').unwrap() + d].to_string()
@@ -289,7 +290,7 @@ fn info_shows_damping_friction_and_the_joints_without_an_effort_limit() {
 fn a_broken_urdf_names_the_file_the_line_and_what_was_expected() {
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(root("core/robots/ur5.urdf")).unwrap();
-    // cut inside the 63rd line's `<limit>` attribute value
+    // cut inside the 63rd line's `<limit>` attribute value: quick-xml points at the tag's `<`
     let cut = text.find(r#"<limit effort="150.0""#).unwrap() + r#"<limit effort="15"#.len();
     let truncated = dir.path().join("ur5_truncated.urdf");
     std::fs::write(&truncated, &text[..cut]).unwrap();
@@ -298,8 +299,8 @@ fn a_broken_urdf_names_the_file_the_line_and_what_was_expected() {
     assert_eq!(
         err,
         format!(
-            "error: URDF: {}: line 63, column 11: syntax error: attribute value not closed: `\"` not found before end \
-             of input\n",
+            "error: URDF: {}: line 63, column 5: syntax error: attribute value not closed: `\"` not found before end \
+             of input; is the file truncated?\n",
             truncated.display()
         )
     );
