@@ -136,10 +136,13 @@ enum Command {
 fn parse() -> Cli {
     fn negative_numbers_are_values(cmd: clap::Command) -> clap::Command {
         let names: Vec<String> = cmd.get_subcommands().map(|c| c.get_name().to_string()).collect();
-        names.iter().fold(cmd.allow_negative_numbers(true), |cmd, name| cmd.mut_subcommand(name, negative_numbers_are_values))
+        names
+            .iter()
+            .fold(cmd.allow_negative_numbers(true), |cmd, name| cmd.mut_subcommand(name, negative_numbers_are_values))
     }
     // `rmc sim --list` needs no arm
-    let cmd = Cli::command().mut_subcommand("sim", |c| c.mut_arg("urdf", |a| a.required(false).required_unless_present("list")));
+    let cmd = Cli::command()
+        .mut_subcommand("sim", |c| c.mut_arg("urdf", |a| a.required(false).required_unless_present("list")));
     let mut matches = negative_numbers_are_values(cmd).get_matches();
     Cli::from_arg_matches_mut(&mut matches).unwrap_or_else(|e| e.exit())
 }

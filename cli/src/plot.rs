@@ -97,7 +97,8 @@ pub fn error_and_torque(dir: &Path, model: &Model, records: &[Record], summary: 
             .y_desc(format!("error [{unit}]"))
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()?;
-        chart.draw_series(LineSeries::new(records.iter().map(|r| (r.t, r.error.max(lo))), PALETTE[0].stroke_width(2)))?;
+        chart
+            .draw_series(LineSeries::new(records.iter().map(|r| (r.t, r.error.max(lo))), PALETTE[0].stroke_width(2)))?;
         root.present()?;
     }
     // torques

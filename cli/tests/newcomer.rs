@@ -68,8 +68,7 @@ fn a_closed_pipe_ends_every_printing_command_quietly() {
     let (log, urdf) = (log.to_str().unwrap(), ur5());
     let config = root("can-bridge/examples/ur5.toml");
     let samples = dir.path().join("s.json");
-    std::fs::write(&samples, r#"{"samples": [{"q": [0,0,0,0,0,0], "v": [0,0,0,0,0,0], "a": [0,0,0,0,0,0]}]}"#)
-        .unwrap();
+    std::fs::write(&samples, r#"{"samples": [{"q": [0,0,0,0,0,0], "v": [0,0,0,0,0,0], "a": [0,0,0,0,0,0]}]}"#).unwrap();
     let cases: Vec<Vec<&str>> = vec![
         vec!["info", "--urdf", &urdf],
         vec!["sim", "--urdf", &urdf, "--duration", "0.05"],
@@ -103,7 +102,8 @@ fn negative_numbers_are_values_with_the_commands_own_message() {
         ("--payload", "-1.5", "error: --payload -1.5 must be ≥ 0 kg\n"),
         ("--noise", "-2", "error: --noise -2 must be ≥ 0 counts\n"),
     ] {
-        for args in [vec!["sim", "--urdf", &urdf, flag, value], vec!["sim", "--urdf", &urdf, &format!("{flag}={value}")]]
+        for args in
+            [vec!["sim", "--urdf", &urdf, flag, value], vec!["sim", "--urdf", &urdf, &format!("{flag}={value}")]]
         {
             let (ok, _, err) = rmc(&args);
             assert!(!ok);
@@ -213,7 +213,8 @@ fn sim_and_log_csvs_share_units_names_and_number_format() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("sim");
     let planar = root("core/robots/planar2.urdf");
-    let (ok, _, err) = rmc(&["sim", "--urdf", planar.to_str().unwrap(), "--duration", "0.2", "--out", out.to_str().unwrap()]);
+    let (ok, _, err) =
+        rmc(&["sim", "--urdf", planar.to_str().unwrap(), "--duration", "0.2", "--out", out.to_str().unwrap()]);
     assert!(ok, "{err}");
     let (header, rows) = parse_csv(&std::fs::read_to_string(out.join("timeseries.csv")).unwrap());
     assert_eq!(
@@ -240,8 +241,17 @@ fn sim_and_log_csvs_share_units_names_and_number_format() {
 fn a_task_space_run_has_the_tip_and_its_reference() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("task");
-    let (ok, _, err) =
-        rmc(&["sim", "--urdf", &ur5(), "--controller", "task-space-pd", "--duration", "0.3", "--out", out.to_str().unwrap()]);
+    let (ok, _, err) = rmc(&[
+        "sim",
+        "--urdf",
+        &ur5(),
+        "--controller",
+        "task-space-pd",
+        "--duration",
+        "0.3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(ok, "{err}");
     let (header, rows) = parse_csv(&std::fs::read_to_string(out.join("timeseries.csv")).unwrap());
     check_conventions(&header, &rows);
@@ -249,8 +259,8 @@ fn a_task_space_run_has_the_tip_and_its_reference() {
     let (x, x_ref, e) = (col("x_x [m]"), col("x_ref_x [m]"), col("error [m]"));
     for row in &rows {
         let v = |i: usize| row[i].parse::<f64>().unwrap();
-        let d = ((v(x) - v(x_ref)).powi(2) + (v(x + 1) - v(x_ref + 1)).powi(2) + (v(x + 2) - v(x_ref + 2)).powi(2))
-            .sqrt();
+        let d =
+            ((v(x) - v(x_ref)).powi(2) + (v(x + 1) - v(x_ref + 1)).powi(2) + (v(x + 2) - v(x_ref + 2)).powi(2)).sqrt();
         // the error column is the tip position error |x − x_ref|
         assert!((d - v(e)).abs() <= 1e-12 * (1.0 + d), "{d} vs {}", v(e));
     }
@@ -314,5 +324,8 @@ fn a_broken_urdf_names_the_file_the_line_and_what_was_expected() {
     let bad = dir.path().join("ur5_bad.urdf");
     std::fs::write(&bad, text.replacen(r#"effort="150.0""#, r#"effort="15O""#, 1)).unwrap();
     let (_, _, err) = rmc(&["info", "--urdf", bad.to_str().unwrap()]);
-    assert_eq!(err, format!("error: URDF: {}: line 63, column 12: `<limit effort=\"15O\">`: expected a number\n", bad.display()));
+    assert_eq!(
+        err,
+        format!("error: URDF: {}: line 63, column 12: `<limit effort=\"15O\">`: expected a number\n", bad.display())
+    );
 }

@@ -570,7 +570,11 @@ fn a_truncated_or_malformed_file_names_the_file_the_line_and_what_was_expected()
     let (file, m) = load("bad.urdf", &text.replacen(r#"effort="150.0""#, r#"effort="15O""#, 1));
     assert_eq!(m, format!("{file}: line {line}, column {}: `<limit effort=\"15O\">`: expected a number", column + 7));
     let (file, m) = load("bad.urdf", &text.replacen(r#"<axis xyz="0 0 1"/>"#, r#"<axis xyz="0 1"/>"#, 1));
-    assert!(m.starts_with(&format!("{file}: line ")) && m.ends_with("`<axis xyz=\"0 1\">`: expected 3 numbers separated by spaces"), "{m}");
+    assert!(
+        m.starts_with(&format!("{file}: line "))
+            && m.ends_with("`<axis xyz=\"0 1\">`: expected 3 numbers separated by spaces"),
+        "{m}"
+    );
     let (_, m) = load("bad.urdf", &text.replacen(r#"type="revolute""#, r#"type="revolut""#, 1));
     assert!(m.ends_with("`<joint type=\"revolut\">`: expected one of revolute, continuous, prismatic, fixed, floating, planar, spherical"), "{m}");
     // a mismatched end tag

@@ -149,7 +149,9 @@ pub(crate) fn check(text: &str) -> Result<()> {
                             ),
                         ))
                     }
-                    None if !seen_root => Err(at(text, text.len(), "no `<robot>` element: is this a URDF file?".into())),
+                    None if !seen_root => {
+                        Err(at(text, text.len(), "no `<robot>` element: is this a URDF file?".into()))
+                    }
                     None => Ok(()),
                 };
             }

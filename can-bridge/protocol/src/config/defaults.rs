@@ -30,8 +30,11 @@ impl fmt::Display for DefaultsUsed {
 /// The absent keys of `table` among the fields of `value` (serialized the way the file would hold them).
 fn absent<T: serde::Serialize>(name: String, file: Option<&toml::Table>, value: &T) -> Option<DefaultsUsed> {
     let toml::Value::Table(all) = toml::Value::try_from(value).ok()? else { return None };
-    let keys: Vec<(String, String)> =
-        all.into_iter().filter(|(k, _)| !file.is_some_and(|t| t.contains_key(k))).map(|(k, v)| (k, v.to_string())).collect();
+    let keys: Vec<(String, String)> = all
+        .into_iter()
+        .filter(|(k, _)| !file.is_some_and(|t| t.contains_key(k)))
+        .map(|(k, v)| (k, v.to_string()))
+        .collect();
     (!keys.is_empty()).then_some(DefaultsUsed { table: name, keys })
 }
 
@@ -71,7 +74,9 @@ impl BridgeConfig {
                 ("offset_counts", j.offset_counts.to_string()),
             ];
             match &j.protocol {
-                JointProtocol::Cia402(p) => keys.push(("velocity_counts_per_rad_s", p.velocity_counts_per_rad_s.to_string())),
+                JointProtocol::Cia402(p) => {
+                    keys.push(("velocity_counts_per_rad_s", p.velocity_counts_per_rad_s.to_string()))
+                }
                 JointProtocol::Mit(p) => keys.extend([
                     ("t_max_reply", p.t_max_reply.to_string()),
                     ("kp_max", p.kp_max.to_string()),
@@ -93,7 +98,9 @@ impl BridgeConfig {
     }
 
     /// Reads a TOML file and parses it with [`BridgeConfig::from_toml_str_with_defaults`].
-    pub fn from_file_with_defaults(path: impl AsRef<std::path::Path>) -> Result<(Self, Vec<DefaultsUsed>), ConfigError> {
+    pub fn from_file_with_defaults(
+        path: impl AsRef<std::path::Path>,
+    ) -> Result<(Self, Vec<DefaultsUsed>), ConfigError> {
         Self::from_toml_str_with_defaults(&std::fs::read_to_string(path)?)
     }
 }
@@ -116,7 +123,10 @@ mod tests {
         let safety = used.iter().find(|d| d.table == "[safety]").expect("[safety] defaults");
         assert_eq!(safety.keys.len(), fields(toml::Value::try_from(SafetyConfig::default()).unwrap()), "{safety}");
         let text = safety.to_string();
-        assert!(text.starts_with("[safety]: abort_connection_option = 3,") && text.contains("stop = \"quick-stop\""), "{text}");
+        assert!(
+            text.starts_with("[safety]: abort_connection_option = 3,") && text.contains("stop = \"quick-stop\""),
+            "{text}"
+        );
         // setting a key removes it, and only it
         let t = format!("{BASE}\n[master]\nrate_hz = 500\n");
         let (_, used) = BridgeConfig::from_toml_str_with_defaults(&t).unwrap();
