@@ -15,12 +15,18 @@ use std::path::PathBuf;
 
 /// Arguments of `rmc sim`.
 #[derive(Args, Debug)]
+#[command(override_usage = concat!(
+    "rmc sim --urdf <FILE> [--controller <NAME>, default ",
+    crate::default_controller!(),
+    "] [OPTIONS]\n       rmc sim --list"
+))]
 pub struct SimArgs {
+    /// The arm (absent only with --list).
     #[command(flatten)]
-    arm: ArmArgs,
-    /// Control law (see `rmc sim --list`).
-    #[arg(long, value_name = "NAME", required_unless_present = "list")]
-    controller: Option<String>,
+    arm: Option<ArmArgs>,
+    /// Control law (see `rmc sim --list`); the same default as `rmc fmu controller`.
+    #[arg(long, value_name = "NAME", default_value = crate::DEFAULT_CONTROLLER)]
+    controller: String,
     /// List the control laws and their parameters, then exit.
     #[arg(long)]
     list: bool,
@@ -77,6 +83,9 @@ fn input(msg: impl Into<String>) -> CliError {
     CliError::Input(msg.into())
 }
 
+/// The names `--trajectory` takes besides a file.
+const BUILT_IN_TRAJECTORIES: [&str; 3] = ["quintic", "sine", "excite"];
+
 /// The reference the run follows.
 fn trajectory(args: &SimArgs, model: &Model) -> Result<(JointTrajectory, DefaultRun), CliError> {
     let run = DefaultRun::from_model(model)?;
@@ -84,6 +93,12 @@ fn trajectory(args: &SimArgs, model: &Model) -> Result<(JointTrajectory, Default
         "quintic" => run.quintic(),
         "sine" => run.sine(),
         "excite" => run.excite(),
+        file if !std::path::Path::new(file).exists() => {
+            return Err(input(format!(
+                "--trajectory {file}: no such file; the built-in references are {} (or give a CSV file `t,q_1..q_n`)",
+                BUILT_IN_TRAJECTORIES.join(", ")
+            )))
+        }
         file => JointTrajectory::from(Spline::from_csv_file(file, Some(model.nv()))?),
     };
     let limits: Vec<_> = model.joints().iter().map(|j| *j.limits()).collect();
@@ -200,12 +215,12 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
         list();
         return Ok(());
     }
-    let name = args.controller.as_deref().ok_or_else(|| input("--controller NAME is required"))?;
-    let law = LawKind::from_name(name)?;
+    let law = LawKind::from_name(&args.controller)?;
     if args.ik && law.space() == rmc_core::control::Space::Task {
         return Err(input(format!("--ik turns a task-space move into a joint reference for a joint-space controller; {} tracks the task space itself", law.name())));
     }
-    let model = args.arm.load()?;
+    let arm = args.arm.as_ref().ok_or_else(|| input("--urdf FILE is required (only --list works without an arm)"))?;
+    let model = arm.load()?;
     let n = model.nv();
     if !(args.rate > 0.0 && args.rate.is_finite()) {
         return Err(input(format!("--rate {} must be a positive number of Hz", args.rate)));
@@ -305,7 +320,7 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
         b.finish_and_clear();
     }
     if let Some(dir) = &args.out {
-        write_outputs(dir, &model, &records, &summary)?;
+        write_outputs(dir, &model, law, &records, &summary)?;
     }
     print_summary(&summary, args.json, law)
 }
@@ -331,26 +346,58 @@ fn print_summary(s: &Summary, json: bool, law: LawKind) -> Result<(), CliError> 
     Ok(())
 }
 
-fn write_outputs(dir: &std::path::Path, model: &Model, records: &[Record], summary: &Summary) -> Result<(), CliError> {
+/// The per-tick columns of `timeseries.csv` (conventions: [`crate::csv`]): `t [s]`, `q_<joint>`, `q_ref_<joint>`,
+/// `tau_<joint>`; for a task-space law the tip position `x_x..x_z [m]` and its reference `x_ref_x..x_ref_z [m]`
+/// (forward kinematics of q and of q_ref: the task reference the laws track); `error` (the true tracking
+/// error, rad or m), `e_norm` (the controller's own error norm, from the measured state), `lyapunov`,
+/// `saturated` (joints at their effort limit).
+fn csv_header(model: &Model, task_space: bool) -> Vec<String> {
+    use crate::csv::{joint_columns, Quantity};
+    let joints: Vec<(String, rmc_core::JointKind)> =
+        model.joints().iter().map(|j| (j.name().to_string(), j.kind())).collect();
+    let mut header = vec!["t [s]".to_string()];
+    header.extend(joint_columns("q", Quantity::Position, &joints));
+    header.extend(joint_columns("q_ref", Quantity::Position, &joints));
+    header.extend(joint_columns("tau", Quantity::Effort, &joints));
+    if task_space {
+        for prefix in ["x", "x_ref"] {
+            header.extend(["x", "y", "z"].map(|c| format!("{prefix}_{c} [m]")));
+        }
+    }
+    let unit = if task_space { "m" } else { "rad" };
+    header.extend([format!("error [{unit}]"), format!("e_norm [{unit}]"), "lyapunov".into(), "saturated".into()]);
+    header
+}
+
+fn write_outputs(
+    dir: &std::path::Path,
+    model: &Model,
+    law: LawKind,
+    records: &[Record],
+    summary: &Summary,
+) -> Result<(), CliError> {
+    use crate::csv::float;
     std::fs::create_dir_all(dir).map_err(|e| input(format!("cannot create {}: {e}", dir.display())))?;
-    let n = model.nv();
     let path = dir.join("timeseries.csv");
     let file = std::fs::File::create(&path).map_err(|e| input(format!("cannot write {}: {e}", path.display())))?;
     let mut w = std::io::BufWriter::new(file);
-    let mut header = vec!["t".to_string()];
-    for prefix in ["q", "q_ref", "tau"] {
-        header.extend((1..=n).map(|i| format!("{prefix}_{i}")));
-    }
-    header.extend(["error", "e_norm", "lyapunov", "saturated"].map(String::from));
+    let task_space = law.space() == rmc_core::control::Space::Task;
     let io = |e: std::io::Error| input(format!("cannot write {}: {e}", path.display()));
-    writeln!(w, "{}", header.join(",")).map_err(io)?;
+    writeln!(w, "{}", csv_header(model, task_space).join(",")).map_err(io)?;
+    let (mut ws, tip) = (rmc_core::Workspace::new(model), model.tip_frame());
+    let mut tip_position = |q: &[f64]| -> Result<[f64; 3], CliError> {
+        rmc_core::forward_kinematics(model, &mut ws, q)?;
+        let p = ws.o_m_f[tip].translation;
+        Ok([p.x, p.y, p.z])
+    };
     for r in records {
-        let mut row = vec![format!("{}", r.t)];
-        row.extend(r.q.iter().chain(&r.q_ref).chain(&r.tau).map(|v| format!("{v}")));
-        row.push(format!("{}", r.error));
-        row.push(format!("{}", r.e_norm));
-        row.push(format!("{}", r.lyapunov));
-        row.push(format!("{}", r.saturated));
+        let mut row = vec![float(r.t)];
+        row.extend(r.q.iter().chain(&r.q_ref).chain(&r.tau).map(|v| float(*v)));
+        if task_space {
+            let (x, x_ref) = (tip_position(&r.q)?, tip_position(&r.q_ref)?);
+            row.extend(x.iter().chain(&x_ref).map(|v| float(*v)));
+        }
+        row.extend([float(r.error), float(r.e_norm), float(r.lyapunov), r.saturated.to_string()]);
         writeln!(w, "{}", row.join(",")).map_err(io)?;
     }
     w.flush().map_err(io)?;
