@@ -21,6 +21,7 @@ mod inertial;
 mod locks;
 mod mass_matrix;
 mod merge;
+mod prune;
 mod syntax;
 mod tree;
 
@@ -144,10 +145,12 @@ impl Model {
     ///
     /// The text is first checked as XML (`syntax::check`): a truncated or malformed file, a missing required
     /// attribute or a numeric attribute that is not a number is an [`Error::Urdf`] whose message starts with
-    /// `line L, column C:` and says what was expected.
+    /// `line L, column C:` and says what was expected. Visual, collision and material elements are then cut
+    /// out (`prune::dynamics_only`): the model uses none of them, and a malformed one cannot refuse an arm.
     pub fn from_urdf_str_with_warnings(text: &str, opts: &LoadOptions) -> Result<(Model, Vec<LoadWarning>)> {
         syntax::check(text)?;
-        let robot = urdf_rs::read_from_string(text).map_err(|e| Error::Urdf { message: e.to_string() })?;
+        let robot = urdf_rs::read_from_string(&prune::dynamics_only(text))
+            .map_err(|e| Error::Urdf { message: e.to_string() })?;
         Self::from_urdf_with_warnings(&robot, opts)
     }
 
