@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rmc_controller_panda" guid="{c84afda6-952c-7a0c-235e-552406b89a2b}" description="rmc controller for the arm `panda` (7 joints): every rmc control law (parameter `controller`, default computed-torque) at T_c, tau direct feedthrough of the measured state and the reference" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rmc_controller_panda" guid="{b133ae64-2e03-2645-68e4-3f57c6f3a205}" description="rmc controller for the arm `panda` (7 joints): every rmc control law (parameter `controller`, default computed-torque) at T_c, tau direct feedthrough of the measured state and the reference" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rmc_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1/(rad.s2)">
@@ -769,7 +769,7 @@
     </ScalarVariable>
     <!-- index 151 -->
     <ScalarVariable name="trajectory.source" valueReference="150" description="reference: external (the q_ref, qd_ref, qdd_ref inputs), quintic (q_start → q_goal in motion_time, then hold_time) or sine (q_start + amplitude (1 − cos 2π frequency t) for duration)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="rmc.TrajectorySource" start="2"/>
+      <Enumeration declaredType="rmc.TrajectorySource" start="1"/>
     </ScalarVariable>
     <!-- index 152 -->
     <ScalarVariable name="trajectory.q_start[1]" valueReference="151" description="start of the built-in quintic and sine, joint 1" causality="parameter" variability="fixed" initial="exact">
@@ -2699,97 +2699,97 @@
       <Unknown index="52"/>
       <Unknown index="53"/>
       <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
-      <Unknown index="87"/>
-      <Unknown index="88"/>
-      <Unknown index="89"/>
-      <Unknown index="90"/>
-      <Unknown index="91"/>
-      <Unknown index="92"/>
-      <Unknown index="93"/>
-      <Unknown index="94"/>
-      <Unknown index="95"/>
-      <Unknown index="96"/>
-      <Unknown index="97"/>
-      <Unknown index="98"/>
-      <Unknown index="99"/>
-      <Unknown index="100"/>
-      <Unknown index="101"/>
-      <Unknown index="102"/>
-      <Unknown index="103"/>
-      <Unknown index="104"/>
-      <Unknown index="105"/>
-      <Unknown index="106"/>
-      <Unknown index="107"/>
-      <Unknown index="108"/>
-      <Unknown index="109"/>
-      <Unknown index="110"/>
-      <Unknown index="111"/>
-      <Unknown index="112"/>
-      <Unknown index="113"/>
-      <Unknown index="114"/>
-      <Unknown index="115"/>
-      <Unknown index="116"/>
-      <Unknown index="117"/>
-      <Unknown index="118"/>
-      <Unknown index="119"/>
-      <Unknown index="120"/>
-      <Unknown index="121"/>
-      <Unknown index="122"/>
-      <Unknown index="123"/>
-      <Unknown index="124"/>
-      <Unknown index="125"/>
-      <Unknown index="126"/>
-      <Unknown index="127"/>
-      <Unknown index="128"/>
-      <Unknown index="129"/>
-      <Unknown index="130"/>
-      <Unknown index="131"/>
-      <Unknown index="132"/>
-      <Unknown index="133"/>
-      <Unknown index="134"/>
-      <Unknown index="135"/>
-      <Unknown index="136"/>
-      <Unknown index="137"/>
-      <Unknown index="138"/>
-      <Unknown index="139"/>
-      <Unknown index="140"/>
-      <Unknown index="141"/>
-      <Unknown index="142"/>
-      <Unknown index="143"/>
-      <Unknown index="144"/>
-      <Unknown index="145"/>
+      <Unknown index="55" dependencies="" dependenciesKind=""/>
+      <Unknown index="56" dependencies="" dependenciesKind=""/>
+      <Unknown index="57" dependencies="" dependenciesKind=""/>
+      <Unknown index="58" dependencies="" dependenciesKind=""/>
+      <Unknown index="59" dependencies="" dependenciesKind=""/>
+      <Unknown index="60" dependencies="" dependenciesKind=""/>
+      <Unknown index="61" dependencies="" dependenciesKind=""/>
+      <Unknown index="62" dependencies="" dependenciesKind=""/>
+      <Unknown index="63" dependencies="" dependenciesKind=""/>
+      <Unknown index="64" dependencies="" dependenciesKind=""/>
+      <Unknown index="65" dependencies="" dependenciesKind=""/>
+      <Unknown index="66" dependencies="" dependenciesKind=""/>
+      <Unknown index="67" dependencies="" dependenciesKind=""/>
+      <Unknown index="68" dependencies="" dependenciesKind=""/>
+      <Unknown index="69" dependencies="" dependenciesKind=""/>
+      <Unknown index="70" dependencies="" dependenciesKind=""/>
+      <Unknown index="71" dependencies="" dependenciesKind=""/>
+      <Unknown index="72" dependencies="" dependenciesKind=""/>
+      <Unknown index="73" dependencies="" dependenciesKind=""/>
+      <Unknown index="74" dependencies="" dependenciesKind=""/>
+      <Unknown index="75" dependencies="" dependenciesKind=""/>
+      <Unknown index="76" dependencies="" dependenciesKind=""/>
+      <Unknown index="77" dependencies="" dependenciesKind=""/>
+      <Unknown index="78" dependencies="" dependenciesKind=""/>
+      <Unknown index="79" dependencies="" dependenciesKind=""/>
+      <Unknown index="80" dependencies="" dependenciesKind=""/>
+      <Unknown index="81" dependencies="" dependenciesKind=""/>
+      <Unknown index="82" dependencies="" dependenciesKind=""/>
+      <Unknown index="83" dependencies="" dependenciesKind=""/>
+      <Unknown index="84" dependencies="" dependenciesKind=""/>
+      <Unknown index="85" dependencies="" dependenciesKind=""/>
+      <Unknown index="86" dependencies="" dependenciesKind=""/>
+      <Unknown index="87" dependencies="" dependenciesKind=""/>
+      <Unknown index="88" dependencies="" dependenciesKind=""/>
+      <Unknown index="89" dependencies="" dependenciesKind=""/>
+      <Unknown index="90" dependencies="" dependenciesKind=""/>
+      <Unknown index="91" dependencies="" dependenciesKind=""/>
+      <Unknown index="92" dependencies="" dependenciesKind=""/>
+      <Unknown index="93" dependencies="" dependenciesKind=""/>
+      <Unknown index="94" dependencies="" dependenciesKind=""/>
+      <Unknown index="95" dependencies="" dependenciesKind=""/>
+      <Unknown index="96" dependencies="" dependenciesKind=""/>
+      <Unknown index="97" dependencies="" dependenciesKind=""/>
+      <Unknown index="98" dependencies="" dependenciesKind=""/>
+      <Unknown index="99" dependencies="" dependenciesKind=""/>
+      <Unknown index="100" dependencies="" dependenciesKind=""/>
+      <Unknown index="101" dependencies="" dependenciesKind=""/>
+      <Unknown index="102" dependencies="" dependenciesKind=""/>
+      <Unknown index="103" dependencies="" dependenciesKind=""/>
+      <Unknown index="104" dependencies="" dependenciesKind=""/>
+      <Unknown index="105" dependencies="" dependenciesKind=""/>
+      <Unknown index="106" dependencies="" dependenciesKind=""/>
+      <Unknown index="107" dependencies="" dependenciesKind=""/>
+      <Unknown index="108" dependencies="" dependenciesKind=""/>
+      <Unknown index="109" dependencies="" dependenciesKind=""/>
+      <Unknown index="110" dependencies="" dependenciesKind=""/>
+      <Unknown index="111" dependencies="" dependenciesKind=""/>
+      <Unknown index="112" dependencies="" dependenciesKind=""/>
+      <Unknown index="113" dependencies="" dependenciesKind=""/>
+      <Unknown index="114" dependencies="" dependenciesKind=""/>
+      <Unknown index="115" dependencies="" dependenciesKind=""/>
+      <Unknown index="116" dependencies="" dependenciesKind=""/>
+      <Unknown index="117" dependencies="" dependenciesKind=""/>
+      <Unknown index="118" dependencies="" dependenciesKind=""/>
+      <Unknown index="119" dependencies="" dependenciesKind=""/>
+      <Unknown index="120" dependencies="" dependenciesKind=""/>
+      <Unknown index="121" dependencies="" dependenciesKind=""/>
+      <Unknown index="122" dependencies="" dependenciesKind=""/>
+      <Unknown index="123" dependencies="" dependenciesKind=""/>
+      <Unknown index="124" dependencies="" dependenciesKind=""/>
+      <Unknown index="125" dependencies="" dependenciesKind=""/>
+      <Unknown index="126" dependencies="" dependenciesKind=""/>
+      <Unknown index="127" dependencies="" dependenciesKind=""/>
+      <Unknown index="128" dependencies="" dependenciesKind=""/>
+      <Unknown index="129" dependencies="" dependenciesKind=""/>
+      <Unknown index="130" dependencies="" dependenciesKind=""/>
+      <Unknown index="131" dependencies="" dependenciesKind=""/>
+      <Unknown index="132" dependencies="" dependenciesKind=""/>
+      <Unknown index="133" dependencies="" dependenciesKind=""/>
+      <Unknown index="134" dependencies="" dependenciesKind=""/>
+      <Unknown index="135" dependencies="" dependenciesKind=""/>
+      <Unknown index="136" dependencies="" dependenciesKind=""/>
+      <Unknown index="137" dependencies="" dependenciesKind=""/>
+      <Unknown index="138" dependencies="" dependenciesKind=""/>
+      <Unknown index="139" dependencies="" dependenciesKind=""/>
+      <Unknown index="140" dependencies="" dependenciesKind=""/>
+      <Unknown index="141" dependencies="" dependenciesKind=""/>
+      <Unknown index="142" dependencies="" dependenciesKind=""/>
+      <Unknown index="143" dependencies="" dependenciesKind=""/>
+      <Unknown index="144" dependencies="" dependenciesKind=""/>
+      <Unknown index="145" dependencies="" dependenciesKind=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

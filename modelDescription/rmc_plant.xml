@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rmc_plant_panda" guid="{7dc12f85-bcc1-418a-5eab-970e6fa5f96d}" description="rmc plant: the rigid-body (or elastic-joint) arm `panda` (7 joints), tau in, joint state and tip position out" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rmc_plant_panda" guid="{8c7bae31-7b13-38df-bdb3-ad3dbe3c2f34}" description="rmc plant: the rigid-body (or elastic-joint) arm `panda` (7 joints), tau in, joint state and tip position out" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rmc_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N.m">
@@ -255,23 +255,23 @@
       <Unknown index="24" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
-      <Unknown index="16"/>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
+      <Unknown index="8" dependencies="25 41" dependenciesKind="dependent dependent"/>
+      <Unknown index="9" dependencies="26 41" dependenciesKind="dependent dependent"/>
+      <Unknown index="10" dependencies="27 41" dependenciesKind="dependent dependent"/>
+      <Unknown index="11" dependencies="28 41" dependenciesKind="dependent dependent"/>
+      <Unknown index="12" dependencies="29 41" dependenciesKind="dependent dependent"/>
+      <Unknown index="13" dependencies="30 41" dependenciesKind="dependent dependent"/>
+      <Unknown index="14" dependencies="31 41" dependenciesKind="dependent dependent"/>
+      <Unknown index="15" dependencies="32" dependenciesKind="dependent"/>
+      <Unknown index="16" dependencies="33" dependenciesKind="dependent"/>
+      <Unknown index="17" dependencies="34" dependenciesKind="dependent"/>
+      <Unknown index="18" dependencies="35" dependenciesKind="dependent"/>
+      <Unknown index="19" dependencies="36" dependenciesKind="dependent"/>
+      <Unknown index="20" dependencies="37" dependenciesKind="dependent"/>
+      <Unknown index="21" dependencies="38" dependenciesKind="dependent"/>
+      <Unknown index="22" dependencies="25 26 27 28 29 30 31" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="23" dependencies="25 26 27 28 29 30 31" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="24" dependencies="25 26 27 28 29 30 31" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

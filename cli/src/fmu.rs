@@ -73,8 +73,8 @@ struct ControllerArgs {
     /// Default payload the controller assumes at the tip, kg (start of `payload_estimate`).
     #[arg(long, value_name = "KG", default_value_t = 0.0, allow_negative_numbers = true)]
     payload_estimate: f64,
-    /// Default reference (start of `trajectory.source`): the inputs, or the built-in default run.
-    #[arg(long, value_name = "external|quintic|sine", default_value = "quintic")]
+    /// Default reference (start of `trajectory.source`): `external` tracks the q_ref/qd_ref/qdd_ref inputs (the FMU's interface); `quintic` or `sine` generate the default run inside the FMU and ignore those inputs.
+    #[arg(long, value_name = "external|quintic|sine", default_value = "external")]
     trajectory: String,
     #[command(flatten)]
     out: Output,

@@ -328,20 +328,18 @@ fn type_element(table: &VariableTable, v: &Variable) -> Result<(&'static str, At
 /// `<Outputs>` and `<InitialUnknowns>` entries (1-based indices into ModelVariables).
 fn model_structure(table: &VariableTable) -> (Vec<Attrs>, Vec<Attrs>) {
     let index = |vr: u32| (vr + 1).to_string();
-    let outputs = table
-        .outputs()
-        .map(|v| {
-            let mut a: Attrs = vec![("index", index(v.vr))];
-            match table.dependencies(v.vr) {
-                Some(Dependencies::On(deps)) => {
-                    a.push(("dependencies", deps.iter().map(|d| index(*d)).collect::<Vec<_>>().join(" ")));
-                    a.push(("dependenciesKind", vec!["dependent"; deps.len()].join(" ")));
-                }
-                Some(Dependencies::All) | None => {}
+    let unknown = |v: &Variable, deps: Option<Dependencies>| {
+        let mut a: Attrs = vec![("index", index(v.vr))];
+        match deps {
+            Some(Dependencies::On(deps)) => {
+                a.push(("dependencies", deps.iter().map(|d| index(*d)).collect::<Vec<_>>().join(" ")));
+                a.push(("dependenciesKind", vec!["dependent"; deps.len()].join(" ")));
             }
-            a
-        })
-        .collect();
-    let initial = table.initial_unknowns().map(|v| vec![("index", index(v.vr))]).collect();
+            Some(Dependencies::All) | None => {}
+        }
+        a
+    };
+    let outputs = table.outputs().map(|v| unknown(v, table.dependencies(v.vr))).collect();
+    let initial = table.initial_unknowns().map(|v| unknown(v, table.initial_dependencies(v.vr))).collect();
     (outputs, initial)
 }

@@ -4,14 +4,17 @@
 //! | category | what | on by default |
 //! |---|---|---|
 //! | `logEvents` | lifecycle: instantiation, initialization, reset, state save/restore | with `loggingOn` |
-//! | `logStatusWarning` | calls answered `fmi2Warning` | with `loggingOn` |
-//! | `logStatusDiscard` | calls answered `fmi2Discard` (a NaN input, a plant leaving its limits) | with `loggingOn` |
+//! | `logStatusWarning` | warnings (a reference input ignored under a built-in trajectory source) | always |
+//! | `logStatusDiscard` | calls answered `fmi2Discard` (a NaN input, a plant leaving its limits) | always |
 //! | `logStatusError` | calls answered `fmi2Error` (illegal call sequence, unknown value reference, ...) | always |
 //! | `logStatusFatal` | calls answered `fmi2Fatal` (a panic caught at the FFI boundary) | always |
 //! | `logAll` | every category at once (a name for `fmi2SetDebugLogging`, not a category of its own) | — |
 //!
-//! `fmi2Instantiate(loggingOn = fmi2False)` still reports errors and fatal errors, so that an importer
-//! learns why a call failed; `fmi2SetDebugLogging(fmi2False, 0, NULL)` silences everything.
+//! `loggingOn` is *debug* logging (FMI 2.0.4 §2.1.5): only the lifecycle events follow it.
+//! `fmi2Instantiate(loggingOn = fmi2False)` still reports warnings, discards, errors and fatal errors,
+//! the reasons of a status other than `fmi2OK`, so that an importer that does not ask for debug logging
+//! (fmpy's default, `debug_logging=False`) still shows why a step was discarded;
+//! `fmi2SetDebugLogging(fmi2False, 0, NULL)` silences everything.
 //! `fmi2SetDebugLogging(on, n, categories)` switches the named categories (`logAll`: all of them).
 //!
 //! The logger is variadic with a printf format: it is always called with the format `"%s"` and the message
@@ -72,7 +75,7 @@ impl Category {
 /// The `LogCategories` to declare, with their descriptions (the last, `logAll`, switches every other).
 pub const CATEGORY_NAMES: [(&str, &str); 6] = [
     ("logEvents", "lifecycle: instantiation, initialization, reset, FMU state save and restore"),
-    ("logStatusWarning", "calls that return fmi2Warning"),
+    ("logStatusWarning", "warnings (a reference input ignored under a built-in trajectory source)"),
     ("logStatusDiscard", "calls that return fmi2Discard (non-finite inputs, a plant state leaving its limits)"),
     ("logStatusError", "calls that return fmi2Error (illegal call sequence, unknown value reference, bad value)"),
     ("logStatusFatal", "calls that return fmi2Fatal (an internal error caught at the FMI boundary)"),
@@ -96,17 +99,16 @@ pub struct Logger {
 unsafe impl Send for Logger {}
 
 impl Logger {
-    /// A logger for `instance_name`; `logging_on` as `fmi2Instantiate`'s `loggingOn` (errors and fatal
-    /// errors are on either way).
+    /// A logger for `instance_name`; `logging_on` as `fmi2Instantiate`'s `loggingOn` (debug logging:
+    /// the events; warnings, discards, errors and fatal errors are on either way).
     pub fn new(
         callback: Fmi2CallbackLogger,
         env: Fmi2ComponentEnvironment,
         instance_name: &str,
         logging_on: bool,
     ) -> Self {
-        let mut enabled = [logging_on; 5];
-        enabled[Category::Error.index()] = true;
-        enabled[Category::Fatal.index()] = true;
+        let mut enabled = [true; 5];
+        enabled[Category::Events.index()] = logging_on;
         Self { callback, env, instance_name: c_string(instance_name), enabled }
     }
 
@@ -172,8 +174,11 @@ mod tests {
     fn categories_switch_independently_and_log_all_switches_all() {
         let mut l = Logger::new(None, std::ptr::null_mut(), "inst", false);
         assert!(!l.is_enabled(Category::Events));
-        assert!(l.is_enabled(Category::Error) && l.is_enabled(Category::Fatal), "errors are always on by default");
+        for c in [Category::Warning, Category::Discard, Category::Error, Category::Fatal] {
+            assert!(l.is_enabled(c), "{c:?} is on without debug logging");
+        }
         l.set_category("logEvents", true).unwrap();
+        l.set_category("logStatusDiscard", false).unwrap();
         assert!(l.is_enabled(Category::Events) && !l.is_enabled(Category::Discard));
         l.set_category(LOG_ALL, false).unwrap();
         assert!(Category::ALL.iter().all(|c| !l.is_enabled(*c)));

@@ -139,7 +139,8 @@ pub struct ControllerSettings {
     pub model_error: f64,
     /// Payload mass the controller assumes at the tip (kg).
     pub payload_estimate: f64,
-    /// Default reference source.
+    /// Default reference source, start of `trajectory.source` (default `external`: the reference
+    /// inputs; `rmc fmu controller --trajectory quintic|sine` for a built-in one).
     pub trajectory: TrajectorySource,
     /// Whether `modelDescription.xml` declares `providesDirectionalDerivative` (default true: the runtime
     /// implements `fmi2GetDirectionalDerivative` of `tau` with respect to the inputs; false only hides it).
@@ -154,7 +155,8 @@ impl Default for ControllerSettings {
             gains: None,
             model_error: 0.0,
             payload_estimate: 0.0,
-            trajectory: TrajectorySource::Quintic,
+            // the declared inputs are the interface: a built-in reference only when asked for
+            trajectory: TrajectorySource::External,
             // the runtime implements fmi2GetDirectionalDerivative of tau (controller_instance/derivative.rs)
             provides_directional_derivative: true,
         }

@@ -7,13 +7,22 @@
 //! after `fmi2DoStep`'s return: [`State::StepComplete`] (stepping, the normal case) and
 //! [`State::StepFailed`] (`fmi2DoStep` returned `fmi2Discard`: the step was cut short; outputs, status and
 //! the FMU state may still be read, and the instance terminated, reset or freed). `fmi2DoStep` is
-//! synchronous, so `stepInProgress` and `stepCanceled` never hold between calls. Any function returning
-//! `fmi2Error` leads to [`State::Error`], where only reading (values, status, FMU state), restoring an FMU
+//! synchronous, so `stepInProgress` and `stepCanceled` never hold between calls. Any function that runs
+//! and returns `fmi2Error` leads to [`State::Error`], where only reading (values, status, FMU state), restoring an FMU
 //! state, `fmi2Reset` and `fmi2FreeInstance` are allowed; `fmi2Fatal` leads to [`State::Fatal`], where only
 //! `fmi2FreeInstance` is.
 //!
 //! Every entry point checks its mask first ([`check`]) and answers "illegal call sequence" (`fmi2Error`)
-//! otherwise, as the Modelica Reference-FMUs do.
+//! otherwise, as the Modelica Reference-FMUs do (`src/fmi2Functions.c`, `allowedState` and the
+//! `MASK_fmi2*` table, github.com/modelica/Reference-FMUs at 1258711: their masks for `StepFailed` are
+//! ours: `fmi2Terminate`, `fmi2Reset`, `fmi2FreeInstance`, getters and FMU-state calls, no setter, no
+//! `fmi2DoStep`). **An illegal call leaves the state as it was**: nothing ran, the instance's own
+//! computation encountered no error, so the calls the table allows in that state stay allowed; this is
+//! where we differ from the Reference-FMUs, whose `BEGIN_FUNCTION` sends an illegal call through
+//! `CALL(Error)` and so to `Terminated`, where `fmi2Terminate` is then illegal too: an importer that set an
+//! input after a discarded step could not terminate the instance. A call that ran and returned `fmi2Error`
+//! (a bad value reference or value, a failed configuration) still leads to [`State::Error`] (FMI 2.0.4
+//! §2.1.3: "the simulation cannot be continued", `fmi2Reset`, `fmi2SetFMUstate` or `fmi2FreeInstance`).
 
 use crate::ffi::types::Fmi2Status;
 

@@ -43,7 +43,10 @@
 //! `trajectory.source` selects the reference: `external` reads `q_ref`, `qd_ref`, `qdd_ref` (and, for the
 //! task-space laws, `x_ref`, `xd_ref`, `xdd_ref` when `use_x_ref` is true; otherwise their reference is
 //! the forward kinematics of the joint reference); `quintic` and `sine` generate the default run of
-//! `rmc sim` from the `trajectory.*` parameters, and the reference inputs are then ignored.
+//! `rmc sim` from the `trajectory.*` parameters, and the reference inputs are then ignored (a reference
+//! input set after initialization to a value other than its start is logged once, at
+//! `logStatusWarning`, which is on without debug logging). The start value is `external` (the declared
+//! inputs are the interface) unless the FMU was built with `rmc fmu controller --trajectory quintic|sine`.
 
 use crate::error::{FmuError, Result};
 pub use crate::settings::FmuKind;
@@ -502,10 +505,39 @@ impl VariableTable {
     }
 
     /// The initial unknowns (ModelStructure `<InitialUnknowns>`): the outputs whose `initial` is
-    /// `calculated` or `approx` (every output here), each depending on every known (dependencies
-    /// omitted: computed in Initialization Mode from parameters and inputs).
+    /// `calculated` or `approx` (every output here); what each depends on is
+    /// [`VariableTable::initial_dependencies`].
     pub fn initial_unknowns(&self) -> impl Iterator<Item = &Variable> + '_ {
         self.outputs().filter(|v| matches!(v.initial, None | Some(Initial::Calculated) | Some(Initial::Approx)))
+    }
+
+    /// What initial unknown `vr` depends on at the end of Initialization Mode (ModelStructure
+    /// `<InitialUnknowns>`: FMI 2.0.4 §2.2.8, the knowns there are the inputs and the variables with
+    /// `initial="exact"`, here the parameters). An omitted `dependencies` attribute means "on every
+    /// known", so it is written only where that is true:
+    /// - plant: `q[i]` is the measurement of the initial state, `q0[i]` quantized to `counts_per_rev`;
+    ///   `qd[i]` is `qd0[i]`; `x_tip[k]` is the forward kinematics of `q0`. None depends on `tau` (the
+    ///   arm is not stepped in Initialization Mode), so an importer sees no loop through `tau`;
+    /// - controller: `tau`, `e_norm`, `V`, `saturated` on every known ([`Dependencies::All`]: the
+    ///   measured and reference inputs and the law's parameters); `pi_hat` on nothing: it reads 0 until
+    ///   the first tick activates the adaptive law (the estimate starts there, in `fmi2DoStep`).
+    ///
+    /// `None` if `vr` is no initial unknown. Checked by perturbation in `fmu/tests/structure.rs`.
+    pub fn initial_dependencies(&self, vr: u32) -> Option<Dependencies> {
+        let v = self.by_vr(vr)?;
+        if !self.initial_unknowns().any(|u| u.vr == vr) {
+            return None;
+        }
+        let on = |pick: &dyn Fn(&Binding) -> bool| {
+            Dependencies::On(self.vars.iter().filter(|k| pick(&k.binding)).map(|k| k.vr).collect())
+        };
+        Some(match v.binding {
+            Binding::PlantQ(i) => on(&|b| matches!(b, Binding::Q0(j) if *j == i) || *b == Binding::CountsPerRev),
+            Binding::PlantQd(i) => on(&|b| matches!(b, Binding::Qd0(j) if *j == i)),
+            Binding::Tip(_) => on(&|b| matches!(b, Binding::Q0(_))),
+            Binding::PiHat(_) => Dependencies::On(Vec::new()),
+            _ => Dependencies::All,
+        })
     }
 
     /// The GUID: a hash of the table, the model's resource digests and the settings ([`crate::guid`]).

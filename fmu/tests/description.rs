@@ -377,8 +377,8 @@ fn plant_and_trajectory_starts_are_the_default_run() {
     let e = c.default_experiment();
     assert_eq!((e.step_size, e.stop_time), (1e-3, 3.0), "T_c and the quintic run's 2 s + 1 s");
     let source = c.by_name("trajectory.source").unwrap();
-    assert_eq!(source.start, Some(Start::Integer(2)), "quintic");
-    assert_eq!(TrajectorySource::ALL[1], TrajectorySource::Quintic);
+    assert_eq!(source.start, Some(Start::Integer(1)), "external: the declared inputs are the interface");
+    assert_eq!(TrajectorySource::ALL[0], TrajectorySource::External);
 }
 
 #[test]

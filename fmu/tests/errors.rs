@@ -65,13 +65,18 @@ fn instantiate_refuses_null_arguments_without_crashing() {
 }
 
 #[test]
-fn illegal_call_sequences_are_errors_and_after_an_error_only_reset_restore_free() {
+fn illegal_call_sequences_are_errors_that_keep_the_state_and_after_an_error_only_reset_restore_free() {
     let res = controller();
     let f = Fmu::new(&res, "seq");
     assert_eq!(f.step(0.0, 1e-3), Fmi2Status::Error, "fmi2DoStep before initialization");
     assert!(f.log.has(Fmi2Status::Error, "illegal call sequence"), "{:?}", f.log.all());
     assert!(f.log.all().iter().any(|m| m.instance == "seq" && m.category == "logStatusError"));
-    // now in Error: initialization is refused too, reset is allowed
+    // the refused call left the instance Instantiated: initialization goes on
+    f.init(0.0, None);
+    assert_eq!(f.step(0.0, 1e-3), Fmi2Status::Ok);
+    // a call that ran and failed (an unknown value reference) leads to Error: stepping is refused, reset is not
+    assert_eq!(f.get_reals(&[res.table.vars().len() as u32]).0, Fmi2Status::Error);
+    assert_eq!(f.step(1e-3, 1e-3), Fmi2Status::Error);
     assert_eq!(f.setup(0.0, None), Fmi2Status::Error);
     assert_eq!(f.reset(), Fmi2Status::Ok);
     f.init(0.0, None);
@@ -269,3 +274,57 @@ fn status_functions_answer_what_they_provide() {
 }
 
 use std::ffi::CStr;
+
+/// Without debug logging (`loggingOn = fmi2False`, fmpy's default) the reasons of a status other than
+/// fmi2OK still reach the importer's logger: a discarded plant step (`logStatusDiscard`), a NaN input, an
+/// error; the lifecycle events do not.
+#[test]
+fn without_debug_logging_discards_and_warnings_still_reach_the_logger() {
+    let res = Resources::new(FmuKind::Plant, Arm::Planar2, |_| {});
+    let n = res.table.n();
+    let f = Fmu::quiet(&res, "plant");
+    f.init(0.0, None);
+    assert!(f.log.all().iter().all(|m| m.category != "logEvents"), "no debug logging: {:?}", f.log.all());
+    let tau = res.vrs("tau", n);
+    assert_eq!(f.set_reals(&tau[..1], &[f64::NAN]), Fmi2Status::Discard);
+    assert!(f.log.all().iter().any(|m| m.category == "logStatusDiscard" && m.message.contains("`tau[1]` = NaN")));
+    assert_eq!(f.set_reals(&tau, &vec![1e4; n]), Fmi2Status::Ok);
+    assert_eq!(f.step(0.0, 0.5), Fmi2Status::Discard);
+    let discard = f.log.all().into_iter().rfind(|m| m.status == Fmi2Status::Discard).expect("the discard is logged");
+    assert_eq!(discard.category, "logStatusDiscard");
+    assert!(discard.message.starts_with("plant: fmi2DoStep"), "{discard:?}");
+}
+
+/// A controller built with a built-in trajectory source ignores its reference inputs: setting one after
+/// initialization (to a value other than its start) logs one warning at `logStatusWarning`, on without
+/// debug logging; the call still succeeds and the torque does not change.
+#[test]
+fn reference_inputs_under_a_builtin_source_are_warned_about_once() {
+    use rmc_fmu::settings::TrajectorySource;
+    let res = Resources::new(FmuKind::Controller, Arm::Planar2, |s| s.controller.trajectory = TrajectorySource::Quintic);
+    let n = res.table.n();
+    let f = Fmu::quiet(&res, "ctrl");
+    let q_ref = res.vrs("q_ref", n);
+    // before initialization (importers write every start value then): no warning
+    assert_eq!(f.set_reals(&q_ref, &vec![0.3; n]), Fmi2Status::Ok);
+    f.init(0.0, None);
+    let tau = f.reals(&res.vrs("tau", n));
+    assert!(f.log.all().is_empty(), "{:?}", f.log.all());
+    for k in 0..3 {
+        assert_eq!(f.set_reals(&q_ref, &vec![0.4 + k as f64; n]), Fmi2Status::Ok);
+    }
+    let warnings: Vec<_> = f.log.all().into_iter().filter(|m| m.status == Fmi2Status::Warning).collect();
+    assert_eq!(warnings.len(), 1, "once per instance: {warnings:?}");
+    assert_eq!(warnings[0].category, "logStatusWarning");
+    assert!(warnings[0].message.contains("`q_ref[1]` = 0.4 is ignored: trajectory.source is `quintic`"), "{warnings:?}");
+    assert_eq!(f.reals(&res.vrs("tau", n)), tau, "the built-in reference is tracked");
+    // with the default source, external, the same inputs are the reference: no warning, the torque moves
+    let ext = Resources::new(FmuKind::Controller, Arm::Planar2, |_| {});
+    assert_eq!(ext.settings.controller.trajectory, TrajectorySource::External, "the default source");
+    let g = Fmu::quiet(&ext, "ext");
+    g.init(0.0, None);
+    let tau = g.reals(&ext.vrs("tau", n));
+    assert_eq!(g.set_reals(&ext.vrs("q_ref", n), &vec![0.4; n]), Fmi2Status::Ok);
+    assert!(g.log.all().is_empty(), "{:?}", g.log.all());
+    assert_ne!(g.reals(&ext.vrs("tau", n)), tau);
+}

@@ -8,7 +8,7 @@ use super::types::{Fmi2Status, Fmi2ValueReference};
 use crate::controller_instance::{ControllerInstance, ControllerSnapshot};
 use crate::logger::{Category, Logger};
 use crate::plant_instance::{PlantInstance, PlantParameters, PlantSnapshot, INTEGRATORS};
-use crate::settings::{FmuKind, Settings};
+use crate::settings::{FmuKind, Settings, TrajectorySource};
 use crate::snapshot::{self, Kind};
 use crate::state_machine::{Function, State};
 use crate::variables::{enum_index, Binding, Causality, Start, VarType, Variability, Variable, VariableTable};
@@ -49,6 +49,23 @@ pub struct Component {
     pub table: VariableTable,
     /// Controller or plant.
     pub model: Model,
+    /// Whether the warning "a reference input is ignored under a built-in trajectory source" was given
+    /// (once per instance, again after `fmi2Reset`).
+    pub warned_ignored_reference: bool,
+}
+
+/// Whether `b` is one of the controller's reference inputs (`q_ref`, `qd_ref`, `qdd_ref`, `x_ref`,
+/// `xd_ref`, `xdd_ref`).
+fn is_reference(b: Binding) -> bool {
+    matches!(
+        b,
+        Binding::QRef(_)
+            | Binding::QdRef(_)
+            | Binding::QddRef(_)
+            | Binding::XRef(_)
+            | Binding::XdRef(_)
+            | Binding::XddRef(_)
+    )
 }
 
 impl Component {
@@ -78,7 +95,15 @@ impl Component {
                 Model::Plant(Box::new(p))
             }
         };
-        Ok(Self { magic: COMPONENT_MAGIC, logger, state: State::Instantiated, guid: own, table, model: instance })
+        Ok(Self {
+            magic: COMPONENT_MAGIC,
+            logger,
+            state: State::Instantiated,
+            guid: own,
+            table,
+            model: instance,
+            warned_ignored_reference: false,
+        })
     }
 
     /// Logs `message` in the events category.
@@ -167,7 +192,27 @@ impl Component {
         }
         let named = |r: Refusal| Refusal { message: format!("fmi2SetReal: {}", r.message), ..r };
         match &mut self.model {
-            Model::Controller(c) => c.set_real(var, value).map_err(named),
+            Model::Controller(c) => {
+                c.set_real(var, value).map_err(named)?;
+                let source = c.params().trajectory.source;
+                if source != TrajectorySource::External
+                    && !self.warned_ignored_reference
+                    && self.state == State::StepComplete
+                    && is_reference(var.binding)
+                    && var.start != Some(Start::Real(value))
+                {
+                    self.warned_ignored_reference = true;
+                    self.logger.log(
+                        Fmi2Status::Warning,
+                        &format!(
+                            "fmi2SetReal: `{}` = {value} is ignored: trajectory.source is `{}`, a built-in reference; set trajectory.source = external before initialization to track the reference inputs (said once per instance)",
+                            var.name,
+                            source.name()
+                        ),
+                    );
+                }
+                Ok(())
+            }
             Model::Plant(p) => p.set_real(var, value).map_err(named),
         }
     }
@@ -269,6 +314,7 @@ impl Component {
             Model::Plant(p) => p.reset(),
         }
         self.state = State::Instantiated;
+        self.warned_ignored_reference = false;
     }
 
     /// The FMU's time (s).

@@ -6,7 +6,10 @@
 //!    it never unwinds into the importer;
 //! 2. checks the component pointer (non-null, and a live instance of this library by its magic word);
 //! 3. checks the state machine's mask for the function ([`crate::state_machine`]): "illegal call
-//!    sequence" is `fmi2Error` otherwise;
+//!    sequence" is `fmi2Error` otherwise, and the instance **keeps its state**: the call was refused
+//!    before it did anything, so whatever the standard allows next in that state is still allowed (after
+//!    `fmi2DoStep` answered `fmi2Discard`, an illegal `fmi2SetReal` is refused and `fmi2Terminate`,
+//!    `fmi2Reset`, `fmi2FreeInstance` still work, FMI 2.0.4 §4.2.4's table for `stepFailed`);
 //! 4. checks array pointers against their sizes (`nvr > 0` with a null array is `fmi2Error`);
 //! 5. delegates to safe Rust ([`component::Component`]) and logs any refusal with the variable's name;
 //!    an `fmi2Error` moves the instance to `Error`, an `fmi2Fatal` to `Fatal`.
@@ -59,9 +62,9 @@ pub(crate) unsafe fn entry(
             return Fmi2Status::Error;
         };
         if let Err(message) = state_machine::check(comp.state, function) {
+            // refused before anything ran: the instance keeps its state (see the module doc)
             if comp.state != State::Fatal {
                 comp.logger.log(Fmi2Status::Error, &message);
-                comp.state = comp.state.after(Fmi2Status::Error);
             }
             return Fmi2Status::Error;
         }

@@ -205,13 +205,25 @@ impl Fmu {
 
     /// `fmi2Instantiate` with the given GUID, location and type; `Err` with the log when it is NULL.
     pub fn try_new(res: &Resources, name: &str, guid: &str, uri: &str, fmu_type: i32) -> Result<Self, Box<Log>> {
-        let _ = res;
+        Self::instantiate(name, guid, uri, fmu_type, true).map_err(|log| {
+            let _ = res;
+            log
+        })
+    }
+
+    /// `fmi2Instantiate` of `res` as `name` with `loggingOn = fmi2False` (no debug logging, as fmpy's
+    /// default); panics if it returns NULL.
+    pub fn quiet(res: &Resources, name: &str) -> Self {
+        Self::instantiate(name, &res.guid, &res.uri(), Fmi2Type::CoSimulation as i32, false)
+            .unwrap_or_else(|log| panic!("fmi2Instantiate failed: {:?}", log.all()))
+    }
+
+    fn instantiate(name: &str, guid: &str, uri: &str, fmu_type: i32, logging_on: bool) -> Result<Self, Box<Log>> {
         let log = Box::new(Log::default());
         let callbacks = Box::new(callbacks(&log));
         let (n, g, u) = (CString::new(name).unwrap(), CString::new(guid).unwrap(), CString::new(uri).unwrap());
-        let c = unsafe {
-            fmi2Instantiate(n.as_ptr(), fmu_type, g.as_ptr(), u.as_ptr(), &*callbacks, FMI2_FALSE, FMI2_TRUE)
-        };
+        let on = if logging_on { FMI2_TRUE } else { FMI2_FALSE };
+        let c = unsafe { fmi2Instantiate(n.as_ptr(), fmu_type, g.as_ptr(), u.as_ptr(), &*callbacks, FMI2_FALSE, on) };
         if c.is_null() {
             return Err(log);
         }
