@@ -186,3 +186,36 @@ fn an_unknown_controller_and_a_missing_urdf_are_named() {
     }
     assert!(!out.exists());
 }
+
+/// The start of `trajectory.source` is `external` (the declared reference inputs) unless
+/// `--trajectory` asks for a built-in reference; `--controller` fixes the law's start (for importers
+/// that cannot set an Enumeration).
+#[test]
+fn the_reference_source_is_external_unless_asked_and_the_law_is_fixed_at_build_time() {
+    let dir = tempfile::tempdir().unwrap();
+    let start_of = |xml: &str, name: &str| -> String {
+        let at = xml.find(&format!("name=\"{name}\"")).unwrap_or_else(|| panic!("{name}"));
+        let var = xml[at..].split("</ScalarVariable>").next().unwrap();
+        var.split("start=\"").nth(1).and_then(|s| s.split('"').next()).unwrap().to_string()
+    };
+    let item = |xml: &str, ty: &str, item: &str| -> String {
+        let at = xml.find(&format!("<SimpleType name=\"{ty}\"")).unwrap();
+        let items = xml[at..].split("</SimpleType>").next().unwrap();
+        let k = items.split("<Item ").skip(1).position(|i| i.contains(&format!("name=\"{item}\""))).unwrap();
+        (k + 1).to_string()
+    };
+    for (args, source, law) in [
+        (vec![], "external", "computed-torque"),
+        (vec!["--trajectory", "quintic"], "quintic", "computed-torque"),
+        (vec!["--trajectory", "sine", "--controller", "pd-gravity"], "sine", "pd-gravity"),
+    ] {
+        let (desc, urdf) = (dir.path().join(source), ur5());
+        let mut cmd = vec!["fmu", "controller", "--urdf", &urdf, "--describe", desc.to_str().unwrap()];
+        cmd.extend(args.iter());
+        let (ok, err) = rmc(&cmd);
+        assert!(ok, "{err}");
+        let xml = std::fs::read_to_string(desc.join("rmc_controller.xml")).unwrap();
+        assert_eq!(start_of(&xml, "trajectory.source"), item(&xml, "rmc.TrajectorySource", source), "{args:?}");
+        assert_eq!(start_of(&xml, "controller"), item(&xml, "rmc.Controller", law), "{args:?}");
+    }
+}

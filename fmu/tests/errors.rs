@@ -301,7 +301,8 @@ fn without_debug_logging_discards_and_warnings_still_reach_the_logger() {
 #[test]
 fn reference_inputs_under_a_builtin_source_are_warned_about_once() {
     use rmc_fmu::settings::TrajectorySource;
-    let res = Resources::new(FmuKind::Controller, Arm::Planar2, |s| s.controller.trajectory = TrajectorySource::Quintic);
+    let res =
+        Resources::new(FmuKind::Controller, Arm::Planar2, |s| s.controller.trajectory = TrajectorySource::Quintic);
     let n = res.table.n();
     let f = Fmu::quiet(&res, "ctrl");
     let q_ref = res.vrs("q_ref", n);
@@ -316,7 +317,10 @@ fn reference_inputs_under_a_builtin_source_are_warned_about_once() {
     let warnings: Vec<_> = f.log.all().into_iter().filter(|m| m.status == Fmi2Status::Warning).collect();
     assert_eq!(warnings.len(), 1, "once per instance: {warnings:?}");
     assert_eq!(warnings[0].category, "logStatusWarning");
-    assert!(warnings[0].message.contains("`q_ref[1]` = 0.4 is ignored: trajectory.source is `quintic`"), "{warnings:?}");
+    assert!(
+        warnings[0].message.contains("`q_ref[1]` = 0.4 is ignored: trajectory.source is `quintic`"),
+        "{warnings:?}"
+    );
     assert_eq!(f.reals(&res.vrs("tau", n)), tau, "the built-in reference is tracked");
     // with the default source, external, the same inputs are the reference: no warning, the torque moves
     let ext = Resources::new(FmuKind::Controller, Arm::Planar2, |_| {});

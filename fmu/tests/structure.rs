@@ -130,7 +130,8 @@ fn the_plant_initial_unknowns_depend_exactly_on_what_they_declare_and_never_on_t
     }
     let unmoved = check_initial(&res);
     let n = res.table.n();
-    let tip_unmoved: Vec<usize> = unmoved.iter().filter(|(u, _)| u.starts_with("x_tip")).map(|(_, d)| d.len()).collect();
+    let tip_unmoved: Vec<usize> =
+        unmoved.iter().filter(|(u, _)| u.starts_with("x_tip")).map(|(_, d)| d.len()).collect();
     // x_tip declares every q0, a structural superset (the tip frame's origin lies on the last revolute
     // axis, a planar arm keeps one coordinate): some coordinate moves with some q0
     assert!(tip_unmoved.iter().any(|k| *k < n), "x_tip moved with no q0: {unmoved:?}");
@@ -229,7 +230,8 @@ fn the_controller_torque_moves_with_its_measured_and_reference_inputs_as_declare
         });
         let moved = check_outputs(&res);
         let n = res.table.n();
-        let by_tau: BTreeSet<u32> = res.vrs("tau", n).iter().flat_map(|t| moved.get(t).cloned().unwrap_or_default()).collect();
+        let by_tau: BTreeSet<u32> =
+            res.vrs("tau", n).iter().flat_map(|t| moved.get(t).cloned().unwrap_or_default()).collect();
         for base in ["q", "qd", "q_ref", "qd_ref"] {
             for vr in res.vrs(base, n) {
                 assert!(by_tau.contains(&vr), "{law}: tau does not move with {base}");

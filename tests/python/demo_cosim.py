@@ -3,7 +3,10 @@
 For the bundled Panda (fingers locked) and every controller of the controller FMU's Enumeration: the
 default run (quintic q_start → q_goal in 2 s, hold 1 s) at h = T_c = 1 ms through fmpy.fmi2.FMU2Slave,
 the controller's model 20 % heavier (`model_error` = 0.2) and an unknown 1.5 kg payload on the plant
-(`payload` = 1.5), as `rmc sim --model-error 0.2 --payload 1.5` runs it. Writes into OUT_DIR:
+(`payload` = 1.5), as `rmc sim --model-error 0.2 --payload 1.5` runs it. The reference is the master's
+quintic fed through the controller FMU's declared inputs q_ref/qd_ref/qdd_ref, with `trajectory.source =
+external` set explicitly (it is also the start value of an FMU built without `--trajectory`). Writes into
+OUT_DIR:
 
 * report.md: a table of RMS / max / final tracking error as the controller FMU reports it (`e_norm`:
   ‖q_d − q‖ in rad for the joint-space laws, the tip position error in m for the task-space laws, which

@@ -86,3 +86,16 @@ def test_plant_alone_falls_under_zero_torque():
     # 0.2 s of free fall of the horizontal 2-link arm from rest: the shoulder accelerates down at about
     # g(0)/M11 = 11.8 N.m / 0.665 kg.m² = 17.7 rad/s², so it turns by about 0.35 rad; > 0.2 rad asserted
     assert out["q[1]"][-1] - out["q[1]"][0] > 0.2
+
+
+def test_a_discarded_plant_step_says_why_without_debug_logging(capfd):
+    """fmpy's default (debug_logging=False: loggingOn = fmi2False) still prints the reason of a discarded
+    step: the plant driven far past its limits answers fmi2Discard and the message, at logStatusDiscard,
+    names the joint and the limit it left."""
+    n = build.rmc_sim("computed-torque").n
+    j = range(1, n + 1)
+    with pytest.raises(Exception):
+        simulate_fmu(build.fmu("plant"), input=table([f"tau[{i}]" for i in j], [1e4] * n, 1.0), stop_time=1.0,
+                     output_interval=1e-3, output=[f"q[{i}]" for i in j])
+    out = capfd.readouterr().out
+    assert "[DISCARD]" in out and "fmi2DoStep" in out and "joint" in out, out
