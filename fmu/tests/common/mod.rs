@@ -205,10 +205,8 @@ impl Fmu {
 
     /// `fmi2Instantiate` with the given GUID, location and type; `Err` with the log when it is NULL.
     pub fn try_new(res: &Resources, name: &str, guid: &str, uri: &str, fmu_type: i32) -> Result<Self, Box<Log>> {
-        Self::instantiate(name, guid, uri, fmu_type, true).map_err(|log| {
-            let _ = res;
-            log
-        })
+        let _ = res;
+        Self::instantiate(name, guid, uri, fmu_type, true)
     }
 
     /// `fmi2Instantiate` of `res` as `name` with `loggingOn = fmi2False` (no debug logging, as fmpy's
