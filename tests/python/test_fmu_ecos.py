@@ -8,8 +8,11 @@ controller --controller LAW --trajectory quintic`: the start values of `controll
 then copies outputs to inputs: the plant's step from t_k uses the torque computed from the measurement of
 t_k-1, one period of delay, as `rmc sim --delay-cycles 1` models (the same two differences as the SSP run
 of test_fmu_ssp.py remain: Ecos starts every connection at its start value, and the controller's built-in
-reference leads by one tick). Measured (2026-12-22, Panda): see the print of each run; asserted like the
-SSP run, ECOS_TOL after 0.5 s and FINAL_TOL at 3 s.
+reference leads by one tick). Measured (2026-12-22, Panda, 3000 steps in 0.9 s): after 0.5 s the plant
+stays within 4.69e-4 rad (computed torque) and 4.87e-4 rad (PD + gravity) of `rmc sim --delay-cycles 1`,
+final errors 5.4e-14 and 3.6e-6 rad: the numbers of fmpy's SSP run, so Ecos steps as fmpy's SSP master
+does. Asserted like the SSP run: ECOS_TOL after 0.5 s and FINAL_TOL at 3 s. (Ecos accumulates its time,
+t += h: 2.9999999999997806 after 3000 steps, inside the FMU's 1e-9 tolerance for a communication point.)
 
 Needs the Debian package libtbb12 (ecospy's engine links libtbb.so.12); the test is skipped, saying so,
 where it is missing.

@@ -90,12 +90,15 @@ def test_plant_alone_falls_under_zero_torque():
 
 def test_a_discarded_plant_step_says_why_without_debug_logging(capfd):
     """fmpy's default (debug_logging=False: loggingOn = fmi2False) still prints the reason of a discarded
-    step: the plant driven far past its limits answers fmi2Discard and the message, at logStatusDiscard,
-    names the joint and the limit it left."""
+    step: the plant driven far past its limits answers fmi2Discard, fmpy ends the run there, and the
+    message, at logStatusDiscard, names the joint and the limit it left (measured: `[DISCARD] rmc_plant:
+    fmi2DoStep: the arm's state left its limits in [0.011, 0.012]: joint 7 (panda_joint7) at q̇ = 27.3 is
+    faster than velocity_factor = 10 × its velocity limit 2.61; ...`, 13 rows)."""
     n = build.rmc_sim("computed-torque").n
     j = range(1, n + 1)
-    with pytest.raises(Exception):
-        simulate_fmu(build.fmu("plant"), input=table([f"tau[{i}]" for i in j], [1e4] * n, 1.0), stop_time=1.0,
-                     output_interval=1e-3, output=[f"q[{i}]" for i in j])
+    res = simulate_fmu(build.fmu("plant"), input=table([f"tau[{i}]" for i in j], [1e4] * n, 1.0), stop_time=1.0,
+                       output_interval=1e-3, output=[f"q[{i}]" for i in j])
+    assert len(res) < 100, f"fmpy stops at the discarded step: {len(res)} rows"
     out = capfd.readouterr().out
-    assert "[DISCARD]" in out and "fmi2DoStep" in out and "joint" in out, out
+    line = next((l for l in out.splitlines() if l.startswith("[DISCARD]")), None)
+    assert line and "fmi2DoStep" in line and "left its limits" in line and "joint" in line, out
