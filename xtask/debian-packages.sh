@@ -29,6 +29,8 @@ probe() {
   if [ "$job" = test ]; then
     # tests/fmi-import: the fmi crate's bindgen build needs libclang
     need libclang-dev has_dpkg libclang-dev
+    # tests/python/test_fmu_ecos.py: the Ecos co-simulation engine (ecospy) links oneTBB
+    need libtbb12 has_dpkg libtbb12
     # the vcan suite: a QEMU guest when the host kernel has no SocketCAN (tests/vcan/README.md)
     need qemu-system-x86 command -v qemu-system-x86_64
     need kmod command -v modprobe
