@@ -48,8 +48,16 @@ pub struct Record {
     pub saturated: usize,
 }
 
+/// The final error above which a run has not converged (rad, or m in task space): the requirement of
+/// the default runs.
+pub const CONVERGENCE_TOLERANCE: f64 = 1e-2;
+
 /// The summary of a run (what `rmc sim --json` prints).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+///
+/// JSON: the scalar fields as named; `saturated_steps_per_joint` and `final_error_per_coordinate` are
+/// objects keyed by joint name (task-space laws: `final_error_per_coordinate` by `x`, `y`, `z`), in
+/// joint (coordinate) order; `warning` is the [`Diagnosis`] as text, or `null` when the run converged.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
     /// CLI name of the law.
     pub controller: String,
@@ -63,10 +71,146 @@ pub struct Summary {
     pub max_torque: f64,
     /// Ticks at which any joint saturated.
     pub saturated_steps: usize,
+    /// Per joint (chain order): ticks at which the torque limit clipped that joint.
+    pub saturated_steps_per_joint: Vec<usize>,
+    /// Joint names (chain order).
+    pub joints: Vec<String>,
+    /// Per coordinate: `|q_d,i − q_i|` at the end (rad or m), or for task-space laws the tip position
+    /// error per axis `|x_d − x|` (m).
+    pub final_error_per_coordinate: Vec<f64>,
+    /// Names of the coordinates of `final_error_per_coordinate`: the joint names, or `x`, `y`, `z`.
+    pub coordinates: Vec<String>,
+    /// Why the run did not converge (`final_error > ` [`CONVERGENCE_TOLERANCE`]); `None` when it did.
+    pub diagnosis: Option<Diagnosis>,
     /// Simulated time (s).
     pub sim_time_s: f64,
     /// Wall-clock time of the loop (s).
     pub wall_time_s: f64,
+}
+
+impl serde::Serialize for Summary {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        struct Named<'a, T>(&'a [String], &'a [T]);
+        impl<T: serde::Serialize> serde::Serialize for Named<'_, T> {
+            fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
+                ser.collect_map(self.0.iter().zip(self.1))
+            }
+        }
+        let mut st = ser.serialize_struct("Summary", 11)?;
+        st.serialize_field("controller", &self.controller)?;
+        st.serialize_field("rms_error", &self.rms_error)?;
+        st.serialize_field("max_error", &self.max_error)?;
+        st.serialize_field("final_error", &self.final_error)?;
+        st.serialize_field("max_torque", &self.max_torque)?;
+        st.serialize_field("saturated_steps", &self.saturated_steps)?;
+        st.serialize_field("saturated_steps_per_joint", &Named(&self.joints, &self.saturated_steps_per_joint))?;
+        st.serialize_field(
+            "final_error_per_coordinate",
+            &Named(&self.coordinates, &self.final_error_per_coordinate),
+        )?;
+        st.serialize_field("warning", &self.diagnosis.as_ref().map(|d| d.to_string()))?;
+        st.serialize_field("sim_time_s", &self.sim_time_s)?;
+        st.serialize_field("wall_time_s", &self.wall_time_s)?;
+        st.end()
+    }
+}
+
+/// The likely cause of a run that did not converge, checked in this order.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cause {
+    /// A joint was held at its torque limit (the worst coordinate's joint if it saturated, else the
+    /// joint that saturated most often).
+    Saturated {
+        /// Joint name.
+        joint: String,
+        /// Ticks at its limit.
+        steps: usize,
+        /// Ticks of the run.
+        total: usize,
+        /// The torque limit `τ_max` (N·m or N).
+        limit: f64,
+    },
+    /// The reference entered a soft-stop band of a position limit, or asked for more than a velocity
+    /// limit, where the common layer's limits override the law.
+    ReferenceAtLimit {
+        /// Joint name.
+        joint: String,
+        /// Which limit, with its value (`"position limit 2.5 rad"`, `"velocity limit 0.6 rad/s"`).
+        limit: String,
+        /// Ticks at which the reference was there.
+        steps: usize,
+        /// Ticks of the run.
+        total: usize,
+    },
+    /// Task space: the tip Jacobian at the final configuration is (nearly) singular.
+    Singular {
+        /// Smallest singular value of the 3 × n position Jacobian (m/rad).
+        sigma_min: f64,
+        /// Its largest singular value (m/rad).
+        sigma_max: f64,
+    },
+    /// None of the above: the law itself (gains, model error, adaptation).
+    Unknown,
+}
+
+/// A run that ended with `final_error > ` [`CONVERGENCE_TOLERANCE`], its worst coordinate and the likely
+/// cause. `Display` gives the CLI's warning text (without the `warning: ` prefix).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnosis {
+    /// Final error norm (rad or m).
+    pub final_error: f64,
+    /// `"rad"` (joint space) or `"m"` (task space, tip position).
+    pub unit: &'static str,
+    /// `"joint"` or `"coordinate"`.
+    pub coordinate_kind: &'static str,
+    /// Name of the worst coordinate (joint name, or `x`, `y`, `z`).
+    pub worst: String,
+    /// Its final error (rad or m).
+    pub worst_error: f64,
+    /// The likely cause.
+    pub cause: Cause,
+}
+
+impl std::fmt::Display for Diagnosis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let u = self.unit;
+        write!(
+            f,
+            "final error {:.2e} {u} exceeds {CONVERGENCE_TOLERANCE:.0e} {u}: worst {} {} ({:.2e} {u}); ",
+            self.final_error, self.coordinate_kind, self.worst, self.worst_error
+        )?;
+        match &self.cause {
+            Cause::Saturated { joint, steps, total, limit } => write!(
+                f,
+                "likely cause: joint {joint} saturated at its effort limit {limit} {} in {steps} of {total} steps",
+                if self.unit == "m" || joint.is_empty() { "N.m or N" } else { "N.m" }
+            ),
+            Cause::ReferenceAtLimit { joint, limit, steps, total } => write!(
+                f,
+                "likely cause: the trajectory reaches the {limit} of joint {joint} in {steps} of {total} steps (the limits of [common] override the law there)"
+            ),
+            Cause::Singular { sigma_min, sigma_max } => write!(
+                f,
+                "likely cause: a singular pose (smallest singular value of the tip's position Jacobian {sigma_min:.2e} m/rad, largest {sigma_max:.2e})"
+            ),
+            Cause::Unknown => write!(
+                f,
+                "no joint saturated, the trajectory stays within the limits{}: the law's gains or model error",
+                if self.unit == "m" { " and J is not singular" } else { "" }
+            ),
+        }
+    }
+}
+
+/// Per-joint counters of a run (what [`Diagnosis`] reads).
+#[derive(Clone, Debug, Default)]
+struct RunCounters {
+    saturated: Vec<usize>,
+    /// Ticks with the reference inside a soft-stop band.
+    ref_position: Vec<usize>,
+    /// Ticks with the reference velocity above the velocity limit.
+    ref_velocity: Vec<usize>,
 }
 
 /// A controller, a plant and a reference, stepped together.
@@ -203,10 +347,15 @@ impl<'r> ClosedLoop<'r> {
         Ok(&self.record)
     }
 
-    /// Runs `ticks` ticks, calling `each` with every record; returns the summary.
+    /// Runs `ticks` ticks, calling `each` with every record; returns the summary, with the per-joint
+    /// saturation counts, the final error per coordinate and, when the final error exceeds
+    /// [`CONVERGENCE_TOLERANCE`], a [`Diagnosis`].
     pub fn run(&mut self, ticks: u64, mut each: impl FnMut(&Record)) -> Result<Summary> {
         let start = std::time::Instant::now();
+        let n = self.q_ref.len();
         let (mut sum2, mut max_e, mut final_e, mut max_tau, mut sat) = (0.0, 0.0f64, 0.0, 0.0f64, 0usize);
+        let mut counters =
+            RunCounters { saturated: vec![0; n], ref_position: vec![0; n], ref_velocity: vec![0; n] };
         for _ in 0..ticks {
             let r = self.tick()?;
             sum2 += r.error * r.error;
@@ -215,7 +364,16 @@ impl<'r> ClosedLoop<'r> {
             max_tau = r.tau.iter().fold(max_tau, |m, t| m.max(t.abs()));
             sat += (r.saturated > 0) as usize;
             each(r);
+            self.count_limits(&mut counters);
         }
+        let task_space = self.controller.kind().space() == Space::Task;
+        let joints: Vec<String> = self.kin_model.joints().iter().map(|j| j.name().to_string()).collect();
+        let (coordinates, final_per) = self.final_errors(task_space, &joints)?;
+        let diagnosis = if final_e > CONVERGENCE_TOLERANCE {
+            Some(self.diagnose(task_space, final_e, &coordinates, &final_per, &counters, ticks as usize)?)
+        } else {
+            None
+        };
         // the error after the last step, at the end time
         Ok(Summary {
             controller: self.controller.kind().name().to_string(),
@@ -224,8 +382,106 @@ impl<'r> ClosedLoop<'r> {
             final_error: final_e,
             max_torque: max_tau,
             saturated_steps: sat,
+            saturated_steps_per_joint: counters.saturated,
+            joints,
+            final_error_per_coordinate: final_per,
+            coordinates,
+            diagnosis,
             sim_time_s: self.time(),
             wall_time_s: start.elapsed().as_secs_f64(),
         })
     }
+
+    /// Adds this tick's saturated joints and the reference's visits to a limit.
+    fn count_limits(&self, c: &mut RunCounters) {
+        let out = self.controller.last_output();
+        let limits = &self.controller.common().limits;
+        for i in 0..self.q_ref.len() {
+            c.saturated[i] += out.saturated[i] as usize;
+            if let Some(stop) = &limits.soft_stops[i] {
+                let q = self.q_ref[i];
+                c.ref_position[i] += (q > stop.upper - stop.margin || q < stop.lower + stop.margin) as usize;
+            }
+            c.ref_velocity[i] += (self.qd_ref[i].abs() > limits.velocity[i]) as usize;
+        }
+    }
+
+    /// The final error per coordinate: `|q_d,i − q_i|` per joint, or the tip's `|x_d − x|` per axis.
+    fn final_errors(&mut self, task_space: bool, joints: &[String]) -> Result<(Vec<String>, Vec<f64>)> {
+        let q = &self.record.q;
+        if task_space {
+            forward_kinematics(&self.kin_model, &mut self.kin_ws, q)?;
+            let d = self.kin_ws.o_m_f[self.tip].translation - self.task.x;
+            Ok((["x", "y", "z"].map(String::from).to_vec(), d.iter().map(|v| v.abs()).collect()))
+        } else {
+            Ok((joints.to_vec(), q.iter().zip(&self.record.q_ref).map(|(a, b)| (a - b).abs()).collect()))
+        }
+    }
+
+    /// The worst coordinate and the likely cause (see [`Cause`] for the order of the checks).
+    fn diagnose(
+        &mut self,
+        task_space: bool,
+        final_error: f64,
+        coordinates: &[String],
+        per: &[f64],
+        c: &RunCounters,
+        total: usize,
+    ) -> Result<Diagnosis> {
+        let argmax = |v: &[usize]| v.iter().enumerate().max_by_key(|(_, x)| **x).map_or(0, |(i, _)| i);
+        let worst = per.iter().enumerate().fold(0, |b, (i, e)| if *e > per[b] { i } else { b });
+        let names: Vec<String> = self.kin_model.joints().iter().map(|j| j.name().to_string()).collect();
+        let limits = &self.controller.common().limits;
+        // the worst joint's own limits first (joint space), then any joint's
+        let own = (!task_space).then_some(worst);
+        let sat_joint = own.filter(|&i| c.saturated[i] > 0).unwrap_or_else(|| argmax(&c.saturated));
+        let ref_joint = |v: &[usize]| own.filter(|&i| v[i] > 0).unwrap_or_else(|| argmax(v));
+        let (pos_joint, vel_joint) = (ref_joint(&c.ref_position), ref_joint(&c.ref_velocity));
+        let cause = if c.saturated[sat_joint] > 0 {
+            Cause::Saturated {
+                joint: names[sat_joint].clone(),
+                steps: c.saturated[sat_joint],
+                total,
+                limit: limits.torque[sat_joint],
+            }
+        } else if c.ref_position[pos_joint] > 0 {
+            let stop = limits.soft_stops[pos_joint].as_ref().map_or((f64::NAN, f64::NAN), |s| (s.lower, s.upper));
+            Cause::ReferenceAtLimit {
+                joint: names[pos_joint].clone(),
+                limit: format!("position limits [{:.4}, {:.4}] (soft-stop band)", stop.0, stop.1),
+                steps: c.ref_position[pos_joint],
+                total,
+            }
+        } else if c.ref_velocity[vel_joint] > 0 {
+            Cause::ReferenceAtLimit {
+                joint: names[vel_joint].clone(),
+                limit: format!("velocity limit {:.4}", limits.velocity[vel_joint]),
+                steps: c.ref_velocity[vel_joint],
+                total,
+            }
+        } else if task_space {
+            let j = crate::frame_jacobian(&self.kin_model, &mut self.kin_ws, &self.record.q, self.tip)?;
+            let sv = j.rows(0, 3).into_owned().singular_values();
+            let (lo, hi) = (sv.min(), sv.max());
+            if lo < SINGULAR_RATIO * hi {
+                Cause::Singular { sigma_min: lo, sigma_max: hi }
+            } else {
+                Cause::Unknown
+            }
+        } else {
+            Cause::Unknown
+        };
+        Ok(Diagnosis {
+            final_error,
+            unit: if task_space { "m" } else { "rad" },
+            coordinate_kind: if task_space { "coordinate" } else { "joint" },
+            worst: coordinates[worst].clone(),
+            worst_error: per[worst],
+            cause,
+        })
+    }
 }
+
+/// A tip Jacobian whose smallest singular value is below this fraction of its largest counts as
+/// singular in a [`Diagnosis`].
+pub const SINGULAR_RATIO: f64 = 1e-2;
