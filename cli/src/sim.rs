@@ -27,7 +27,7 @@ pub struct SimArgs {
     /// Gains file (TOML): one [<controller>] table per law and a [common] table.
     #[arg(long, value_name = "FILE.toml")]
     gains: Option<PathBuf>,
-    /// Reference: quintic (q_start → q_goal in 2 s, hold 1 s), sine (10 s), excite (multi-sine, 10 s) or a CSV file `t,q_1..q_n`.
+    /// Reference: quintic (q_start → q_goal in 2 s, hold 1 s), sine (10 s), excite (multi-sine, 10 s) or a CSV file `t,q_1..q_n`. The built-in runs are scaled down (with a note) so that the model's torque stays within 80 % of every effort limit and the velocity within 80 % of every velocity limit.
     #[arg(long, value_name = "quintic|sine|excite|FILE.csv", default_value = "quintic")]
     trajectory: String,
     /// Move the tip along a straight line instead: the quintic between the tip poses at q_start and q_goal
@@ -68,7 +68,9 @@ pub struct SimArgs {
     /// Write a CSV time series and PNG plots into this directory.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Print one JSON summary object.
+    /// Print one JSON summary object (`saturated_steps_per_joint` and `final_error_per_coordinate` are
+    /// objects keyed by joint name, or by x, y, z for a task-space law's error; `warning` is null or the
+    /// warning text).
     #[arg(long)]
     json: bool,
 }
@@ -80,10 +82,17 @@ fn input(msg: impl Into<String>) -> CliError {
 /// The reference the run follows.
 fn trajectory(args: &SimArgs, model: &Model) -> Result<(JointTrajectory, DefaultRun), CliError> {
     let run = DefaultRun::from_model(model)?;
+    // the built-in runs scaled down to the effort and velocity limits, with a note on stderr when they are
+    let fitted = |fit: rmc_core::trajectory::Fit| {
+        for note in fit.notes(&format!("--trajectory {}", args.trajectory), model) {
+            eprintln!("note: {note}");
+        }
+        fit.trajectory
+    };
     let traj = match args.trajectory.as_str() {
-        "quintic" => run.quintic(),
-        "sine" => run.sine(),
-        "excite" => run.excite(),
+        "quintic" => fitted(run.quintic_within_limits(model)?),
+        "sine" => fitted(run.sine_within_limits(model)?),
+        "excite" => fitted(run.excite_within_limits(model)?),
         file => JointTrajectory::from(Spline::from_csv_file(file, Some(model.nv()))?),
     };
     let limits: Vec<_> = model.joints().iter().map(|j| *j.limits()).collect();
@@ -310,7 +319,14 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
     print_summary(&summary, args.json, law)
 }
 
+/// The summary on stdout (text, or one JSON object with `--json`), and on stderr a `warning:` naming the
+/// worst joint (task-space laws: coordinate) and the likely cause when the final error exceeds 1e-2 rad
+/// (m) ([`rmc_core::simulation::Diagnosis`]). The exit status stays 0: a run that does not converge is a
+/// result, not an error.
 fn print_summary(s: &Summary, json: bool, law: LawKind) -> Result<(), CliError> {
+    if let Some(d) = &s.diagnosis {
+        eprintln!("warning: {d}");
+    }
     if json {
         println!("{}", serde_json::to_string(s).map_err(|e| input(e.to_string()))?);
         return Ok(());
@@ -322,6 +338,16 @@ fn print_summary(s: &Summary, json: bool, law: LawKind) -> Result<(), CliError> 
     println!("final error     {:.3e} {unit}", s.final_error);
     println!("max |tau|       {:.3} N.m", s.max_torque);
     println!("saturated steps {}", s.saturated_steps);
+    let per: Vec<String> = s
+        .joints
+        .iter()
+        .zip(&s.saturated_steps_per_joint)
+        .filter(|(_, k)| **k > 0)
+        .map(|(name, k)| format!("{name} {k}"))
+        .collect();
+    if !per.is_empty() {
+        println!("  per joint     {}", per.join(", "));
+    }
     println!(
         "simulated       {:.3} s in {:.3} s wall ({:.0}x real time)",
         s.sim_time_s,

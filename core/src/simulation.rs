@@ -131,8 +131,9 @@ pub enum Cause {
         /// The torque limit `τ_max` (N·m or N).
         limit: f64,
     },
-    /// The reference entered a soft-stop band of a position limit, or asked for more than a velocity
-    /// limit, where the common layer's limits override the law.
+    /// The reference entered the soft-stop band of a position limit or asked for more than a velocity
+    /// limit, or the common layer's soft stop or velocity/acceleration limiter acted on the joint: there
+    /// its limits override the law.
     ReferenceAtLimit {
         /// Joint name.
         joint: String,
@@ -207,9 +208,10 @@ impl std::fmt::Display for Diagnosis {
 #[derive(Clone, Debug, Default)]
 struct RunCounters {
     saturated: Vec<usize>,
-    /// Ticks with the reference inside a soft-stop band.
+    /// Ticks with the reference inside a soft-stop band, or the soft stop acting on the arm there.
     ref_position: Vec<usize>,
-    /// Ticks with the reference velocity above the velocity limit.
+    /// Ticks with the reference velocity above the velocity limit, or the velocity/acceleration limiter
+    /// acting.
     ref_velocity: Vec<usize>,
 }
 
@@ -392,17 +394,20 @@ impl<'r> ClosedLoop<'r> {
         })
     }
 
-    /// Adds this tick's saturated joints and the reference's visits to a limit.
+    /// Adds this tick's saturated joints, and the joints where the reference or the common layer's soft
+    /// limits met a position limit (the soft-stop band) or a velocity limit.
     fn count_limits(&self, c: &mut RunCounters) {
         let out = self.controller.last_output();
         let limits = &self.controller.common().limits;
         for i in 0..self.q_ref.len() {
             c.saturated[i] += out.saturated[i] as usize;
-            if let Some(stop) = &limits.soft_stops[i] {
-                let q = self.q_ref[i];
-                c.ref_position[i] += (q > stop.upper - stop.margin || q < stop.lower + stop.margin) as usize;
-            }
-            c.ref_velocity[i] += (self.qd_ref[i].abs() > limits.velocity[i]) as usize;
+            let in_band = |q: f64| {
+                limits.soft_stops[i].as_ref().is_some_and(|s| q >= s.upper - s.margin || q <= s.lower + s.margin)
+            };
+            let soft = out.tau_soft[i] != 0.0;
+            let position = in_band(self.q_ref[i]) || (soft && in_band(self.qm[i]));
+            c.ref_position[i] += position as usize;
+            c.ref_velocity[i] += (!position && (soft || self.qd_ref[i].abs() > limits.velocity[i])) as usize;
         }
     }
 

@@ -15,6 +15,11 @@
 //!   incommensurate (`f = c + 0.6√p` with rational `c`, and `1, √p, √p'` are linearly independent over ℚ
 //!   for distinct primes), so no two terms share a period: persistently exciting for adaptation and
 //!   identification. `a_k ∝ 1/f_k` gives every term the same velocity amplitude.
+//!
+//! `rmc sim` runs them through [`fit_to_limits`](super::fit_to_limits) (`quintic_within_limits` and the
+//! others): scaled down (the step, the amplitudes) until the torque the model needs stays within 80 % of
+//! every effort limit and the velocity within 80 % of every velocity limit, with a note naming the joint
+//! that limited it.
 
 use super::{Hold, JointTrajectory, MultiSine, Quintic, Sequence, Sine, SineTerm};
 use crate::error::{Error, Result};
@@ -115,19 +120,35 @@ impl DefaultRun {
 
     /// `q_start → q_goal` in 2 s (rest-to-rest quintic), then hold `q_goal` for 1 s: 3 s.
     pub fn quintic(&self) -> JointTrajectory {
-        let motion = Quintic::from_parts(self.q_start.clone(), self.q_goal.clone(), Self::QUINTIC_MOTION);
-        let hold = Hold::from_parts(self.q_goal.clone(), Self::QUINTIC_HOLD);
+        self.quintic_scaled(1.0)
+    }
+
+    /// [`quintic`](Self::quintic) with the step scaled: `q_start → q_start + c (q_goal − q_start)`.
+    pub fn quintic_scaled(&self, c: f64) -> JointTrajectory {
+        let goal: Vec<f64> = self.q_start.iter().zip(&self.q_goal).map(|(s, g)| s + c * (g - s)).collect();
+        let motion = Quintic::from_parts(self.q_start.clone(), goal.clone(), Self::QUINTIC_MOTION);
+        let hold = Hold::from_parts(goal, Self::QUINTIC_HOLD);
         Sequence::from_parts(vec![motion.into(), hold.into()]).into()
     }
 
     /// `q_i = q_start,i + σ_i A_i (1 − cos(2π·0.5·t))` for 10 s.
     pub fn sine(&self) -> JointTrajectory {
-        let amplitude = (0..self.n()).map(|i| self.direction(i).0 * self.amplitude(i)).collect();
+        self.sine_scaled(1.0)
+    }
+
+    /// [`sine`](Self::sine) with every amplitude scaled by `c`.
+    pub fn sine_scaled(&self, c: f64) -> JointTrajectory {
+        let amplitude = (0..self.n()).map(|i| c * self.direction(i).0 * self.amplitude(i)).collect();
         Sine::from_parts(self.q_start.clone(), amplitude, Self::SINE_FREQUENCY, Self::DURATION).into()
     }
 
     /// Multi-sine excitation for 10 s (see the module doc).
     pub fn excite(&self) -> JointTrajectory {
+        self.excite_scaled(1.0)
+    }
+
+    /// [`excite`](Self::excite) with every amplitude scaled by `c`.
+    pub fn excite_scaled(&self, c: f64) -> JointTrajectory {
         let k_terms = Self::EXCITE_TERMS;
         let primes = primes(k_terms * self.n());
         let terms = (0..self.n())
@@ -135,7 +156,7 @@ impl DefaultRun {
                 let frequencies: Vec<f64> =
                     (0..k_terms).map(|k| 0.15 + 0.6 * (primes[k_terms * i + k] as f64).sqrt().fract()).collect();
                 let weight_sum: f64 = frequencies.iter().map(|f| 1.0 / f).sum();
-                let a = self.direction(i).0 * self.amplitude(i);
+                let a = c * self.direction(i).0 * self.amplitude(i);
                 frequencies.iter().map(|&f| SineTerm { amplitude: a * (1.0 / f) / weight_sum, frequency: f }).collect()
             })
             .collect();

@@ -13,6 +13,7 @@
 //! | [`Sequence`] | parts one after the other | C⁰ checked | `sequence.rs` |
 //! | [`TaskTrajectory`] | position quintic, orientation slerp on the same `s(t)` | C² | `task.rs` |
 //! | [`DefaultRun`] | the default runs of `rmc sim`, from the joint limits | | `default_run.rs` |
+//! | [`fit_to_limits`] | a default run scaled down to the effort and velocity limits | | `effort.rs` |
 //!
 //! Every trajectory runs on `t ∈ [0, T]`, `T =` [`JointTrajectory::duration`]. Outside it holds: for
 //! `t < 0` the first position, for `t > T` the last, both with `q̇ = q̈ = 0`. Constructors validate their
@@ -23,6 +24,7 @@
 mod checks;
 mod csv;
 mod default_run;
+mod effort;
 mod hold;
 mod quintic;
 mod sequence;
@@ -34,6 +36,7 @@ mod via_points;
 
 pub use checks::{check_start_near, check_within_limits};
 pub use default_run::DefaultRun;
+pub use effort::{fit_to_limits, limit_ratios, Fit, Limit, Unreachable, LIMIT_MARGIN, MIN_SCALE, SAMPLE_STEP};
 pub use hold::Hold;
 pub use quintic::{quintic_scaling, Quintic};
 pub use sequence::Sequence;

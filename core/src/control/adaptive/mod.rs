@@ -382,14 +382,17 @@ impl ControlLaw for Adaptive {
     }
 
     /// `π̂ += T (K_π⁻¹ Yᵀ s − σ₀ w(|π̂ − π₀|/σ) (π̂ − π₀))` with the `Yᵀ s` that
-    /// [`output`](ControlLaw::output) just computed for this input (kept in the law's scratch), then the
-    /// projection.
+    /// [`output`](ControlLaw::output) just computed for this input (kept in the law's scratch; not at a tick
+    /// where the torque limit clipped the command), then the projection.
     ///
     /// Real-time: allocation-free.
-    fn commit(&mut self, ctx: &mut Ctx, state: &mut Self::State, _input: &Input, _out: &Output) -> Result<()> {
+    fn commit(&mut self, ctx: &mut Ctx, state: &mut Self::State, _input: &Input, out: &Output) -> Result<()> {
         let t = ctx.period;
+        // the torque limit clipped the command: the plant did not get Y π̂ + K_D s, and s no longer measures
+        // the parameter error (adaptation would wind up), so only the leakage acts this tick
+        let adapt = if out.saturated_count == 0 { 1.0 } else { 0.0 };
         for (j, p) in state.pi_hat.iter_mut().enumerate() {
-            let mut dp = self.gamma[j] * self.yts[j];
+            let mut dp = adapt * self.gamma[j] * self.yts[j];
             if self.leakage > 0.0 {
                 let d = *p - self.pi_0[j];
                 dp -= self.leakage * leakage_weight(d.abs() / self.sigma[j], self.leakage_bound) * d;
