@@ -64,6 +64,9 @@ fn lyapunov_run(rate_hz: f64) -> (f64, f64, f64, f64) {
     let mut c = ControllerConfig::new(LawKind::Adaptive, n, rate_hz);
     // the textbook law: the projection is not a step in the K_π metric
     c.params.set("projection", &[0.0]).unwrap();
+    // the textbook regressor (the default takes the Coulomb column's sign of q̇_d) and no robust term
+    // or leakage, which only lower V further but are not part of V̇ = −sᵀ K_D s
+    c.params.set("friction_velocity", &[1.0]).unwrap();
     // nothing but the law: the soft stops of the [common] layer push with torques outside the theory
     c.common.set("soft_stop_margin", &[0.0]).unwrap();
     let mut params = c.params.clone();
@@ -402,4 +405,132 @@ fn estimate_round_trips_and_survives_reactivation() {
     let mut c = Controller::configure(&ctrl_model, &cfg).unwrap();
     c.activate(&input(&xs[0])).unwrap();
     assert_eq!(pi_hat(&c), pi_0);
+}
+
+/// An arm of tests/data/urdf (public URDFs the law was not developed on) or the Panda.
+fn bundled(name: &str) -> Model {
+    match name {
+        "panda" => panda(),
+        file => Model::from_urdf_file(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/urdf").join(format!("{file}.urdf")),
+            &LoadOptions::default(),
+        )
+        .unwrap_or_else(|e| panic!("{name}: {e}")),
+    }
+}
+
+/// `rmc sim --controller LAW --model-error 0.2 --payload KG [--trajectory sine]` as the CLI runs it: the
+/// built-in run fitted to the limits, known in advance, the controller from [`ControllerSetup`].
+fn cli_run(model: &Model, law: LawKind, sine: bool, payload_kg: f64) -> simulation::Summary {
+    use rmc_core::control::setup::{tip_payload, ControllerSetup};
+    use rmc_core::control::KnownTrajectory;
+    use rmc_core::trajectory::DefaultRun;
+    let run = DefaultRun::from_model(model).unwrap();
+    let fit = if sine { run.sine_within_limits(model) } else { run.quintic_within_limits(model) }.unwrap();
+    let traj = fit.trajectory;
+    let ticks = (traj.duration() * 1000.0).round() as u64;
+    let n = model.nv();
+    let mut known = KnownTrajectory::default();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for k in 0..=ticks {
+        traj.sample_into(k as f64 * 1e-3, &mut q, &mut qd, &mut qdd);
+        known.q.push(q.clone());
+        known.qd.push(qd.clone());
+        known.qdd.push(qdd.clone());
+    }
+    let mut setup = ControllerSetup::new(law, 1000.0);
+    setup.model_error = 0.2;
+    let ctrl = setup.build(model, Some(known)).unwrap();
+    let cfg = PlantConfig { payload: Some(tip_payload(model, payload_kg)), ..Default::default() };
+    let plant = Plant::new(model, cfg, &traj.position(0.0)).unwrap();
+    let reference = move |t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]| traj.sample_into(t, q, qd, qdd);
+    let mut cl = ClosedLoop::new(plant, ctrl, &reference, 0).unwrap();
+    cl.run(ticks, |_| {}).unwrap()
+}
+
+/// The failure (the Kinova Jaco j2s6s200, `--model-error 0.2 --payload 1.5`: adaptive ended 2.0 rad
+/// from the goal, joint 4 drifting, where computed torque ended 0.05) and its siblings: on public arms the
+/// adaptive law, which starts as computed torque with the same wrong model (model damping `K_D(q) =
+/// B^½ M̂(q) B^½`, `Λ = ω`), ends the quintic no worse than 2× computed torque's final error, and tracks
+/// the sine better (RMS and final error) than computed torque.
+#[test]
+fn no_worse_than_computed_torque_on_public_arms_with_model_error_and_payload() {
+    // payloads within each arm's class (Jaco 2.6 kg, UR10 10 kg, iiwa 7 kg, Panda 3 kg)
+    for (name, kg) in [("kinova_j2s6s200", 1.5), ("ur10", 1.5), ("kuka_iiwa", 1.5), ("panda", 1.5)] {
+        let model = bundled(name);
+        let ct = cli_run(&model, LawKind::ComputedTorque, false, kg);
+        let ad = cli_run(&model, LawKind::Adaptive, false, kg);
+        let ct_sine = cli_run(&model, LawKind::ComputedTorque, true, kg);
+        let ad_sine = cli_run(&model, LawKind::Adaptive, true, kg);
+        eprintln!(
+            "{name}: quintic final CT {:.2e} adaptive {:.2e}; sine RMS CT {:.2e} adaptive {:.2e}, final CT {:.2e} adaptive {:.2e}",
+            ct.final_error,
+            ad.final_error,
+            ct_sine.rms_error,
+            ad_sine.rms_error,
+            ct_sine.final_error,
+            ad_sine.final_error
+        );
+        // (Jaco: 2.2e-3 vs 4.7e-2 seen; before the model damping 2.03 rad)
+        assert!(ad.final_error <= 2.0 * ct.final_error, "{name} quintic: {ad:?} vs {ct:?}");
+        assert!(ad.final_error < 1e-2, "{name} quintic reaches the goal: {ad:?}");
+        assert!(ad_sine.rms_error < ct_sine.rms_error, "{name} sine: {ad_sine:?} vs {ct_sine:?}");
+        assert!(ad_sine.final_error < ct_sine.final_error, "{name} sine: {ad_sine:?} vs {ct_sine:?}");
+        assert!(ad.diagnosis.is_none() && ad_sine.diagnosis.is_none(), "converged runs carry no warning");
+        assert_eq!(ad.saturated_steps_per_joint, vec![0; model.nv()]);
+    }
+}
+
+/// The bounded adaptation: with the switching σ-modification an estimate pushed far from the model's
+/// parameters (`|π̂_j − π₀_j| ≫ M₀ σ_j`) leaks back toward the bound, and within the bound it is untouched.
+#[test]
+fn leakage_pulls_an_estimate_back_to_its_bound_and_only_beyond_it() {
+    use rmc_core::control::adaptive::leakage_weight;
+    assert_eq!(leakage_weight(0.0, 3.0), 0.0);
+    assert_eq!(leakage_weight(3.0, 3.0), 0.0);
+    assert!((leakage_weight(4.5, 3.0) - 0.5).abs() < 1e-15);
+    assert_eq!(leakage_weight(6.0, 3.0), 1.0);
+    assert_eq!(leakage_weight(60.0, 3.0), 1.0);
+    // continuous at both corners
+    for x in [3.0, 6.0] {
+        assert!((leakage_weight(x + 1e-9, 3.0) - leakage_weight(x - 1e-9, 3.0)).abs() < 1e-8);
+    }
+    // a controller at rest on its reference (s = 0: no gradient), one mass estimate 20 scales off
+    let model = panda();
+    let mut ctrl =
+        Controller::configure(&model, &ControllerConfig::new(LawKind::Adaptive, model.nv(), 1000.0)).unwrap();
+    let q = q_start(&model);
+    let z = vec![0.0; model.nv()];
+    let x: [Vec<f64>; 5] = [q.clone(), z.clone(), q, z.clone(), z];
+    ctrl.activate(&input(&x)).unwrap();
+    let ((sigma, sigma_h), bound, rate) = match ctrl.state().law.as_ref() {
+        Some(LawState::Adaptive(_)) => {
+            let mut p = ControllerConfig::new(LawKind::Adaptive, model.nv(), 1000.0).params;
+            let law = Adaptive::configure(
+                &Setup { model: &model, period: 1e-3, trajectory: None, gain_scheduling: false },
+                &mut p,
+            )
+            .unwrap();
+            ((law.sigma[0], law.sigma[1]), law.leakage_bound, law.leakage)
+        }
+        other => panic!("{other:?}"),
+    };
+    let pi_0 = pi_hat(&ctrl);
+    let mut state = ctrl.state().clone();
+    if let Some(LawState::Adaptive(s)) = &mut state.law {
+        s.pi_hat[0] += 20.0 * sigma;
+        s.pi_hat[1] += 0.5 * bound * sigma_h;
+    }
+    ctrl.restore(state).unwrap();
+    for _ in 0..5000 {
+        ctrl.step(&input(&x)).unwrap();
+    }
+    let now = pi_hat(&ctrl);
+    let off = (now[0] - pi_0[0]) / sigma;
+    eprintln!("body1.m: 20 σ off → {off:.3} σ after 5 s (leakage {rate}/s, bound {bound} σ)");
+    // pulled back close to the bound (the pull fades toward it), never inside it
+    assert!(off > bound && off < 2.0 * bound, "{off}");
+    // the estimate within the bound did not move (s = 0 and no leakage there): at most rounding
+    let off_h = (now[1] - pi_0[1]) / sigma_h;
+    assert!((off_h - 0.5 * bound).abs() < 1e-6, "{off_h}");
 }

@@ -759,3 +759,120 @@ fn sampling_does_not_allocate() {
     assert_eq!(allocations(|| task.sample(0.3)), 0);
     assert!(allocations(|| vec![1u8; 16]) >= 1, "the counter works");
 }
+
+/// `max_t |τ_req,i(t)|` per joint along `traj`, sampled every `dt` (`τ_req = RNEA(q, q̇, q̈) + armature q̈
+/// + friction`, the torque the model needs to follow it exactly).
+fn peak_required_torque(model: &Model, traj: &JointTrajectory, dt: f64) -> Vec<f64> {
+    let n = model.nv();
+    let mut ws = Workspace::new(model);
+    let mut peak = vec![0.0f64; n];
+    let steps = (traj.duration() / dt).ceil() as usize;
+    for k in 0..=steps {
+        let (q, qd, qdd) = sample(traj, (k as f64 * dt).min(traj.duration()));
+        let tau = rnea(model, &mut ws, &q, &qd, &qdd).unwrap();
+        for (i, j) in model.joints().iter().enumerate() {
+            let t = tau[i] + j.drive().armature * qdd[i] + j.friction().torque(qd[i]);
+            peak[i] = peak[i].max(t.abs());
+        }
+    }
+    peak
+}
+
+/// The arm with effort limits `factor_i ×` the torque its unscaled default run needs on joint `i`, and
+/// velocity limits likewise.
+fn with_limits(model: &Model, effort_factor: &[f64], velocity_factor: &[f64], full: &JointTrajectory) -> Model {
+    let peak = peak_required_torque(model, full, 1e-2);
+    let mut edit = model.edit();
+    for i in 0..model.nv() {
+        let vpeak = (0..=1000)
+            .map(|k| sample(full, k as f64 * full.duration() / 1000.0).1[i].abs())
+            .fold(0.0, f64::max);
+        let l = edit.limits_mut(i);
+        l.effort = effort_factor[i] * peak[i].max(1e-3);
+        l.velocity = velocity_factor[i] * vpeak.max(1e-3);
+    }
+    edit.finish().unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// On random arms with random effort and velocity limits, the fitted sine and quintic: the torque the
+    /// model needs, sampled every 1 ms (10× finer than the fit samples), stays within `μ τ_max` (0.2 %
+    /// for what the finer sampling finds between the fit's samples) on every joint that can hold its start;
+    /// the velocity within `μ v_max`; the scale is 1 when the limits allow the whole run, and when it is
+    /// below 1 the limiting joint is at its bound (the fit is not needlessly small).
+    #[test]
+    fn fitted_default_runs_stay_within_effort_and_velocity_limits(
+        specs in prop::collection::vec(common::joint_spec(), 1..=6),
+        factors in prop::collection::vec((0.2f64..3.0, 0.3f64..3.0), 6),
+        sine in any::<bool>(),
+    ) {
+        let arm = common::build_arm(&specs);
+        let n = arm.nv();
+        // joint limits for a band: ±2 rad (±0.5 m)
+        let mut edit = arm.edit();
+        for i in 0..n {
+            let l = edit.limits_mut(i);
+            (l.lower, l.upper) = (-2.0, 2.0);
+        }
+        let arm = edit.finish().unwrap();
+        let run = DefaultRun::from_model(&arm).unwrap();
+        let full = if sine { run.sine() } else { run.quintic() };
+        let (ef, vf): (Vec<f64>, Vec<f64>) = factors[..n].iter().copied().unzip();
+        let model = with_limits(&arm, &ef, &vf, &full);
+        let fit = if sine { run.sine_within_limits(&model) } else { run.quintic_within_limits(&model) }.unwrap();
+        prop_assert!(fit.scale >= 0.0 && fit.scale <= 1.0);
+        let peak = peak_required_torque(&model, &fit.trajectory, 1e-3);
+        let skipped: Vec<usize> = fit.unreachable.iter().map(|u| u.joint).collect();
+        for i in 0..n {
+            let l = model.joints()[i].limits();
+            if !skipped.contains(&i) {
+                prop_assert!(peak[i] <= LIMIT_MARGIN * l.effort * 1.002,
+                    "joint {i}: {} N.m > {} × {}", peak[i], LIMIT_MARGIN, l.effort);
+            }
+            let vpeak = (0..=10_000)
+                .map(|k| sample(&fit.trajectory, k as f64 * fit.trajectory.duration() / 10_000.0).1[i].abs())
+                .fold(0.0, f64::max);
+            prop_assert!(vpeak <= LIMIT_MARGIN * l.velocity * 1.002, "joint {i}: {vpeak} rad/s > {}", l.velocity);
+        }
+        match &fit.limiting {
+            None => prop_assert_eq!(fit.scale, 1.0),
+            Some((j, limit)) => {
+                prop_assert!(fit.scale < 1.0);
+                // at the chosen scale the limiting joint uses ≥ 99 % of its budget (bisection to 1e-4)
+                let l = model.joints()[*j].limits();
+                let used = match limit {
+                    Limit::Effort { .. } => peak_required_torque(&model, &fit.trajectory, 1e-2)[*j] / (LIMIT_MARGIN * l.effort),
+                    Limit::Velocity { .. } => (0..=1000)
+                        .map(|k| sample(&fit.trajectory, k as f64 * 1e-2).1[*j].abs())
+                        .fold(0.0, f64::max) / (LIMIT_MARGIN * l.velocity),
+                };
+                prop_assert!(used >= 0.99 || fit.scale < MIN_SCALE * 1.01, "joint {j} uses {used} of its budget at scale {}", fit.scale);
+                prop_assert!(!fit.notes("--trajectory x", &model).is_empty());
+            }
+        }
+    }
+}
+
+/// The note names the joint that limited the run, and a run within every limit is unchanged.
+#[test]
+fn fitted_run_names_the_limiting_joint() {
+    let model = ur5();
+    let run = DefaultRun::from_model(&model).unwrap();
+    let fit = run.sine_within_limits(&model).unwrap();
+    assert_eq!(fit.scale, 1.0, "the UR5 can do its sine: {fit:?}");
+    assert_eq!(fit.trajectory, run.sine());
+    assert!(fit.notes("--trajectory sine", &model).is_empty());
+    // the wrist's effort limit cut to a tenth of what the sine needs there
+    let peak = peak_required_torque(&model, &run.sine(), 1e-2);
+    let mut edit = model.edit();
+    edit.limits_mut(4).effort = 0.5 * peak[4];
+    let weak = edit.finish().unwrap();
+    let fit = run.sine_within_limits(&weak).unwrap();
+    assert!(fit.scale < 1.0 && fit.scale > 0.0, "{}", fit.scale);
+    let notes = fit.notes("--trajectory sine", &weak);
+    let name = weak.joints()[4].name();
+    assert!(notes.iter().any(|n| n.contains(name) && n.contains("effort limit")), "{notes:?}");
+    assert!(notes[0].starts_with("--trajectory sine: motion scaled to "), "{notes:?}");
+}

@@ -1,75 +1,110 @@
 //! Adaptive control of Slotine & Li ("On the adaptive control of robot manipulators", IJRR 6(3), 1987;
-//! Siciliano et al., *Robotics*, §8.5.4):
+//! *Applied Nonlinear Control*, 1991, §9.2; Siciliano et al., *Robotics*, §8.5.4), with the bounded
+//! adaptation of Ioannou & Sun (*Robust Adaptive Control*, 1996, §8.5: projection, switching σ):
 //!
 //! `q̇_r = q̇_d + Λ q̃`, `q̈_r = q̈_d + Λ q̃̇`, `s = q̇_r − q̇ = q̃̇ + Λ q̃` (`q̃ = q_d − q`),
 //!
-//! `τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D s [+ k_s sat(s/φ)]`, `π̂̇ = K_π⁻¹ Yᵀ s`,
+//! `τ = Y(q, q̇, q̇_r, q̈_r) π̂ + (1 + ρ / max(‖s‖, φ)) K_D(q) s`,
 //!
-//! with `Y π = M(q) q̈_r + C(q, q̇) q̇_r + g(q) + F_v q̇ + F_c σ(q̇) + diag(armature) q̈_r` linear in
+//! `π̂̇ = K_π⁻¹ Yᵀ s − σ₀ w(|π̂ − π₀| / σ) (π̂ − π₀)` (per parameter), then the projection `P`,
+//!
+//! with `Y π = M(q) q̈_r + C(q, q̇) q̇_r + g(q) + F_v q̇ + F_c σ(q̇_d) + diag(armature) q̈_r` linear in
 //! `π = [π_bodies (10n); F_v (n); F_c (n); armature (n)]` ([`regressor`] with the
 //! Christoffel `C`, so `Ṁ − 2C` is skew; the friction block when `friction_columns`, the armature block
-//! `y_arm = diag(q̈_r)` when `armature_columns`).
+//! `y_arm = diag(q̈_r)` when `armature_columns`; the Coulomb column takes the sign of `q̇_d`
+//! (`friction_velocity = "reference"`, as the common layer's friction feedforward), so an exact sign
+//! does not chatter at rest: with it of the measured `q̇` the law switched ±F_c (1 N·m) on the TALOS
+//! arm's joints from the first tick and pinned its 1 N·m gripper at its limit).
 //!
 //! **Derivation** (signs as used here). The plant is `M q̈ + C q̇ + g + τ_f(q̇) = τ` (`M` with the armature).
-//! With `q̈ = q̈_r − ṡ` and `C q̇ = C q̇_r − C s`: `M ṡ + C s = Y π − τ`. With the law,
+//! With `q̈ = q̈_r − ṡ` and `C q̇ = C q̇_r − C s`: `M ṡ + C s = Y π − τ`. With the law (no robust term),
 //! `M ṡ + (C + K_D) s = −Y π̃`, where `π̃ = π̂ − π` (the residual is `−Y π̃`, not `+`). For
 //! `V = ½ sᵀ M s + ½ π̃ᵀ K_π π̃`: `V̇ = sᵀ(−C s − K_D s − Y π̃) + ½ sᵀ Ṁ s + π̃ᵀ K_π π̂̇ = −sᵀ K_D s + π̃ᵀ(K_π π̂̇ −
-//! Yᵀ s) = −sᵀ K_D s ≤ 0` with the update law. So `s` and `π̃` stay bounded, `s ∈ L₂`, and (Barbalat,
-//! bounded `ṡ` along a bounded reference) `s → 0`, hence `q̃ → 0` through the stable filter `q̃̇ + Λq̃ = s`.
-//! `π̂ → π` needs persistent excitation; without it only `Y π̂ → Y π` along the trajectory is implied.
+//! Yᵀ s) = −sᵀ K_D s ≤ 0` with the gradient law. This holds for any symmetric positive definite `K_D`,
+//! also one that varies with `q` (it does not enter `V`). So `s` and `π̃` stay bounded, `s ∈ L₂`, and
+//! (Barbalat, bounded `ṡ` along a bounded reference) `s → 0`, hence `q̃ → 0` through the stable filter
+//! `q̃̇ + Λq̃ = s`. `π̂ → π` needs persistent excitation; without it only `Y π̂ → Y π` along the trajectory.
 //!
-//! **Discretization**: explicit Euler over one period, `π̂_{k+1} = P(π̂_k + T K_π⁻¹ Y_kᵀ s_k)` with the
-//! regressor and `s` of this tick (computed in `output`, applied in `commit`), then the optional
-//! projection `P`:
-//! - each body's pseudo-inertia `J = [[Σ, h], [hᵀ, m]]`, `Σ = ½ tr(I_o) 1 − I_o` (linear in its 10
-//!   parameters), is clipped to `J ⪰ 0` by zeroing its negative eigenvalues (the nearest point in the
-//!   Frobenius norm of `J`; `J ⪰ 0` ⇔ `m ≥ 0` and the rotational inertia about the centre of mass positive
-//!   semidefinite with the triangle inequalities: Wensing, Kim & Slotine, IEEE RA-L 2018). Checked first by
-//!   a 4 × 4 Cholesky, so a consistent estimate costs no eigen-decomposition;
-//! - `F_v, F_c, armature ≥ 0` (clamped).
+//! **Robustification** (what keeps the transient near computed torque's and `π̂` bounded):
+//! - **Model damping** (the default): `K_D(q) = B^½ (M̂(q) + diag(armature)) B^½`, `B = diag(2ζω)`, with
+//!   the controller's model (one CRBA per tick). Every joint's `s`-loop then decays at `2ζω` whatever
+//!   its inertia, and at `π̂ = π₀` the law *is* computed torque with the same model: `τ = M̂(q̈_d + (Λ + B)
+//!   q̃̇ + B Λ q̃) + Ĉ q̇_r + ĝ`, with `Λ = ω`, `B = 2ω` (`ζ = 1`) its gains `K_D = 3ω`, `K_P = 2ω²`. `ω`
+//!   is computed torque's default (sample time, ≤ 25 rad/s: `T·2ζω ≤ 0.5`). The constant diagonal
+//!   `K_D = 2ζω M̄` of before (set `Kd` to get it; `ω` then from the coupling bound [`pd_omega`]) must be
+//!   low enough for the configuration where a joint moves least inertia: on the Kinova Jaco j2s6s200 that
+//!   left joints 1, 4 and 6 at `ω ≈ 0.5–1.5 rad/s`, `½ sᵀ M s` of the initial parameter error flowed into
+//!   joint 4 (`M_44 ≈ 1e-3 kg·m²`), and with `--model-error 0.2 --payload 1.5` the run ended 2.03 rad from
+//!   the goal where computed torque ended 4.7e-2; with the model damping it ends 2.2e-3.
+//! - **Switching σ-modification** (Ioannou & Sun §8.5.2, eq. 8.5.20, per parameter in the scaled
+//!   `θ_j = (π̂_j − π₀_j)/σ_j`): `w(x) = 0` for `x ≤ M₀`, `x/M₀ − 1` up to `2M₀`, 1 beyond
+//!   ([`leakage_weight`]); `σ₀ = ` [`LEAKAGE`] `= 1 s⁻¹`, `M₀ = ` [`LEAKAGE_BOUND`] `= 3` scales. With
+//!   diagonal `K_π`, `π̃_j (π̂_j − π₀_j) ≥ 0` wherever `w > 0` if the true `π_j` lies within `M₀ σ_j` of
+//!   `π₀_j`, so the leakage only lowers `V` there: the ideal law is unchanged inside the bound (a 20 %
+//!   model error is 0.2σ, a payload of the arm's own last-body mass ≈ 1σ on its mass) and no estimate
+//!   drifts beyond ≈ `2M₀ σ_j` (on noise, unmodelled dynamics, a saturated plant).
+//! - **Robust term** `ρ K_D(q) s / max(‖s‖, φ)` (Slotine & Li 1991 §9.2's "small robust corrective term",
+//!   as a unit vector in the `K_D` metric, so `sᵀ τ_r ≥ 0` and `V̇ ≤ −(1 + ρ/max(‖s‖, φ)) sᵀ K_D s`):
+//!   `ρ = φ = 0.05 rad/s` ([`ROBUST_RHO`], [`ROBUST_PHI`]): inside the boundary layer it doubles the
+//!   damping (`T·2ζω(1 + ρ/φ) ≤ 0.1` at 1 kHz; configure refuses a sum above 2), outside it adds the
+//!   constant push `ρ K_D ŝ` against a bounded residual.
+//! - **No gradient step while saturated**: at a tick where the torque limit clipped the command, the plant
+//!   did not get `Y π̂ + K_D s`, so `s` does not measure `π̃` (the adaptation would wind up); only the
+//!   leakage acts (the TALOS arm's 1 N·m gripper, saturated on its sine: final error 0.42 → 0.11 rad).
+//! - **Projection** `P` onto physically consistent `π̂`:
+//!   - each body's pseudo-inertia `J = [[Σ, h], [hᵀ, m]]`, `Σ = ½ tr(I_o) 1 − I_o` (linear in its 10
+//!     parameters), is clipped to `J ⪰ 0` by zeroing its negative eigenvalues (the nearest point in the
+//!     Frobenius norm of `J`; `J ⪰ 0` ⇔ `m ≥ 0` and the rotational inertia about the centre of mass
+//!     positive semidefinite with the triangle inequalities: Wensing, Kim & Slotine, IEEE RA-L 2018).
+//!     Checked first by a 4 × 4 Cholesky, so a consistent estimate costs no eigen-decomposition;
+//!   - `F_v, F_c, armature ≥ 0` (clamped: a box, the nearest point in any diagonal metric, so this part
+//!     keeps `V̇ ≤ 0`).
 //!
-//! The body projection is Euclidean in `J`, not in the `K_π` metric, so it may raise `½ π̃ᵀ K_π π̃` slightly
-//! when it acts; it is a safety net against estimates no body can have (switch `projection` off to get
-//! the textbook law).
+//!   The body projection is Euclidean in `J`, not in the `K_π` metric, so it may raise `½ π̃ᵀ K_π π̃`
+//!   slightly when it acts; it is a safety net against estimates no body can have (switch `projection`
+//!   off, `leakage = 0`, `rho = 0`, `friction_velocity = "measured"` to get the textbook law).
 //!
-//! **Defaults** (no gains file):
-//! - `K_D = 2ζω M̄` (PD-type, [`defaults`](super::defaults), `ω` from [`pd_omega`]); `Λ = ω`, so that the
-//!   `q̃`-filter `q̃̇ + Λq̃ = s` and the `s`-loop `M ṡ ≈ −K_D s` (`2ζω`) share the bandwidth; the implied
-//!   stiffness is `Λ K_D = 2ζω² M̄`.
+//! **Discretization**: explicit Euler over one period, `π̂_{k+1} = P(π̂_k + T (K_π⁻¹ Y_kᵀ s_k − σ₀ w (π̂_k −
+//! π₀)))` with the regressor and `s` of this tick (computed in `output`, applied in `commit`).
+//!
+//! **Adaptation gains**, scaled to the arm ([`default_adaptation_gains`]):
 //! - `K_π⁻¹`: a preconditioned gradient law. In the quasi-static limit `s ≈ −K_D⁻¹ Y π̃`, so
 //!   `π̃̇ ≈ −K_π⁻¹ Yᵀ K_D⁻¹ Y π̃`. With a single scalar gain the parameters would adapt at rates spread
 //!   over orders of magnitude (a mass column is `g ℓ`, an inertia column `ℓ² q̈`: on the Panda at 20 % of
-//!   its velocity limits the inertias would adapt 10³ times slower than the masses), so each parameter is normalized by its column's energy over a typical
-//!   excitation ([`excitation_samples`]: the sampled configurations with 20 % of the velocity limits):
-//!   `K_π⁻¹ = γ diag(σ_j² / (c_j + δ max_k c_k))`, `c_j = mean ‖B^{-½} K_D^{-½} Y_j‖² σ_j²` (Jacobi
-//!   preconditioning in the relative parameters `θ_j = π_j/σ_j`, with `B = diag(2ζω)`). The floor
-//!   `δ = ` [`PRECONDITIONER_FLOOR`] caps the gain of parameters excited `10³` times less than the best
-//!   (they would drift on noise); unexcited ones (a zero column) never move. Scales per parameter type
-//!   of body `i` ([`parameter_scales`]; model mass `m_i`, size `ℓ_i = max(√(tr I_o,i / 2m_i), 5 cm)`,
-//!   the distance of a point mass from the joint frame origin): `σ_m = m_i + 0.1 m_total/n`, `σ_h = σ_m
-//!   ℓ_i`, `σ_I = σ_m ℓ_i²` for every entry (an error in any entry is on the scale of the body, not of
-//!   that entry's nominal value, which may be zero by symmetry); `σ_Fv = |F_v| + 0.1 K_D`, `σ_Fc = |F_c|
-//!   + 0.02 τ_max`; `σ_a = |a| + 0.1 M̄`.
+//!   its velocity limits the inertias would adapt 10³ times slower than the masses), so each parameter is
+//!   normalized by its column's energy over a typical excitation ([`excitation_samples`]: the sampled
+//!   configurations with 20 % of the velocity limits): `K_π⁻¹ = γ diag(σ_j² / (c_j + δ max_k c_k))`,
+//!   `c_j = mean ‖W Y_j‖² σ_j²` with `Wᵀ W = (B^½ K_D(q) B^½)⁻¹` (Jacobi preconditioning in the relative
+//!   parameters `θ_j = π_j/σ_j`). The floor `δ = ` [`PRECONDITIONER_FLOOR`] caps the gain of parameters
+//!   excited `10³` times less than the best (they would drift on noise); unexcited ones (a zero column)
+//!   never move. Scales per parameter type of body `i` ([`parameter_scales`]; model mass `m_i`, size
+//!   `ℓ_i = max(√(tr I_o,i / 2m_i), 5 cm)`, the distance of a point mass from the joint frame origin):
+//!   `σ_m = m_i + 0.1 m_total/n`, `σ_h = σ_m ℓ_i`, `σ_I = σ_m ℓ_i²` for every entry (an error in any entry
+//!   is on the scale of the body, not of that entry's nominal value, which may be zero by symmetry);
+//!   `σ_Fv = |F_v| + 0.1 K̄_D`, `σ_Fc = |F_c| + 0.02 τ_max`; `σ_a = |a| + 0.1 M̄`.
+//! - `γ` makes the fastest quasi-static mode of `W Y K_π⁻¹ Yᵀ Wᵀ` at any sampled state equal to
+//!   `adaptation_ratio` `κ = 0.5` ([`ADAPTATION_RATIO`]): the adaptation (an integral action on the
+//!   torque) stays at half the bandwidth `2ζω` of the `s`-loop on every arm. With 20 % model error and a
+//!   1.5 kg payload on the Panda, `Y π̂ − Y π` along a 0.5 Hz sine falls ≥ 5× within 30 s
+//!   (`core/tests/control_adaptive.rs`).
+//! - `friction_columns` on when the controller's model has friction; `armature_columns` and
+//!   `projection` on.
 //!
-//!   `γ` makes the fastest quasi-static mode of `B^{-½} K_D^{-½} Y K_π⁻¹ Yᵀ K_D^{-½} B^{-½}` at any
-//!   sampled state equal to `adaptation_ratio` `κ = 0.5` ([`ADAPTATION_RATIO`]): on every joint the
-//!   adaptation (an integral action on the torque) stays at half the bandwidth `2ζω_i` of its `s`-loop,
-//!   which on the Panda differs by 7× between joints (the coupling bound leaves joints 1 and 3 at
-//!   `ω ≈ 3 rad/s`). With 20 % model error and a 1.5 kg payload on the Panda, `Y π̂ − Y π` along a
-//!   0.5 Hz sine falls from ≈ 3 N·m to ≈ 0.1 N·m within 10 s (`core/tests/control_adaptive.rs`); `κ`
-//!   up to 4 stayed stable there.
-//! - `k_s = 0` (no robust term), `φ = 0.05 rad/s`; `friction_columns` on when the controller's model has
-//!   friction; `armature_columns` and `projection` on.
+//! Measured (`rmc sim --model-error 0.2 --payload P`, 1 kHz, final error, computed torque → adaptive):
+//! quintic: Jaco 4.7e-2 → 2.2e-3, UR3 0.31 → 1.2e-4, UR5 2.0e-2 → 1.5e-4, UR10 0.23 → 7.3e-4, Panda
+//! 2.2e-2 → 1.9e-3 (P = 1.5 kg), SO-100 0.24 → 1.6e-3 (P = 0.1 kg); sine (RMS): Jaco 3.8e-2 → 4.5e-3, UR10
+//! 0.21 → 1.1e-2, Panda 2.3e-2 → 2.6e-3.
 //!
-//! **Cost** (Panda, 91 parameters, release build, 2-vCPU VM under load, 2026-12): one control step
-//! ≈ 2.0 µs without projection (the regressor with `q̇_r ≠ q̇` is 1.2 µs of it), ≈ 4.5 µs in the run with
-//! 20 % model error and a payload, where the estimates of two or three bodies press against the
-//! consistency constraint and each takes a 4 × 4 Jacobi eigen-decomposition (≈ 1 µs) per tick.
+//! **Cost** (Panda, 91 parameters, release build, 2-vCPU VM under load, 2026-12, before the model
+//! damping): one control step ≈ 2.0 µs without projection (the regressor with `q̇_r ≠ q̇` is 1.2 µs of it),
+//! ≈ 4.5 µs in the run with 20 % model error and a payload, where the estimates of two or three bodies
+//! press against the consistency constraint and each takes a 4 × 4 Jacobi eigen-decomposition (≈ 1 µs)
+//! per tick. The model damping adds one CRBA and an `n × n` product.
 //!
-//! `π̂` starts at the controller's model's parameters ([`dynamic_params`] and the armature) and stays in
-//! the state across deactivate/activate ([`ControlLaw::reactivate`]). Reported: `out.sliding = s`,
-//! `out.lyapunov = ½ sᵀ (M̂(q) + diag(armature)) s` with the controller's model (the true `M` is unknown
-//! to the controller).
+//! `π̂` starts at the controller's model's parameters ([`dynamic_params`](crate::dynamic_params) and the
+//! armature) and stays in the state across deactivate/activate ([`ControlLaw::reactivate`]). Reported:
+//! `out.sliding = s`, `out.lyapunov = ½ sᵀ (M̂(q) + diag(armature)) s` with the controller's model (the
+//! true `M` is unknown to the controller).
 
 mod gains;
 mod layout;
@@ -138,6 +173,9 @@ pub struct Adaptive {
     pub layout: ParamLayout,
     /// Whether `π̂` is projected onto physically consistent values after each update.
     pub projection: bool,
+    /// Whether the Coulomb column's sign is taken of `q̇_d` (`friction_velocity = "reference"`) rather
+    /// than of the law's velocity.
+    pub coulomb_on_reference: bool,
     /// `π̂` at the first activation: the controller's model's parameters.
     pub pi_0: Vec<f64>,
     qd_r: DVector<f64>,
@@ -225,6 +263,7 @@ impl ControlLaw for Adaptive {
         ParamSpec::switch("friction_columns", "estimate viscous and Coulomb friction (default: on when the controller's model has friction)"),
         ParamSpec::switch("armature_columns", "estimate the armatures (default true)"),
         ParamSpec::switch("projection", "project π̂ onto physically consistent values after each update (default true)"),
+        ParamSpec::choice("friction_velocity", &["reference", "measured"], "the velocity whose sign the Coulomb column F_c σ(·) takes: q̇_d (default; no chatter at rest) or the law's velocity (the textbook regressor)"),
         ParamSpec::scalar("leakage", "1/s", Constraint::NonNegative, "switching σ-modification: π̂ leaks toward the model's π₀ at this rate where |π̂_j − π₀_j| > leakage_bound σ_j (default 1; 0: off)"),
         ParamSpec::scalar("leakage_bound", "1", Constraint::Positive, "M₀ of the switching σ-modification, in parameter scales σ_j (default 3)"),
         ParamSpec::scalar("rho", "rad/s", Constraint::NonNegative, "robust term ρ K_D s / max(‖s‖, φ) (default 0.05; 0: off)"),
@@ -265,6 +304,7 @@ impl ControlLaw for Adaptive {
             armature: params.flag("armature_columns", true)?,
         };
         let projection = params.flag("projection", true)?;
+        let coulomb_on_reference = params.choice("friction_velocity", 0)? == 0;
         let leakage = params.scalar("leakage", LEAKAGE)?;
         let leakage_bound = params.scalar("leakage_bound", LEAKAGE_BOUND)?;
         let rho = params.scalar("rho", ROBUST_RHO)?;
@@ -302,6 +342,7 @@ impl ControlLaw for Adaptive {
             sigma: DVector::from_vec(sigma),
             layout,
             projection,
+            coulomb_on_reference,
             pi_0: layout.params_of(model),
             qd_r: DVector::zeros(n),
             qdd_r: DVector::zeros(n),
@@ -358,12 +399,23 @@ impl ControlLaw for Adaptive {
             out.qd.as_slice(),
             self.qd_r.as_slice(),
             self.qdd_r.as_slice(),
-            self.layout.friction_columns(),
+            crate::FrictionColumns::None,
         )?;
         let c = yr.ncols();
         let pi = &state.pi_hat;
         out.tau_law.gemv(1.0, &yr, &nalgebra::DVectorView::from_slice(&pi[..c], c), 0.0);
         self.yts.rows_mut(0, c).gemv_tr(1.0, &yr, &out.sliding, 0.0);
+        // the friction columns: viscous on the law's velocity, Coulomb's sign on q̇_d (friction_velocity
+        // = reference) or on the law's velocity (measured)
+        if let Some(off) = self.layout.friction_offset() {
+            for (i, joint) in ctx.model.joints().iter().enumerate() {
+                let v = if self.coulomb_on_reference { input.qd_ref[i] } else { out.qd[i] };
+                let (y_v, y_c) = (out.qd[i], joint.friction().sign.eval(v));
+                out.tau_law[i] += pi[off + i] * y_v + pi[off + n + i] * y_c;
+                self.yts[off + i] = y_v * out.sliding[i];
+                self.yts[off + n + i] = y_c * out.sliding[i];
+            }
+        }
         if let Some(off) = self.layout.armature_offset() {
             for i in 0..n {
                 out.tau_law[i] += pi[off + i] * self.qdd_r[i];
