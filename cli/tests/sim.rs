@@ -214,7 +214,9 @@ fn a_task_space_warning_names_the_coordinate() {
     std::fs::write(gains.path(), "[common]\ntorque_limit = [87, 4, 87, 87, 12, 12, 12]\n").unwrap();
     let mut args = vec!["sim".to_string()];
     args.extend(panda_args());
-    args.extend(["--controller", "task-space-pd", "--json", "--gains", gains.path().to_str().unwrap()].map(String::from));
+    args.extend(
+        ["--controller", "task-space-pd", "--json", "--gains", gains.path().to_str().unwrap()].map(String::from),
+    );
     let refs: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
     let (warnings, s) = warned_json(&refs);
     assert_eq!(warnings.len(), 1, "{warnings:?}");
@@ -231,7 +233,8 @@ fn a_task_space_warning_names_the_coordinate() {
 #[test]
 fn the_builtin_sine_is_scaled_to_the_limits_with_a_note() {
     let urdf = data("kinova_j2s6s200.urdf");
-    let (ok, out, err) = rmc(&["sim", "--urdf", &urdf, "--controller", "computed-torque", "--trajectory", "sine", "--json"]);
+    let (ok, out, err) =
+        rmc(&["sim", "--urdf", &urdf, "--controller", "computed-torque", "--trajectory", "sine", "--json"]);
     assert!(ok, "{err}");
     let notes: Vec<&str> = err.lines().filter(|l| l.starts_with("note: ")).collect();
     assert_eq!(

@@ -105,10 +105,7 @@ impl serde::Serialize for Summary {
         st.serialize_field("max_torque", &self.max_torque)?;
         st.serialize_field("saturated_steps", &self.saturated_steps)?;
         st.serialize_field("saturated_steps_per_joint", &Named(&self.joints, &self.saturated_steps_per_joint))?;
-        st.serialize_field(
-            "final_error_per_coordinate",
-            &Named(&self.coordinates, &self.final_error_per_coordinate),
-        )?;
+        st.serialize_field("final_error_per_coordinate", &Named(&self.coordinates, &self.final_error_per_coordinate))?;
         st.serialize_field("warning", &self.diagnosis.as_ref().map(|d| d.to_string()))?;
         st.serialize_field("sim_time_s", &self.sim_time_s)?;
         st.serialize_field("wall_time_s", &self.wall_time_s)?;
@@ -356,8 +353,7 @@ impl<'r> ClosedLoop<'r> {
         let start = std::time::Instant::now();
         let n = self.q_ref.len();
         let (mut sum2, mut max_e, mut final_e, mut max_tau, mut sat) = (0.0, 0.0f64, 0.0, 0.0f64, 0usize);
-        let mut counters =
-            RunCounters { saturated: vec![0; n], ref_position: vec![0; n], ref_velocity: vec![0; n] };
+        let mut counters = RunCounters { saturated: vec![0; n], ref_position: vec![0; n], ref_velocity: vec![0; n] };
         for _ in 0..ticks {
             let r = self.tick()?;
             sum2 += r.error * r.error;

@@ -784,9 +784,8 @@ fn with_limits(model: &Model, effort_factor: &[f64], velocity_factor: &[f64], fu
     let peak = peak_required_torque(model, full, 1e-2);
     let mut edit = model.edit();
     for i in 0..model.nv() {
-        let vpeak = (0..=1000)
-            .map(|k| sample(full, k as f64 * full.duration() / 1000.0).1[i].abs())
-            .fold(0.0, f64::max);
+        let vpeak =
+            (0..=1000).map(|k| sample(full, k as f64 * full.duration() / 1000.0).1[i].abs()).fold(0.0, f64::max);
         let l = edit.limits_mut(i);
         l.effort = effort_factor[i] * peak[i].max(1e-3);
         l.velocity = velocity_factor[i] * vpeak.max(1e-3);

@@ -23,8 +23,8 @@
 use super::{DefaultRun, JointTrajectory};
 use crate::error::Result;
 use crate::model::Model;
-use crate::workspace::Workspace;
 use crate::rnea;
+use crate::workspace::Workspace;
 
 /// Fraction `μ` of a joint's effort and velocity limits a built-in run may ask for.
 pub const LIMIT_MARGIN: f64 = 0.8;
@@ -103,7 +103,10 @@ impl Fit {
                     name(*j)
                 ),
             };
-            notes.push(format!("{what}: motion scaled to {:.1} % of the built-in run: at full size {why}", 100.0 * self.scale));
+            notes.push(format!(
+                "{what}: motion scaled to {:.1} % of the built-in run: at full size {why}",
+                100.0 * self.scale
+            ));
         }
         for u in &self.unreachable {
             let (tu, _) = unit(u.joint);

@@ -121,9 +121,9 @@ pub fn default_adaptation_gains(
                 for i in 0..n {
                     b_inv_y.row_mut(i).scale_mut(1.0 / bandwidth[i]);
                 }
-                chol.l().solve_lower_triangular(&b_inv_y).ok_or(Error::NotPositiveDefinite {
-                    what: "M(q) + diag(armature) of the adaptive law's model",
-                })?
+                chol.l()
+                    .solve_lower_triangular(&b_inv_y)
+                    .ok_or(Error::NotPositiveDefinite { what: "M(q) + diag(armature) of the adaptive law's model" })?
             }
         };
         for j in 0..p {

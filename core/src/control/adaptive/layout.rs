@@ -119,4 +119,3 @@ impl ParamLayout {
         Ok(())
     }
 }
-

@@ -48,9 +48,10 @@
 //!   `ρ = φ = 0.05 rad/s` ([`ROBUST_RHO`], [`ROBUST_PHI`]): inside the boundary layer it doubles the
 //!   damping (`T·2ζω(1 + ρ/φ) ≤ 0.1` at 1 kHz; configure refuses a sum above 2), outside it adds the
 //!   constant push `ρ K_D ŝ` against a bounded residual.
-//! - **No gradient step while saturated**: at a tick where the torque limit clipped the command, the plant
-//!   did not get `Y π̂ + K_D s`, so `s` does not measure `π̃` (the adaptation would wind up); only the
-//!   leakage acts (the TALOS arm's 1 N·m gripper, saturated on its sine: final error 0.42 → 0.11 rad).
+//! - **No gradient from a saturated joint**: where the torque limit clipped joint `i`, the plant did not
+//!   get `(Y π̂ + K_D s)_i`, so `s_i` does not measure `π̃` (the adaptation would wind up): row `i` leaves
+//!   `Yᵀ s` that tick (the TALOS arm's 1 N·m gripper, saturated on its sine: final error 0.42 → 0.11
+//!   rad when the whole step was skipped).
 //! - **Projection** `P` onto physically consistent `π̂`:
 //!   - each body's pseudo-inertia `J = [[Σ, h], [hᵀ, m]]`, `Σ = ½ tr(I_o) 1 − I_o` (linear in its 10
 //!     parameters), is clipped to `J ⪰ 0` by zeroing its negative eigenvalues (the nearest point in the
@@ -183,6 +184,7 @@ pub struct Adaptive {
     yts: DVector<f64>,
     m_hat: DMatrix<f64>,
     kd_s: DVector<f64>,
+    y_body: DMatrix<f64>,
 }
 
 /// The evolving state: the estimate `π̂`.
@@ -270,7 +272,8 @@ impl ControlLaw for Adaptive {
         ParamSpec::scalar("phi", "rad/s", Constraint::Positive, "boundary layer φ of the robust term (default 0.05)"),
     ];
     const SPACE: Space = Space::Joint;
-    const SUMMARY: &'static str = "τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D(q) s, π̂̇ = K_π⁻¹ Yᵀ s − σ(π̂)(π̂ − π₀) (Slotine–Li; Lyapunov ½sᵀMs)";
+    const SUMMARY: &'static str =
+        "τ = Y(q, q̇, q̇_r, q̈_r) π̂ + K_D(q) s, π̂̇ = K_π⁻¹ Yᵀ s − σ(π̂)(π̂ − π₀) (Slotine–Li; Lyapunov ½sᵀMs)";
 
     fn configure(setup: &Setup, params: &mut ParamSet) -> Result<Self> {
         let model = setup.model;
@@ -349,6 +352,7 @@ impl ControlLaw for Adaptive {
             yts: DVector::zeros(p),
             m_hat: DMatrix::zeros(n, n),
             kd_s: DVector::zeros(n),
+            y_body: DMatrix::zeros(n, crate::workspace::PARAMS_PER_BODY * n),
         })
     }
 
@@ -405,6 +409,8 @@ impl ControlLaw for Adaptive {
         let pi = &state.pi_hat;
         out.tau_law.gemv(1.0, &yr, &nalgebra::DVectorView::from_slice(&pi[..c], c), 0.0);
         self.yts.rows_mut(0, c).gemv_tr(1.0, &yr, &out.sliding, 0.0);
+        // kept for commit, which removes the rows of the joints the torque limit clips
+        self.y_body.copy_from(&yr);
         // the friction columns: viscous on the law's velocity, Coulomb's sign on q̇_d (friction_velocity
         // = reference) or on the law's velocity (measured)
         if let Some(off) = self.layout.friction_offset() {
@@ -440,11 +446,25 @@ impl ControlLaw for Adaptive {
     /// Real-time: allocation-free.
     fn commit(&mut self, ctx: &mut Ctx, state: &mut Self::State, _input: &Input, out: &Output) -> Result<()> {
         let t = ctx.period;
-        // the torque limit clipped the command: the plant did not get Y π̂ + K_D s, and s no longer measures
-        // the parameter error (adaptation would wind up), so only the leakage acts this tick
-        let adapt = if out.saturated_count == 0 { 1.0 } else { 0.0 };
+        // where the torque limit clipped joint i, the plant did not get (Y π̂ + K_D s)_i and s_i no longer
+        // measures the parameter error (adaptation would wind up): that joint's row leaves Yᵀ s
+        if out.saturated_count > 0 {
+            let n = self.qd_r.len();
+            for i in (0..n).filter(|&i| out.saturated[i]) {
+                let s_i = out.sliding[i];
+                for (j, y) in self.y_body.row(i).iter().enumerate() {
+                    self.yts[j] -= y * s_i;
+                }
+                for off in [self.layout.friction_offset(), self.layout.armature_offset()].into_iter().flatten() {
+                    self.yts[off + i] = 0.0;
+                }
+                if let Some(off) = self.layout.friction_offset() {
+                    self.yts[off + n + i] = 0.0;
+                }
+            }
+        }
         for (j, p) in state.pi_hat.iter_mut().enumerate() {
-            let mut dp = adapt * self.gamma[j] * self.yts[j];
+            let mut dp = self.gamma[j] * self.yts[j];
             if self.leakage > 0.0 {
                 let d = *p - self.pi_0[j];
                 dp -= self.leakage * leakage_weight(d.abs() / self.sigma[j], self.leakage_bound) * d;
