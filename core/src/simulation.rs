@@ -127,6 +127,8 @@ pub enum Cause {
         total: usize,
         /// The torque limit `τ_max` (N·m or N).
         limit: f64,
+        /// `"N.m"` (revolute) or `"N"` (prismatic).
+        torque_unit: &'static str,
     },
     /// The reference entered the soft-stop band of a position limit or asked for more than a velocity
     /// limit, or the common layer's soft stop or velocity/acceleration limiter acted on the joint: there
@@ -179,10 +181,9 @@ impl std::fmt::Display for Diagnosis {
             self.final_error, self.coordinate_kind, self.worst, self.worst_error
         )?;
         match &self.cause {
-            Cause::Saturated { joint, steps, total, limit } => write!(
+            Cause::Saturated { joint, steps, total, limit, torque_unit } => write!(
                 f,
-                "likely cause: joint {joint} saturated at its effort limit {limit} {} in {steps} of {total} steps",
-                if self.unit == "m" || joint.is_empty() { "N.m or N" } else { "N.m" }
+                "likely cause: joint {joint} saturated at its effort limit {limit} {torque_unit} in {steps} of {total} steps"
             ),
             Cause::ReferenceAtLimit { joint, limit, steps, total } => write!(
                 f,
@@ -444,6 +445,10 @@ impl<'r> ClosedLoop<'r> {
                 steps: c.saturated[sat_joint],
                 total,
                 limit: limits.torque[sat_joint],
+                torque_unit: match self.kin_model.joints()[sat_joint].kind() {
+                    crate::model::JointKind::Revolute => "N.m",
+                    crate::model::JointKind::Prismatic => "N",
+                },
             }
         } else if c.ref_position[pos_joint] > 0 {
             let stop = limits.soft_stops[pos_joint].as_ref().map_or((f64::NAN, f64::NAN), |s| (s.lower, s.upper));
