@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rmc_controller_panda" guid="{c84afda6-952c-7a0c-235e-552406b89a2b}" description="rmc controller for the arm `panda` (7 joints): every rmc control law (parameter `controller`, default computed-torque) at T_c, tau direct feedthrough of the measured state and the reference" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rmc_controller_panda" guid="{98cc7b79-158f-c7d4-8dab-e4d9c79c543e}" description="rmc controller for the arm `panda` (7 joints): every rmc control law (parameter `controller`, default computed-torque) at T_c, tau direct feedthrough of the measured state and the reference" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rmc_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1/(rad.s2)">
@@ -2392,32 +2392,32 @@
       <Enumeration declaredType="rmc.P" start="1"/>
     </ScalarVariable>
     <!-- index 557 -->
-    <ScalarVariable name="adaptive.omega_n[1]" valueReference="556" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="2.989796761699944"/>
+    <ScalarVariable name="adaptive.omega_n[1]" valueReference="556" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 558 -->
-    <ScalarVariable name="adaptive.omega_n[2]" valueReference="557" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="18.71804210133321"/>
+    <ScalarVariable name="adaptive.omega_n[2]" valueReference="557" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 559 -->
-    <ScalarVariable name="adaptive.omega_n[3]" valueReference="558" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="3.2682282913651437"/>
+    <ScalarVariable name="adaptive.omega_n[3]" valueReference="558" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 560 -->
-    <ScalarVariable name="adaptive.omega_n[4]" valueReference="559" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="20.247296536591367"/>
+    <ScalarVariable name="adaptive.omega_n[4]" valueReference="559" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 561 -->
-    <ScalarVariable name="adaptive.omega_n[5]" valueReference="560" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="21.594148844693134"/>
+    <ScalarVariable name="adaptive.omega_n[5]" valueReference="560" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 562 -->
-    <ScalarVariable name="adaptive.omega_n[6]" valueReference="561" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="24.484046350899153"/>
+    <ScalarVariable name="adaptive.omega_n[6]" valueReference="561" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 563 -->
-    <ScalarVariable name="adaptive.omega_n[7]" valueReference="562" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="24.91275507028499"/>
+    <ScalarVariable name="adaptive.omega_n[7]" valueReference="562" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 564 -->
     <ScalarVariable name="adaptive.zeta[1]" valueReference="563" description="damping ratio (default 1) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
@@ -2448,60 +2448,60 @@
       <Real min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 571 -->
-    <ScalarVariable name="adaptive.Kd[1]" valueReference="570" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="9.458678263523039"/>
+    <ScalarVariable name="adaptive.Kd[1]" valueReference="570" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 572 -->
-    <ScalarVariable name="adaptive.Kd[2]" valueReference="571" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="76.3518541014156"/>
+    <ScalarVariable name="adaptive.Kd[2]" valueReference="571" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 573 -->
-    <ScalarVariable name="adaptive.Kd[3]" valueReference="572" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="5.417182321450389"/>
+    <ScalarVariable name="adaptive.Kd[3]" valueReference="572" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 574 -->
-    <ScalarVariable name="adaptive.Kd[4]" valueReference="573" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="36.51277354849465"/>
+    <ScalarVariable name="adaptive.Kd[4]" valueReference="573" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 575 -->
-    <ScalarVariable name="adaptive.Kd[5]" valueReference="574" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="1.8204751161084454"/>
+    <ScalarVariable name="adaptive.Kd[5]" valueReference="574" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 576 -->
-    <ScalarVariable name="adaptive.Kd[6]" valueReference="575" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="2.6434203698186853"/>
+    <ScalarVariable name="adaptive.Kd[6]" valueReference="575" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 577 -->
-    <ScalarVariable name="adaptive.Kd[7]" valueReference="576" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="0.333041281630853"/>
+    <ScalarVariable name="adaptive.Kd[7]" valueReference="576" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 578 -->
     <ScalarVariable name="adaptive.Lambda[1]" valueReference="577" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="2.989796761699944"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 579 -->
     <ScalarVariable name="adaptive.Lambda[2]" valueReference="578" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="18.71804210133321"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 580 -->
     <ScalarVariable name="adaptive.Lambda[3]" valueReference="579" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="3.2682282913651437"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 581 -->
     <ScalarVariable name="adaptive.Lambda[4]" valueReference="580" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="20.247296536591367"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 582 -->
     <ScalarVariable name="adaptive.Lambda[5]" valueReference="581" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="21.594148844693134"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 583 -->
     <ScalarVariable name="adaptive.Lambda[6]" valueReference="582" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="24.484046350899153"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 584 -->
     <ScalarVariable name="adaptive.Lambda[7]" valueReference="583" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="24.91275507028499"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 585 -->
     <ScalarVariable name="adaptive.adaptation_ratio" valueReference="584" description="fastest quasi-static parameter mode over the s-loop bandwidth 2ζω, sets gamma (default 0.5) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
@@ -2509,7 +2509,7 @@
     </ScalarVariable>
     <!-- index 586 -->
     <ScalarVariable name="adaptive.gamma" valueReference="585" description="scalar of K_π⁻¹ = gamma diag(σ²/(c + δ max c)) (default from adaptation_ratio) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/J" min="0.0" start="0.011112395508579636"/>
+      <Real unit="1/J" min="0.0" start="0.017425880383831166"/>
     </ScalarVariable>
     <!-- index 587 -->
     <ScalarVariable name="adaptive.K_pi" valueReference="586" description="uniform K_π = K_pi I instead of the scaled default (mixed units) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
@@ -2528,59 +2528,23 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 591 -->
-    <ScalarVariable name="adaptive.k_s[1]" valueReference="590" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
+    <ScalarVariable name="adaptive.friction_velocity" valueReference="590" description="the velocity whose sign the Coulomb column F_c σ(·) takes: q̇_d (default; no chatter at rest) or the law&apos;s velocity (the textbook regressor) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="rmc.friction_velocity" start="1"/>
     </ScalarVariable>
     <!-- index 592 -->
-    <ScalarVariable name="adaptive.k_s[2]" valueReference="591" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
+    <ScalarVariable name="adaptive.leakage" valueReference="591" description="switching σ-modification: π̂ leaks toward the model&apos;s π₀ at this rate where |π̂_j − π₀_j| &gt; leakage_bound σ_j (default 1; 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 593 -->
-    <ScalarVariable name="adaptive.k_s[3]" valueReference="592" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
+    <ScalarVariable name="adaptive.leakage_bound" valueReference="592" description="M₀ of the switching σ-modification, in parameter scales σ_j (default 3) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 594 -->
-    <ScalarVariable name="adaptive.k_s[4]" valueReference="593" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
+    <ScalarVariable name="adaptive.rho" valueReference="593" description="robust term ρ K_D s / max(‖s‖, φ) (default 0.05; 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 595 -->
-    <ScalarVariable name="adaptive.k_s[5]" valueReference="594" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 596 -->
-    <ScalarVariable name="adaptive.k_s[6]" valueReference="595" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 597 -->
-    <ScalarVariable name="adaptive.k_s[7]" valueReference="596" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 598 -->
-    <ScalarVariable name="adaptive.phi[1]" valueReference="597" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 599 -->
-    <ScalarVariable name="adaptive.phi[2]" valueReference="598" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 600 -->
-    <ScalarVariable name="adaptive.phi[3]" valueReference="599" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 601 -->
-    <ScalarVariable name="adaptive.phi[4]" valueReference="600" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 602 -->
-    <ScalarVariable name="adaptive.phi[5]" valueReference="601" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 603 -->
-    <ScalarVariable name="adaptive.phi[6]" valueReference="602" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 604 -->
-    <ScalarVariable name="adaptive.phi[7]" valueReference="603" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="adaptive.phi" valueReference="594" description="boundary layer φ of the robust term (default 0.05) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0.0" start="0.05"/>
     </ScalarVariable>
   </ModelVariables>
