@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rmc_controller_panda" guid="{b133ae64-2e03-2645-68e4-3f57c6f3a205}" description="rmc controller for the arm `panda` (7 joints): every rmc control law (parameter `controller`, default computed-torque) at T_c, tau direct feedthrough of the measured state and the reference" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rmc_controller_panda" guid="{98cc7b79-158f-c7d4-8dab-e4d9c79c543e}" description="rmc controller for the arm `panda` (7 joints): every rmc control law (parameter `controller`, default computed-torque) at T_c, tau direct feedthrough of the measured state and the reference" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rmc_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="1/(rad.s2)">
@@ -769,7 +769,7 @@
     </ScalarVariable>
     <!-- index 151 -->
     <ScalarVariable name="trajectory.source" valueReference="150" description="reference: external (the q_ref, qd_ref, qdd_ref inputs), quintic (q_start → q_goal in motion_time, then hold_time) or sine (q_start + amplitude (1 − cos 2π frequency t) for duration)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="rmc.TrajectorySource" start="1"/>
+      <Enumeration declaredType="rmc.TrajectorySource" start="2"/>
     </ScalarVariable>
     <!-- index 152 -->
     <ScalarVariable name="trajectory.q_start[1]" valueReference="151" description="start of the built-in quintic and sine, joint 1" causality="parameter" variability="fixed" initial="exact">
@@ -2392,32 +2392,32 @@
       <Enumeration declaredType="rmc.P" start="1"/>
     </ScalarVariable>
     <!-- index 557 -->
-    <ScalarVariable name="adaptive.omega_n[1]" valueReference="556" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="2.989796761699944"/>
+    <ScalarVariable name="adaptive.omega_n[1]" valueReference="556" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 558 -->
-    <ScalarVariable name="adaptive.omega_n[2]" valueReference="557" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="18.71804210133321"/>
+    <ScalarVariable name="adaptive.omega_n[2]" valueReference="557" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 559 -->
-    <ScalarVariable name="adaptive.omega_n[3]" valueReference="558" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="3.2682282913651437"/>
+    <ScalarVariable name="adaptive.omega_n[3]" valueReference="558" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 560 -->
-    <ScalarVariable name="adaptive.omega_n[4]" valueReference="559" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="20.247296536591367"/>
+    <ScalarVariable name="adaptive.omega_n[4]" valueReference="559" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 561 -->
-    <ScalarVariable name="adaptive.omega_n[5]" valueReference="560" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="21.594148844693134"/>
+    <ScalarVariable name="adaptive.omega_n[5]" valueReference="560" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 562 -->
-    <ScalarVariable name="adaptive.omega_n[6]" valueReference="561" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="24.484046350899153"/>
+    <ScalarVariable name="adaptive.omega_n[6]" valueReference="561" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 563 -->
-    <ScalarVariable name="adaptive.omega_n[7]" valueReference="562" description="natural frequency from which K_D and Λ derive (default: from the sample time and the coupling bound, ≤ 25 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="24.91275507028499"/>
+    <ScalarVariable name="adaptive.omega_n[7]" valueReference="562" description="natural frequency from which K_D and Λ derive (default: as computed torque&apos;s, from the sample time, ≤ 25 rad/s; with Kd set: from the coupling bound) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 564 -->
     <ScalarVariable name="adaptive.zeta[1]" valueReference="563" description="damping ratio (default 1) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
@@ -2448,60 +2448,60 @@
       <Real min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 571 -->
-    <ScalarVariable name="adaptive.Kd[1]" valueReference="570" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="9.458678263523039"/>
+    <ScalarVariable name="adaptive.Kd[1]" valueReference="570" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 572 -->
-    <ScalarVariable name="adaptive.Kd[2]" valueReference="571" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="76.3518541014156"/>
+    <ScalarVariable name="adaptive.Kd[2]" valueReference="571" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 573 -->
-    <ScalarVariable name="adaptive.Kd[3]" valueReference="572" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="5.417182321450389"/>
+    <ScalarVariable name="adaptive.Kd[3]" valueReference="572" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 574 -->
-    <ScalarVariable name="adaptive.Kd[4]" valueReference="573" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="36.51277354849465"/>
+    <ScalarVariable name="adaptive.Kd[4]" valueReference="573" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 575 -->
-    <ScalarVariable name="adaptive.Kd[5]" valueReference="574" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="1.8204751161084454"/>
+    <ScalarVariable name="adaptive.Kd[5]" valueReference="574" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 576 -->
-    <ScalarVariable name="adaptive.Kd[6]" valueReference="575" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="2.6434203698186853"/>
+    <ScalarVariable name="adaptive.Kd[6]" valueReference="575" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 577 -->
-    <ScalarVariable name="adaptive.Kd[7]" valueReference="576" description="gain on s, K_D (default 2 ζ ω M̄) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0.0" start="0.333041281630853"/>
+    <ScalarVariable name="adaptive.Kd[7]" valueReference="576" description="a constant diagonal K_D instead of the model damping K_D(q) = B^½ M̂(q) B^½, B = diag(2ζω) (default: unset) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 578 -->
     <ScalarVariable name="adaptive.Lambda[1]" valueReference="577" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="2.989796761699944"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 579 -->
     <ScalarVariable name="adaptive.Lambda[2]" valueReference="578" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="18.71804210133321"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 580 -->
     <ScalarVariable name="adaptive.Lambda[3]" valueReference="579" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="3.2682282913651437"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 581 -->
     <ScalarVariable name="adaptive.Lambda[4]" valueReference="580" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="20.247296536591367"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 582 -->
     <ScalarVariable name="adaptive.Lambda[5]" valueReference="581" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="21.594148844693134"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 583 -->
     <ScalarVariable name="adaptive.Lambda[6]" valueReference="582" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="24.484046350899153"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 584 -->
     <ScalarVariable name="adaptive.Lambda[7]" valueReference="583" description="Λ of s = q̃̇ + Λ q̃ (default ω) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="24.91275507028499"/>
+      <Real unit="1/s" min="0.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 585 -->
     <ScalarVariable name="adaptive.adaptation_ratio" valueReference="584" description="fastest quasi-static parameter mode over the s-loop bandwidth 2ζω, sets gamma (default 0.5) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
@@ -2509,7 +2509,7 @@
     </ScalarVariable>
     <!-- index 586 -->
     <ScalarVariable name="adaptive.gamma" valueReference="585" description="scalar of K_π⁻¹ = gamma diag(σ²/(c + δ max c)) (default from adaptation_ratio) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/J" min="0.0" start="0.011112395508579636"/>
+      <Real unit="1/J" min="0.0" start="0.017425880383831166"/>
     </ScalarVariable>
     <!-- index 587 -->
     <ScalarVariable name="adaptive.K_pi" valueReference="586" description="uniform K_π = K_pi I instead of the scaled default (mixed units) [not read with the generation-time settings: the start is a placeholder within the allowed range; left at its start the value is derived from the current parameters]" causality="parameter" variability="fixed" initial="exact">
@@ -2528,59 +2528,23 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 591 -->
-    <ScalarVariable name="adaptive.k_s[1]" valueReference="590" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
+    <ScalarVariable name="adaptive.friction_velocity" valueReference="590" description="the velocity whose sign the Coulomb column F_c σ(·) takes: q̇_d (default; no chatter at rest) or the law&apos;s velocity (the textbook regressor) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="rmc.friction_velocity" start="1"/>
     </ScalarVariable>
     <!-- index 592 -->
-    <ScalarVariable name="adaptive.k_s[2]" valueReference="591" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
+    <ScalarVariable name="adaptive.leakage" valueReference="591" description="switching σ-modification: π̂ leaks toward the model&apos;s π₀ at this rate where |π̂_j − π₀_j| &gt; leakage_bound σ_j (default 1; 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 593 -->
-    <ScalarVariable name="adaptive.k_s[3]" valueReference="592" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
+    <ScalarVariable name="adaptive.leakage_bound" valueReference="592" description="M₀ of the switching σ-modification, in parameter scales σ_j (default 3) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 594 -->
-    <ScalarVariable name="adaptive.k_s[4]" valueReference="593" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
+    <ScalarVariable name="adaptive.rho" valueReference="593" description="robust term ρ K_D s / max(‖s‖, φ) (default 0.05; 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 595 -->
-    <ScalarVariable name="adaptive.k_s[5]" valueReference="594" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 596 -->
-    <ScalarVariable name="adaptive.k_s[6]" valueReference="595" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 597 -->
-    <ScalarVariable name="adaptive.k_s[7]" valueReference="596" description="robust term k_s sat(s/φ) (default 0: off) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 598 -->
-    <ScalarVariable name="adaptive.phi[1]" valueReference="597" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 599 -->
-    <ScalarVariable name="adaptive.phi[2]" valueReference="598" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 600 -->
-    <ScalarVariable name="adaptive.phi[3]" valueReference="599" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 601 -->
-    <ScalarVariable name="adaptive.phi[4]" valueReference="600" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 602 -->
-    <ScalarVariable name="adaptive.phi[5]" valueReference="601" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 603 -->
-    <ScalarVariable name="adaptive.phi[6]" valueReference="602" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.05"/>
-    </ScalarVariable>
-    <!-- index 604 -->
-    <ScalarVariable name="adaptive.phi[7]" valueReference="603" description="boundary φ of the robust term (default 0.05 rad/s) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="adaptive.phi" valueReference="594" description="boundary layer φ of the robust term (default 0.05) [start: the value in use for this arm with the generation-time settings; left at its start the value is derived again from the current parameters]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0.0" start="0.05"/>
     </ScalarVariable>
   </ModelVariables>
@@ -2699,97 +2663,97 @@
       <Unknown index="52"/>
       <Unknown index="53"/>
       <Unknown index="54"/>
-      <Unknown index="55" dependencies="" dependenciesKind=""/>
-      <Unknown index="56" dependencies="" dependenciesKind=""/>
-      <Unknown index="57" dependencies="" dependenciesKind=""/>
-      <Unknown index="58" dependencies="" dependenciesKind=""/>
-      <Unknown index="59" dependencies="" dependenciesKind=""/>
-      <Unknown index="60" dependencies="" dependenciesKind=""/>
-      <Unknown index="61" dependencies="" dependenciesKind=""/>
-      <Unknown index="62" dependencies="" dependenciesKind=""/>
-      <Unknown index="63" dependencies="" dependenciesKind=""/>
-      <Unknown index="64" dependencies="" dependenciesKind=""/>
-      <Unknown index="65" dependencies="" dependenciesKind=""/>
-      <Unknown index="66" dependencies="" dependenciesKind=""/>
-      <Unknown index="67" dependencies="" dependenciesKind=""/>
-      <Unknown index="68" dependencies="" dependenciesKind=""/>
-      <Unknown index="69" dependencies="" dependenciesKind=""/>
-      <Unknown index="70" dependencies="" dependenciesKind=""/>
-      <Unknown index="71" dependencies="" dependenciesKind=""/>
-      <Unknown index="72" dependencies="" dependenciesKind=""/>
-      <Unknown index="73" dependencies="" dependenciesKind=""/>
-      <Unknown index="74" dependencies="" dependenciesKind=""/>
-      <Unknown index="75" dependencies="" dependenciesKind=""/>
-      <Unknown index="76" dependencies="" dependenciesKind=""/>
-      <Unknown index="77" dependencies="" dependenciesKind=""/>
-      <Unknown index="78" dependencies="" dependenciesKind=""/>
-      <Unknown index="79" dependencies="" dependenciesKind=""/>
-      <Unknown index="80" dependencies="" dependenciesKind=""/>
-      <Unknown index="81" dependencies="" dependenciesKind=""/>
-      <Unknown index="82" dependencies="" dependenciesKind=""/>
-      <Unknown index="83" dependencies="" dependenciesKind=""/>
-      <Unknown index="84" dependencies="" dependenciesKind=""/>
-      <Unknown index="85" dependencies="" dependenciesKind=""/>
-      <Unknown index="86" dependencies="" dependenciesKind=""/>
-      <Unknown index="87" dependencies="" dependenciesKind=""/>
-      <Unknown index="88" dependencies="" dependenciesKind=""/>
-      <Unknown index="89" dependencies="" dependenciesKind=""/>
-      <Unknown index="90" dependencies="" dependenciesKind=""/>
-      <Unknown index="91" dependencies="" dependenciesKind=""/>
-      <Unknown index="92" dependencies="" dependenciesKind=""/>
-      <Unknown index="93" dependencies="" dependenciesKind=""/>
-      <Unknown index="94" dependencies="" dependenciesKind=""/>
-      <Unknown index="95" dependencies="" dependenciesKind=""/>
-      <Unknown index="96" dependencies="" dependenciesKind=""/>
-      <Unknown index="97" dependencies="" dependenciesKind=""/>
-      <Unknown index="98" dependencies="" dependenciesKind=""/>
-      <Unknown index="99" dependencies="" dependenciesKind=""/>
-      <Unknown index="100" dependencies="" dependenciesKind=""/>
-      <Unknown index="101" dependencies="" dependenciesKind=""/>
-      <Unknown index="102" dependencies="" dependenciesKind=""/>
-      <Unknown index="103" dependencies="" dependenciesKind=""/>
-      <Unknown index="104" dependencies="" dependenciesKind=""/>
-      <Unknown index="105" dependencies="" dependenciesKind=""/>
-      <Unknown index="106" dependencies="" dependenciesKind=""/>
-      <Unknown index="107" dependencies="" dependenciesKind=""/>
-      <Unknown index="108" dependencies="" dependenciesKind=""/>
-      <Unknown index="109" dependencies="" dependenciesKind=""/>
-      <Unknown index="110" dependencies="" dependenciesKind=""/>
-      <Unknown index="111" dependencies="" dependenciesKind=""/>
-      <Unknown index="112" dependencies="" dependenciesKind=""/>
-      <Unknown index="113" dependencies="" dependenciesKind=""/>
-      <Unknown index="114" dependencies="" dependenciesKind=""/>
-      <Unknown index="115" dependencies="" dependenciesKind=""/>
-      <Unknown index="116" dependencies="" dependenciesKind=""/>
-      <Unknown index="117" dependencies="" dependenciesKind=""/>
-      <Unknown index="118" dependencies="" dependenciesKind=""/>
-      <Unknown index="119" dependencies="" dependenciesKind=""/>
-      <Unknown index="120" dependencies="" dependenciesKind=""/>
-      <Unknown index="121" dependencies="" dependenciesKind=""/>
-      <Unknown index="122" dependencies="" dependenciesKind=""/>
-      <Unknown index="123" dependencies="" dependenciesKind=""/>
-      <Unknown index="124" dependencies="" dependenciesKind=""/>
-      <Unknown index="125" dependencies="" dependenciesKind=""/>
-      <Unknown index="126" dependencies="" dependenciesKind=""/>
-      <Unknown index="127" dependencies="" dependenciesKind=""/>
-      <Unknown index="128" dependencies="" dependenciesKind=""/>
-      <Unknown index="129" dependencies="" dependenciesKind=""/>
-      <Unknown index="130" dependencies="" dependenciesKind=""/>
-      <Unknown index="131" dependencies="" dependenciesKind=""/>
-      <Unknown index="132" dependencies="" dependenciesKind=""/>
-      <Unknown index="133" dependencies="" dependenciesKind=""/>
-      <Unknown index="134" dependencies="" dependenciesKind=""/>
-      <Unknown index="135" dependencies="" dependenciesKind=""/>
-      <Unknown index="136" dependencies="" dependenciesKind=""/>
-      <Unknown index="137" dependencies="" dependenciesKind=""/>
-      <Unknown index="138" dependencies="" dependenciesKind=""/>
-      <Unknown index="139" dependencies="" dependenciesKind=""/>
-      <Unknown index="140" dependencies="" dependenciesKind=""/>
-      <Unknown index="141" dependencies="" dependenciesKind=""/>
-      <Unknown index="142" dependencies="" dependenciesKind=""/>
-      <Unknown index="143" dependencies="" dependenciesKind=""/>
-      <Unknown index="144" dependencies="" dependenciesKind=""/>
-      <Unknown index="145" dependencies="" dependenciesKind=""/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
+      <Unknown index="143"/>
+      <Unknown index="144"/>
+      <Unknown index="145"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
