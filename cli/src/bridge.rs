@@ -8,9 +8,16 @@
 //! fault (feedback timeout, EMCY, drive fault, reboot, bus-off, ...), 2 when the start-up failed or the
 //! input is wrong.
 //!
-//! `--sim` (hidden, for tests and demos) runs the drives of the configuration in-process
-//! (`rmc_drive_sim::DriveSim` on an in-memory bus per `[[bus]]`) instead of opening SocketCAN, so the
-//! whole path runs on a host without CAN.
+//! `--sim` runs the drives of the configuration in-process (`rmc_drive_sim::DriveSim`) instead of
+//! opening SocketCAN, so the whole path runs on a host without CAN. By default in lockstep with the
+//! master on simulated time (`rmc_bridge::lockstep`: one thread, deterministic, no lost frame whatever
+//! the host's load, as fast as the CPU allows); with `--sim-wall-clock` the drives run in a thread on
+//! an in-memory bus per `[[bus]]` and the master on its real-time loop, racing the wall clock as real
+//! drives do (frames are lost when the host is busy).
+//!
+//! Every wait of the start-up and the stop has a flag (`--boot-timeout-ms`, `--sdo-timeout-ms`,
+//! `--enable-timeout-cycles`, `--feedback-window`, `--stop-timeout-ms`), so that a slow host (an emulated
+//! test guest) can be given room; the waits past NMT start count control cycles.
 
 use crate::arm::ArmArgs;
 use crate::CliError;
@@ -74,17 +81,31 @@ pub struct BridgeArgs {
     /// How long to wait for every drive's boot-up after NMT reset communication, ms.
     #[arg(long, value_name = "MS", default_value_t = MasterOptions::default().boot_timeout_ms)]
     boot_timeout_ms: u32,
+    /// How many control cycles each enable step may take after NMT start (first TPDO1/TPDO2, fault reset,
+    /// 0x06, 0x07, 0x0F, MIT motor mode).
+    #[arg(long, value_name = "CYCLES", default_value_t = MasterOptions::default().enable_timeout_cycles)]
+    enable_timeout_cycles: u32,
     /// How long after SYNC the cycle waits for the feedback before computing with what it has, as a fraction of the period (0 < w < 1).
     #[arg(long, value_name = "W", default_value_t = MasterOptions::default().feedback_window)]
     feedback_window: f64,
-    /// Run against simulated drives in this process (in-memory buses) instead of SocketCAN.
-    #[arg(long, hide = true)]
+    /// How long a stop waits for the drives to leave operation enabled before NMT pre-operational anyway, ms
+    /// (counted in control cycles).
+    #[arg(long, value_name = "MS", default_value_t = MasterOptions::default().stop_timeout_ms)]
+    stop_timeout_ms: u32,
+    /// Run against simulated drives in this process (those of `rmc drive-sim`, from the same configuration)
+    /// instead of SocketCAN: no CAN interface needed. The master and the drives run in lockstep on simulated
+    /// time: deterministic (two runs give the same cycle log), no frame ever lost, as fast as the CPU allows.
+    #[arg(long)]
     sim: bool,
+    /// With --sim: run the simulated drives in their own thread on in-memory buses and the master on its
+    /// real-time loop, both on the wall clock (shows the loop's real timing; a busy host loses frames).
+    #[arg(long, requires = "sim")]
+    sim_wall_clock: bool,
     /// With --sim: inject a fault, NODE:KIND@T[:ARG] (as `rmc drive-sim --fault`). Repeatable.
-    #[arg(long = "sim-fault", hide = true, value_name = "NODE:KIND@T[:ARG]")]
+    #[arg(long = "sim-fault", value_name = "NODE:KIND@T[:ARG]", requires = "sim")]
     sim_faults: Vec<String>,
-    /// With --sim: initial joint positions, rad.
-    #[arg(long, hide = true, value_name = "Q1,Q2,...", allow_hyphen_values = true)]
+    /// With --sim: initial joint positions, rad (model order); default 0 clamped into the limits.
+    #[arg(long, value_name = "Q1,Q2,...", allow_hyphen_values = true, requires = "sim")]
     sim_q0: Option<String>,
 }
 
@@ -171,7 +192,9 @@ fn prepare(args: &BridgeArgs) -> Result<Prepared, CliError> {
         mit_mode: if args.mit_pd { mit_pd_gains(&model, rate)? } else { MitCommandMode::Torque },
         sdo_timeout_ms: args.sdo_timeout_ms,
         boot_timeout_ms: args.boot_timeout_ms,
+        enable_timeout_cycles: args.enable_timeout_cycles,
         feedback_window: args.feedback_window,
+        stop_timeout_ms: args.stop_timeout_ms,
         ..MasterOptions::default()
     };
     let master = Master::new(&config, &model, controller, reference, options)?;
@@ -207,23 +230,28 @@ fn header(args: &BridgeArgs, p: &Prepared) -> LogHeader {
     }
 }
 
-/// Runs the loop on `buses` with telemetry if asked, then reports.
-fn run_on<T: runner::DefaultWaiter>(
+/// The telemetry of `--log`, if asked: the loop's sink and the writer thread.
+fn telemetry_of(
     args: &BridgeArgs,
-    p: &mut Prepared,
-    buses: &mut [T],
-    stop: &AtomicBool,
-) -> Result<(), CliError> {
-    let mut writer = None;
-    let mut sink = None;
-    if let Some(dir) = &args.log {
-        let interfaces = p.config.buses.iter().map(|b| b.interface.clone()).collect();
-        let (s, w) = telemetry::spawn(TelemetryConfig::new(dir, header(args, p), interfaces))?;
-        sink = Some(s);
-        writer = Some(w);
+    p: &Prepared,
+    simulated: bool,
+) -> Result<(Option<telemetry::TelemetrySink>, Option<telemetry::TelemetryWriter>), CliError> {
+    let Some(dir) = &args.log else {
+        return Ok((None, None));
+    };
+    let interfaces = p.config.buses.iter().map(|b| b.interface.clone()).collect();
+    let header = header(args, p);
+    let mut cfg = TelemetryConfig::new(dir, header.clone(), interfaces);
+    if simulated {
+        // frames are stamped with the simulated time: the frame log's clock starts at the run's start
+        cfg.realtime_offset_ns = i128::from(header.start_unix_ns);
     }
-    let opts = runner_options(args);
-    let outcome = runner::run(&mut p.master, buses, stop, &opts, sink.as_mut())?;
+    let (s, w) = telemetry::spawn(cfg)?;
+    Ok((Some(s), Some(w)))
+}
+
+/// Closes the telemetry and says where it is.
+fn close_telemetry(writer: Option<telemetry::TelemetryWriter>) -> Result<(), CliError> {
     if let Some(w) = writer {
         let (cycle_path, frame_path) = (w.cycle_path().to_path_buf(), w.frame_path().to_path_buf());
         let r = w.finish()?;
@@ -235,14 +263,35 @@ fn run_on<T: runner::DefaultWaiter>(
             frame_path.display()
         );
     }
-    finish(&outcome)
+    Ok(())
 }
 
-fn finish(o: &RunOutcome) -> Result<(), CliError> {
+/// Runs the loop on `buses` with telemetry if asked, then reports.
+fn run_on<T: runner::DefaultWaiter>(
+    args: &BridgeArgs,
+    p: &mut Prepared,
+    buses: &mut [T],
+    stop: &AtomicBool,
+) -> Result<(), CliError> {
+    let (mut sink, writer) = telemetry_of(args, p, false)?;
+    let opts = runner_options(args);
+    let outcome = runner::run(&mut p.master, buses, stop, &opts, sink.as_mut())?;
+    close_telemetry(writer)?;
+    finish(&outcome, false)
+}
+
+fn finish(o: &RunOutcome, lockstep: bool) -> Result<(), CliError> {
     for w in &o.rt.warnings {
         eprintln!("warning: {w}");
     }
-    println!("real time         {}", o.rt);
+    if lockstep {
+        println!("real time         none: --sim runs in lockstep on simulated time (--sim-wall-clock for the real-time loop)");
+    } else {
+        println!("real time         {}", o.rt);
+    }
+    if let Some(s) = &o.startup {
+        println!("start-up          {s}");
+    }
     println!("{}", o.stats);
     println!("{}", o.report);
     if let Some(e) = &o.transport_error {
@@ -265,17 +314,19 @@ pub fn run(args: &BridgeArgs) -> Result<(), CliError> {
 }
 
 mod sim {
-    use super::{input, run_on, BridgeArgs, Prepared};
+    use super::{close_telemetry, finish, input, run_on, telemetry_of, BridgeArgs, Prepared};
     use crate::CliError;
+    use rmc_bridge::lockstep::{self, DriveFrames, LockstepOptions, SimulatedDrives};
     use rmc_can::transport::MemoryBus;
     use rmc_can::ClassicFrame;
     use rmc_drive_sim::runner::{self as sim_runner, RunOptions};
-    use rmc_drive_sim::{DriveSim, FaultSpec, SimConfig, SimOptions};
+    use rmc_drive_sim::{DriveSim, FaultSpec, Output, SimConfig, SimOptions};
     use std::sync::atomic::{AtomicBool, Ordering};
     use std::sync::Arc;
+    use std::time::Duration;
 
-    /// The drives of the configuration in a thread of this process, one in-memory bus per `[[bus]]`.
-    pub(super) fn run(args: &BridgeArgs, p: &mut Prepared, stop: &AtomicBool) -> Result<(), CliError> {
+    /// The simulated drives of the configuration.
+    fn build(args: &BridgeArgs, p: &Prepared) -> Result<DriveSim<ClassicFrame>, CliError> {
         let file = SimConfig::from_file(&args.config).map_err(|e| CliError::in_file(&args.config, e))?;
         let mut faults = file.faults;
         for f in &args.sim_faults {
@@ -290,7 +341,71 @@ mod sim {
             ),
         };
         let opts = SimOptions { q0, faults, ..SimOptions::default() };
-        let mut sim: DriveSim<ClassicFrame> = DriveSim::new(&p.model, &file.bridge, &opts)?;
+        Ok(DriveSim::new(&p.model, &file.bridge, &opts)?)
+    }
+
+    /// `--sim`: the drives and the master in lockstep on simulated time.
+    pub(super) fn run(args: &BridgeArgs, p: &mut Prepared, stop: &AtomicBool) -> Result<(), CliError> {
+        let sim = build(args, p)?;
+        if args.sim_wall_clock {
+            return wall_clock(args, p, sim, stop);
+        }
+        let mut drives = Drives { sim, out: Output::new() };
+        let (mut sink, writer) = telemetry_of(args, p, true)?;
+        let opts = LockstepOptions { duration_s: args.duration };
+        let t0 = std::time::Instant::now();
+        let outcome = lockstep::run(&mut p.master, &mut drives, stop, &opts, sink.as_mut())?;
+        let wall = t0.elapsed().as_secs_f64();
+        close_telemetry(writer)?;
+        let simulated = outcome.report.counters.cycles as f64 / f64::from(p.config.master.rate_hz);
+        eprintln!(
+            "bridge: lockstep: {simulated:.3} s simulated ({} cycles) in {wall:.3} s wall ({:.1}× real time)",
+            outcome.report.counters.cycles,
+            if wall > 0.0 { simulated / wall } else { 0.0 }
+        );
+        finish(&outcome, true)
+    }
+
+    /// [`DriveSim`] as the lockstep loop drives it; its events go to stderr as `rmc drive-sim` logs them.
+    struct Drives {
+        sim: DriveSim<ClassicFrame>,
+        out: Output<ClassicFrame>,
+    }
+
+    impl Drives {
+        fn take(&mut self, out: &mut DriveFrames) {
+            for e in self.out.events.drain(..) {
+                eprintln!("drive-sim: {e}");
+            }
+            out.extend(self.out.frames.drain(..).map(|o| (o.bus, o.frame)));
+        }
+    }
+
+    impl SimulatedDrives for Drives {
+        fn on_master_frame(&mut self, bus: usize, frame: &ClassicFrame, out: &mut DriveFrames) -> Result<(), String> {
+            let r = self.sim.handle(bus, frame, &mut self.out).map_err(|e| e.to_string());
+            self.take(out);
+            r
+        }
+
+        fn idle(&mut self, dt_ns: u64, out: &mut DriveFrames) {
+            self.sim.idle(Duration::from_nanos(dt_ns), &mut self.out);
+            self.take(out);
+        }
+
+        fn sync_driven(&self) -> bool {
+            self.sim.sync_driven()
+        }
+    }
+
+    /// `--sim --sim-wall-clock`: the drives in a thread of this process, one in-memory bus per `[[bus]]`,
+    /// the master on its real-time loop.
+    fn wall_clock(
+        args: &BridgeArgs,
+        p: &mut Prepared,
+        mut sim: DriveSim<ClassicFrame>,
+        stop: &AtomicBool,
+    ) -> Result<(), CliError> {
         let buses: Vec<MemoryBus> = p.config.buses.iter().map(|_| MemoryBus::new()).collect();
         let mut theirs = Vec::new();
         for b in &buses {
@@ -321,7 +436,7 @@ mod sim {
             if sent.is_ok_and(|s| s.iter().zip(&boot_ups).all(|(s, b)| s >= b)) {
                 break;
             }
-            std::thread::sleep(std::time::Duration::from_millis(5));
+            std::thread::sleep(Duration::from_millis(5));
         }
         let mut ours = Vec::new();
         for b in &buses {
@@ -348,11 +463,33 @@ mod imp {
     pub(super) fn run(args: &BridgeArgs, p: &mut Prepared, stop: &AtomicBool) -> Result<(), CliError> {
         let mut buses = Vec::new();
         for b in &p.config.buses {
-            let t = SocketCanTransport::open(&b.interface)
-                .map_err(|e| CliError::Input(format!("cannot open CAN interface {}: {e}", b.interface)))?;
+            let t = SocketCanTransport::open(&b.interface).map_err(|e| open_error(&b.interface, &e))?;
             buses.push(t);
         }
         run_on(args, p, &mut buses, stop)
+    }
+
+    /// The error of a bus that does not open; a missing interface says how to create a virtual one and that
+    /// `--sim` needs none.
+    fn open_error(interface: &str, e: &rmc_can::TransportError) -> CliError {
+        let code = match e {
+            rmc_can::TransportError::Io(io) => io.raw_os_error(),
+            _ => None,
+        };
+        let create = format!(
+            "for a virtual bus: `sudo ip link add dev {interface} type vcan && sudo ip link set up {interface}`; \
+             or run against simulated drives in this process, no CAN needed, with --sim"
+        );
+        match code {
+            Some(libc::ENODEV) | Some(libc::ENXIO) => {
+                CliError::Input(format!("cannot open CAN interface {interface}: no such interface ({e}); {create}"))
+            }
+            Some(libc::EAFNOSUPPORT) | Some(libc::EPROTONOSUPPORT) => CliError::Input(format!(
+                "cannot open CAN interface {interface}: this kernel has no SocketCAN ({e}: load it with \
+                 `sudo modprobe can-raw vcan`, or use a kernel built with CONFIG_CAN); then {create}"
+            )),
+            _ => CliError::Input(format!("cannot open CAN interface {interface}: {e}; {create}")),
+        }
     }
 }
 

@@ -48,6 +48,10 @@ pub struct DriveSimArgs {
     /// MIT command timeout in control cycles, for every motor; default each joint's command_timeout_ms rounded up to whole periods, or [safety] feedback_timeout_cycles for a joint without one.
     #[arg(long, value_name = "CYCLES")]
     mit_timeout_cycles: Option<u32>,
+    /// Answer every SDO request this long after it came, ms (wall clock): a drive with a slow SDO server, as many
+    /// real drives are (tens of ms per transfer). Default 0: at once.
+    #[arg(long, value_name = "MS", default_value_t = 0.0)]
+    sdo_delay_ms: f64,
 }
 
 fn parse_cst_stop(s: &str) -> Result<CstStop, String> {
@@ -149,6 +153,13 @@ mod imp {
     }
 
     pub(super) fn run(args: &DriveSimArgs) -> Result<(), CliError> {
+        if !(args.sdo_delay_ms.is_finite() && (0.0..=60_000.0).contains(&args.sdo_delay_ms)) {
+            return Err(input(format!("--sdo-delay-ms {} must be in 0..=60000 ms", args.sdo_delay_ms)));
+        }
+        let run_opts = RunOptions {
+            sdo_delay: std::time::Duration::from_secs_f64(args.sdo_delay_ms * 1e-3),
+            ..RunOptions::default()
+        };
         type F = <SocketCanTransport as Transport>::Frame;
         let mut sim: rmc_drive_sim::DriveSim<F> = build(args)?;
         let mut buses = Vec::new();
@@ -165,13 +176,14 @@ mod imp {
         }
         install_signal_handlers()?;
         eprintln!(
-            "drive-sim: {} drives on {} ({:.0} Hz, {} sub-steps per period, brake release {} ms / engage {} ms); time advances one period per SYNC",
+            "drive-sim: {} drives on {} ({:.0} Hz, {} sub-steps per period, brake release {} ms / engage {} ms, SDO answers after {} ms); time advances one period per SYNC",
             sim.drives().count(),
             sim.interfaces().join(", "),
             1.0 / sim.period_s(),
             sim.arm().substeps(),
             args.brake_release_ms,
-            args.brake_engage_ms
+            args.brake_engage_ms,
+            args.sdo_delay_ms
         );
         for d in sim.drives() {
             let kind = match d.view {
@@ -184,7 +196,7 @@ mod imp {
             );
         }
         let mut log = |e: &rmc_drive_sim::SimEvent| eprintln!("drive-sim: {e}");
-        let stats = runner::run(&mut sim, &mut buses, &STOP, RunOptions::default(), &mut log)?;
+        let stats = runner::run(&mut sim, &mut buses, &STOP, run_opts, &mut log)?;
         eprintln!(
             "drive-sim: stopped after {} cycles ({:.3} s simulated): {} frames received, {} sent, {} not sent (tx queue full), {} bus error events",
             stats.cycles,

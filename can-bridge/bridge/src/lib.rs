@@ -29,6 +29,7 @@
 //! | [`rt`] | real time through libc: absolute-deadline sleeps on `CLOCK_MONOTONIC` with overrun skipping, `SCHED_FIFO`, `mlockall`, CPU affinity, timer slack |
 //! | [`stats`] | per-cycle wake-up latency and cycle time histograms (p50/p99/max), missed deadlines, frames lost |
 //! | [`telemetry`] | lock-free rings drained by a writer thread into a binary cycle log (torn-tail safe) and a candump frame log; their readers |
+//! | [`lockstep`] | the master and simulated drives in one thread on simulated time (`rmc bridge --sim`): deterministic, no lost frame, as fast as the CPU allows |
 //! | [`runner`] | the thin real-time I/O loop: one `rmc_can::transport::Transport` per bus, feeding the master with frames and the monotonic time and sending what it returns; signals |
 //!
 //! # Loop delay per protocol, and mixing them
@@ -61,6 +62,7 @@ mod drive;
 mod enable;
 mod error;
 mod limits;
+pub mod lockstep;
 pub mod master;
 mod options;
 mod record;

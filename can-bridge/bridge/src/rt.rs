@@ -178,6 +178,14 @@ mod imp {
         (ts.tv_sec as u64).wrapping_mul(super::NS_PER_S).wrapping_add(ts.tv_nsec as u64)
     }
 
+    /// `clock_gettime(CLOCK_THREAD_CPUTIME_ID)` in ns.
+    pub(super) fn thread_cpu_ns() -> u64 {
+        let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+        // SAFETY: as above; CLOCK_THREAD_CPUTIME_ID always exists on Linux.
+        unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+        (ts.tv_sec as u64).wrapping_mul(super::NS_PER_S).wrapping_add(ts.tv_nsec as u64)
+    }
+
     /// `clock_gettime(CLOCK_REALTIME)` in ns since the Unix epoch.
     pub(super) fn realtime_ns() -> u64 {
         let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
@@ -229,6 +237,9 @@ mod imp {
     pub(super) fn monotonic_ns() -> u64 {
         origin().elapsed().as_nanos() as u64
     }
+    pub(super) fn thread_cpu_ns() -> u64 {
+        0
+    }
     pub(super) fn realtime_ns() -> u64 {
         SystemTime::now().duration_since(SystemTime::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as u64)
     }
@@ -245,6 +256,13 @@ mod imp {
 #[must_use]
 pub fn monotonic_ns() -> u64 {
     imp::monotonic_ns()
+}
+
+/// CPU time the calling thread has used (`CLOCK_THREAD_CPUTIME_ID`), ns; 0 off Linux.
+/// Real-time: allocation-free.
+#[must_use]
+pub fn thread_cpu_ns() -> u64 {
+    imp::thread_cpu_ns()
 }
 
 /// The wall clock (`CLOCK_REALTIME`), ns since the Unix epoch. Real-time: allocation-free.

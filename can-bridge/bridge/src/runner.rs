@@ -81,6 +81,36 @@ pub struct RunOutcome {
     pub rt: RtReport,
     /// The first fatal transport error, if one ended the run.
     pub transport_error: Option<String>,
+    /// How long the start-up (boot-up wait and SDO configuration, up to NMT start or the failure) took and
+    /// how much CPU the loop's thread used in it; `None` when it never ended.
+    pub startup: Option<StartupTime>,
+}
+
+/// Wall and CPU time of the start-up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StartupTime {
+    /// Wall time, ns (monotonic clock).
+    pub wall_ns: u64,
+    /// CPU time of the loop's thread, ns (`CLOCK_THREAD_CPUTIME_ID`).
+    pub cpu_ns: u64,
+}
+
+impl StartupTime {
+    /// CPU time over wall time (0 for an empty interval).
+    #[must_use]
+    pub fn cpu_share(&self) -> f64 {
+        if self.wall_ns == 0 {
+            0.0
+        } else {
+            self.cpu_ns as f64 / self.wall_ns as f64
+        }
+    }
+}
+
+impl std::fmt::Display for StartupTime {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:.3} s, CPU {:.1} % of it", self.wall_ns as f64 * 1e-9, 100.0 * self.cpu_share())
+    }
 }
 
 impl RunOutcome {
@@ -188,6 +218,71 @@ fn error_frame(report: &rmc_can::transport::BusErrorReport) -> LoggedFrame {
     LoggedFrame { id: report.class, extended: false, remote: false, error: true, len: 8, data }
 }
 
+/// The cycle log's bookkeeping, shared by [`run`] and [`crate::lockstep`].
+pub(crate) struct CycleLog<'a> {
+    pub(crate) sample: &'a mut CycleSample,
+    pub(crate) logged_cycle: &'a mut Option<u64>,
+    pub(crate) stats: &'a mut LoopStats,
+    /// Wait while the ring is full instead of dropping (simulated time only).
+    pub(crate) waiting: bool,
+}
+
+impl CycleLog<'_> {
+    /// Pushes the cycle `master` just finished (its counter moved) into `t`. Real-time: allocation-free.
+    pub(crate) fn push(&mut self, master: &Master, t: &mut TelemetrySink, latency: u64, cycle_time: u64) {
+        let done = master.counters().cycles;
+        if done == 0 || *self.logged_cycle == Some(done) {
+            return;
+        }
+        // the master finished more than one cycle in one poll (it came late): only the last is logged
+        self.stats.records_lost += done - self.logged_cycle.unwrap_or(0) - 1;
+        let r = master.last_cycle();
+        *self.logged_cycle = Some(done);
+        let s = &mut *self.sample;
+        s.cycle = r.cycle;
+        s.tick = r.tick.map_or(-1, |k| i64::try_from(k).unwrap_or(i64::MAX));
+        s.activated = r.activated;
+        s.t = r.t;
+        CycleSample::fill(&mut s.qd_ref, &r.qd_ref);
+        CycleSample::fill(&mut s.qdd_ref, &r.qdd_ref);
+        CycleSample::fill(&mut s.tau_ctrl, &r.tau_controller);
+        CycleSample::fill(&mut s.q, &r.q);
+        CycleSample::fill(&mut s.qd, &r.qd);
+        CycleSample::fill(&mut s.q_ref, &r.q_ref);
+        CycleSample::fill(&mut s.tau_cmd, &r.tau_cmd);
+        CycleSample::fill(&mut s.tau_meas, &r.tau_measured);
+        for (d, v) in s.statusword.iter_mut().zip(&r.statusword) {
+            *d = *v;
+        }
+        s.wake_latency_ns = latency.min(u64::from(u32::MAX)) as u32;
+        s.cycle_time_ns = cycle_time.min(u64::from(u32::MAX)) as u32;
+        s.phase = master.phase() as u8;
+        if self.waiting {
+            t.push_cycle_waiting(s);
+        } else {
+            t.push_cycle(s);
+        }
+    }
+}
+
+/// The stop the loop asks for: on the flag, or once the arm ran `duration_ns` in cycles since
+/// `running_since` (the master's cycle count when it began running).
+pub(crate) fn stop_reason(
+    master: &Master,
+    stop: &AtomicBool,
+    duration_ns: Option<u64>,
+    running_since: Option<u64>,
+) -> Option<StopReason> {
+    if stop.load(Ordering::SeqCst) {
+        return Some(StopReason::Interrupted);
+    }
+    let ran_ns = |since: u64| (master.counters().cycles - since).saturating_mul(master.period_ns());
+    match (duration_ns, running_since) {
+        (Some(d), Some(since)) if ran_ns(since) >= d => Some(StopReason::DurationElapsed),
+        _ => None,
+    }
+}
+
 /// The loop's state between calls.
 struct Loop<'a, T, W> {
     master: &'a mut Master,
@@ -204,6 +299,9 @@ struct Loop<'a, T, W> {
     stop_asked: bool,
     transport_error: Option<String>,
     batch: usize,
+    /// Thread CPU time at the loop's start; the start-up's times once it ended.
+    cpu0: u64,
+    startup: Option<StartupTime>,
 }
 
 impl<T, W> Loop<'_, T, W>
@@ -309,6 +407,10 @@ where
         if phase == Phase::Running && self.running_since.is_none() {
             self.running_since = Some(self.master.counters().cycles);
         }
+        if self.startup.is_none() && !matches!(phase, Phase::Booting | Phase::Configuring) {
+            self.startup =
+                Some(StartupTime { wall_ns: self.now(), cpu_ns: rt::thread_cpu_ns().saturating_sub(self.cpu0) });
+        }
         self.log_cycle(wake_latency_ns.unwrap_or(0), cycle_time);
         phase
     }
@@ -318,34 +420,13 @@ where
         let Some(t) = self.telemetry.as_deref_mut() else {
             return;
         };
-        let done = self.master.counters().cycles;
-        if done == 0 || self.logged_cycle == Some(done) {
-            return;
-        }
-        // the master finished more than one cycle in one poll (it came late): only the last is logged
-        self.stats.records_lost += done - self.logged_cycle.unwrap_or(0) - 1;
-        let r = self.master.last_cycle();
-        self.logged_cycle = Some(done);
-        let s = &mut self.sample;
-        s.cycle = r.cycle;
-        s.tick = r.tick.map_or(-1, |k| i64::try_from(k).unwrap_or(i64::MAX));
-        s.activated = r.activated;
-        s.t = r.t;
-        CycleSample::fill(&mut s.qd_ref, &r.qd_ref);
-        CycleSample::fill(&mut s.qdd_ref, &r.qdd_ref);
-        CycleSample::fill(&mut s.tau_ctrl, &r.tau_controller);
-        CycleSample::fill(&mut s.q, &r.q);
-        CycleSample::fill(&mut s.qd, &r.qd);
-        CycleSample::fill(&mut s.q_ref, &r.q_ref);
-        CycleSample::fill(&mut s.tau_cmd, &r.tau_cmd);
-        CycleSample::fill(&mut s.tau_meas, &r.tau_measured);
-        for (d, v) in s.statusword.iter_mut().zip(&r.statusword) {
-            *d = *v;
-        }
-        s.wake_latency_ns = latency.min(u64::from(u32::MAX)) as u32;
-        s.cycle_time_ns = cycle_time.min(u64::from(u32::MAX)) as u32;
-        s.phase = self.master.phase() as u8;
-        t.push_cycle(s);
+        let mut c = CycleLog {
+            sample: &mut self.sample,
+            logged_cycle: &mut self.logged_cycle,
+            stats: &mut self.stats,
+            waiting: false,
+        };
+        c.push(self.master, t, latency, cycle_time);
     }
 
     /// Asks for a stop on the flag or at the end of the duration (once).
@@ -353,15 +434,7 @@ where
         if self.stop_asked {
             return;
         }
-        let reason = if stop.load(Ordering::SeqCst) {
-            Some(StopReason::Interrupted)
-        } else {
-            let ran_ns = |since: u64| (self.master.counters().cycles - since).saturating_mul(self.master.period_ns());
-            match (duration_ns, self.running_since) {
-                (Some(d), Some(since)) if ran_ns(since) >= d => Some(StopReason::DurationElapsed),
-                _ => None,
-            }
-        };
+        let reason = stop_reason(self.master, stop, duration_ns, self.running_since);
         if let Some(r) = reason {
             self.stop_asked = true;
             self.master.request_stop(r);
@@ -438,6 +511,8 @@ where
         stop_asked: false,
         transport_error: None,
         batch: opts.batch.max(1),
+        cpu0: rt::thread_cpu_ns(),
+        startup: None,
     };
     let mut phase = lp.step(None, 0);
     while !phase.is_done() {
@@ -460,7 +535,13 @@ where
         value: 0.0,
         reason: "the master ended without a report",
     })?;
-    Ok(RunOutcome { report, stats: lp.stats.summary(), rt: rt_report, transport_error: lp.transport_error })
+    Ok(RunOutcome {
+        report,
+        stats: lp.stats.summary(),
+        rt: rt_report,
+        transport_error: lp.transport_error,
+        startup: lp.startup,
+    })
 }
 
 static SIGNALLED: AtomicBool = AtomicBool::new(false);

@@ -94,7 +94,12 @@ impl Master {
         progressed
     }
 
-    /// The next instant start-up wants a poll.
+    /// The next instant start-up wants a poll: 0 (at once) only when a poll would do something now
+    /// (the first poll, a cause to act on, every drive booted, a request to send, every drive
+    /// configured); otherwise the earliest real deadline (the boot-up timeout, the outstanding SDO
+    /// transfers' timeouts). A drive already configured has no deadline and never makes the loop
+    /// poll at once while another drive's transfer is outstanding: the runner then blocks on the
+    /// buses until an answer or that deadline (no busy wait, whatever the thread's priority).
     pub(crate) fn startup_deadline_ns(&self) -> u64 {
         if !self.started || self.cause.is_some() {
             return 0;
@@ -109,16 +114,21 @@ impl Master {
             }
             Phase::Configuring => {
                 let mut t = u64::MAX;
+                let mut all_done = true;
                 for d in &self.drives {
                     if let DriveKind::Cia402 { sdo, .. } = &d.kind {
+                        if sdo.done() {
+                            continue;
+                        }
+                        all_done = false;
                         match sdo.deadline_ns() {
                             Some(x) => t = t.min(x),
-                            None => return 0, // a request to send, or done
+                            None => return 0, // a request to send
                         }
                     }
                 }
-                if t == u64::MAX {
-                    0
+                if all_done {
+                    0 // NMT start
                 } else {
                     t
                 }

@@ -3,14 +3,22 @@
 //! output sent at once. While no control cycle runs for [`RunOptions::idle_after`], the
 //! simulator's heartbeat producers are kept going on wall-clock time ([`DriveSim::idle`]).
 //!
+//! [`RunOptions::sdo_delay`] makes the drives answer SDO requests late, on the wall clock (a slow
+//! drive's SDO server, as many real drives are: tens of ms per transfer): each SDO response is held
+//! that long after the request, then sent; the loop blocks on the buses until the first held
+//! response is due.
+//!
 //! The loop ends when `stop` becomes true (checked at least every [`RunOptions::poll`]), e.g.
 //! set by a SIGINT/SIGTERM handler, and returns what it did. A full transmit queue
 //! ([`rmc_can::TransportError::TxQueueFull`]) drops that frame and is counted; any other transport error, or a
 //! plant failure, ends the loop with an error.
 
+use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+use embedded_can::Frame;
+use rmc_can::frame::raw_id;
 use rmc_can::transport::{Event, PollSet};
 
 use crate::error::Error;
@@ -28,11 +36,54 @@ pub struct RunOptions {
     pub idle_after: Duration,
     /// Frames taken from one bus before the next bus is served. Default 64.
     pub batch: usize,
+    /// How long after a request each SDO response (COB-ID 0x581–0x5FF) is sent, wall clock. Default 0
+    /// (at once).
+    pub sdo_delay: Duration,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
-        Self { poll: Duration::from_millis(50), idle_after: Duration::from_millis(100), batch: 64 }
+        Self {
+            poll: Duration::from_millis(50),
+            idle_after: Duration::from_millis(100),
+            batch: 64,
+            sdo_delay: Duration::ZERO,
+        }
+    }
+}
+
+/// Whether `frame` is an SDO response (server → client, 0x580 + node).
+fn is_sdo_response<F: Frame>(frame: &F) -> bool {
+    !frame.is_remote_frame() && (0x581..=0x5FF).contains(&raw_id(frame.id()))
+}
+
+/// SDO responses held back by [`RunOptions::sdo_delay`], in due order.
+struct Held<F> {
+    delay: Duration,
+    frames: VecDeque<(Instant, usize, F)>,
+}
+
+impl<F: Frame> Held<F> {
+    /// Takes the SDO responses out of `out` (when a delay is set), due `delay` from now.
+    fn take(&mut self, out: &mut Output<F>) {
+        if self.delay.is_zero() {
+            return;
+        }
+        let due = Instant::now() + self.delay;
+        let mut i = 0;
+        while i < out.frames.len() {
+            if is_sdo_response(&out.frames[i].frame) {
+                let o = out.frames.remove(i);
+                self.frames.push_back((due, o.bus, o.frame));
+            } else {
+                i += 1;
+            }
+        }
+    }
+
+    /// How long the loop may block: `poll`, or less when a held response is due sooner.
+    fn wait(&self, poll: Duration) -> Duration {
+        self.frames.front().map_or(poll, |(due, _, _)| due.saturating_duration_since(Instant::now()).min(poll))
     }
 }
 
@@ -54,23 +105,36 @@ pub struct RunStats {
 fn flush<T: PollSet>(
     buses: &mut [T],
     out: &mut Output<T::Frame>,
+    held: &mut Held<T::Frame>,
     stats: &mut RunStats,
     on_event: &mut dyn FnMut(&SimEvent),
 ) -> Result<(), Error> {
+    held.take(out);
+    let now = Instant::now();
+    while held.frames.front().is_some_and(|(due, _, _)| *due <= now) {
+        if let Some((_, bus, frame)) = held.frames.pop_front() {
+            send(buses, bus, &frame, stats)?;
+        }
+    }
     for e in &out.events {
         on_event(e);
     }
     for o in &out.frames {
-        let Some(bus) = buses.get_mut(o.bus) else {
-            continue;
-        };
-        match bus.send(&o.frame) {
-            Ok(()) => stats.sent += 1,
-            Err(e) if !e.is_fatal() => stats.tx_queue_full += 1,
-            Err(e) => return Err(Error::Can { source: e }),
-        }
+        send(buses, o.bus, &o.frame, stats)?;
     }
     out.clear();
+    Ok(())
+}
+
+fn send<T: PollSet>(buses: &mut [T], bus: usize, frame: &T::Frame, stats: &mut RunStats) -> Result<(), Error> {
+    let Some(bus) = buses.get_mut(bus) else {
+        return Ok(());
+    };
+    match bus.send(frame) {
+        Ok(()) => stats.sent += 1,
+        Err(e) if !e.is_fatal() => stats.tx_queue_full += 1,
+        Err(e) => return Err(Error::Can { source: e }),
+    }
     Ok(())
 }
 
@@ -89,14 +153,15 @@ where
 {
     let mut stats = RunStats::default();
     let mut out = Output::new();
+    let mut held = Held { delay: opts.sdo_delay, frames: VecDeque::new() };
     let start_cycles = sim.cycles();
     sim.start(&mut out);
-    flush(buses, &mut out, &mut stats, on_event)?;
+    flush(buses, &mut out, &mut held, &mut stats, on_event)?;
     let mut last_cycles = sim.cycles();
     let mut last_progress = Instant::now();
     let mut last_idle = Instant::now();
     while !stop.load(Ordering::SeqCst) {
-        T::wait_any(buses, opts.poll)?;
+        T::wait_any(buses, held.wait(opts.poll))?;
         for b in 0..buses.len() {
             for _ in 0..opts.batch.max(1) {
                 match buses[b].receive(Duration::ZERO)? {
@@ -104,7 +169,7 @@ where
                     Some(Event::Frame { frame, .. }) => {
                         stats.received += 1;
                         sim.handle(b, &frame, &mut out)?;
-                        flush(buses, &mut out, &mut stats, on_event)?;
+                        flush(buses, &mut out, &mut held, &mut stats, on_event)?;
                     }
                     Some(Event::BusError { .. }) => stats.bus_errors += 1,
                 }
@@ -118,8 +183,8 @@ where
         } else if now.duration_since(last_progress) >= opts.idle_after {
             sim.idle(now.duration_since(last_idle), &mut out);
             last_idle = now;
-            flush(buses, &mut out, &mut stats, on_event)?;
         }
+        flush(buses, &mut out, &mut held, &mut stats, on_event)?;
     }
     stats.cycles = sim.cycles() - start_cycles;
     Ok(stats)

@@ -80,6 +80,44 @@ impl TelemetrySink {
         ok
     }
 
+    /// Queues a cycle, waiting (sleeping 0.5 ms at a time) while the ring is full, so that none is dropped;
+    /// `false` (and counted) only when the writer thread is gone. Not real-time: for a loop on simulated
+    /// time (`crate::lockstep`), which may outrun the disk.
+    pub fn push_cycle_waiting(&mut self, s: &CycleSample) -> bool {
+        let mut s = *s;
+        loop {
+            match self.cycles.push(s) {
+                Ok(()) => return true,
+                Err(rtrb::PushError::Full(back)) if !self.cycles.is_abandoned() => {
+                    s = back;
+                    std::thread::sleep(Duration::from_micros(500));
+                }
+                Err(_) => {
+                    self.cycles_lost += 1;
+                    return false;
+                }
+            }
+        }
+    }
+
+    /// [`Self::push_cycle_waiting`] for a frame.
+    pub fn push_frame_waiting(&mut self, f: FrameSample) -> bool {
+        let mut f = f;
+        loop {
+            match self.frames.push(f) {
+                Ok(()) => return true,
+                Err(rtrb::PushError::Full(back)) if !self.frames.is_abandoned() => {
+                    f = back;
+                    std::thread::sleep(Duration::from_micros(500));
+                }
+                Err(_) => {
+                    self.frames_lost += 1;
+                    return false;
+                }
+            }
+        }
+    }
+
     /// Cycle samples dropped so far (ring full).
     #[must_use]
     pub const fn cycles_lost(&self) -> u64 {

@@ -6,6 +6,11 @@
 //! Frames carry [`Timestamp::Virtual`] bus time, which only moves by [`MemoryBus::advance`] /
 //! [`MemoryBus::set_time`]. Each endpoint queues at most [`MemoryBus::DEFAULT_CAPACITY`]
 //! events; more are dropped (and counted), as a full socket receive buffer drops frames.
+//!
+//! Waiting on several buses ([`PollSet`](super::PollSet)) blocks on one process-wide activity
+//! counter ([`activity`] / [`wait_activity`]) that every send and error event bumps, so a
+//! thread that waits for frames sleeps in the kernel (a condition variable) until one is sent
+//! on any in-memory bus of the process or its timeout passes: no polling, no spinning.
 
 use std::collections::VecDeque;
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
@@ -127,6 +132,35 @@ impl MemoryBus {
     }
 }
 
+/// The process-wide activity counter: bumped (and its waiters woken) by every frame and error
+/// event sent on any in-memory bus.
+static ACTIVITY: Mutex<u64> = Mutex::new(0);
+static ACTIVITY_CHANGED: Condvar = Condvar::new();
+
+fn bump_activity() {
+    if let Ok(mut a) = ACTIVITY.lock() {
+        *a = a.wrapping_add(1);
+    }
+    ACTIVITY_CHANGED.notify_all();
+}
+
+/// The activity counter now: read it before checking the queues, then
+/// [`wait_activity`] with it, so that a frame sent in between is never missed.
+#[must_use]
+pub fn activity() -> u64 {
+    ACTIVITY.lock().map_or(0, |a| *a)
+}
+
+/// Blocks until the activity counter differs from `seen` (a frame or error event was sent on some
+/// in-memory bus since `seen` was read) or `timeout` passes. Spurious returns are possible
+/// (traffic on another bus of the process).
+pub fn wait_activity(seen: u64, timeout: Duration) {
+    let Ok(guard) = ACTIVITY.lock() else {
+        return;
+    };
+    let _ = ACTIVITY_CHANGED.wait_timeout_while(guard, timeout, |a| *a == seen);
+}
+
 fn push(q: &mut Queue, capacity: usize, e: Event<ClassicFrame>) {
     if q.events.len() >= capacity {
         q.dropped += 1;
@@ -199,6 +233,7 @@ impl Transport for MemoryEndpoint {
         }
         drop(s);
         self.shared.arrived.notify_all();
+        bump_activity();
         Ok(())
     }
 
