@@ -52,6 +52,9 @@ pub struct DriveSimArgs {
     /// real drives are (tens of ms per transfer). Default 0: at once.
     #[arg(long, value_name = "MS", default_value_t = 0.0)]
     sdo_delay_ms: f64,
+    /// With --sdo-delay-ms: only this node answers late (repeatable); default every node.
+    #[arg(long, value_name = "NODE", value_parser = clap::value_parser!(u8).range(1..=127))]
+    sdo_delay_node: Vec<u8>,
 }
 
 fn parse_cst_stop(s: &str) -> Result<CstStop, String> {

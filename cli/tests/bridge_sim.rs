@@ -1,12 +1,14 @@
-//! `rmc bridge --sim` end to end on a host without CAN: the real `rmc` binary runs the master, the
-//! real-time runner and the telemetry writer against `rmc_drive_sim::DriveSim` in-process on in-memory
-//! buses (one per `[[bus]]`), so CI exercises the whole path without vcan.
+//! `rmc bridge --sim` end to end on a host without CAN: the real `rmc` binary runs the master and the
+//! telemetry writer against `rmc_drive_sim::DriveSim` in-process, by default in lockstep on simulated time
+//! (`rmc_bridge::lockstep`), with `--sim-wall-clock` on the real-time runner and in-memory buses (one per
+//! `[[bus]]`), so CI exercises the whole path without vcan.
 //!
 //! The checks count cycles, not milliseconds: the simulated drives advance one period per SYNC, so the
-//! results do not depend on how loaded the host is (an overrun skips a deadline, which only shortens
-//! the run in cycles). Each run is 250 Hz for ≤ 2.5 s, with a feedback timeout of 10 cycles and a
-//! feedback window of 0.9 periods, so that a loaded host that starves the drives' thread for a few
-//! milliseconds does not stop the arm.
+//! results do not depend on how loaded the host is (on the wall clock an overrun skips a deadline, which
+//! only shortens the run in cycles). Each run is 250 Hz for ≤ 2.5 s, with a feedback timeout of 10 cycles
+//! and a feedback window of 0.9 periods, so that a loaded host that starves the drives' thread for a few
+//! milliseconds does not stop the wall-clock arm. Lockstep runs are checked to be bit-reproducible and to
+//! lose no frame with the host's CPUs kept busy.
 
 use rmc_bridge::telemetry::{candump, read_log, LogRecord};
 use rmc_core::control::setup::ControllerSetup;
@@ -186,7 +188,19 @@ fn replay(records: &[LogRecord], law: LawKind, rate: f64) -> usize {
 
 #[test]
 fn quintic_run_logs_every_cycle_and_replays_bit_for_bit() {
-    let run = bridge(CIA, &["--controller", "computed-torque", "--trajectory", "quintic", "--duration", "2.5"]);
+    quintic_run(&[]);
+}
+
+#[test]
+fn quintic_run_on_the_wall_clock_logs_every_cycle_and_replays_bit_for_bit() {
+    quintic_run(&["--sim-wall-clock"]);
+}
+
+/// The quintic run's checks, in lockstep (`mode` empty) or on the wall clock.
+fn quintic_run(mode: &[&str]) {
+    let mut args = vec!["--controller", "computed-torque", "--trajectory", "quintic", "--duration", "2.5"];
+    args.extend_from_slice(mode);
+    let run = bridge(CIA, &args);
     assert_eq!(run.code(), Some(0), "stdout:\n{}\nstderr:\n{}", run.stdout(), run.stderr());
     let out = run.stdout();
     assert!(out.contains("orderly stop (end of --duration)"), "{out}");
@@ -344,4 +358,130 @@ fn sigint_stops_in_order_with_exit_zero_and_a_complete_log() {
     let c = read_log(&log.join("cycles.rmclog")).unwrap();
     assert_eq!(c.torn_tail, None);
     assert!(c.records.windows(2).all(|w| w[1].cycle > w[0].cycle));
+}
+
+/// The cycle records of a lockstep run with its header stripped, and its frames as (interface, id, data,
+/// time since the first frame).
+fn lockstep_run(config: &str, args: &[&str]) -> (Vec<LogRecord>, Vec<(String, u32, Vec<u8>, u64)>, Run) {
+    let run = bridge(config, args);
+    assert_eq!(run.code(), Some(0), "stdout:\n{}\nstderr:\n{}", run.stdout(), run.stderr());
+    let records = run.records();
+    let frames =
+        candump::read(std::io::BufReader::new(std::fs::File::open(run.log.path().join("frames.log")).unwrap()))
+            .unwrap();
+    let t0 = frames.first().map_or(0, |e| e.t_us);
+    let frames =
+        frames.iter().map(|e| (e.interface.clone(), e.frame.id, e.frame.payload().to_vec(), e.t_us - t0)).collect();
+    (records, frames, run)
+}
+
+#[test]
+fn two_lockstep_runs_give_identical_cycle_and_frame_logs() {
+    let args = ["--controller", "computed-torque", "--trajectory", "quintic", "--duration", "1"];
+    let (r1, f1, run) = lockstep_run(CIA, &args);
+    let (r2, f2, _) = lockstep_run(CIA, &args);
+    assert!(r1.iter().filter(|r| r.tick >= 0).count() >= 250, "{} records", r1.len());
+    assert_eq!(r1.len(), r2.len());
+    for (a, b) in r1.iter().zip(&r2) {
+        // Debug prints every f64 in its shortest round-trip form: equal text is equal bits
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "cycle {} differs", a.cycle);
+    }
+    assert_eq!(f1, f2, "the frame logs differ");
+    // the whole record stream, not only the numbers: the writer's bytes after the header are the same
+    let out = run.stdout();
+    assert!(out.contains("lockstep on simulated time"), "{out}");
+    assert!(out.lines().any(|l| l.starts_with("missed deadlines") && l.ends_with(" 0")), "{out}");
+}
+
+/// Spins `n` threads until the returned flag is set: the host's CPUs kept busy.
+fn busy_loops(n: usize) -> (std::sync::Arc<std::sync::atomic::AtomicBool>, Vec<std::thread::JoinHandle<u64>>) {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let stop = std::sync::Arc::new(AtomicBool::new(false));
+    let handles = (0..n)
+        .map(|_| {
+            let s = std::sync::Arc::clone(&stop);
+            std::thread::spawn(move || {
+                let mut k = 0u64;
+                while !s.load(Ordering::Relaxed) {
+                    k = std::hint::black_box(k.wrapping_add(1));
+                }
+                k
+            })
+        })
+        .collect();
+    (stop, handles)
+}
+
+#[test]
+fn the_ur5_example_under_sim_loses_no_frame_on_a_busy_host() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let config = std::fs::read_to_string(root.join("can-bridge/examples/ur5.toml")).unwrap();
+    let (stop, loops) = busy_loops(2);
+    let t0 = std::time::Instant::now();
+    let log = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rmc"))
+        .args(["bridge", "--sim", "--no-rt", "--controller", "pd-gravity", "--duration", "1", "--config"])
+        .arg(root.join("can-bridge/examples/ur5.toml"))
+        .arg("--urdf")
+        .arg(root.join("core/robots/ur5.urdf"))
+        .arg("--log")
+        .arg(log.path())
+        .output()
+        .unwrap();
+    let wall = t0.elapsed();
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    let spins: u64 = loops.into_iter().map(|h| h.join().unwrap()).sum();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    eprintln!("UR5 --sim, 1 s at 500 Hz with 2 busy loops: {wall:?} wall ({spins} spins)");
+    assert!(spins > 0, "the busy loops did not run");
+    assert_eq!(out.status.code(), Some(0), "stdout:\n{stdout}\nstderr:\n{stderr}");
+    assert!(config.contains("rate_hz = 500"), "the example's rate changed: update the cycle count below");
+    assert!(stdout.contains("orderly stop (end of --duration)"), "{stdout}");
+    for line in ["frames lost       0", "missed deadlines  0", "records lost      0"] {
+        assert!(stdout.lines().any(|l| l == line), "`{line}` missing:\n{stdout}");
+    }
+    assert!(stdout.contains(" 0 feedback frames lost"), "{stdout}");
+    assert!(stdout.lines().all(|l| !l.contains("missing") || l.ends_with("missing 0 cycles")), "{stdout}");
+    let c = read_log(&log.path().join("cycles.rmclog")).unwrap();
+    assert!(c.records.iter().filter(|r| r.tick >= 0).count() >= 500, "{} records", c.records.len());
+}
+
+#[test]
+fn sim_is_documented_and_a_missing_can_interface_says_what_to_do() {
+    let help = Command::new(env!("CARGO_BIN_EXE_rmc")).args(["bridge", "--help"]).output().unwrap();
+    let help = String::from_utf8_lossy(&help.stdout);
+    for flag in [
+        "--sim ",
+        "--sim-wall-clock",
+        "--sim-fault",
+        "--sdo-timeout-ms",
+        "--boot-timeout-ms",
+        "--enable-timeout-cycles",
+        "--feedback-window",
+        "--stop-timeout-ms",
+    ] {
+        assert!(help.contains(flag), "`{flag}` not in --help:\n{help}");
+    }
+    assert!(help.contains("lockstep on simulated time"), "{help}");
+    // without --sim, an interface that does not exist (or a kernel without SocketCAN)
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("bridge.toml");
+    std::fs::write(&cfg, CIA.replace("can0", "rmcnosuch0")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rmc"))
+        .args(["bridge", "--no-rt", "--controller", "pd-gravity", "--config"])
+        .arg(&cfg)
+        .arg("--urdf")
+        .arg(planar2_urdf())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("cannot open CAN interface rmcnosuch0"), "{stderr}");
+    assert!(
+        stderr.contains("`sudo ip link add dev rmcnosuch0 type vcan && sudo ip link set up rmcnosuch0`"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("--sim"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
 }

@@ -31,7 +31,20 @@ use rmc_core::{LoadOptions, Model};
 
 static SERIAL: Mutex<()> = Mutex::new(());
 /// Timeouts for the emulated guest, whose processes can stall for tens of ms.
-const GUEST: [&str; 6] = ["--sdo-timeout-ms", "2000", "--boot-timeout-ms", "10000", "--feedback-window", "0.9"];
+/// Every wait of the bridge's start-up and stop is given room (the enable steps and the stop count cycles:
+/// 1000 cycles are 10 s at 100 Hz; a starved guest skips deadlines, which do not count).
+const GUEST: [&str; 10] = [
+    "--sdo-timeout-ms",
+    "2000",
+    "--boot-timeout-ms",
+    "10000",
+    "--enable-timeout-cycles",
+    "1000",
+    "--feedback-window",
+    "0.9",
+    "--stop-timeout-ms",
+    "5000",
+];
 /// One wait step.
 const POLL: Duration = Duration::from_millis(250);
 /// Wait steps for a process to start, exit or log (≈ 60 s: process starts cost up to 2 s in the guest).
@@ -226,6 +239,11 @@ struct Rig {
 impl Rig {
     /// Writes `config` and starts `rmc drive-sim` with `faults`; returns once its buses are open.
     fn start(config: &str, urdf: &str, faults: &[&str]) -> Self {
+        Self::start_with(config, urdf, faults, &[])
+    }
+
+    /// [`Rig::start`] with more `rmc drive-sim` arguments.
+    fn start_with(config: &str, urdf: &str, faults: &[&str], extra: &[&str]) -> Self {
         let dir = tempfile::tempdir().expect("tempdir");
         let cfg = dir.path().join("bridge.toml");
         std::fs::write(&cfg, config).expect("write config");
@@ -235,6 +253,7 @@ impl Rig {
         for f in faults {
             args.extend(["--fault", f]);
         }
+        args.extend_from_slice(extra);
         let sim = Proc::spawn(&args);
         assert!(sim.wait_for_stderr("sub-steps per period"), "drive-sim did not start\n{}", sim.text());
         Self { dir, sim }
@@ -294,27 +313,50 @@ fn count(text: &str, key: &str) -> u64 {
         .unwrap_or(0)
 }
 
+/// Records a check that could not run: appended to `$RMC_VCAN_SKIP_LOG` (`tests/vcan/run-suite.sh` sets it
+/// and counts every line as skipped, never as passed) as `test<TAB>check<TAB>reason`, and printed.
+fn skipped(test: &str, check: &str, reason: &str) {
+    eprintln!("SKIPPED {test}: {check}: {reason}");
+    if let Some(path) = std::env::var_os("RMC_VCAN_SKIP_LOG") {
+        use std::io::Write as _;
+        let line = format!("{test}\t{check}\t{reason}\n");
+        let ok = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .and_then(|mut f| f.write_all(line.as_bytes()));
+        assert!(ok.is_ok(), "cannot append to the skip log {path:?}: {ok:?}");
+    }
+}
+
 /// Whether the emulated guest kept the rate: at most 5 % of the deadlines missed and 5 % of the
 /// feedback frames (`drives` per cycle) late or lost. When it did not (a loaded host starves the guest
 /// for tens of ms), the master computed with stale feedback and the tracking checks say nothing about
-/// the code: the tests then check only that the run ended in an orderly or safety stop, and say so.
-fn guest_kept_up(text: &str, drives: u64) -> bool {
+/// the code: the tests then check only that the start-up completed and the run ended in an orderly or
+/// safety stop, and record the tracking checks as skipped ([`skipped`]).
+fn guest_kept_up(test: &str, text: &str, drives: u64) -> bool {
     let cycles = count(text, "cycles").max(1);
     let missed = count(text, "missed deadlines");
     let lost = count(text, " feedback frames lost");
     let ok = missed * 20 <= cycles && lost * 20 <= cycles * drives;
     if !ok {
-        eprintln!(
-            "note: the guest did not keep the rate ({missed} of {cycles} deadlines missed, {lost} feedback frames lost): tracking not checked"
+        skipped(
+            test,
+            "tracking",
+            &format!(
+                "the guest did not keep the rate ({missed} of {cycles} deadlines missed, {lost} feedback frames lost)"
+            ),
         );
     }
     ok
 }
 
-/// An orderly stop (exit 0), a stop of the safety layer (exit 1) or a start-up stopped (exit 1 or 2),
-/// with every drive left disabled.
+/// The start-up completed (every wait of it has room for the guest: a start-up failure is a failure, not a
+/// slow guest), then an orderly stop (exit 0) or a stop of the safety layer (exit 1), with every drive left
+/// disabled.
 fn stopped_safely(code: Option<i32>, text: &str) {
-    assert!(matches!(code, Some(0..=2)), "{text}");
+    assert!(!text.contains("start-up failed"), "{text}");
+    assert!(matches!(code, Some(0..=1)), "{text}");
     assert!(text.contains("every drive disabled") || text.contains("every drive left disabled"), "{text}");
 }
 
@@ -388,7 +430,7 @@ fn planar_quintic_on_vcan_tracks_logs_and_replays_bit_for_bit() {
         "planar2.urdf",
         &["--controller", "computed-torque", "--trajectory", "quintic", "--duration", "2.5"],
     );
-    if !guest_kept_up(&text, 2) {
+    if !guest_kept_up("planar_quintic_on_vcan_tracks_logs_and_replays_bit_for_bit", &text, 2) {
         stopped_safely(code, &text);
         return;
     }
@@ -421,7 +463,11 @@ fn planar_quintic_on_vcan_tracks_logs_and_replays_bit_for_bit() {
     if lost == 0 && missed <= 1 {
         assert!(rms <= 1.5 * sim_rms + 3.1e-4, "bridge RMS {rms} vs rmc sim {sim_rms}\n{text}");
     } else {
-        eprintln!("note: {lost} feedback frames lost, {missed} deadlines missed: RMS comparison not asserted");
+        skipped(
+            "planar_quintic_on_vcan_tracks_logs_and_replays_bit_for_bit",
+            "RMS against rmc sim",
+            &format!("{lost} feedback frames lost, {missed} deadlines missed"),
+        );
     }
     let replayed = replay("planar2.urdf", &records, "computed-torque", 100.0);
     assert!(replayed >= 100, "{replayed} of {ticks} ticks replayed bit for bit before a gap");
@@ -444,7 +490,7 @@ fn ur5_six_joints_on_two_buses_enable_hold_and_stop() {
     let (a, b) = buses();
     let rig = Rig::start(&ur5(&a, &b), "ur5.urdf", &[]);
     let (code, text) = run_bridge(&rig, "ur5.urdf", &["--controller", "pd-gravity", "--duration", "1.5", "--no-rt"]);
-    if !guest_kept_up(&text, 6) {
+    if !guest_kept_up("ur5_six_joints_on_two_buses_enable_hold_and_stop", &text, 6) {
         stopped_safely(code, &text);
         return;
     }
@@ -471,7 +517,7 @@ fn mixed_cia402_and_mit_buses_track_the_quintic() {
         "planar2.urdf",
         &["--controller", "pd-gravity", "--trajectory", "quintic", "--duration", "2.5", "--no-rt"],
     );
-    if !guest_kept_up(&text, 2) {
+    if !guest_kept_up("mixed_cia402_and_mit_buses_track_the_quintic", &text, 2) {
         stopped_safely(code, &text);
         return;
     }
@@ -616,4 +662,39 @@ fn killed_bridge_leaves_a_readable_log_and_the_drives_stop_on_their_heartbeat_co
     }
     assert!(left_enabled.iter().all(|&x| x), "the drives stayed enabled without the master\n{}", rig.sim.text());
     assert!(rig.sim.text().contains("heartbeat of node 127 lost"), "{}", rig.sim.text());
+}
+
+/// The `start-up          1.234 s, CPU 5.6 % of it` line of the bridge's report: (wall s, CPU %).
+fn startup_time(text: &str) -> Option<(f64, f64)> {
+    let line = text.lines().find_map(|l| l.strip_prefix("start-up          "))?;
+    let mut it = line.split_whitespace();
+    let wall = it.next()?.parse().ok()?;
+    let cpu = line.split("CPU ").nth(1)?.split_whitespace().next()?.parse().ok()?;
+    Some((wall, cpu))
+}
+
+#[test]
+#[ignore = "needs vcan; run by tests/vcan/run-suite.sh"]
+fn slow_sdo_drive_starts_under_sched_fifo_without_starving_the_guest() {
+    let _g = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let (a, _) = buses();
+    // node 2 answers every SDO 20 ms late, node 1 at once: node 1 is configured long before node 2, the
+    // case in which the start-up used to spin at SCHED_FIFO 80 and starve the guest's softirq thread (SDO
+    // answers then came late or not at all, at a different object every run)
+    let rig = Rig::start_with(&planar_cia(&a), "planar2.urdf", &[], &["--sdo-delay-ms", "20", "--sdo-delay-node", "2"]);
+    // real-time settings on (root in the guest: SCHED_FIFO 80 is granted)
+    let (code, text) = run_bridge(&rig, "planar2.urdf", &["--controller", "pd-gravity", "--duration", "1"]);
+    assert!(text.contains("SCHED_FIFO 80"), "the test needs SCHED_FIFO\n{text}");
+    stopped_safely(code, &text);
+    let (wall, cpu) = startup_time(&text).unwrap_or_else(|| panic!("no start-up time in the report\n{text}"));
+    eprintln!("slow-SDO start-up in the guest: {wall:.3} s, CPU {cpu:.1} % of it");
+    // ~30 transfers of node 2 at ≥ 20 ms: the start-up waited on the drive
+    assert!(wall >= 0.6, "start-up {wall} s: the SDO delay did not act\n{text}");
+    // blocking, not spinning (a spin is ~100 %; the guest's emulated CPU makes each frame costlier than on
+    // the host, where the in-memory test bounds it at 10 %)
+    assert!(cpu <= 25.0, "the bridge used {cpu} % CPU while it waited for the drive\n{text}");
+    if guest_kept_up("slow_sdo_drive_starts_under_sched_fifo_without_starving_the_guest", &text, 2) {
+        assert_eq!(code, Some(0), "{text}");
+        assert!(text.contains("orderly stop"), "{text}");
+    }
 }

@@ -12,6 +12,10 @@
 # Artifacts in tests/artifacts/vcan/: output.log, candump.log, console.log (guest serial),
 # results.tsv, binaries.tsv, cargo-build.json.
 #
+# A check a test could not run (e.g. tracking on a guest that did not keep the rate) is appended by the test
+# to $RMC_VCAN_SKIP_LOG (tests/artifacts/vcan/skipped.tsv: test<TAB>check<TAB>reason) and reported as
+# SKIPPED in the summary, never counted as passed.
+#
 # Exit: 0 all passed; 101 a test failed or no test ran; 125 harness failure (VM/setup);
 # cargo's exit code if the build failed.
 #
@@ -23,7 +27,8 @@ ROOT=$(cd "$HERE/../.." && pwd)
 cd "$ROOT" || exit 125
 ART=$ROOT/tests/artifacts/vcan
 mkdir -p "$ART" || exit 125
-rm -rf "$ART/bin"; rm -f "$ART"/{output.log,candump.log,candump.err,console.log,results.tsv,binaries.tsv,cargo-build.json}
+rm -rf "$ART/bin"; rm -f "$ART"/{output.log,candump.log,candump.err,console.log,results.tsv,binaries.tsv,cargo-build.json,skipped.tsv}
+export RMC_VCAN_SKIP_LOG=$ART/skipped.tsv
 now() { date +%s.%N; }
 secs() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b - a }'; }
 t0=$(now)
@@ -96,7 +101,19 @@ read -r passed failed ignored filtered < <(sed 's/\x1b\[[0-9;]*m//g; s/\x1b(B//g
       if ($i == "filtered") o += v } }
   END { printf "%d %d %d %d\n", p, f, g, o }')
 if [ "$failed_bins" = 0 ] && [ "$failed" = 0 ] && [ "$passed" -gt 0 ]; then status=ok; else status=FAILED; fi
-echo "test result: $status. $passed passed; $failed failed; $ignored ignored; 0 measured; $filtered filtered out; $n binaries; finished in $(secs "$t1" "$t2")s"
+# Checks that could not run: a test that skipped its main check is not counted as passed.
+skipped_checks=0 skipped_tests=0
+if [ -s "$ART/skipped.tsv" ]; then
+  declare -A skipped_test=()
+  while IFS=$'\t' read -r test check reason; do
+    echo "    $test: $check ... SKIPPED ($reason)"
+    skipped_checks=$((skipped_checks + 1))
+    skipped_test[$test]=1
+  done < "$ART/skipped.tsv"
+  skipped_tests=${#skipped_test[@]}
+fi
+passed=$((passed - skipped_tests))
+echo "test result: $status. $passed passed; $failed failed; $skipped_tests skipped ($skipped_checks checks); $ignored ignored; 0 measured; $filtered filtered out; $n binaries; finished in $(secs "$t1" "$t2")s"
 echo "vcan suite: bus log $ART/candump.log, output $ART/output.log"
 if [ "$status" = ok ]; then exit 0; fi
 [ "$passed" -gt 0 ] || [ "$failed" -gt 0 ] || echo "vcan suite: no test ran (filter matched nothing, or the vcan tests are not #[ignore]d?)"

@@ -64,8 +64,9 @@ pub struct LockstepOptions {
 
 /// Runs `master` against `drives` in lockstep on simulated time until the master is done (see the module
 /// documentation). `telemetry` receives every frame (stamped with the simulated time, ns from 0) and every
-/// cycle (wake-up latency 0; the cycle time is the wall time the cycle's computation took, which is the
-/// only field that differs between two runs). `stop` (Ctrl-C) asks for an orderly stop.
+/// cycle (wake-up latency and cycle time 0, so that two runs give the same records bit for bit; the wall
+/// time each instant's computation took goes to the statistics' cycle time). `stop` (Ctrl-C) asks for an
+/// orderly stop.
 pub fn run(
     master: &mut Master,
     drives: &mut impl SimulatedDrives,
@@ -139,7 +140,7 @@ pub fn run(
         }
         if let Some(t) = telemetry.as_deref_mut() {
             CycleLog { sample: &mut sample, logged_cycle: &mut logged_cycle, stats: &mut stats, waiting: true }
-                .push(master, t, 0, cycle_time);
+                .push(master, t, 0, 0);
         } else {
             logged_cycle = Some(master.counters().cycles);
         }

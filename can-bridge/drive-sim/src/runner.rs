@@ -39,6 +39,8 @@ pub struct RunOptions {
     /// How long after a request each SDO response (COB-ID 0x581–0x5FF) is sent, wall clock. Default 0
     /// (at once).
     pub sdo_delay: Duration,
+    /// The nodes [`Self::sdo_delay`] applies to: bit `n` set for node `n`; 0 (the default) for every node.
+    pub sdo_delay_nodes: u128,
 }
 
 impl Default for RunOptions {
@@ -48,18 +50,21 @@ impl Default for RunOptions {
             idle_after: Duration::from_millis(100),
             batch: 64,
             sdo_delay: Duration::ZERO,
+            sdo_delay_nodes: 0,
         }
     }
 }
 
-/// Whether `frame` is an SDO response (server → client, 0x580 + node).
-fn is_sdo_response<F: Frame>(frame: &F) -> bool {
-    !frame.is_remote_frame() && (0x581..=0x5FF).contains(&raw_id(frame.id()))
+/// The node of an SDO response (server → client, 0x580 + node), if `frame` is one.
+fn sdo_response_node<F: Frame>(frame: &F) -> Option<u32> {
+    let id = raw_id(frame.id());
+    (!frame.is_remote_frame() && (0x581..=0x5FF).contains(&id)).then(|| id - 0x580)
 }
 
 /// SDO responses held back by [`RunOptions::sdo_delay`], in due order.
 struct Held<F> {
     delay: Duration,
+    nodes: u128,
     frames: VecDeque<(Instant, usize, F)>,
 }
 
@@ -72,7 +77,9 @@ impl<F: Frame> Held<F> {
         let due = Instant::now() + self.delay;
         let mut i = 0;
         while i < out.frames.len() {
-            if is_sdo_response(&out.frames[i].frame) {
+            let slow =
+                sdo_response_node(&out.frames[i].frame).is_some_and(|n| self.nodes == 0 || self.nodes >> n & 1 == 1);
+            if slow {
                 let o = out.frames.remove(i);
                 self.frames.push_back((due, o.bus, o.frame));
             } else {
@@ -153,7 +160,7 @@ where
 {
     let mut stats = RunStats::default();
     let mut out = Output::new();
-    let mut held = Held { delay: opts.sdo_delay, frames: VecDeque::new() };
+    let mut held = Held { delay: opts.sdo_delay, nodes: opts.sdo_delay_nodes, frames: VecDeque::new() };
     let start_cycles = sim.cycles();
     sim.start(&mut out);
     flush(buses, &mut out, &mut held, &mut stats, on_event)?;
