@@ -161,6 +161,7 @@ mod imp {
         }
         let run_opts = RunOptions {
             sdo_delay: std::time::Duration::from_secs_f64(args.sdo_delay_ms * 1e-3),
+            sdo_delay_nodes: args.sdo_delay_node.iter().fold(0u128, |m, n| m | (1u128 << n)),
             ..RunOptions::default()
         };
         type F = <SocketCanTransport as Transport>::Frame;

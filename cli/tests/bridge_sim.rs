@@ -451,8 +451,8 @@ fn the_ur5_example_under_sim_loses_no_frame_on_a_busy_host() {
 fn sim_is_documented_and_a_missing_can_interface_says_what_to_do() {
     let help = Command::new(env!("CARGO_BIN_EXE_rmc")).args(["bridge", "--help"]).output().unwrap();
     let help = String::from_utf8_lossy(&help.stdout);
+    assert!(help.lines().any(|l| l.trim() == "--sim"), "`--sim` not in --help:\n{help}");
     for flag in [
-        "--sim ",
         "--sim-wall-clock",
         "--sim-fault",
         "--sdo-timeout-ms",

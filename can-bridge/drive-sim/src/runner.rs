@@ -78,7 +78,7 @@ impl<F: Frame> Held<F> {
         let mut i = 0;
         while i < out.frames.len() {
             let slow =
-                sdo_response_node(&out.frames[i].frame).is_some_and(|n| self.nodes == 0 || self.nodes >> n & 1 == 1);
+                sdo_response_node(&out.frames[i].frame).is_some_and(|n| self.nodes == 0 || (self.nodes >> n) & 1 == 1);
             if slow {
                 let o = out.frames.remove(i);
                 self.frames.push_back((due, o.bus, o.frame));
