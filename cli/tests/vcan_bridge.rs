@@ -3,8 +3,8 @@
 //!
 //! Ignored by default; `tests/vcan/run-suite.sh` runs it where vcan0..vcan3 are up (a QEMU guest if the
 //! host kernel has no vcan). The guest is slow and its timing not representative: the runs are at
-//! 100 Hz with `feedback_timeout_cycles = 30`, SDO and boot-up timeouts of seconds and a feedback
-//! window of 0.9 periods ([`GUEST`]), and every check counts cycles (SYNC frames, log
+//! 100 Hz with `feedback_timeout_cycles = 30`, SDO and boot-up timeouts of seconds, enable steps of up
+//! to 1000 cycles and a feedback window of 0.9 periods ([`GUEST`]), and every check counts cycles (SYNC frames, log
 //! records), never milliseconds. The drive simulator's time advances one period per SYNC (its heartbeat
 //! consumers and MIT command timeouts, like a real drive's, also run on wall-clock time while no SYNC
 //! comes).
@@ -31,9 +31,10 @@ use rmc_core::{LoadOptions, Model};
 
 static SERIAL: Mutex<()> = Mutex::new(());
 /// Timeouts for the emulated guest, whose processes can stall for tens of ms.
-/// Every wait of the bridge's start-up and stop is given room (the enable steps and the stop count cycles:
-/// 1000 cycles are 10 s at 100 Hz; a starved guest skips deadlines, which do not count).
-const GUEST: [&str; 10] = [
+/// Every wait of the bridge's start-up is given room (the enable steps count cycles: 1000 cycles are 10 s at
+/// 100 Hz; a starved guest skips deadlines, which do not count). The stop's wait keeps its default (50
+/// cycles here): the fault tests check that a stop on a rebooted drive ends within 300 cycles.
+const GUEST: [&str; 8] = [
     "--sdo-timeout-ms",
     "2000",
     "--boot-timeout-ms",
@@ -42,8 +43,6 @@ const GUEST: [&str; 10] = [
     "1000",
     "--feedback-window",
     "0.9",
-    "--stop-timeout-ms",
-    "5000",
 ];
 /// One wait step.
 const POLL: Duration = Duration::from_millis(250);
