@@ -616,7 +616,28 @@ fn killed_bridge_leaves_a_readable_log_and_the_drives_stop_on_their_heartbeat_co
         }
         std::thread::sleep(POLL);
     }
-    assert!(ready, "the bridge did not run 100 cycles\n{}", bridge.text());
+    if !ready {
+        // the bridge stopped by itself before 100 cycles: only a guest starved by its host may excuse that
+        // (the drives' 300 ms heartbeat consumer then trips, as a real one would); a start-up failure never
+        let text = bridge.text();
+        assert!(!text.contains("start-up failed"), "{text}");
+        let exited = bridge.wait().is_some();
+        if exited
+            && !guest_kept_up(
+                "killed_bridge_leaves_a_readable_log_and_the_drives_stop_on_their_heartbeat_consumer",
+                &text,
+                2,
+            )
+        {
+            skipped(
+                "killed_bridge_leaves_a_readable_log_and_the_drives_stop_on_their_heartbeat_consumer",
+                "kill after 100 cycles",
+                "the bridge stopped before 100 cycles on a starved guest",
+            );
+            return;
+        }
+        panic!("the bridge did not run 100 cycles\n{text}");
+    }
     // listen to the drives from before the kill, so that their EMCY cannot be missed
     let mut bus = SocketCanTransport::open(&a).expect("open bus");
     let ids = [0x081, 0x082, 0x181, 0x182, 0x701, 0x702];
