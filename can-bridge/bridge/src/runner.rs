@@ -12,7 +12,13 @@
 //! on `CLOCK_MONOTONIC` ([`rt::sleep_until_ns`]), so the deadline itself — the SYNC — is met by an
 //! absolute timer, not by a relative timeout. The master owns the deadline grid: a `poll` later than a
 //! whole period skips the missed deadlines (counted as overruns, never caught up in a burst). During
-//! start-up (boot-up wait, SDO configuration) the loop only waits on the buses.
+//! start-up (boot-up wait, SDO configuration) the loop only waits on the buses, until a frame or the
+//! master's next real deadline (the boot-up timeout, the earliest outstanding SDO transfer's timeout):
+//! the master asks for an immediate poll only when one would act (a request to send, NMT start), so the
+//! loop never spins, whatever its priority — at `SCHED_FIFO` a spin would starve the kernel's network
+//! softirq on the same core and the very frames it waits for (`tests/no_busy_wait.rs` measures the
+//! thread's CPU time over a start-up against a slow drive). [`RunOutcome::startup`] reports the
+//! start-up's wall and CPU time.
 //!
 //! # Per cycle, no allocation, no lock, no blocking I/O
 //!
