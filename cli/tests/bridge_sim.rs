@@ -360,9 +360,11 @@ fn sigint_stops_in_order_with_exit_zero_and_a_complete_log() {
     assert!(c.records.windows(2).all(|w| w[1].cycle > w[0].cycle));
 }
 
-/// The cycle records of a lockstep run with its header stripped, and its frames as (interface, id, data,
-/// time since the first frame).
-fn lockstep_run(config: &str, args: &[&str]) -> (Vec<LogRecord>, Vec<(String, u32, Vec<u8>, u64)>, Run) {
+/// A logged frame: interface, id, data, µs since the first frame.
+type Logged = (String, u32, Vec<u8>, u64);
+
+/// The cycle records of a lockstep run with its header stripped, and its frames.
+fn lockstep_run(config: &str, args: &[&str]) -> (Vec<LogRecord>, Vec<Logged>, Run) {
     let run = bridge(config, args);
     assert_eq!(run.code(), Some(0), "stdout:\n{}\nstderr:\n{}", run.stdout(), run.stderr());
     let records = run.records();
