@@ -6,7 +6,7 @@ use clap::Args;
 use rmc_core::control::params::GainsFile;
 use rmc_core::control::setup::{tip_payload, ControllerSetup};
 use rmc_core::control::{check_gains_file, KnownTrajectory, LawKind};
-use rmc_core::plant::{Integrator, Plant, PlantConfig};
+use rmc_core::plant::{Integrator, Plant, PlantConfig, Substeps};
 use rmc_core::simulation::{ClosedLoop, Record, ReferenceSource, Summary};
 use rmc_core::trajectory::{check_within_limits, DefaultRun, JointTrajectory, Spline};
 use rmc_core::Model;
@@ -62,9 +62,10 @@ pub struct SimArgs {
     /// Plant integrator.
     #[arg(long, value_name = "rk4|semi-implicit-euler", default_value = "rk4")]
     integrator: String,
-    /// Plant integration steps per control period.
-    #[arg(long, value_name = "N", default_value_t = 1)]
-    substeps: u32,
+    /// Plant integration steps per control period: a number, or auto (the fewest that resolve the plant's
+    /// fastest explicitly integrated mode at the start pose; the choice is noted on stderr when it matters)
+    #[arg(long, value_name = "auto|N", default_value = "auto")]
+    substeps: Substeps,
     /// Write a CSV time series and PNG plots into this directory.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
@@ -270,7 +271,6 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
     let payload = (args.payload > 0.0).then(|| tip_payload(&model, args.payload));
     let plant_cfg = PlantConfig {
         integrator,
-        substeps: args.substeps,
         counts_per_rad,
         position_noise: counts_per_rad.map_or(0.0, |c| args.noise / c),
         seed: args.seed,
@@ -278,7 +278,10 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
         ..PlantConfig::default()
     };
     // the plant starts at rest where the reference starts (q_start for the default runs, a CSV's first row)
-    let plant = Plant::new(&model, plant_cfg, &q0)?;
+    let mut plant = Plant::new(&model, plant_cfg, &q0)?;
+    if let Some(note) = plant.apply_substeps(args.substeps, period)?.note {
+        eprintln!("note: {note}");
+    }
     let mut cl = ClosedLoop::new(plant, controller, reference.as_ref(), args.delay_cycles)?;
 
     let mut records: Vec<Record> = Vec::new();

@@ -244,6 +244,25 @@ pub enum Error {
         /// Substeps per control period that would satisfy the bound.
         substeps: u32,
     },
+    /// The plant diverged: its state turned non-finite in a control period (the state is left as before
+    /// the step), or grew so large that the controller's torque did.
+    #[error("the plant diverged at t = {t} s, joint `{joint}` (q = {q}, q̇ = {qd}, τ = {tau}): {what}; likely cause: {cause}")]
+    PlantDiverged {
+        /// The first joint whose position or velocity is not finite (or the fastest one).
+        joint: String,
+        /// Time at the start of the step (s).
+        t: f64,
+        /// What was seen.
+        what: String,
+        /// Its position before the step (rad / m).
+        q: f64,
+        /// Its velocity before the step (rad/s / m/s).
+        qd: f64,
+        /// Its applied torque over the step (N·m / N).
+        tau: f64,
+        /// What most likely diverged, from the plant's stiffness analysis.
+        cause: String,
+    },
     /// A trajectory CSV file (`t,q_1..q_n`) with a row that cannot be used.
     #[error("trajectory CSV {file}, line {line}: {reason}")]
     TrajectoryCsv {

@@ -69,6 +69,29 @@ pub struct Summary {
     pub wall_time_s: f64,
 }
 
+/// Beyond this `|q|` (rad / m) or `|q̇|` (rad/s / m/s) a finite plant state counts as diverged.
+pub const DIVERGED_STATE: f64 = 1e6;
+
+/// A controller error as the loop reports it: a non-finite torque is the controller's only when the plant
+/// state it was given is plausible (finite, `|q|, |q̇| ≤` [`DIVERGED_STATE`]); otherwise the plant diverged
+/// (named by [`Plant::divergence`] at its fastest joint). Allocates (error path).
+fn blame(plant: &Plant, period: f64, e: Error) -> Error {
+    if !matches!(e, Error::Control { .. } | Error::NotFinite { .. }) {
+        return e;
+    }
+    let s = plant.state();
+    let size = |i: usize| s.q[i].abs().max(s.qd[i].abs());
+    let worst = (0..s.q.len()).max_by(|&a, &b| size(a).total_cmp(&size(b)).then(b.cmp(&a)));
+    match worst {
+        Some(i) if !(size(i) <= DIVERGED_STATE) => plant.divergence(
+            i,
+            period,
+            &format!("its state grew so large that the controller's output failed ({e})"),
+        ),
+        _ => e,
+    }
+}
+
 /// A controller, a plant and a reference, stepped together.
 pub struct ClosedLoop<'r> {
     /// The plant (true arm).
@@ -180,7 +203,11 @@ impl<'r> ClosedLoop<'r> {
             self.controller.activate(&input)?;
             self.started = true;
         }
-        let out = self.controller.step(&input)?;
+        let period = self.controller.period();
+        let out = match self.controller.step(&input) {
+            Ok(out) => out,
+            Err(e) => return Err(blame(&self.plant, period, e)),
+        };
         let (e_norm, lyapunov, saturated) = (out.e_norm, out.lyapunov, out.saturated_count);
         // delay line: slot 0 is applied now, the new command enters at the back
         self.delay.rotate_left(1);

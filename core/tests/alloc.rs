@@ -23,6 +23,24 @@ fn hot_paths_do_not_allocate() {
         &q,
     )
     .unwrap();
+    // the URDF's damping plus Coulomb and Stribeck friction: the implicit friction step with Gauss–Seidel
+    let mut edit = model.edit();
+    for i in 0..n {
+        *edit.friction_mut(i) = Friction {
+            viscous: 1.0,
+            coulomb: 0.5,
+            stribeck: (i % 2 == 0).then_some(Stribeck { static_torque: 0.8, velocity: 0.05 }),
+            sign: SignModel::Exact,
+        };
+    }
+    let rough = edit.finish().unwrap();
+    let mut rough_rk4 = Plant::new(&rough, PlantConfig { substeps: 2, ..Default::default() }, &q).unwrap();
+    let mut rough_euler = Plant::new(
+        &rough,
+        PlantConfig { integrator: rmc_core::plant::Integrator::SemiImplicitEuler, ..Default::default() },
+        &q,
+    )
+    .unwrap();
     let (mut mq, mut mv) = (vec![0.0; n], vec![0.0; n]);
     let checks: Vec<(&str, usize)> = vec![
         ("rnea", allocations(|| rnea(&model, &mut ws, &q, &v, &a).map(|_| ()))),
@@ -44,9 +62,12 @@ fn hot_paths_do_not_allocate() {
         ("potential_energy", allocations(|| potential_energy(&model, &mut ws, &q))),
         ("plant.step", allocations(|| plant.step(&a, 1e-3))),
         ("plant.measure_into", allocations(|| plant.measure_into(&mut mq, &mut mv))),
+        ("plant.step (friction, rk4)", allocations(|| rough_rk4.step(&a, 1e-3))),
+        ("plant.step (friction, euler)", allocations(|| rough_euler.step(&a, 1e-3))),
     ];
     // every call above must also have succeeded
     assert!(rnea(&model, &mut ws, &q, &v, &a).is_ok() && plant.step(&a, 1e-3).is_ok());
+    assert!(rough_rk4.step(&a, 1e-3).is_ok() && rough_euler.step(&a, 1e-3).is_ok());
     let allocating: Vec<_> = checks.iter().filter(|(_, c)| *c > 0).collect();
     assert!(allocating.is_empty(), "allocating hot paths: {allocating:?}");
     // the counter works

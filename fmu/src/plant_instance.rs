@@ -4,8 +4,11 @@
 //! integrator, substeps, encoder resolution and a [`tip_payload`]) at rest at `q0` (then `q̇ = qd0`), and
 //! measured once. `fmi2DoStep(t, h)` holds the input `tau` over `[t, t + h)` and integrates it in
 //! `j = ⌈h / T_p⌉` chunks of `h / j` (`T_p`: the DefaultExperiment step size), each one
-//! [`Plant::step`] of `substeps` integration steps; with `h = T_p` that is exactly `rmc sim`'s
-//! `plant.step(tau, T)`. The outputs `q`, `qd` are the measurement taken after the step (quantized to
+//! [`Plant::step`] of `substeps` integration steps (`0`: auto, chosen at initialization by the plant's
+//! stiffness check for a chunk of `T_p`, as `rmc sim --substeps auto` does); with `h = T_p` that is
+//! exactly `rmc sim`'s `plant.step(tau, T)`. Joint damping and Coulomb friction are integrated
+//! implicitly by the plant, so any URDF friction is stable; a state that still turns non-finite is
+//! discarded with the plant's message naming the joint, its state and torque, and the likely cause. The outputs `q`, `qd` are the measurement taken after the step (quantized to
 //! the encoder when `counts_per_rev > 0`), computed once, so reading them changes nothing.
 //!
 //! `fmi2DoStep` answers `fmi2Discard` when a chunk leaves the state non-finite or outside its limits:
@@ -21,7 +24,7 @@ use crate::clock::Clock;
 use crate::ffi::refusal::{Answer, Refusal};
 use crate::variables::{enum_index, Binding, Variable};
 use rmc_core::control::setup::tip_payload;
-use rmc_core::plant::{Integrator, Plant, PlantConfig, PlantState};
+use rmc_core::plant::{Integrator, Plant, PlantConfig, PlantState, Substeps};
 use rmc_core::{dynamic_params, forward_kinematics, model_with_params, FrictionColumns, Model, Workspace};
 use serde::{Deserialize, Serialize};
 
@@ -50,7 +53,8 @@ pub struct PlantParameters {
     pub counts_per_rev: i32,
     /// Integrator.
     pub integrator: Integrator,
-    /// Integration steps per chunk (≥ 1).
+    /// Integration steps per chunk (≥ 1), or 0: auto (the plant's stiffness check at `q0` for a chunk
+    /// of the DefaultExperiment step size, [`Substeps::Auto`]).
     pub substeps: i32,
     /// Discard beyond a finite position limit by more than this fraction of the range (≥ 0).
     pub limit_margin: f64,
@@ -224,8 +228,8 @@ impl PlantInstance {
         if p.counts_per_rev < 0 {
             return Err(Refusal::error(format!("counts_per_rev = {} must be ≥ 0", p.counts_per_rev)));
         }
-        if p.substeps < 1 {
-            return Err(Refusal::error(format!("substeps = {} must be ≥ 1", p.substeps)));
+        if p.substeps < 0 {
+            return Err(Refusal::error(format!("substeps = {} must be ≥ 1, or 0 for auto", p.substeps)));
         }
         if !(p.limit_margin >= 0.0 && p.limit_margin.is_finite()) {
             return Err(Refusal::error(format!("limit_margin = {} must be finite and ≥ 0", p.limit_margin)));
@@ -236,7 +240,7 @@ impl PlantInstance {
         let counts_per_rad = (p.counts_per_rev > 0).then(|| p.counts_per_rev as f64 / (2.0 * std::f64::consts::PI));
         Ok(PlantConfig {
             integrator: p.integrator,
-            substeps: p.substeps as u32,
+            substeps: p.substeps.max(1) as u32,
             counts_per_rad,
             payload: (p.payload > 0.0).then(|| tip_payload(&self.model, p.payload)),
             ..PlantConfig::default()
@@ -267,6 +271,9 @@ impl PlantInstance {
         let cfg = self.config()?;
         let model = self.plant_model()?;
         let mut plant = Plant::new(&model, cfg, &self.params.q0)?;
+        if self.params.substeps == 0 {
+            plant.apply_substeps(Substeps::Auto, self.step_size)?;
+        }
         if self.params.qd0.iter().any(|v| *v != 0.0) {
             plant.set_joint_state(&self.params.q0, &self.params.qd0)?;
         }

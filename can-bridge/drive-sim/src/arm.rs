@@ -31,9 +31,15 @@
 //! joint at rest anchors at its position, on a moving joint it slips first. The brake torque
 //! counts toward the plant's effort saturation like any other torque. `M⁻¹` is evaluated once
 //! per period.
+//!
+//! **Plant steps.** Each sub-step is one [`Plant::step`] of `h`, which integrates joint damping and
+//! Coulomb friction implicitly (stable for any URDF friction) and is itself cut into as many plant
+//! substeps as the plant's stiffness check asks for at `h` (`Substeps::Auto`: elastic transmissions,
+//! gravity stiffness; usually 1). The check runs when `h` first appears or changes (that period
+//! allocates); [`Arm::plant_note`] says what it chose and why.
 
 use nalgebra::DMatrix;
-use rmc_core::plant::{Integrator, Plant, PlantConfig};
+use rmc_core::plant::{Integrator, Plant, PlantConfig, Substeps};
 use rmc_core::{crba, Model, Workspace};
 
 use crate::error::Error;
@@ -113,6 +119,10 @@ pub struct Arm {
     stick_set: Vec<usize>,
     lambda: DMatrix<f64>,
     u: Vec<f64>,
+    /// The sub-step `h` (s) the plant's substeps were chosen for (0: not yet).
+    plant_h: f64,
+    /// Why the plant takes more than one step per sub-step (from its stiffness check).
+    plant_note: Option<String>,
 }
 
 impl Arm {
@@ -164,7 +174,17 @@ impl Arm {
             stick_set: Vec::new(),
             lambda: DMatrix::zeros(0, 0),
             u: Vec::with_capacity(n),
+            plant_h: 0.0,
+            plant_note: None,
         })
+    }
+
+    /// What the plant's stiffness check chose for the last sub-step length, when it matters (more than
+    /// one plant step per sub-step, or stiff damping integrated implicitly); `None` before the first
+    /// [`Arm::advance`].
+    #[must_use]
+    pub fn plant_note(&self) -> Option<&str> {
+        self.plant_note.as_deref()
     }
 
     /// Number of joints.
@@ -217,6 +237,10 @@ impl Arm {
             return Err(Error::InitialPositions { expected: n, actual: act.len().min(engaged.len()) });
         }
         let h = dt / f64::from(self.substeps);
+        if h != self.plant_h {
+            self.plant_note = self.plant.apply_substeps(Substeps::Auto, h)?.note;
+            self.plant_h = h;
+        }
         let omega = BRAKE_OMEGA_STEP / h;
         let braking = engaged.iter().any(|&e| e);
         if braking {

@@ -20,7 +20,9 @@
 //!   is that of its own spin, `½ B θ̇²`: the gyroscopic coupling between rotor and link motion is neglected
 //!   (accurate for large gear ratios); the rotor's mass belongs to the link bodies of the URDF.
 //! * **Friction on the motor side.** The joint's whole friction model acts on `θ̇` and the link side is
-//!   frictionless: friction is in the motor bearings and the gear mesh, in front of the compliant element
+//!   frictionless (integrated as in the rigid plant, [`dissipation`](super::dissipation): per step the
+//!   rotor's `(B + h F_v) θ̇⁺ = B θ̇ + h (τ − τ_J) − h τ_c` with `|τ_c| ≤ F_c` gives the dissipative torque
+//!   held over the step; the rigid joints of the arm solve the coupled problem on the link model): friction is in the motor bearings and the gear mesh, in front of the compliant element
 //!   (harmonic-drive flexspline, belt, torque sensor), which is how Spong and De Luca place it; and the
 //!   parameters were identified as joint-side torques of the whole drive, which this keeps exact in the
 //!   rigid limit `K → ∞` (`θ̇ → q̇`).
@@ -49,6 +51,7 @@ use crate::workspace::Workspace;
 use crate::{aba, crba, gravity, kinetic_energy, potential_energy};
 use nalgebra::DVector;
 
+use super::dissipation::{self, Dissipation};
 use super::{Integrator, PlantState};
 
 /// Largest `h|λ|` [`Plant::step`](super::Plant::step) accepts with RK4 (its stability limit is 2√2 ≈ 2.83).
@@ -181,6 +184,13 @@ pub(crate) struct Elastic {
     v: DVector<f64>,
     /// Torque on the link side per joint (n).
     tau_link: DVector<f64>,
+    /// Dissipative torque held over the step per joint (n): motor side for elastic joints, link side for
+    /// rigid ones.
+    tau_d: DVector<f64>,
+    /// The friction step of the rigid joints on the link model (`None`: none has friction).
+    dissipation: Option<Dissipation>,
+    /// Whether any elastic joint has motor-side friction.
+    motor_friction: bool,
 }
 
 impl Elastic {
@@ -218,7 +228,12 @@ impl Elastic {
             }
         }
         let z = || DVector::zeros(2 * n);
+        let dissipation = Dissipation::new(&link, |i| joints[i].is_none());
+        let motor_friction = joints.iter().zip(link.joints()).any(|(t, j)| t.is_some() && !j.friction().is_zero());
         Ok(Some(Self {
+            dissipation,
+            motor_friction,
+            tau_d: DVector::zeros(n),
             sys: TwoMass { link, joints },
             omega,
             fastest,
@@ -279,8 +294,8 @@ impl Elastic {
         })
     }
 
-    /// `substeps` integration steps of `h` from `state` with the torque `state.tau_applied`; on error
-    /// the state is unchanged.
+    /// `substeps` integration steps of `h` from `state` with the torque `state.tau_applied`; on error,
+    /// or with `Some(joint)` when the state turned non-finite there, the state is unchanged.
     ///
     /// Real-time: allocation-free.
     pub(crate) fn integrate(
@@ -290,20 +305,21 @@ impl Elastic {
         substeps: u32,
         h: f64,
         state: &mut PlantState,
-    ) -> Result<()> {
+    ) -> Result<Option<usize>> {
         let n = self.sys.link.nv();
         self.x.as_mut_slice()[..n].copy_from_slice(&state.q);
         self.x.as_mut_slice()[n..].copy_from_slice(&state.theta);
         self.v.as_mut_slice()[..n].copy_from_slice(&state.qd);
         self.v.as_mut_slice()[n..].copy_from_slice(&state.thetad);
         for _ in 0..substeps {
+            self.dissipative_torque(ws, &state.tau_applied, h)?;
             match integrator {
                 Integrator::Rk4 => self.rk4(ws, &state.tau_applied, h)?,
                 Integrator::SemiImplicitEuler => self.semi_implicit_euler(ws, &state.tau_applied, h)?,
             }
         }
         if let Some(bad) = self.x.iter().chain(self.v.iter()).position(|v| !v.is_finite()) {
-            return Err(Error::NotFinite { what: "plant state after step", index: bad % n, value: f64::NAN });
+            return Ok(Some(bad % n));
         }
         let (x, v) = (self.x.as_slice(), self.v.as_slice());
         state.q.copy_from_slice(&x[..n]);
@@ -316,15 +332,46 @@ impl Elastic {
                 state.thetad[i] = state.qd[i];
             }
         }
+        Ok(None)
+    }
+
+    /// The dissipative torques `tau_d` to hold over the next step from `(x, v)`: each elastic joint's
+    /// rotor alone (scalar implicit step against `τ − τ_J`), the rigid joints coupled on the link model
+    /// (against `τ`, with the elastic joints' `τ_J` as their link torque).
+    ///
+    /// Real-time: allocation-free (except on the error path).
+    fn dissipative_torque(&mut self, ws: &mut Workspace, tau: &[f64], h: f64) -> Result<()> {
+        let n = self.sys.link.nv();
+        let (q, theta) = self.x.as_slice().split_at(n);
+        let (qd, thetad) = self.v.as_slice().split_at(n);
+        self.tau_d.fill(0.0);
+        if let Some(d) = &mut self.dissipation {
+            for (i, t) in self.sys.joints.iter().enumerate() {
+                self.tau_link[i] = match t {
+                    Some(t) => t.torque(theta[i] - q[i], thetad[i] - qd[i]),
+                    None => tau[i],
+                };
+            }
+            d.solve(&self.sys.link, ws, q, qd, self.tau_link.as_slice(), h, &mut self.tau_d)?;
+        }
+        if self.motor_friction {
+            for (i, t) in self.sys.joints.iter().enumerate() {
+                if let Some(t) = t {
+                    let tau_j = t.torque(theta[i] - q[i], thetad[i] - qd[i]);
+                    let f = self.sys.link.joints()[i].friction();
+                    self.tau_d[i] = dissipation::scalar(f, t.rotor, thetad[i], tau[i] - tau_j, h).0;
+                }
+            }
+        }
         Ok(())
     }
 
     fn rk4(&mut self, ws: &mut Workspace, tau: &[f64], h: f64) -> Result<()> {
-        let (sys, tau_link) = (&self.sys, &mut self.tau_link);
+        let (sys, tau_link, tau_d) = (&self.sys, &mut self.tau_link, &self.tau_d);
         let (x, v) = (&mut self.x, &mut self.v);
         let (kx, kv, tx, tv) = (&mut self.kx, &mut self.kv, &mut self.tx, &mut self.tv);
         kx[0].copy_from(v);
-        sys.accel(ws, tau, x, v, &mut kv[0], tau_link)?;
+        sys.accel(ws, tau, tau_d, x, v, &mut kv[0], tau_link)?;
         for stage in 1..4 {
             let c = if stage == 3 { h } else { 0.5 * h };
             tx.copy_from(x);
@@ -332,7 +379,7 @@ impl Elastic {
             tv.copy_from(v);
             tv.axpy(c, &kv[stage - 1], 1.0);
             kx[stage].copy_from(tv);
-            sys.accel(ws, tau, tx, tv, &mut kv[stage], tau_link)?;
+            sys.accel(ws, tau, tau_d, tx, tv, &mut kv[stage], tau_link)?;
         }
         for (k, w) in [(0usize, 1.0), (1, 2.0), (2, 2.0), (3, 1.0)] {
             x.axpy(w * h / 6.0, &kx[k], 1.0);
@@ -342,7 +389,7 @@ impl Elastic {
     }
 
     fn semi_implicit_euler(&mut self, ws: &mut Workspace, tau: &[f64], h: f64) -> Result<()> {
-        self.sys.accel(ws, tau, &self.x, &self.v, &mut self.kv[0], &mut self.tau_link)?;
+        self.sys.accel(ws, tau, &self.tau_d, &self.x, &self.v, &mut self.kv[0], &mut self.tau_link)?;
         self.v.axpy(h, &self.kv[0], 1.0);
         self.x.axpy(h, &self.v, 1.0);
         Ok(())
@@ -377,13 +424,16 @@ struct TwoMass {
 impl TwoMass {
     /// `[q̈; θ̈]` of the extended state `x = [q; θ]`, `v = [q̇; θ̇]` into `out` (2n): the transmission
     /// torques, the motor side joint by joint, the link side with ABA on the armature-free link model
-    /// (`tau_link`: scratch of length n).
+    /// (`tau_link`: scratch of length n). Friction is the held dissipative torque `tau_d` (motor side of
+    /// elastic joints, link side of rigid ones).
     ///
     /// Real-time: allocation-free.
+    #[allow(clippy::too_many_arguments)]
     fn accel(
         &self,
         ws: &mut Workspace,
         tau: &[f64],
+        tau_d: &DVector<f64>,
         x: &DVector<f64>,
         v: &DVector<f64>,
         out: &mut DVector<f64>,
@@ -394,14 +444,13 @@ impl TwoMass {
         let (qd, thetad) = v.as_slice().split_at(n);
         let (qdd_out, thetadd_out) = out.as_mut_slice().split_at_mut(n);
         for (i, t) in self.joints.iter().enumerate() {
-            let friction = &self.link.joints()[i].friction();
             match t {
                 Some(t) => {
                     let tau_j = t.torque(theta[i] - q[i], thetad[i] - qd[i]);
                     tau_link[i] = tau_j;
-                    thetadd_out[i] = (tau[i] - friction.torque(thetad[i]) - tau_j) / t.rotor;
+                    thetadd_out[i] = (tau[i] - tau_d[i] - tau_j) / t.rotor;
                 }
-                None => tau_link[i] = tau[i] - friction.torque(qd[i]),
+                None => tau_link[i] = tau[i] - tau_d[i],
             }
         }
         let qdd = aba(&self.link, ws, q, qd, tau_link.as_slice())?;

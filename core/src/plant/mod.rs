@@ -1,6 +1,6 @@
 //! A simulated arm to test controllers against: fixed-step integration of
 //! `(M(q) + diag(armature)) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇) = sat(τ)` (see
-//! [`forward_dynamics`]).
+//! [`forward_dynamics`](crate::forward_dynamics)).
 //!
 //! The commanded torque is held constant over one control period `dt` (sample-and-hold, as a drive does
 //! between two SYNCs) and the plant takes `substeps` integration steps of `h = dt / substeps` with
@@ -9,19 +9,39 @@
 //! attached to the tip body (the controller's model does not know it). Time is `t = n_steps · h`, never
 //! accumulated. The state (including the noise generator) serializes with serde.
 //!
+//! **Friction** (URDF `<dynamics damping friction>`, the robot file's viscous/Coulomb/Stribeck data) is
+//! not integrated as the smooth right-hand side `τ_f(q̇)`: at the start of every integration step the
+//! dissipative torque `τ_d = D v⁺ + τ_c` is solved implicitly, `(M̄ + hD) v⁺ = M̄ v + h(τ − b) − h τ_c`
+//! with the Coulomb torque clamped to `±F_c` (`F_s` at rest with Stribeck data) so that it can hold a joint
+//! at rest, and then held over the step while RK4 (or Euler) integrates the rest ([`dissipation`]: the
+//! scheme, its unconditional stability in `h·d/M` and its first-order error). An arm without friction
+//! runs plain RK4, bit for bit as before. The Coulomb law is set-valued whichever
+//! [`SignModel`](crate::SignModel) the joint has (the sign model is the controllers' compensation law).
+//!
+//! **Substeps.** [`Plant::choose_substeps`] checks what stays explicit at `q0` (elastic transmissions,
+//! gravity stiffness: [`stiffness`]) against the integrator's limit and picks the fewest substeps that
+//! resolve it, with a note saying why; the shells (`rmc sim`, the plant FMU, the drive simulator) use it
+//! by default ([`Substeps::Auto`]). A state that turns non-finite is reported as
+//! [`Error::PlantDiverged`] naming the joint, its state and torque, and the likely cause.
+//!
 //! Joints whose drive has a `joint_stiffness` are elastic ([`elastic`]: Spong's two-mass model with motor
 //! positions `θ` behind a spring, damper and backlash dead band); the state then carries `θ, θ̇` too and
 //! RK4 / semi-implicit Euler run on `[q, θ, q̇, θ̇]`. Off by default: with every joint rigid the plant runs
 //! the rigid code path above unchanged. The encoder measures the link side (`q, q̇`) unless
 //! [`PlantConfig::measure_motor_side`] is set.
 
+pub mod dissipation;
 pub mod elastic;
+pub mod stiffness;
+
+pub use stiffness::{Stiffness, SubstepChoice, Substeps};
 
 use crate::error::{check_finite, check_len, Error, Result};
 use crate::model::Model;
 use crate::spatial::Inertia;
 use crate::workspace::Workspace;
-use crate::{forward_dynamics, kinetic_energy, potential_energy};
+use crate::{aba, kinetic_energy, potential_energy};
+use dissipation::Dissipation;
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -124,7 +144,12 @@ pub struct Plant {
     tv: DVector<f64>,
     xq: DVector<f64>,
     xv: DVector<f64>,
+    /// The friction step (`None`: no joint has friction).
+    dissipation: Option<Dissipation>,
+    /// Torque held over an integration step: `τ − τ_d` (rigid path).
+    tau_net: DVector<f64>,
     elastic: Option<elastic::Elastic>,
+    stiffness: Stiffness,
 }
 
 impl Plant {
@@ -178,6 +203,8 @@ impl Plant {
         if let Some(el) = &elastic {
             el.static_motor_positions(&mut ws, q0, &mut state.theta)?;
         }
+        let stiffness = Stiffness::at(&model, &mut ws, q0, elastic.as_ref().map(elastic::Elastic::fastest))?;
+        let dissipation = if elastic.is_some() { None } else { Dissipation::new(&model, |_| true) };
         let z = || DVector::zeros(n);
         Ok(Self {
             model,
@@ -190,7 +217,10 @@ impl Plant {
             tv: z(),
             xq: z(),
             xv: z(),
+            dissipation,
+            tau_net: z(),
             elastic,
+            stiffness,
         })
     }
 
@@ -304,10 +334,44 @@ impl Plant {
         self.state.steps as f64 * self.state.h
     }
 
+    /// The stiffness analysis at the initial configuration (what bounds the step, what is implicit).
+    pub fn stiffness(&self) -> &Stiffness {
+        &self.stiffness
+    }
+
+    /// The fewest substeps per control period `dt` (s) that resolve the fastest explicit mode with the
+    /// configured integrator, and why ([`stiffness`]). Does not change the plant.
+    pub fn choose_substeps(&self, dt: f64) -> SubstepChoice {
+        self.stiffness.choose(dt, self.cfg.integrator)
+    }
+
+    /// Sets the integration steps per control period (≥ 1).
+    pub fn set_substeps(&mut self, substeps: u32) -> Result<()> {
+        if substeps == 0 {
+            return Err(Error::InvalidParameter { name: "substeps".into(), value: 0.0, reason: "must be ≥ 1".into() });
+        }
+        self.cfg.substeps = substeps;
+        Ok(())
+    }
+
+    /// Applies `substeps` for the control period `dt` (s): a fixed number as given, or
+    /// [`Substeps::Auto`] from [`Plant::choose_substeps`]. Returns the choice (its note says why).
+    pub fn apply_substeps(&mut self, substeps: Substeps, dt: f64) -> Result<SubstepChoice> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(Error::InvalidParameter { name: "dt".into(), value: dt, reason: "must be finite and > 0".into() });
+        }
+        let choice = match substeps {
+            Substeps::Fixed(n) => SubstepChoice { substeps: n, note: None },
+            Substeps::Auto => self.choose_substeps(dt),
+        };
+        self.set_substeps(choice.substeps)?;
+        Ok(choice)
+    }
+
     /// Holds `tau` (saturated at the effort limits) for one control period `dt` (s) of `substeps` steps.
-    /// On error (bad input, or a state that became non-finite) the state is left as it was. With elastic
-    /// joints `tau` drives the motors, and a step too long for the stiffest joint is refused with
-    /// [`Error::StiffJoint`] (which says how many substeps would do).
+    /// On error (bad input, or a state that became non-finite: [`Error::PlantDiverged`]) the state is
+    /// left as it was. With elastic joints `tau` drives the motors, and a step too long for the stiffest
+    /// joint is refused with [`Error::StiffJoint`] (which says how many substeps would do).
     ///
     /// Real-time: allocation-free (except on the error path).
     pub fn step(&mut self, tau: &[f64], dt: f64) -> Result<()> {
@@ -334,32 +398,100 @@ impl Plant {
             let e = self.model.joints()[i].limits().effort;
             self.state.tau_applied[i] = if self.cfg.saturate && e.is_finite() { t.clamp(-e, e) } else { *t };
         }
-        if let Some(el) = &mut self.elastic {
-            el.integrate(&mut self.ws, self.cfg.integrator, self.cfg.substeps, h, &mut self.state)?;
+        let bad = if let Some(el) = &mut self.elastic {
+            el.integrate(&mut self.ws, self.cfg.integrator, self.cfg.substeps, h, &mut self.state)?
         } else {
             self.xq.copy_from_slice(&self.state.q);
             self.xv.copy_from_slice(&self.state.qd);
             for _ in 0..self.cfg.substeps {
+                self.dissipative_torque(h)?;
                 match self.cfg.integrator {
                     Integrator::Rk4 => self.rk4(h)?,
                     Integrator::SemiImplicitEuler => self.semi_implicit_euler(h)?,
                 }
             }
-            if let Some(bad) = self.xq.iter().chain(self.xv.iter()).position(|v| !v.is_finite()) {
-                return Err(Error::NotFinite { what: "plant state after step", index: bad % n, value: f64::NAN });
+            let bad = self.xq.iter().zip(self.xv.iter()).position(|(q, v)| !(q.is_finite() && v.is_finite()));
+            if bad.is_none() {
+                self.state.q.copy_from_slice(self.xq.as_slice());
+                self.state.qd.copy_from_slice(self.xv.as_slice());
+                self.state.theta.copy_from_slice(self.xq.as_slice());
+                self.state.thetad.copy_from_slice(self.xv.as_slice());
             }
-            self.state.q.copy_from_slice(self.xq.as_slice());
-            self.state.qd.copy_from_slice(self.xv.as_slice());
-            self.state.theta.copy_from_slice(self.xq.as_slice());
-            self.state.thetad.copy_from_slice(self.xv.as_slice());
+            bad
+        };
+        if let Some(i) = bad {
+            return Err(self.divergence(i, dt, "its state is not finite after the step"));
         }
         self.state.h = h;
         self.state.steps += self.cfg.substeps as u64;
         Ok(())
     }
 
+    /// The error for a plant that diverged at joint `i` over a control period `dt` (s), `what` saying
+    /// what was seen; the state reported is the current one (before the failed step), the cause from the
+    /// stiffness analysis. Allocates (error path).
+    pub fn divergence(&self, i: usize, dt: f64, what: &str) -> Error {
+        let h = dt / self.cfg.substeps as f64;
+        let s = &self.state;
+        let limit = match self.cfg.integrator {
+            Integrator::Rk4 => stiffness::RK4_REAL_LIMIT,
+            Integrator::SemiImplicitEuler => 2.0,
+        };
+        let explicit = [&self.stiffness.elastic, &self.stiffness.gravity]
+            .into_iter()
+            .flatten()
+            .max_by(|a, b| a.lambda.total_cmp(&b.lambda));
+        let e = self.model.joints()[i].limits().effort;
+        let cause = match explicit {
+            Some(m) if h * m.lambda > limit => format!(
+                "a mode too fast for the step: joint `{}` has |λ| = {:.3e} rad/s, h·|λ| = {:.3} > {limit} (the \
+                 integrator's stability limit); use --substeps auto or at least {}",
+                m.joint,
+                m.lambda,
+                h * m.lambda,
+                (self.cfg.substeps as f64 * h * m.lambda / stiffness::AUTO_TARGET).ceil()
+            ),
+            _ if !e.is_finite() && s.tau_applied[i].abs() > 1e6 => format!(
+                "an unbounded torque |τ| = {:.3e} on a joint without an effort limit",
+                s.tau_applied[i].abs()
+            ),
+            _ => format!(
+                "the state diverged in one control period although the stiffness check at q0 found h·|λ| within \
+                 the limit {limit} (a stiffer configuration away from q0, or an implausible model: check the \
+                 link inertias and the torque); try more --substeps"
+            ),
+        };
+        Error::PlantDiverged {
+            joint: self.model.joints()[i].name().to_string(),
+            t: self.time(),
+            what: what.to_string(),
+            q: s.q[i],
+            qd: s.qd[i],
+            tau: s.tau_applied[i],
+            cause,
+        }
+    }
+
+    /// The torque to hold over the next integration step: `τ − τ_d` with the dissipative torque solved
+    /// implicitly at `(xq, xv)` ([`dissipation`]); `τ` alone without friction.
+    ///
+    /// Real-time: allocation-free (except on the error path).
+    fn dissipative_torque(&mut self, h: f64) -> Result<()> {
+        let tau = &self.state.tau_applied;
+        match &mut self.dissipation {
+            Some(d) => {
+                d.solve(&self.model, &mut self.ws, self.xq.as_slice(), self.xv.as_slice(), tau, h, &mut self.tau_net)?;
+                for (t_net, t) in self.tau_net.iter_mut().zip(tau) {
+                    *t_net = t - *t_net;
+                }
+            }
+            None => self.tau_net.as_mut_slice().copy_from_slice(tau),
+        }
+        Ok(())
+    }
+
     fn rk4(&mut self, h: f64) -> Result<()> {
-        let (m, ws, tau) = (&self.model, &mut self.ws, &self.state.tau_applied);
+        let (m, ws, tau) = (&self.model, &mut self.ws, &self.tau_net);
         let (q, v) = (&mut self.xq, &mut self.xv);
         let (kq, kv, tq, tv) = (&mut self.kq, &mut self.kv, &mut self.tq, &mut self.tv);
         kq[0].copy_from(v);
@@ -380,11 +512,18 @@ impl Plant {
         Ok(())
     }
 
+    /// `q̇ += h q̈`, `q += h q̇`. With friction `q̇ + h q̈` is the implicit step's `v⁺` itself (the module
+    /// doc of [`dissipation`]: `M̄ (v⁺ − v) = h (τ − τ_d − b)`), without a second ABA.
     fn semi_implicit_euler(&mut self, h: f64) -> Result<()> {
-        let (m, ws, tau) = (&self.model, &mut self.ws, &self.state.tau_applied);
+        let (m, ws, tau) = (&self.model, &mut self.ws, &self.tau_net);
         let (q, v) = (&mut self.xq, &mut self.xv);
-        accel(m, ws, tau, q, v, &mut self.kv[0])?;
-        v.axpy(h, &self.kv[0], 1.0);
+        match &self.dissipation {
+            Some(d) => v.copy_from(d.v_plus()),
+            None => {
+                accel(m, ws, tau, q, v, &mut self.kv[0])?;
+                v.axpy(h, &self.kv[0], 1.0);
+            }
+        }
         q.axpy(h, v, 1.0);
         Ok(())
     }
@@ -439,15 +578,16 @@ impl Plant {
     }
 }
 
+/// `q̈ = M̄⁻¹ (τ_net − b)`: the frictionless dynamics (friction is in the held `τ_net`).
 fn accel(
     model: &Model,
     ws: &mut Workspace,
-    tau: &[f64],
+    tau: &DVector<f64>,
     q: &DVector<f64>,
     v: &DVector<f64>,
     out: &mut DVector<f64>,
 ) -> Result<()> {
-    let qdd = forward_dynamics(model, ws, q.as_slice(), v.as_slice(), tau)?;
+    let qdd = aba(model, ws, q.as_slice(), v.as_slice(), tau.as_slice())?;
     out.copy_from(qdd);
     Ok(())
 }
