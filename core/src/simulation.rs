@@ -83,11 +83,9 @@ fn blame(plant: &Plant, period: f64, e: Error) -> Error {
     let size = |i: usize| s.q[i].abs().max(s.qd[i].abs());
     let worst = (0..s.q.len()).max_by(|&a, &b| size(a).total_cmp(&size(b)).then(b.cmp(&a)));
     match worst {
-        Some(i) if !(size(i) <= DIVERGED_STATE) => plant.divergence(
-            i,
-            period,
-            &format!("its state grew so large that the controller's output failed ({e})"),
-        ),
+        Some(i) if !(size(i) <= DIVERGED_STATE) => {
+            plant.divergence(i, period, &format!("its state grew so large that the controller's output failed ({e})"))
+        }
         _ => e,
     }
 }

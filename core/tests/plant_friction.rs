@@ -109,7 +109,10 @@ fn free_decay_of_a_damped_joint_is_the_schemes_closed_form_within_the_derived_bo
                     let log_err = (discrete / exact).ln();
                     assert!(log_err >= -1e-12 && log_err <= 0.5 * lambda * lambda * H * t * (1.0 + 1e-9), "λ {lambda}");
                 }
-                assert!(v >= -1e-200 && v <= v0 / (1.0 + x) * (1.0 + 1e-12), "monotone, no sign flip: λ {lambda} v {v:e}");
+                assert!(
+                    v >= -1e-200 && v <= v0 / (1.0 + x) * (1.0 + 1e-12),
+                    "monotone, no sign flip: λ {lambda} v {v:e}"
+                );
                 assert!((v - exact).abs() <= v0 / (1.0 + x) + 1e-15);
             }
             assert!(worst_scheme < 1e-10, "λ {lambda}: v_n off (1 + hλ)^-n by {worst_scheme:e}");
@@ -242,8 +245,9 @@ fn coulomb_friction_larger_than_gravity_holds_the_joint_and_a_smaller_one_lets_i
             ..Friction::default()
         };
         for f in [coulomb(1.2 * pull), stribeck] {
-            let mut p = Plant::new(&pendulum(mass, length, f), PlantConfig { integrator, ..Default::default() }, &[0.0])
-                .unwrap();
+            let mut p =
+                Plant::new(&pendulum(mass, length, f), PlantConfig { integrator, ..Default::default() }, &[0.0])
+                    .unwrap();
             for _ in 0..3000 {
                 p.step(&[0.0], H).unwrap();
             }
@@ -255,11 +259,12 @@ fn coulomb_friction_larger_than_gravity_holds_the_joint_and_a_smaller_one_lets_i
             assert!(p.state().qd[0] < -1e-3, "{integrator:?} {f:?}: did not break away");
         }
         // released: Coulomb 0.8 × the pull: the joint falls with (pull − F_c)/I at first
-        let mut p =
-            Plant::new(&pendulum(mass, length, coulomb(0.8 * pull)), PlantConfig { integrator, ..Default::default() }, &[
-                0.0,
-            ])
-            .unwrap();
+        let mut p = Plant::new(
+            &pendulum(mass, length, coulomb(0.8 * pull)),
+            PlantConfig { integrator, ..Default::default() },
+            &[0.0],
+        )
+        .unwrap();
         for _ in 0..20 {
             p.step(&[0.0], H).unwrap();
         }

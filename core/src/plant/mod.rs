@@ -348,7 +348,9 @@ impl Plant {
     /// Sets the integration steps per control period (≥ 1).
     pub fn set_substeps(&mut self, substeps: u32) -> Result<()> {
         if substeps == 0 {
-            return Err(Error::InvalidParameter { name: "substeps".into(), value: 0.0, reason: "must be ≥ 1".into() });
+            return Err(Error::InvalidParameter {
+                name: "substeps".into(), value: 0.0, reason: "must be ≥ 1".into()
+            });
         }
         self.cfg.substeps = substeps;
         Ok(())
@@ -358,7 +360,11 @@ impl Plant {
     /// [`Substeps::Auto`] from [`Plant::choose_substeps`]. Returns the choice (its note says why).
     pub fn apply_substeps(&mut self, substeps: Substeps, dt: f64) -> Result<SubstepChoice> {
         if !(dt > 0.0 && dt.is_finite()) {
-            return Err(Error::InvalidParameter { name: "dt".into(), value: dt, reason: "must be finite and > 0".into() });
+            return Err(Error::InvalidParameter {
+                name: "dt".into(),
+                value: dt,
+                reason: "must be finite and > 0".into(),
+            });
         }
         let choice = match substeps {
             Substeps::Fixed(n) => SubstepChoice { substeps: n, note: None },
@@ -451,10 +457,9 @@ impl Plant {
                 h * m.lambda,
                 (self.cfg.substeps as f64 * h * m.lambda / stiffness::AUTO_TARGET).ceil()
             ),
-            _ if !e.is_finite() && s.tau_applied[i].abs() > 1e6 => format!(
-                "an unbounded torque |τ| = {:.3e} on a joint without an effort limit",
-                s.tau_applied[i].abs()
-            ),
+            _ if !e.is_finite() && s.tau_applied[i].abs() > 1e6 => {
+                format!("an unbounded torque |τ| = {:.3e} on a joint without an effort limit", s.tau_applied[i].abs())
+            }
             _ => format!(
                 "the state diverged in one control period although the stiffness check at q0 found h·|λ| within \
                  the limit {limit} (a stiffer configuration away from q0, or an implausible model: check the \

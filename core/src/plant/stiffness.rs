@@ -134,8 +134,8 @@ impl Stiffness {
             qp[j] = q0[j];
         }
         let k_g = 0.5 * (&k_g + k_g.transpose());
-        let gravity = fastest(&k_g, &|i| (k_g[(i, i)] * m_inv[(i, i)]).abs())
-            .map(|g| Mode { lambda: g.lambda.sqrt(), ..g });
+        let gravity =
+            fastest(&k_g, &|i| (k_g[(i, i)] * m_inv[(i, i)]).abs()).map(|g| Mode { lambda: g.lambda.sqrt(), ..g });
         Ok(Self { elastic: elastic.map(|(i, l)| Mode { joint: name(i), lambda: l }), gravity, damping })
     }
 
