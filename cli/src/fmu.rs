@@ -97,8 +97,8 @@ struct PlantArgs {
     /// Default integrator (start of `integrator`).
     #[arg(long, value_name = "rk4|semi-implicit-euler", default_value = "rk4")]
     integrator: String,
-    /// Default integrator steps per chunk (start of `substeps`): fmi2DoStep(t, h) integrates h in ⌈h/step⌉ equal chunks, each in `substeps` steps.
-    #[arg(long, value_name = "N", default_value_t = 1, allow_negative_numbers = true)]
+    /// Default integrator steps per chunk (start of `substeps`): fmi2DoStep(t, h) integrates h in ⌈h/step⌉ equal chunks, each in `substeps` steps; 0: auto (the plant's stiffness check).
+    #[arg(long, value_name = "N", default_value_t = 0, allow_negative_numbers = true)]
     substeps: i32,
     /// Default discard threshold (start of `limit_margin`): fmi2DoStep answers fmi2Discard beyond a finite position limit by more than this fraction of the range.
     #[arg(long, value_name = "FRACTION", default_value_t = rmc_fmu::plant_instance::LIMIT_MARGIN, allow_negative_numbers = true)]
@@ -191,7 +191,7 @@ fn plant(a: &PlantArgs) -> Result<(), CliError> {
     range("payload", a.payload, a.payload >= 0.0 && a.payload.is_finite(), "finite and ≥ 0 kg")?;
     range("friction", a.friction, a.friction >= 0.0 && a.friction.is_finite(), "finite and ≥ 0 (1: as modelled)")?;
     range("counts-per-rev", a.counts_per_rev, a.counts_per_rev >= 0, "≥ 0 (0: ideal)")?;
-    range("substeps", a.substeps, a.substeps >= 1, "≥ 1")?;
+    range("substeps", a.substeps, a.substeps >= 0, "≥ 1, or 0 for auto")?;
     range("step", a.step, a.step > 0.0 && a.step.is_finite(), "finite and > 0 s")?;
     let (m, v) = (a.limit_margin, a.velocity_factor);
     range("limit-margin", m, m >= 0.0 && m.is_finite(), "finite and ≥ 0 (a fraction of the range)")?;

@@ -174,7 +174,7 @@ pub struct PlantSettings {
     pub counts_per_rev: i32,
     /// Integrator, `rk4` or `semi-implicit-euler`, start of `integrator`.
     pub integrator: String,
-    /// Integration steps per communication step, start of `substeps` (≥ 1).
+    /// Integration steps per communication step, start of `substeps` (≥ 1; 0: auto).
     pub substeps: i32,
     /// Discard threshold beyond a finite position limit, a fraction of the range, start of `limit_margin`.
     #[serde(default = "default_limit_margin")]
@@ -195,7 +195,7 @@ impl Default for PlantSettings {
             friction: 1.0,
             counts_per_rev: 0,
             integrator: "rk4".to_string(),
-            substeps: 1,
+            substeps: 0,
             limit_margin: default_limit_margin(),
             velocity_factor: default_velocity_factor(),
             provides_directional_derivative: false,
@@ -349,8 +349,8 @@ impl Settings {
                 "plant.provides_directional_derivative = true: the plant FMU has no directional derivatives".into()
             );
         }
-        if p.substeps < 1 {
-            return bad(format!("plant.substeps = {} must be ≥ 1", p.substeps));
+        if p.substeps < 0 {
+            return bad(format!("plant.substeps = {} must be ≥ 1, or 0 for auto", p.substeps));
         }
         if !(p.limit_margin >= 0.0 && p.limit_margin.is_finite()) {
             return bad(format!("plant.limit_margin = {} must be finite and ≥ 0", p.limit_margin));

@@ -222,7 +222,7 @@ fn plant_parameters_apply_at_initialization() {
     assert_eq!(f.set_reals(&res.vrs("q0", n), &q0), Fmi2Status::Ok);
     assert_eq!(f.set_integer(res.vr("counts_per_rev"), 4096), Fmi2Status::Ok);
     assert_eq!(f.set_integer(res.vr("integrator"), 2), Fmi2Status::Ok);
-    assert_eq!(f.set_integer(res.vr("substeps"), 0), Fmi2Status::Error, "substeps ≥ 1");
+    assert_eq!(f.set_integer(res.vr("substeps"), -1), Fmi2Status::Error, "substeps ≥ 0 (0: auto)");
     assert_eq!(f.reset(), Fmi2Status::Ok);
     assert_eq!(f.set_reals(&res.vrs("q0", n), &q0), Fmi2Status::Ok);
     assert_eq!(f.set_integer(res.vr("counts_per_rev"), 4096), Fmi2Status::Ok);

@@ -116,12 +116,12 @@ pub(super) fn build(model: &Model, settings: &Settings) -> Result<VariableTable>
             VarType::Integer,
             Start::Integer(p.substeps),
             format!(
-                "integrator steps per chunk: fmi2DoStep(t, h) holds tau and integrates h in ⌈h / T_p⌉ equal chunks (T_p = {} s, the DefaultExperiment stepSize), each in substeps steps",
+                "integrator steps per chunk: fmi2DoStep(t, h) holds tau and integrates h in ⌈h / T_p⌉ equal chunks (T_p = {} s, the DefaultExperiment stepSize), each in substeps steps (0: auto, the fewest that resolve the plant's fastest explicitly integrated mode at q0; joint damping and friction are implicit)",
                 p.step_size
             ),
             Binding::Substeps,
         )
-        .bounds(Some(1.0), None),
+        .bounds(Some(0.0), None),
     );
     b.push(
         "limit_margin",
