@@ -254,3 +254,30 @@ impl<'r> ClosedLoop<'r> {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::PlantConfig;
+    use crate::{robots, LoadOptions};
+
+    #[test]
+    fn a_controller_error_on_a_diverged_plant_is_the_plants() {
+        let model = Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions::default()).unwrap();
+        let mut plant = Plant::new(&model, PlantConfig::default(), &[0.1, 0.2]).unwrap();
+        let law = || Error::Control { law: "computed-torque", reason: "non-finite torque at joint 2".into() };
+        // a plausible state: the controller's own error
+        assert_eq!(blame(&plant, 1e-3, law()), law());
+        // a finite but absurd state (the plant diverged): named at its fastest joint, with the cause
+        let mut s = plant.state().clone();
+        s.qd = vec![3.0, 1e200];
+        plant.set_state(s).unwrap();
+        let e = blame(&plant, 1e-3, law());
+        let text = e.to_string();
+        assert!(matches!(e, Error::PlantDiverged { ref joint, .. } if joint == model.joints()[1].name()), "{text}");
+        assert!(text.contains("controller's output failed") && text.contains("non-finite torque at joint 2"), "{text}");
+        // other errors pass through
+        let other = Error::Lifecycle { call: "output", state: "inactive" };
+        assert_eq!(blame(&plant, 1e-3, other.clone()), other);
+    }
+}

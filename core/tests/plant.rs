@@ -218,25 +218,13 @@ fn one_joint_arm(link_inertia: f64, b: f64, k: f64, d: f64, delta: f64) -> Model
 #[test]
 fn elastic_plant_converges_to_the_rigid_plant_with_armature_as_stiffness_grows() {
     // Rigid: (M + B) q̈ + C q̇ + g + τ_f(q̇) = τ. Elastic: M q̈ + C q̇ + g = τ_J, B θ̈ + τ_f(θ̇) + τ_J = τ.
-    // Adding the two, the difference is B (θ̈ − q̈) + τ_f(θ̇) − τ_f(q̇) with θ − q = O(τ_J / K): with
-    // viscous friction the trajectories differ by O(1/K). Coulomb friction is set-valued (stiction): it
-    // reacts to the velocity θ̇ − q̇ of the transmission's vibration, O(x ω) = O(1/√K), so with it the
-    // difference shrinks as O(1/√K) (measured 7.6e-4, 1.7e-4, 7.1e-5 rad for K = 1e4, 1e5, 1e6; viscous
-    // only 7.4e-5, 7.4e-6, 7.6e-7).
-    for (coulomb, per_decade, at_1e6) in [(0.0, 5.0, 1e-5), (0.3, 2.0, 1e-4)] {
-        converges(coulomb, per_decade, at_1e6);
-    }
-}
-
-/// Elastic vs rigid with Coulomb friction `coulomb`: each decade of K shrinks the difference by more than
-/// `per_decade`, and at K = 1e6 it is below `at_1e6` rad.
-fn converges(coulomb: f64, per_decade: f64, at_1e6: f64) {
-    // Same open-loop torque (gravity at q0 plus sines), 0.5 s, dt = 1 ms.
+    // Adding the two, the difference is B (θ̈ − q̈) + τ_f(θ̇) − τ_f(q̇) with θ − q = O(τ_J / K): the
+    // trajectories differ by O(1/K). Same open-loop torque (gravity at q0 plus sines), 0.5 s, dt = 1 ms.
     let mut edit = frictionless_panda().edit();
     for i in 0..edit.nv() {
         edit.drive_mut(i).armature = 0.1;
         *edit.friction_mut(i) =
-            Friction { viscous: 0.2, coulomb, stribeck: None, sign: SignModel::Smooth { velocity: 0.05 } };
+            Friction { viscous: 0.2, coulomb: 0.3, stribeck: None, sign: SignModel::Smooth { velocity: 0.05 } };
     }
     let rigid = edit.finish().unwrap();
     let q0 = [0.3, -0.5, 0.2, -1.8, 0.4, 1.2, -0.3];
@@ -277,8 +265,9 @@ fn converges(coulomb: f64, per_decade: f64, at_1e6: f64) {
         "max |q_elastic − q_rigid| over 0.5 s ({substeps} substeps, ω_max {stiffest:.0} rad/s): K = 1e4 {:.3e}, 1e5 {:.3e}, 1e6 {:.3e} rad",
         errors[0], errors[1], errors[2]
     );
-    assert!(errors[0] / errors[1] > per_decade && errors[1] / errors[2] > per_decade, "{errors:?}");
-    assert!(errors[2] < at_1e6, "K = 1e6 N·m/rad: {} rad", errors[2]);
+    // O(1/K): each decade of stiffness shrinks the difference about tenfold
+    assert!(errors[0] / errors[1] > 5.0 && errors[1] / errors[2] > 5.0, "{errors:?}");
+    assert!(errors[2] < 1e-4, "K = 1e6 N·m/rad: {} rad", errors[2]);
 }
 
 /// Max |E(t) − E(0)| (J) of the free, frictionless, undamped elastic Panda over `seconds` at step `h`.

@@ -22,6 +22,10 @@
 //! commanded torque) while RK4 or semi-implicit Euler integrate `M̄ q̈ = τ − τ_d − b` as before, so the
 //! rest of the dynamics keeps its order. `F_i` is evaluated at the velocity at the start of the step (a
 //! joint at rest breaks away at `F_s`); the negative Stribeck slope is thus explicit, but bounded.
+//! This set-valued law is used for [`SignModel::Exact`] (the default, and what a URDF `friction` gives);
+//! a joint whose robot file asks for [`SignModel::Smooth`] keeps the smooth law `F_i(v) tanh(v/ε)`,
+//! linearized implicitly about `v` ([`smooth_coulomb`]), which cannot hold a joint exactly at rest but is
+//! stable for any `ε`.
 //!
 //! Solution: `v_free = (M̄ + hD)⁻¹ (M̄ (v + h a_free))` with `a_free = M̄⁻¹ (τ − b)` from ABA (Cholesky of
 //! `M̄ + hD`, SPD), then the Coulomb torques by projected Gauss–Seidel on the Delassus matrix
@@ -49,7 +53,7 @@
 //! checks.
 
 use crate::error::{Error, Result};
-use crate::friction::Friction;
+use crate::friction::{Friction, SignModel};
 use crate::model::Model;
 use crate::workspace::Workspace;
 use crate::{aba, crba};
@@ -59,6 +63,37 @@ use nalgebra::{Cholesky, DMatrix, DVector};
 pub const MAX_SWEEPS: usize = 200;
 /// Gauss–Seidel stops when no Coulomb torque changes by more than this fraction of its bound.
 pub const SWEEP_TOL: f64 = 1e-12;
+
+/// Whether the joint's Coulomb law is set-valued (stiction): [`SignModel::Exact`]. A
+/// [`SignModel::Smooth`] joint keeps its smooth law `F_i(v) tanh(v/ε)`, linearized implicitly instead
+/// ([`smooth_coulomb`]).
+#[inline]
+fn set_valued(f: &Friction) -> bool {
+    matches!(f.sign, SignModel::Exact)
+}
+
+/// The smooth Coulomb torque `g(v) = F_i(v) tanh(v/ε)` and its slope `max(0, g'(v))` (N·m, N·m·s/rad):
+/// the slope enters the implicit matrix like a damping (`g(v⁺) ≈ g(v) + g'(v)(v⁺ − v)`, the linearized
+/// velocity-dependent force of MuJoCo's `implicitfast`), so that a narrow transition `ε` (slope
+/// `F_c/ε`) is as stable as any damping; a negative (Stribeck) slope stays explicit.
+///
+/// Real-time: allocation-free.
+#[inline]
+pub fn smooth_coulomb(f: &Friction, v: f64) -> (f64, f64) {
+    let SignModel::Smooth { velocity: eps } = f.sign else { return (0.0, 0.0) };
+    let t = (v / eps).tanh();
+    let (level, dlevel) = match f.stribeck {
+        Some(s) => {
+            let e = (-(v / s.velocity).powi(2)).exp();
+            (
+                f.coulomb + (s.static_torque - f.coulomb) * e,
+                (s.static_torque - f.coulomb) * e * (-2.0 * v / (s.velocity * s.velocity)),
+            )
+        }
+        None => (f.coulomb, 0.0),
+    };
+    (level * t, (dlevel * t + level * (1.0 - t * t) / eps).max(0.0))
+}
 
 /// Coulomb bound `F_i(v) = F_c + (F_s − F_c) exp(−(v/v_s)²)` (N·m), ≥ 0.
 ///
@@ -79,6 +114,11 @@ pub fn coulomb_bound(f: &Friction, v: f64) -> f64 {
 /// Real-time: allocation-free.
 #[inline]
 pub fn scalar(f: &Friction, m: f64, v: f64, force: f64, h: f64) -> (f64, f64) {
+    if !set_valued(f) {
+        let (g, slope) = smooth_coulomb(f, v);
+        let v_plus = (m * v + h * (force - g + slope * v)) / (m + h * (f.viscous + slope));
+        return (f.viscous * v_plus + g + slope * (v_plus - v), v_plus);
+    }
     let a = m + h * f.viscous;
     let v_free = (m * v + h * force) / a;
     let bound = coulomb_bound(f, v);
@@ -93,8 +133,10 @@ pub fn scalar(f: &Friction, m: f64, v: f64, force: f64, h: f64) -> (f64, f64) {
 pub(crate) struct Dissipation {
     /// Each joint's friction (zero for the joints left out, e.g. the link side of elastic joints).
     friction: Vec<Friction>,
-    /// Joints with a Coulomb or Stribeck term.
+    /// Joints with a set-valued Coulomb or Stribeck term.
     coulomb: Vec<usize>,
+    /// Per joint: the smooth Coulomb torque at the step's start and its implicit slope (0 where exact).
+    smooth: Vec<(f64, f64)>,
     /// `M̄ + hD`, factorized in place.
     a: DMatrix<f64>,
     /// `W / h = (M̄ + hD)⁻¹` on the Coulomb joints' columns.
@@ -119,12 +161,16 @@ impl Dissipation {
             return None;
         }
         let coulomb = (0..n)
-            .filter(|&i| friction[i].coulomb > 0.0 || friction[i].stribeck.is_some_and(|s| s.static_torque > 0.0))
+            .filter(|&i| {
+                set_valued(&friction[i])
+                    && (friction[i].coulomb > 0.0 || friction[i].stribeck.is_some_and(|s| s.static_torque > 0.0))
+            })
             .collect();
         let z = || DVector::zeros(n);
         Some(Self {
             friction,
             coulomb,
+            smooth: vec![(0.0, 0.0); n],
             a: DMatrix::zeros(n, n),
             inv: DMatrix::zeros(n, n),
             w: z(),
@@ -166,10 +212,13 @@ impl Dissipation {
         for (i, j) in model.joints().iter().enumerate().take(n) {
             a[(i, i)] += j.drive().armature;
         }
-        // w = M̄ (v + h a_free) = M̄ v + h (τ − b)
+        // w = M̄ (v + h a_free) = M̄ v + h (τ − b), less the smooth Coulomb torques' explicit part
         self.w.gemv(1.0, &a, &self.v_plus, 0.0);
         for i in 0..n {
-            a[(i, i)] += h * self.friction[i].viscous;
+            let (g, slope) = smooth_coulomb(&self.friction[i], v[i]);
+            self.smooth[i] = (g, slope);
+            self.w[i] -= h * (g - slope * v[i]);
+            a[(i, i)] += h * (self.friction[i].viscous + slope);
         }
         let Some(chol) = Cholesky::new(a) else {
             self.a = DMatrix::zeros(n, n);
@@ -185,7 +234,8 @@ impl Dissipation {
         }
         self.a = chol.unpack_dirty();
         for i in 0..n {
-            out[i] = self.friction[i].viscous * self.v_plus[i] + self.tau_c[i];
+            let (g, slope) = self.smooth[i];
+            out[i] = self.friction[i].viscous * self.v_plus[i] + self.tau_c[i] + g + slope * (self.v_plus[i] - v[i]);
         }
         Ok(())
     }

@@ -15,8 +15,8 @@
 //! with the Coulomb torque clamped to `±F_c` (`F_s` at rest with Stribeck data) so that it can hold a joint
 //! at rest, and then held over the step while RK4 (or Euler) integrates the rest ([`dissipation`]: the
 //! scheme, its unconditional stability in `h·d/M` and its first-order error). An arm without friction
-//! runs plain RK4, bit for bit as before. The Coulomb law is set-valued whichever
-//! [`SignModel`](crate::SignModel) the joint has (the sign model is the controllers' compensation law).
+//! runs plain RK4, bit for bit as before. The Coulomb law is set-valued for the exact sign (the default);
+//! a robot file's smooth sign `tanh(q̇/ε)` is kept, linearized implicitly (stable for any `ε`).
 //!
 //! **Substeps.** [`Plant::choose_substeps`] checks what stays explicit at `q0` (elastic transmissions,
 //! gravity stiffness: [`stiffness`]) against the integrator's limit and picks the fewest substeps that
