@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="rmc_plant_panda" guid="{7dc12f85-bcc1-418a-5eab-970e6fa5f96d}" description="rmc plant: the rigid-body (or elastic-joint) arm `panda` (7 joints), tau in, joint state and tip position out" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="rmc_plant_panda" guid="{1e4954cc-1ec6-a749-cf1f-5d441ced802f}" description="rmc plant: the rigid-body (or elastic-joint) arm `panda` (7 joints), tau in, joint state and tip position out" generationTool="rmc 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="rmc_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N.m">
@@ -222,8 +222,8 @@
       <Enumeration declaredType="rmc.Integrator" start="1"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="substeps" valueReference="42" description="integrator steps per chunk: fmi2DoStep(t, h) holds tau and integrates h in ⌈h / T_p⌉ equal chunks (T_p = 0.001 s, the DefaultExperiment stepSize), each in substeps steps" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" start="1"/>
+    <ScalarVariable name="substeps" valueReference="42" description="integrator steps per chunk: fmi2DoStep(t, h) holds tau and integrates h in ⌈h / T_p⌉ equal chunks (T_p = 0.001 s, the DefaultExperiment stepSize), each in substeps steps (0: auto, the fewest that resolve the plant&apos;s fastest explicitly integrated mode at q0; joint damping and friction are implicit)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" start="0"/>
     </ScalarVariable>
     <!-- index 44 -->
     <ScalarVariable name="limit_margin" valueReference="43" description="fmi2DoStep answers fmi2Discard (state kept at the last good chunk, Terminated) when a joint with finite position limits goes beyond them by more than this fraction of its range (0.1: 10 %)" causality="parameter" variability="fixed" initial="exact">
