@@ -20,7 +20,7 @@
 //!   is that of its own spin, `½ B θ̇²`: the gyroscopic coupling between rotor and link motion is neglected
 //!   (accurate for large gear ratios); the rotor's mass belongs to the link bodies of the URDF.
 //! * **Friction on the motor side.** The joint's whole friction model acts on `θ̇` and the link side is
-//!   frictionless (integrated as in the rigid plant, [`dissipation`](super::dissipation): per step the
+//!   frictionless (integrated as in the rigid plant, [`dissipation`]: per step the
 //!   rotor's `(B + h F_v) θ̇⁺ = B θ̇ + h (τ − τ_J) − h τ_c` with `|τ_c| ≤ F_c` gives the dissipative torque
 //!   held over the step; the rigid joints of the arm solve the coupled problem on the link model): friction is in the motor bearings and the gear mesh, in front of the compliant element
 //!   (harmonic-drive flexspline, belt, torque sensor), which is how Spong and De Luca place it; and the
