@@ -213,6 +213,27 @@ struct RunCounters {
     ref_velocity: Vec<usize>,
 }
 
+/// Beyond this `|q|` (rad / m) or `|q̇|` (rad/s / m/s) a finite plant state counts as diverged.
+pub const DIVERGED_STATE: f64 = 1e6;
+
+/// A controller error as the loop reports it: a non-finite torque is the controller's only when the plant
+/// state it was given is plausible (finite, `|q|, |q̇| ≤` [`DIVERGED_STATE`]); otherwise the plant diverged
+/// (named by [`Plant::divergence`] at its fastest joint). Allocates (error path).
+fn blame(plant: &Plant, period: f64, e: Error) -> Error {
+    if !matches!(e, Error::Control { .. } | Error::NotFinite { .. }) {
+        return e;
+    }
+    let s = plant.state();
+    let size = |i: usize| s.q[i].abs().max(s.qd[i].abs());
+    let worst = (0..s.q.len()).max_by(|&a, &b| size(a).total_cmp(&size(b)).then(b.cmp(&a)));
+    match worst {
+        Some(i) if !(size(i) <= DIVERGED_STATE) => {
+            plant.divergence(i, period, &format!("its state grew so large that the controller's output failed ({e})"))
+        }
+        _ => e,
+    }
+}
+
 /// A controller, a plant and a reference, stepped together.
 pub struct ClosedLoop<'r> {
     /// The plant (true arm).
@@ -324,7 +345,11 @@ impl<'r> ClosedLoop<'r> {
             self.controller.activate(&input)?;
             self.started = true;
         }
-        let out = self.controller.step(&input)?;
+        let period = self.controller.period();
+        let out = match self.controller.step(&input) {
+            Ok(out) => out,
+            Err(e) => return Err(blame(&self.plant, period, e)),
+        };
         let (e_norm, lyapunov, saturated) = (out.e_norm, out.lyapunov, out.saturated_count);
         // delay line: slot 0 is applied now, the new command enters at the back
         self.delay.rotate_left(1);
@@ -491,3 +516,30 @@ impl<'r> ClosedLoop<'r> {
 /// A tip Jacobian whose smallest singular value is below this fraction of its largest counts as
 /// singular in a [`Diagnosis`].
 pub const SINGULAR_RATIO: f64 = 1e-2;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::PlantConfig;
+    use crate::{robots, LoadOptions};
+
+    #[test]
+    fn a_controller_error_on_a_diverged_plant_is_the_plants() {
+        let model = Model::from_urdf_str(robots::PLANAR2_URDF, &LoadOptions::default()).unwrap();
+        let mut plant = Plant::new(&model, PlantConfig::default(), &[0.1, 0.2]).unwrap();
+        let law = || Error::Control { law: "computed-torque", reason: "non-finite torque at joint 2".into() };
+        // a plausible state: the controller's own error
+        assert_eq!(blame(&plant, 1e-3, law()), law());
+        // a finite but absurd state (the plant diverged): named at its fastest joint, with the cause
+        let mut s = plant.state().clone();
+        s.qd = vec![3.0, 1e200];
+        plant.set_state(s).unwrap();
+        let e = blame(&plant, 1e-3, law());
+        let text = e.to_string();
+        assert!(matches!(e, Error::PlantDiverged { ref joint, .. } if joint == model.joints()[1].name()), "{text}");
+        assert!(text.contains("controller's output failed") && text.contains("non-finite torque at joint 2"), "{text}");
+        // other errors pass through
+        let other = Error::Lifecycle { call: "output", state: "inactive" };
+        assert_eq!(blame(&plant, 1e-3, other.clone()), other);
+    }
+}
