@@ -21,9 +21,14 @@ fn free_limits() -> JointLimits {
 /// about the axis, no gravity, friction `f`.
 fn spinner(inertia: f64, f: Friction) -> Model {
     let body = Inertia::from_com(1.0, Vector3::zeros(), Matrix3::from_diagonal(&Vector3::new(0.1, 0.1, inertia)));
-    let m = ModelBuilder::new("spinner")
-        .gravity(Vector3::zeros())
-        .joint("j1", JointKind::Revolute, Vector3::z(), Se3::identity(), body)
+    one_joint("spinner", Vector3::zeros(), "j1", Vector3::z(), body, f)
+}
+
+/// A one-revolute-joint model about `axis` under `gravity`, with free limits and friction `f`.
+fn one_joint(name: &str, gravity: Vector3<f64>, joint: &str, axis: Vector3<f64>, body: Inertia, f: Friction) -> Model {
+    let m = ModelBuilder::new(name)
+        .gravity(gravity)
+        .joint(joint, JointKind::Revolute, axis, Se3::identity(), body)
         .unwrap()
         .limits(free_limits())
         .build()
@@ -37,16 +42,7 @@ fn spinner(inertia: f64, f: Friction) -> Model {
 /// is horizontal and gravity pulls with `m g l` (N·m). Joint inertia about the axis `m l² + 1e-3`.
 fn pendulum(mass: f64, length: f64, f: Friction) -> Model {
     let body = Inertia::from_com(mass, Vector3::new(0.0, length, 0.0), Matrix3::from_diagonal_element(1e-3));
-    let m = ModelBuilder::new("pendulum")
-        .gravity(Vector3::new(0.0, 0.0, -9.81))
-        .joint("hinge", JointKind::Revolute, Vector3::x(), Se3::identity(), body)
-        .unwrap()
-        .limits(free_limits())
-        .build()
-        .unwrap();
-    let mut edit = m.edit();
-    *edit.friction_mut(0) = f;
-    edit.finish().unwrap()
+    one_joint("pendulum", Vector3::new(0.0, 0.0, -9.81), "hinge", Vector3::x(), body, f)
 }
 
 fn viscous(d: f64) -> Friction {

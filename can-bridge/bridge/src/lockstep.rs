@@ -164,25 +164,14 @@ pub fn run(
         now = next;
         master.poll(now, &mut out);
     }
-    let counters = *master.counters();
-    stats.missed_deadlines = counters.overruns;
-    stats.frames_lost += counters.frames_lost + counters.not_sent;
-    if let Some(t) = telemetry.as_deref() {
-        stats.records_lost += t.cycles_lost();
-        stats.frames_lost += t.frames_lost();
-    }
-    let report = master.exit_report().cloned().ok_or(BridgeError::Option {
-        name: "phase",
-        value: 0.0,
-        reason: "the master ended without a report",
-    })?;
-    Ok(RunOutcome {
-        report,
-        stats: stats.summary(),
-        rt: crate::rt::RtReport::default(),
-        transport_error: drive_error.map(|e| format!("simulated drives: {e}")),
+    crate::runner::outcome(
+        master,
+        &mut stats,
+        telemetry.as_deref(),
+        crate::rt::RtReport::default(),
+        drive_error.map(|e| format!("simulated drives: {e}")),
         startup,
-    })
+    )
 }
 
 /// One frame into the frame log, stamped with the simulated time.

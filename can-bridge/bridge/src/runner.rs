@@ -529,25 +529,32 @@ where
         lp.drain();
         phase = lp.step(latency, woke);
     }
-    let counters = *lp.master.counters();
-    lp.stats.missed_deadlines = counters.overruns;
-    lp.stats.frames_lost += counters.frames_lost + counters.not_sent;
-    if let Some(t) = lp.telemetry.as_deref() {
-        lp.stats.records_lost += t.cycles_lost();
-        lp.stats.frames_lost += t.frames_lost();
+    outcome(lp.master, &mut lp.stats, lp.telemetry.as_deref(), rt_report, lp.transport_error, lp.startup)
+}
+
+/// The outcome of a finished loop (the real-time one here, the lockstep one in `lockstep.rs`): the master's
+/// counters and the telemetry's losses added to the loop statistics, and the master's exit report.
+pub(crate) fn outcome(
+    master: &Master,
+    stats: &mut LoopStats,
+    telemetry: Option<&TelemetrySink>,
+    rt: RtReport,
+    transport_error: Option<String>,
+    startup: Option<StartupTime>,
+) -> Result<RunOutcome, crate::BridgeError> {
+    let counters = *master.counters();
+    stats.missed_deadlines = counters.overruns;
+    stats.frames_lost += counters.frames_lost + counters.not_sent;
+    if let Some(t) = telemetry {
+        stats.records_lost += t.cycles_lost();
+        stats.frames_lost += t.frames_lost();
     }
-    let report = lp.master.exit_report().cloned().ok_or(crate::BridgeError::Option {
+    let report = master.exit_report().cloned().ok_or(crate::BridgeError::Option {
         name: "phase",
         value: 0.0,
         reason: "the master ended without a report",
     })?;
-    Ok(RunOutcome {
-        report,
-        stats: lp.stats.summary(),
-        rt: rt_report,
-        transport_error: lp.transport_error,
-        startup: lp.startup,
-    })
+    Ok(RunOutcome { report, stats: stats.summary(), rt, transport_error, startup })
 }
 
 static SIGNALLED: AtomicBool = AtomicBool::new(false);

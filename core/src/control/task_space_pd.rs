@@ -75,6 +75,10 @@ pub struct TaskSpacePd {
     ntau0: DVector<f64>,
 }
 
+/// An axis whose mobility `uᵀ J M⁻¹ Jᵀ u` is below this fraction of the most mobile axis of its block
+/// (position or orientation) is one the arm does not move along, left out of [`effective_masses`]' mean.
+pub const MOBILITY_RATIO: f64 = 1e-4;
+
 /// The effective tip masses `(λ̄_p, λ̄_o)`: arithmetic means of `(uᵀ J M⁻¹ Jᵀ u)⁻¹` over sampled configurations
 /// and the coordinate axes `u` the arm moves along. May allocate.
 pub fn effective_masses(model: &Model) -> Result<(f64, f64)> {
@@ -87,11 +91,17 @@ pub fn effective_masses(model: &Model) -> Result<(f64, f64)> {
         joint_inertia(model, &mut ws, &q, &mut m)?;
         let chol = m.clone().cholesky().ok_or(Error::NotPositiveDefinite { what: "M(q) + diag(armature)" })?;
         let jac = frame_jacobian(model, &mut ws, &q, frame)?.clone();
-        for r in 0..6 {
+        let a: [f64; 6] = std::array::from_fn(|r| {
             let row = jac.row(r).transpose();
-            let a = row.dot(&chol.solve(&row));
-            if a > 1e-12 {
-                sum[r / 3] += 1.0 / a;
+            row.dot(&chol.solve(&row))
+        });
+        for r in 0..6 {
+            // an axis the arm moves along: its mobility `a = 1/m_u` not negligible against the block's most
+            // mobile axis (a 2-DOF arm whose plane is tilted off the coordinate axes has an axis with
+            // `a ≈ 1e-10`, a mass of 1e10 kg that would drive the mean and the gains to zero)
+            let top = a[3 * (r / 3)..3 * (r / 3) + 3].iter().copied().fold(0.0, f64::max);
+            if a[r] > 1e-12 && a[r] > MOBILITY_RATIO * top {
+                sum[r / 3] += 1.0 / a[r];
                 count[r / 3] += 1;
             }
         }

@@ -46,10 +46,8 @@ pub(crate) fn dynamics_only(text: &str) -> Cow<'_, str> {
                 }
                 depth = depth.saturating_sub(1);
             }
-            Event::Empty(e) => {
-                if open.is_none() && NOT_DYNAMICS.contains(&e.local_name().as_ref()) {
-                    cuts.push((before, after));
-                }
+            Event::Empty(e) if open.is_none() && NOT_DYNAMICS.contains(&e.local_name().as_ref()) => {
+                cuts.push((before, after));
             }
             Event::Eof => break,
             _ => {}
