@@ -11,12 +11,32 @@ from ctypes import byref
 
 import fmpy
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE
-from fmpy.fmi2 import fmi2CallbackFreeMemoryTYPE, calloc, free
+from fmpy.fmi2 import fmi2CallbackFreeMemoryTYPE, calloc, free, printLogMessage
 
 try:
     from fmpy.logging import addLoggerProxy
 except ImportError:  # pragma: no cover - fmpy without its logging proxy
     addLoggerProxy = None
+
+# fmpy's logging proxy (fmpy/logging/logging.c) formats the variadic message in C and forwards it to ONE
+# process-wide Python logger, `s_logger`, which every `addLoggerProxy` call overwrites. A per-instance
+# Python logger installed there dangles once its instance is collected, and the next FMU that logs through
+# fmpy's default callbacks (simulate_fmu) calls freed memory: a segmentation fault (seen in the suite after
+# the FMUs began to log discards without debug logging). So one logger is installed, kept for the life of
+# the process, and routes each message by the callbacks' componentEnvironment: a Slave's own list, or
+# fmpy's printLogMessage for every other FMU (environment 0), as fmpy would print it.
+_ROUTES = {}  # componentEnvironment (int) -> the Slave's messages list
+
+
+def _dispatch(component, instance, status, category, message):
+    messages = _ROUTES.get(component or 0)
+    if messages is None:
+        printLogMessage(component, instance, status, category, message)
+    else:
+        messages.append((status, category.decode("utf-8", "replace"), message.decode("utf-8", "replace")))
+
+
+_DISPATCH = fmi2CallbackLoggerTYPE(_dispatch)  # alive for the process: the proxy's s_logger
 
 
 class Slave:
@@ -43,19 +63,19 @@ class Slave:
         self._callbacks = self._make_callbacks()
         self.fmu.instantiate(callbacks=self._callbacks, loggingOn=logging_on)
 
+    _next_env = 1
+
     def _make_callbacks(self):
-        messages = self.messages
-
-        def logger(component, instance, status, category, message):
-            messages.append((status, category.decode("utf-8", "replace"), message.decode("utf-8", "replace")))
-
+        env = Slave._next_env
+        Slave._next_env += 1
+        _ROUTES[env] = self.messages
         cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(logger)
+        cb.logger = _DISPATCH
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        cb.componentEnvironment = env
         if addLoggerProxy is not None:
-            addLoggerProxy(byref(cb))
-        self._logger = logger  # keep the Python callable alive
+            addLoggerProxy(byref(cb))  # s_logger = _DISPATCH (the same for every Slave)
         return cb
 
     # ----- names ---------------------------------------------------------------------------------
