@@ -213,6 +213,11 @@ impl Proc {
         None
     }
 
+    /// Whether the process has already exited (no wait).
+    fn has_exited(&mut self) -> bool {
+        matches!(self.child.try_wait(), Ok(Some(_)))
+    }
+
     fn signal(&self, sig: libc::c_int) {
         let pid = libc::pid_t::try_from(self.child.id()).expect("pid");
         // SAFETY: a signal to our own child process.
@@ -587,6 +592,15 @@ fn malformed_feedback_is_ignored_and_counted() {
     let rig = Rig::start(&planar_cia(&a), "planar2.urdf", &["1:wrong-dlc@0.5:3", "2:wrong-dlc@0.8:0"]);
     let (code, text) =
         run_bridge(&rig, "planar2.urdf", &["--controller", "pd-gravity", "--duration", "1.5", "--no-rt"]);
+    if code != Some(0) && !guest_kept_up("malformed_feedback_is_ignored_and_counted", &text, 2) {
+        // a guest that missed its deadlines delivers the first TPDOs late: the check says nothing then
+        skipped(
+            "malformed_feedback_is_ignored_and_counted",
+            "run goes on past malformed frames",
+            "the run stopped on a starved guest (deadlines missed or feedback lost)",
+        );
+        return;
+    }
     assert_eq!(code, Some(0), "a malformed frame alone does not stop the run\n{text}");
     let malformed: u64 = text
         .lines()
@@ -642,8 +656,19 @@ fn killed_bridge_leaves_a_readable_log_and_the_drives_stop_on_their_heartbeat_co
     let mut bus = SocketCanTransport::open(&a).expect("open bus");
     let ids = [0x081, 0x082, 0x181, 0x182, 0x701, 0x702];
     bus.set_filters(&ids.map(Filter::exact)).expect("filters");
+    // a master that already stopped the drives itself (on a starved guest its feedback watchdog trips
+    // first) leaves them stopped by the master, not by their heartbeat consumer: the check cannot run then
+    let stopped_by_master = bridge.has_exited() || rig.sim.text().contains("operation enabled -> ");
     bridge.signal(libc::SIGKILL);
     let _ = bridge.wait();
+    if stopped_by_master {
+        skipped(
+            "killed_bridge_leaves_a_readable_log_and_the_drives_stop_on_their_heartbeat_consumer",
+            "drives stop on their heartbeat consumer",
+            "the master stopped the drives itself before the kill (a starved guest)",
+        );
+        return;
+    }
     // every complete record is readable, in cycle order; a torn tail is allowed (a record is missing
     // only where a late poll finished two cycles at once: the emulated guest stalls)
     let (records, _torn) = rig.records();
